@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.25)
+project(fleetmap VERSION 0.1.0 LANGUAGES C CXX)
+
+# fleetmap: a fleet of agents that map their surroundings and share the maps
+# over DDS. See README.md.
+
+set(CMAKE_CXX_STANDARD 23)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(FLEETMAP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FLEETMAP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(FLEETMAP_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+
+if(FLEETMAP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(absl REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(CycloneDDS REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fmt REQUIRED)
+if(FLEETMAP_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(FLEETMAP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Warnings are errors on project code only (generated code and third-party
+# headers are included as SYSTEM).
+# -Wno-stringop-overread: GCC 12 false positive inside Eigen's SSE code
+# (Eigen::umeyama on 2-D matrices), GCC bug 105651. -Wno-maybe-uninitialized:
+# GCC 12 false positives at -O2 inside absl::InlinedVector moves.
+set(FLEETMAP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+    -Wno-sign-conversion -Wno-stringop-overread -Wno-maybe-uninitialized -Werror)
+function(fleetmap_warnings target)
+  target_compile_options(${target} PRIVATE ${FLEETMAP_WARNINGS})
+endfunction()
+
+# The directory every config, example and DDS profile is looked up in when a
+# binary is run from the build tree.
+set(FLEETMAP_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_subdirectory(idl)
+add_subdirectory(core)
+add_subdirectory(agent)
+add_subdirectory(merger)
+add_subdirectory(tools)
+if(FLEETMAP_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(FLEETMAP_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+# fleetmap-agent (issue 4). Nothing is built here yet; see README.md.

@@ -1,0 +1,27 @@
+# Algorithms. No DDS here (docs/STYLE: core/ knows nothing of DDS).
+add_library(fleetmap_core STATIC
+  hexgrid/hex_grid.cc
+  io/atomic_file.cc
+  io/map_file.cc
+  io/options_file.cc
+  io/text_proto.cc
+  map/hybrid_map.cc
+  map/transmitter.cc
+  matching/check_stage.cc
+  matching/map_combiner.cc
+  matching/map_matcher.cc
+  matching/matching_options.cc
+  matching/point_association.cc
+  matching/rotation_matcher.cc
+  matching/standard_matcher.cc
+  transform/rigid2d.cc
+  visibility/mismatch_evaluator.cc
+  visibility/visibility_map.cc
+  visibility/visibility_metric.cc
+)
+target_include_directories(fleetmap_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(fleetmap_core
+  PUBLIC fleetmap_idl Eigen3::Eigen absl::flat_hash_map absl::flat_hash_set
+         absl::inlined_vector
+  PRIVATE ZLIB::ZLIB)
+fleetmap_warnings(fleetmap_core)

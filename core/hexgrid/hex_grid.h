@@ -1,0 +1,67 @@
+#ifndef FLEETMAP_CORE_HEXGRID_HEX_GRID_H_
+#define FLEETMAP_CORE_HEXGRID_HEX_GRID_H_
+
+#include <array>
+#include <cstdint>
+
+#include <Eigen/Core>
+
+namespace fleetmap {
+
+// A hexagon of the grid in axial coordinates (q, r); the third cube
+// coordinate is s = -q - r. See docs/map-format.md for the layout.
+struct HexCell {
+  std::int32_t q = 0;
+  std::int32_t r = 0;
+
+  friend bool operator==(const HexCell&, const HexCell&) = default;
+  friend auto operator<=>(const HexCell&, const HexCell&) = default;
+};
+
+// 64-bit key of a cell for hashing: q in the high, r in the low 32 bits.
+inline std::uint64_t CellKey(HexCell c) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(c.q)) << 32) |
+         static_cast<std::uint32_t>(c.r);
+}
+inline HexCell CellFromKey(std::uint64_t key) {
+  return {static_cast<std::int32_t>(static_cast<std::uint32_t>(key >> 32)),
+          static_cast<std::int32_t>(static_cast<std::uint32_t>(key & 0xffffffffu))};
+}
+
+// Regular hexagons of side length side_m() metres in the fixed "pointy-top"
+// orientation (a vertex points along +y), cell (0, 0) centred at the origin
+// (thesis 3.1: one fixed grid for every map, 3.3.2).
+//
+// Point -> cell is exact cube rounding of the fractional axial coordinates:
+// every point gets the cell whose centre is nearest. Points on an edge or a
+// vertex (equidistant within rounding) go to one of the cells that share it,
+// chosen by rounding half up on the cube coordinates, a rule that is
+// invariant under translation by whole cells.
+class HexGrid {
+ public:
+  explicit HexGrid(double side_m);
+
+  double side_m() const { return side_m_; }
+
+  HexCell PointToCell(const Eigen::Vector2d& point) const {
+    return PointToCell(point.x(), point.y());
+  }
+  HexCell PointToCell(double x, double y) const;
+  Eigen::Vector2d CellCenter(HexCell cell) const;
+  // The six neighbours, counter-clockwise starting with (q + 1, r).
+  static std::array<HexCell, 6> Neighbors(HexCell cell);
+  // The six vertices, counter-clockwise starting with the one at 30 degrees.
+  std::array<Eigen::Vector2d, 6> CellPolygon(HexCell cell) const;
+  // Number of cells between a and b (hex distance).
+  static int Distance(HexCell a, HexCell b);
+  // Area of one hexagon, m^2.
+  double CellArea() const;
+
+ private:
+  double side_m_;
+  double inv_side_m_;
+};
+
+}  // namespace fleetmap
+
+#endif  // FLEETMAP_CORE_HEXGRID_HEX_GRID_H_

@@ -1,0 +1,287 @@
+#include "core/io/map_file.h"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include <absl/container/flat_hash_map.h>
+#include <absl/container/flat_hash_set.h>
+
+#include "core/io/atomic_file.h"
+#include "core/io/text_proto.h"
+
+namespace fleetmap {
+namespace {
+
+constexpr char kMagic[8] = {'F', 'L', 'E', 'E', 'T', 'M', 'A', 'P'};
+constexpr std::uint32_t kFormatVersion = 1;
+constexpr std::size_t kHeaderSize = 24;  // magic, version, crc32, payload size
+
+template <typename T>
+void PutLittleEndian(std::string& out, T value) {
+  for (std::size_t i = 0; i < sizeof(T); ++i) {
+    out.push_back(static_cast<char>((value >> (8 * i)) & 0xff));
+  }
+}
+template <typename T>
+T GetLittleEndian(const char* in) {
+  T value = 0;
+  for (std::size_t i = 0; i < sizeof(T); ++i) {
+    value |= static_cast<T>(static_cast<unsigned char>(in[i])) << (8 * i);
+  }
+  return value;
+}
+
+std::uint32_t Crc32(std::string_view data) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  std::size_t offset = 0;
+  while (offset < data.size()) {  // zlib takes uInt lengths
+    const std::size_t n = std::min<std::size_t>(data.size() - offset, 1u << 30);
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(data.data() + offset), static_cast<uInt>(n));
+    offset += n;
+  }
+  return static_cast<std::uint32_t>(crc);
+}
+
+std::string Value(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+Status Finite(double v, const std::string& field) {
+  if (!std::isfinite(v)) return Error(field + ": value " + Value(v) + " is not finite");
+  return {};
+}
+
+Result<Transmitter> TransmitterFromProto(const proto::Transmitter& m, const std::string& field) {
+  Transmitter t;
+  t.id = m.id();
+  switch (m.kind()) {
+    case proto::TRANSMITTER_KIND_UNKNOWN:
+      t.kind = TransmitterKind::kUnknown;
+      break;
+    case proto::TRANSMITTER_KIND_PHYSICAL:
+      t.kind = TransmitterKind::kPhysical;
+      break;
+    case proto::TRANSMITTER_KIND_VIRTUAL:
+      t.kind = TransmitterKind::kVirtual;
+      break;
+    default:
+      return Error(field + ".kind: value " + std::to_string(m.kind()) +
+                   " is not a TransmitterKind");
+  }
+  if (auto s = Finite(m.position().x(), field + ".position.x"); !s) return Error(s.error());
+  if (auto s = Finite(m.position().y(), field + ".position.y"); !s) return Error(s.error());
+  t.position = {m.position().x(), m.position().y()};
+  const auto& c = m.covariance();
+  for (const auto& [v, name] : {std::pair{c.xx(), "xx"}, {c.xy(), "xy"}, {c.yy(), "yy"}}) {
+    if (auto s = Finite(v, field + ".covariance." + name); !s) return Error(s.error());
+  }
+  const double scale = std::max({1.0, std::abs(c.xx()), std::abs(c.yy())});
+  if (c.xx() < 0.0 || c.yy() < 0.0 || c.xx() * c.yy() - c.xy() * c.xy() < -1e-12 * scale * scale) {
+    return Error(field + ".covariance: (xx " + Value(c.xx()) + ", xy " + Value(c.xy()) + ", yy " +
+                 Value(c.yy()) + ") is not positive semi-definite");
+  }
+  t.covariance << c.xx(), c.xy(), c.xy(), c.yy();
+  if (m.has_clock_offset_m()) {
+    if (auto s = Finite(m.clock_offset_m(), field + ".clock_offset_m"); !s) return Error(s.error());
+    t.clock_offset_m = m.clock_offset_m();
+  }
+  double total_weight = 0.0;
+  t.particles.reserve(m.particles_size());
+  for (int k = 0; k < m.particles_size(); ++k) {
+    const auto& p = m.particles(k);
+    const std::string pf = field + ".particles[" + std::to_string(k) + "]";
+    if (auto s = Finite(p.x(), pf + ".x"); !s) return Error(s.error());
+    if (auto s = Finite(p.y(), pf + ".y"); !s) return Error(s.error());
+    if (auto s = Finite(p.weight(), pf + ".weight"); !s) return Error(s.error());
+    if (p.weight() < 0.0) return Error(pf + ".weight: value " + Value(p.weight()) + " is negative");
+    total_weight += p.weight();
+    t.particles.push_back({{p.x(), p.y()}, p.weight()});
+  }
+  if (!t.particles.empty() && !(total_weight > 0.0)) {
+    return Error(field + ".particles: weights sum to " + Value(total_weight) + ", need > 0");
+  }
+  return t;
+}
+
+}  // namespace
+
+proto::HybridMap ToProto(const HybridMap& map) {
+  proto::HybridMap m;
+  m.set_frame_id(map.frame_id);
+  m.set_agent_id(map.agent_id);
+  m.set_revision(map.revision);
+  m.set_creation_time_unix_ns(map.creation_time_unix_ns);
+  for (const Transmitter& t : map.transmitters) {
+    proto::Transmitter* pt = m.add_transmitters();
+    pt->set_id(t.id);
+    pt->set_kind(t.kind == TransmitterKind::kPhysical  ? proto::TRANSMITTER_KIND_PHYSICAL
+                 : t.kind == TransmitterKind::kVirtual ? proto::TRANSMITTER_KIND_VIRTUAL
+                                                       : proto::TRANSMITTER_KIND_UNKNOWN);
+    pt->mutable_position()->set_x(t.position.x());
+    pt->mutable_position()->set_y(t.position.y());
+    pt->mutable_covariance()->set_xx(t.covariance(0, 0));
+    pt->mutable_covariance()->set_xy(t.covariance(0, 1));
+    pt->mutable_covariance()->set_yy(t.covariance(1, 1));
+    if (t.clock_offset_m) pt->set_clock_offset_m(*t.clock_offset_m);
+    for (const Particle& p : t.particles) {
+      proto::Particle* pp = pt->add_particles();
+      pp->set_x(p.position.x());
+      pp->set_y(p.position.y());
+      pp->set_weight(p.weight);
+    }
+  }
+  proto::VisibilityMap* vis = m.mutable_visibility();
+  vis->set_hex_side_m(map.visibility.hex_side_m());
+  std::vector<const VisibilityMap::Cell*> cells;
+  cells.reserve(map.visibility.num_cells());
+  for (const auto& cell : map.visibility.cells()) cells.push_back(&cell);
+  std::sort(cells.begin(), cells.end(),
+            [](const auto* a, const auto* b) { return a->cell < b->cell; });
+  for (const VisibilityMap::Cell* cell : cells) {
+    proto::HexCell* pc = vis->add_cells();
+    pc->set_q(cell->cell.q);
+    pc->set_r(cell->cell.r);
+    for (const TxCounters& t : cell->counters) {
+      pc->add_transmitter_ids(t.id);
+      pc->add_seen(t.seen);
+      pc->add_not_seen(t.not_seen);
+    }
+  }
+  return m;
+}
+
+Result<HybridMap> FromProto(const proto::HybridMap& m) {
+  const double side = m.visibility().hex_side_m();
+  if (!std::isfinite(side) || side <= 0.0) {
+    return Error("visibility.hex_side_m: value " + Value(side) + " must be finite and > 0");
+  }
+  HybridMap map;
+  map.frame_id = m.frame_id();
+  map.agent_id = m.agent_id();
+  map.revision = m.revision();
+  map.creation_time_unix_ns = m.creation_time_unix_ns();
+  map.visibility = VisibilityMap(side);
+
+  absl::flat_hash_map<TransmitterId, int> index_of_id;
+  for (int i = 0; i < m.transmitters_size(); ++i) {
+    const std::string field = "transmitters[" + std::to_string(i) + "]";
+    const auto [it, inserted] = index_of_id.try_emplace(m.transmitters(i).id(), i);
+    if (!inserted) {
+      return Error(field + ".id: value " + std::to_string(m.transmitters(i).id()) +
+                   " duplicates transmitters[" + std::to_string(it->second) + "].id");
+    }
+    Result<Transmitter> t = TransmitterFromProto(m.transmitters(i), field);
+    if (!t) return Error(t.error());
+    map.transmitters.push_back(std::move(*t));
+  }
+
+  const auto& vis = m.visibility();
+  map.visibility.Reserve(vis.cells_size());
+  absl::flat_hash_map<std::uint64_t, int> index_of_cell;
+  for (int c = 0; c < vis.cells_size(); ++c) {
+    const proto::HexCell& cell = vis.cells(c);
+    const std::string field = "visibility.cells[" + std::to_string(c) + "]";
+    const HexCell hex{cell.q(), cell.r()};
+    const auto [it, inserted] = index_of_cell.try_emplace(CellKey(hex), c);
+    if (!inserted) {
+      return Error(field + ": cell (" + std::to_string(hex.q) + ", " + std::to_string(hex.r) +
+                   ") duplicates visibility.cells[" + std::to_string(it->second) + "]");
+    }
+    if (cell.seen_size() != cell.transmitter_ids_size() ||
+        cell.not_seen_size() != cell.transmitter_ids_size()) {
+      return Error(field + ": " + std::to_string(cell.transmitter_ids_size()) +
+                   " transmitter_ids but " + std::to_string(cell.seen_size()) + " seen and " +
+                   std::to_string(cell.not_seen_size()) + " not_seen counters");
+    }
+    absl::flat_hash_set<TransmitterId> in_cell;
+    for (int k = 0; k < cell.transmitter_ids_size(); ++k) {
+      const std::string kf = "[" + std::to_string(k) + "]";
+      const TransmitterId id = cell.transmitter_ids(k);
+      if (!index_of_id.contains(id)) {
+        return Error(field + ".transmitter_ids" + kf + ": value " + std::to_string(id) +
+                     " is not the id of any transmitter of the map");
+      }
+      if (!in_cell.insert(id).second) {
+        return Error(field + ".transmitter_ids" + kf + ": value " + std::to_string(id) +
+                     " appears twice in the cell");
+      }
+      for (const auto& [v, name] :
+           {std::pair{cell.seen(k), ".seen"}, std::pair{cell.not_seen(k), ".not_seen"}}) {
+        if (auto s = Finite(v, field + name + kf); !s) return Error(s.error());
+        if (v < 0.0) return Error(field + name + kf + ": value " + Value(v) + " is negative");
+      }
+      map.visibility.Add(hex, id, cell.seen(k), cell.not_seen(k));
+    }
+  }
+  return map;
+}
+
+std::string EncodeMapFile(const proto::HybridMap& message) {
+  const std::string payload = message.SerializeAsString();
+  std::string out(kMagic, sizeof(kMagic));
+  PutLittleEndian<std::uint32_t>(out, kFormatVersion);
+  PutLittleEndian<std::uint32_t>(out, Crc32(payload));
+  PutLittleEndian<std::uint64_t>(out, payload.size());
+  out += payload;
+  return out;
+}
+
+Result<HybridMap> ReadMapFile(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  Result<std::string> contents = ReadWholeFile(path);
+  if (!contents) return Error(contents.error());
+  const std::string& data = *contents;
+
+  proto::HybridMap message;
+  if (data.size() >= sizeof(kMagic) && std::memcmp(data.data(), kMagic, sizeof(kMagic)) == 0) {
+    if (data.size() < kHeaderSize) {
+      return Error(name + ": truncated: " + std::to_string(data.size()) +
+                   " bytes, shorter than the " + std::to_string(kHeaderSize) + "-byte header");
+    }
+    const auto version = GetLittleEndian<std::uint32_t>(data.data() + 8);
+    const auto crc = GetLittleEndian<std::uint32_t>(data.data() + 12);
+    const auto size = GetLittleEndian<std::uint64_t>(data.data() + 16);
+    if (version != kFormatVersion) {
+      return Error(name + ": format version " + std::to_string(version) +
+                   " is not supported (this build reads version " + std::to_string(kFormatVersion) +
+                   ")");
+    }
+    const std::size_t actual = data.size() - kHeaderSize;
+    if (size != actual) {
+      return Error(name + (actual < size ? ": truncated" : ": trailing bytes") +
+                   ": header announces " + std::to_string(size) + " payload bytes, file has " +
+                   std::to_string(actual));
+    }
+    const std::string_view payload(data.data() + kHeaderSize, actual);
+    if (Crc32(payload) != crc) return Error(name + ": corrupt: CRC-32 of the payload mismatches");
+    if (!message.ParseFromArray(payload.data(), static_cast<int>(payload.size()))) {
+      return Error(name + ": corrupt: payload is not a HybridMap message");
+    }
+  } else {
+    const std::string ext = path.extension().string();
+    if (ext != ".txtpb") {
+      return Error(name +
+                   ": not a fleetmap map file (no FLEETMAP header, and text-format "
+                   "maps must end in .txtpb)");
+    }
+    if (Status s = ParseTextProto(data, name, message); !s) return Error(s.error());
+  }
+  Result<HybridMap> map = FromProto(message);
+  if (!map) return Error(name + ": " + map.error());
+  return map;
+}
+
+Status WriteMapFile(const HybridMap& map, const std::filesystem::path& path) {
+  const proto::HybridMap message = ToProto(map);
+  const std::string contents =
+      path.extension() == ".txtpb" ? PrintTextProto(message) : EncodeMapFile(message);
+  return WriteFileAtomically(path, contents);
+}
+
+}  // namespace fleetmap

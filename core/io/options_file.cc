@@ -1,0 +1,63 @@
+#include "core/io/options_file.h"
+
+#include "core/io/atomic_file.h"
+#include "core/io/text_proto.h"
+
+namespace fleetmap {
+
+MatchingOptions ApplyProto(const proto::MatchingOptions& m, MatchingOptions o) {
+  if (m.method() == proto::MATCHING_METHOD_STANDARD) o.method = MatchingMethod::kStandard;
+  if (m.method() == proto::MATCHING_METHOD_ROTATION) o.method = MatchingMethod::kRotation;
+  if (m.has_nt()) o.nt = m.nt();
+  if (m.has_reliable_max_std_m()) o.reliable_max_std_m = m.reliable_max_std_m();
+  if (m.has_association_distance_m()) o.association_distance_m = m.association_distance_m();
+  if (m.has_rotation_step_deg()) o.rotation_step_deg = m.rotation_step_deg();
+  if (m.has_max_list_size()) o.max_list_size = m.max_list_size();
+  if (m.has_h_threshold()) o.h_threshold = m.h_threshold();
+  if (m.has_v_threshold()) o.v_threshold = m.v_threshold();
+  if (m.has_check_stage()) o.check_stage = m.check_stage();
+  if (m.has_min_common_cells()) o.min_common_cells = m.min_common_cells();
+  if (m.has_accept_first_without_overlap()) {
+    o.accept_first_without_overlap = m.accept_first_without_overlap();
+  }
+  if (m.has_candidate_pool_size()) o.candidate_pool_size = m.candidate_pool_size();
+  if (m.has_particle_grid_m()) o.particle_grid_m = m.particle_grid_m();
+  return o;
+}
+
+proto::MatchingOptions ToProto(const MatchingOptions& o) {
+  proto::MatchingOptions m;
+  m.set_method(o.method == MatchingMethod::kStandard ? proto::MATCHING_METHOD_STANDARD
+                                                     : proto::MATCHING_METHOD_ROTATION);
+  m.set_nt(o.nt);
+  m.set_reliable_max_std_m(o.reliable_max_std_m);
+  m.set_association_distance_m(o.association_distance_m);
+  m.set_rotation_step_deg(o.rotation_step_deg);
+  m.set_max_list_size(o.max_list_size);
+  m.set_h_threshold(o.h_threshold);
+  m.set_v_threshold(o.v_threshold);
+  m.set_check_stage(o.check_stage);
+  m.set_min_common_cells(o.min_common_cells);
+  m.set_accept_first_without_overlap(o.accept_first_without_overlap);
+  m.set_candidate_pool_size(o.candidate_pool_size);
+  m.set_particle_grid_m(o.particle_grid_m);
+  return m;
+}
+
+Result<MatchingOptions> ReadMatchingOptionsFile(const std::filesystem::path& path) {
+  Result<std::string> text = ReadWholeFile(path);
+  if (!text) return Error(text.error());
+  proto::MatchingOptions message;
+  if (Status s = ParseTextProto(*text, path.string(), message); !s) return Error(s.error());
+  if (message.method() != proto::MATCHING_METHOD_UNSPECIFIED &&
+      message.method() != proto::MATCHING_METHOD_STANDARD &&
+      message.method() != proto::MATCHING_METHOD_ROTATION) {
+    return Error(path.string() + ": method: value " + std::to_string(message.method()) +
+                 " is not a MatchingMethod");
+  }
+  MatchingOptions options = ApplyProto(message, MatchingOptions{});
+  if (Status s = options.Validate(); !s) return Error(path.string() + ": " + s.error());
+  return options;
+}
+
+}  // namespace fleetmap

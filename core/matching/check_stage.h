@@ -1,0 +1,49 @@
+#ifndef FLEETMAP_CORE_MATCHING_CHECK_STAGE_H_
+#define FLEETMAP_CORE_MATCHING_CHECK_STAGE_H_
+
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "core/map/hybrid_map.h"
+#include "core/matching/match_candidate.h"
+#include "core/matching/matching_options.h"
+#include "core/visibility/visibility_metric.h"
+
+namespace fleetmap {
+
+enum class CheckOutcome {
+  kAccepted,                // V_ratio <= V_threshold
+  kAcceptedWithoutOverlap,  // first candidate, no overlap to judge (thesis 3.3)
+  kRejectedMismatch,        // V_ratio > V_threshold
+  kRejectedNoOverlap,       // later candidate, nothing to judge it by
+  kNotChecked,              // check stage disabled: taken as the method gave it
+};
+
+std::string_view CheckOutcomeName(CheckOutcome outcome);
+
+struct CandidateCheck {
+  std::size_t candidate_index = 0;  // into the method's list
+  VisibilityMismatch mismatch;
+  CheckOutcome outcome = CheckOutcome::kNotChecked;
+};
+
+struct CheckStageResult {
+  std::vector<CandidateCheck> checks;   // in the order tried
+  std::optional<std::size_t> accepted;  // index into checks
+};
+
+// The check stage of thesis 3.3.2: walks the ordered list (at most
+// max_list_size entries), moves the prior map by each candidate (transmitters
+// and hexagon map, on the fixed grid) and compares its visibility with the
+// user map over the candidate's associations (V_ratio, eq. 3.11); the first
+// candidate with V_ratio <= v_threshold is accepted. See
+// MatchingOptions::accept_first_without_overlap for maps that do not overlap.
+CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
+                               std::span<const MatchCandidate> candidates,
+                               const MatchingOptions& options);
+
+}  // namespace fleetmap
+
+#endif  // FLEETMAP_CORE_MATCHING_CHECK_STAGE_H_

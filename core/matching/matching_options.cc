@@ -1,0 +1,61 @@
+#include "core/matching/matching_options.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace fleetmap {
+namespace {
+
+template <typename T>
+std::string Violation(std::string_view field, T value, std::string_view rule) {
+  std::ostringstream out;
+  out << "MatchingOptions." << field << ": value " << value << " " << rule;
+  return out.str();
+}
+
+}  // namespace
+
+std::string_view MatchingMethodName(MatchingMethod method) {
+  switch (method) {
+    case MatchingMethod::kStandard:
+      return "standard";
+    case MatchingMethod::kRotation:
+      return "rotation";
+  }
+  return "unknown";
+}
+
+Status MatchingOptions::Validate() const {
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (nt < 2 || nt > 6) return Error(Violation("nt", nt, "is outside [2, 6]"));
+  if (!positive(reliable_max_std_m)) {
+    return Error(Violation("reliable_max_std_m", reliable_max_std_m, "must be finite and > 0"));
+  }
+  if (!positive(association_distance_m)) {
+    return Error(
+        Violation("association_distance_m", association_distance_m, "must be finite and > 0"));
+  }
+  if (!positive(rotation_step_deg) || rotation_step_deg > 180.0) {
+    return Error(Violation("rotation_step_deg", rotation_step_deg, "is outside (0, 180]"));
+  }
+  if (max_list_size < 1) return Error(Violation("max_list_size", max_list_size, "must be >= 1"));
+  if (!positive(h_threshold) || h_threshold > 1.0) {
+    return Error(Violation("h_threshold", h_threshold, "is outside (0, 1]"));
+  }
+  if (!std::isfinite(v_threshold) || v_threshold < 0.0 || v_threshold > 1.0) {
+    return Error(Violation("v_threshold", v_threshold, "is outside [0, 1]"));
+  }
+  if (min_common_cells < 1) {
+    return Error(Violation("min_common_cells", min_common_cells, "must be >= 1"));
+  }
+  if (candidate_pool_size < max_list_size) {
+    return Error(Violation("candidate_pool_size", candidate_pool_size,
+                           "must be >= max_list_size (" + std::to_string(max_list_size) + ")"));
+  }
+  if (!positive(particle_grid_m)) {
+    return Error(Violation("particle_grid_m", particle_grid_m, "must be finite and > 0"));
+  }
+  return {};
+}
+
+}  // namespace fleetmap

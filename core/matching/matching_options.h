@@ -1,0 +1,68 @@
+#ifndef FLEETMAP_CORE_MATCHING_MATCHING_OPTIONS_H_
+#define FLEETMAP_CORE_MATCHING_MATCHING_OPTIONS_H_
+
+#include <string_view>
+
+#include "core/common/result.h"
+
+namespace fleetmap {
+
+enum class MatchingMethod {
+  kStandard,  // thesis 3.3.1.1 (distances between NT transmitters)
+  kRotation,  // thesis 3.3.1.2 (anchor association + rotation sweep)
+};
+
+std::string_view MatchingMethodName(MatchingMethod method);
+
+// Every tunable of map matching (thesis 3.3). Where the thesis gives a value
+// it is the default and cited; where it gives none the choice is explained in
+// docs/method.md and measured by `fleetmap eval`.
+struct MatchingOptions {
+  MatchingMethod method = MatchingMethod::kStandard;
+  // Standard method: number of transmitters NT whose inter-distances are
+  // compared (3.3.1.1 step 1); the thesis evaluates 2, 3 and 4 (Table 4.1).
+  int nt = 3;
+  // A transmitter takes part in candidate generation only if the standard
+  // deviation of its position along its least certain axis is at most this,
+  // metres (3.3.1: "transmitters with high variance ... are not used").
+  // Not given by the thesis.
+  double reliable_max_std_m = 1.0;
+  // Two transmitters are associated when their means lie within this distance
+  // after the transform, metres (3.3.1.1 step 4; 3.3.1.2 step 2). Half the
+  // 2 m error bound of the success criterion (4.2).
+  double association_distance_m = 1.0;
+  // Rotation method: step of the 360-degree sweep, degrees (3.3.1.2 step 2).
+  double rotation_step_deg = 1.0;
+  // Check stage: at most this many candidates are tried, N_list (4.3.1: 30
+  // entries sufficed for NT = 3, 24 for NT = 4).
+  int max_list_size = 30;
+  // Eq. 3.14: a hexagon is marked when, for any associated transmitter, the
+  // hexagon ratios of the two maps differ by at least this. A single visit
+  // seen vs. not seen differs by 0.5 (eq. 3.12), so the default marks it.
+  double h_threshold = 0.4;
+  // 3.3.2 step 3: a candidate passes when V_ratio <= this.
+  double v_threshold = 0.2;
+  // Whether the check stage of 3.3.2 runs at all.
+  bool check_stage = true;
+  // A candidate whose maps share fewer compared hexagons than this cannot be
+  // judged by visibility ("no overlap").
+  int min_common_cells = 1;
+  // Thesis 3.3: with no overlap "it is still possible to trust in the match
+  // estimated by the original map matching method": the first candidate is
+  // accepted when it has no overlap. Later candidates without overlap are
+  // never accepted (the classical method's own choice was already refuted).
+  bool accept_first_without_overlap = true;
+  // Standard method: raw associations kept by the search (best cost first)
+  // before extension and de-duplication; must be >= max_list_size.
+  int candidate_pool_size = 2000;
+  // Combination: particles of merged clouds within one square cell of this
+  // side are merged into one (grid resampling, 2.2.3), metres.
+  double particle_grid_m = 0.1;
+
+  // Ok, or a message naming the field, its value and the rule it breaks.
+  Status Validate() const;
+};
+
+}  // namespace fleetmap
+
+#endif  // FLEETMAP_CORE_MATCHING_MATCHING_OPTIONS_H_

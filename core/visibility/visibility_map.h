@@ -1,0 +1,98 @@
+#ifndef FLEETMAP_CORE_VISIBILITY_VISIBILITY_MAP_H_
+#define FLEETMAP_CORE_VISIBILITY_VISIBILITY_MAP_H_
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include <absl/container/flat_hash_map.h>
+#include <absl/container/inlined_vector.h>
+
+#include "core/common/association.h"
+#include "core/hexgrid/hex_grid.h"
+#include "core/transform/rigid2d.h"
+
+namespace fleetmap {
+
+// Weighted visibility counters of one transmitter in one hexagon:
+// W_Y (seen) and W_N (not seen), eqs. 3.9 and 3.10.
+struct TxCounters {
+  TransmitterId id = 0;
+  double seen = 0.0;      // W_Y
+  double not_seen = 0.0;  // W_N
+
+  friend bool operator==(const TxCounters&, const TxCounters&) = default;
+};
+
+// The hexagon visibility map M of eqs. 3.1 and 3.2: for every visited
+// hexagon, the weighted counters of every transmitter observed there.
+//
+// Cells are stored densely in insertion order (iteration is deterministic and
+// cache friendly) with a hash index from the 64-bit cell key, so look-up is
+// O(1) expected. Counters of a cell are kept sorted by transmitter id.
+class VisibilityMap {
+ public:
+  using Counters = absl::InlinedVector<TxCounters, 4>;
+  struct Cell {
+    HexCell cell;
+    Counters counters;
+  };
+
+  explicit VisibilityMap(double hex_side_m);
+
+  const HexGrid& grid() const { return grid_; }
+  double hex_side_m() const { return grid_.side_m(); }
+
+  // Adds seen / not_seen (finite, >= 0) to the counters of transmitter id in
+  // cell, creating either as needed.
+  void Add(HexCell cell, TransmitterId id, double seen, double not_seen);
+
+  // The cell, or nullptr when it holds no counters.
+  const Cell* Find(HexCell cell) const;
+  // Index into cells() of the cell with this key, or -1.
+  std::int64_t IndexOf(std::uint64_t cell_key) const {
+    const auto it = index_.find(cell_key);
+    return it == index_.end() ? -1 : static_cast<std::int64_t>(it->second);
+  }
+  // The counters of transmitter id in cell, if any.
+  std::optional<TxCounters> Counter(HexCell cell, TransmitterId id) const;
+
+  const std::vector<Cell>& cells() const { return cells_; }
+  std::size_t num_cells() const { return cells_.size(); }
+  bool empty() const { return cells_.empty(); }
+  void Reserve(std::size_t num_cells);
+
+  // Sum of W_Y and of W_N over all cells, per transmitter id.
+  std::map<TransmitterId, std::pair<double, double>> Totals() const;
+
+  // Adds every counter of other (same hex size) to this map: eqs. 3.15 and
+  // 3.16 for common cells, a plain copy for the others.
+  void AddMap(const VisibilityMap& other);
+
+  // A copy with transmitter ids renamed through new_from_old (which must be
+  // injective on the ids present); ids not in it are dropped.
+  VisibilityMap RenameTransmitters(
+      const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old) const;
+
+  friend bool operator==(const VisibilityMap& a, const VisibilityMap& b);
+
+ private:
+  Cell& FindOrCreate(HexCell cell);
+
+  HexGrid grid_;
+  std::vector<Cell> cells_;
+  absl::flat_hash_map<std::uint64_t, std::uint32_t> index_;
+};
+
+// Moves a visibility map on the fixed grid (3.3.2): the centre of every source
+// hexagon is rotated and translated by target_from_source, and its counters
+// are added to the hexagon of the same grid in which the centre falls; cells
+// landing in the same hexagon are accumulated. Counter totals are preserved.
+// Expected O(N_hex) (the thesis' nested loop is O(N_hex^2), 4.3.2).
+VisibilityMap TransformVisibilityMap(const VisibilityMap& source,
+                                     const Rigid2d& target_from_source);
+
+}  // namespace fleetmap
+
+#endif  // FLEETMAP_CORE_VISIBILITY_VISIBILITY_MAP_H_

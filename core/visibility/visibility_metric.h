@@ -1,0 +1,53 @@
+#ifndef FLEETMAP_CORE_VISIBILITY_VISIBILITY_METRIC_H_
+#define FLEETMAP_CORE_VISIBILITY_VISIBILITY_METRIC_H_
+
+#include <optional>
+#include <span>
+
+#include "core/common/association.h"
+#include "core/visibility/visibility_map.h"
+
+namespace fleetmap {
+
+// Hexagon visibility ratio H_ratio of eq. 3.12 with the reliability term
+// alpha = 1 / (W_Y + W_N) of eq. 3.13: an estimate of the probability that
+// the transmitter is visible in the hexagon, pulled towards 1/2 when the
+// hexagon was visited only a few times.
+//
+// With alpha substituted, H = (W_Y * W + 1/2) / (W^2 + 1), W = W_Y + W_N, which
+// is continuous at W = 0 with value 1/2; that value is returned for
+// W_Y + W_N = 0 ("nothing known"). Such a pair never takes part in the
+// comparison of eq. 3.14 (see ComputeVisibilityMismatch).
+double HexRatio(double seen, double not_seen);
+
+// Outcome of the visibility mismatch metric of 3.2.
+struct VisibilityMismatch {
+  int n_common = 0;  // N_hex,common: hexagons compared (see below)
+  int n_marked = 0;  // N_hex,marked: compared hexagons failing eq. 3.14
+
+  // V_ratio of eq. 3.11; empty when no hexagon could be compared.
+  std::optional<double> v_ratio() const {
+    if (n_common == 0) return std::nullopt;
+    return static_cast<double>(n_marked) / n_common;
+  }
+  friend bool operator==(const VisibilityMismatch&, const VisibilityMismatch&) = default;
+};
+
+// The visibility mismatch ratio (3.2, eqs. 3.11 and 3.14) between the user map
+// and a prior map already moved into the user frame, over the associated
+// transmitter pairs.
+//
+// Decision (the thesis is silent, docs/method.md): a pair (user j, prior j')
+// takes part in a hexagon only if both maps hold evidence for it there
+// (W_Y + W_N > 0 in each); with no evidence on one side the pair can neither
+// agree nor disagree. A hexagon present in both maps counts as common only if
+// at least one pair takes part in it, and it is marked if
+// |H_u - H_p| >= h_threshold for any pair taking part (eq. 3.14).
+VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
+                                             const VisibilityMap& prior_in_user,
+                                             std::span<const Association> associations,
+                                             double h_threshold);
+
+}  // namespace fleetmap
+
+#endif  // FLEETMAP_CORE_VISIBILITY_VISIBILITY_METRIC_H_

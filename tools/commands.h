@@ -1,0 +1,15 @@
+#ifndef FLEETMAP_TOOLS_COMMANDS_H_
+#define FLEETMAP_TOOLS_COMMANDS_H_
+
+#include <CLI/CLI.hpp>
+
+namespace fleetmap::tools {
+
+// Each Register* adds one subcommand to the `fleetmap` app; its callback runs
+// the command and sets the process exit code through the returned int.
+void RegisterMatchCommand(CLI::App& app, int& exit_code);
+void RegisterInspectCommand(CLI::App& app, int& exit_code);
+
+}  // namespace fleetmap::tools
+
+#endif  // FLEETMAP_TOOLS_COMMANDS_H_

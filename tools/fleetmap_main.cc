@@ -1,0 +1,16 @@
+// The `fleetmap` command-line tool. Each subcommand lives in its own file.
+#include <CLI/CLI.hpp>
+
+#include "tools/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "fleetmap: hybrid maps (transmitters + hexagon visibility), map matching with the "
+      "visibility check stage, and map files."};
+  app.require_subcommand(1);
+  int exit_code = 0;
+  fleetmap::tools::RegisterMatchCommand(app, exit_code);
+  fleetmap::tools::RegisterInspectCommand(app, exit_code);
+  CLI11_PARSE(app, argc, argv);
+  return exit_code;
+}

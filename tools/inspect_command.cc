@@ -1,0 +1,41 @@
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "core/io/map_file.h"
+#include "core/matching/matching_options.h"
+#include "tools/commands.h"
+#include "tools/report.h"
+
+namespace fleetmap::tools {
+
+void RegisterInspectCommand(CLI::App& app, int& exit_code) {
+  struct Args {
+    std::string path;
+    bool json = false;
+    double reliable_std = MatchingOptions{}.reliable_max_std_m;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("inspect", "Validate a map file and summarize it.");
+  cmd->add_option("MAP", args->path, "map file (.fmap or .txtpb)")->required();
+  cmd->add_option("--reliable-std", args->reliable_std,
+                  "std threshold used to flag transmitters as reliable, m")
+      ->capture_default_str();
+  cmd->add_flag("--json", args->json, "print the summary as JSON");
+  cmd->callback([args, &exit_code] {
+    Result<HybridMap> map = ReadMapFile(args->path);
+    if (!map) {
+      std::cerr << "fleetmap inspect: " << map.error() << "\n";
+      exit_code = 1;
+      return;
+    }
+    if (args->json) {
+      std::cout << MapSummaryJson(*map, args->reliable_std).dump(2) << "\n";
+    } else {
+      std::cout << args->path << ": " << MapSummaryText(*map, args->reliable_std);
+    }
+    exit_code = 0;
+  });
+}
+
+}  // namespace fleetmap::tools
