@@ -1,1 +1,32 @@
-# tests
+# GoogleTest suite; tests/ mirrors the source tree.
+add_library(fleetmap_testing STATIC testing/test_maps.cc testing/subprocess.cc)
+target_link_libraries(fleetmap_testing PUBLIC fleetmap_core GTest::gmock)
+fleetmap_warnings(fleetmap_testing)
+
+function(fleetmap_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE fleetmap_testing GTest::gmock_main)
+  target_compile_definitions(${name} PRIVATE FLEETMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  fleetmap_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+fleetmap_test(core_test
+  core/hexgrid/hex_grid_test.cc
+  core/io/map_file_test.cc
+  core/io/options_file_test.cc
+  core/matching/check_stage_test.cc
+  core/matching/classical_methods_test.cc
+  core/matching/fig3_6_example_test.cc
+  core/matching/map_combiner_test.cc
+  core/matching/matching_options_test.cc
+  core/transform/rigid2d_test.cc
+  core/visibility/mismatch_evaluator_test.cc
+  core/visibility/visibility_map_test.cc
+  core/visibility/visibility_metric_test.cc
+)
+
+fleetmap_test(fleetmap_cli_test tools/fleetmap_cli_test.cc)
+target_compile_definitions(fleetmap_cli_test PRIVATE FLEETMAP_CLI="$<TARGET_FILE:fleetmap>")
+target_link_libraries(fleetmap_cli_test PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(fleetmap_cli_test fleetmap)

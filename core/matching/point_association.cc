@@ -175,8 +175,9 @@ std::vector<MatchCandidate> BuildCandidateList(std::span<const MatchPoint> user_
   const double sign = order == CriterionOrder::kLowerIsBetter ? 1.0 : -1.0;
   std::stable_sort(candidates.begin(), candidates.end(),
                    [sign](const MatchCandidate& a, const MatchCandidate& b) {
-                     return std::tuple(sign * a.criterion, a.residual_rms_m) <
-                            std::tuple(sign * b.criterion, b.residual_rms_m);
+                     return std::tuple(sign * a.criterion, b.associations.size(),
+                                       a.residual_rms_m) <
+                            std::tuple(sign * b.criterion, a.associations.size(), b.residual_rms_m);
                    });
   std::vector<MatchCandidate> unique;
   std::set<std::vector<Association>> seen;

@@ -63,9 +63,11 @@ struct CandidateSeed {
 enum class CriterionOrder { kLowerIsBetter, kHigherIsBetter };
 
 // The method's ordered list: completes every seed (CompleteCandidate), orders
-// by criterion, ties by residual, then drops any candidate whose association
-// set equals an earlier one's (trying the same match twice teaches nothing)
-// and keeps at most options.max_list_size.
+// by criterion; ties (frequent: with NT = 2, (a, b) -> (x, y) and
+// (a, b) -> (y, x) always cost the same) go to the candidate with more
+// associations after extension, then to the lower residual. Then drops any candidate whose
+// association set equals an earlier one's (trying the same match twice teaches nothing) and keeps
+// at most options.max_list_size.
 std::vector<MatchCandidate> BuildCandidateList(std::span<const MatchPoint> user_points,
                                                std::span<const MatchPoint> prior_points,
                                                std::span<const CandidateSeed> seeds,

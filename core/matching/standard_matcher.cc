@@ -8,15 +8,7 @@
 namespace fleetmap {
 namespace {
 
-struct RawCandidate {
-  double cost;
-  std::vector<int> user;   // indices into the reliable user points
-  std::vector<int> prior;  // indices into the reliable prior points
-
-  bool operator<(const RawCandidate& other) const {
-    return std::tie(cost, user, prior) < std::tie(other.cost, other.user, other.prior);
-  }
-};
+using RawCandidate = StandardAssociation;
 
 class StandardSearch {
  public:
@@ -112,6 +104,14 @@ class StandardSearch {
 
 }  // namespace
 
+std::vector<StandardAssociation> SearchStandardAssociations(std::span<const MatchPoint> user,
+                                                            std::span<const MatchPoint> prior,
+                                                            int nt, int pool_size,
+                                                            double min_span_m) {
+  if (static_cast<int>(user.size()) < nt || static_cast<int>(prior.size()) < nt) return {};
+  return StandardSearch(user, prior, nt, pool_size, min_span_m).Run();
+}
+
 std::vector<MatchCandidate> StandardMethodCandidates(const HybridMap& user, const HybridMap& prior,
                                                      const MatchingOptions& options) {
   const std::vector<MatchPoint> user_points = MatchPointsOf(user, options.reliable_max_std_m);
@@ -123,10 +123,10 @@ std::vector<MatchCandidate> StandardMethodCandidates(const HybridMap& user, cons
     return {};
   }
 
-  StandardSearch search(user_reliable, prior_reliable, options.nt, options.candidate_pool_size,
-                        options.association_distance_m);
   std::vector<CandidateSeed> seeds;
-  for (const RawCandidate& raw : search.Run()) {
+  for (const StandardAssociation& raw :
+       SearchStandardAssociations(user_reliable, prior_reliable, options.nt,
+                                  options.candidate_pool_size, options.association_distance_m)) {
     CandidateSeed& seed = seeds.emplace_back();
     seed.criterion = raw.cost;
     for (int k = 0; k < options.nt; ++k) {

@@ -1,11 +1,13 @@
 #ifndef FLEETMAP_CORE_MATCHING_STANDARD_MATCHER_H_
 #define FLEETMAP_CORE_MATCHING_STANDARD_MATCHER_H_
 
+#include <span>
 #include <vector>
 
 #include "core/map/hybrid_map.h"
 #include "core/matching/match_candidate.h"
 #include "core/matching/matching_options.h"
+#include "core/matching/point_association.h"
 
 namespace fleetmap {
 
@@ -22,6 +24,25 @@ namespace fleetmap {
 // Empty when either map has fewer than NT reliable transmitters. Associations
 // whose NT user transmitters all lie within association_distance_m of each
 // other are skipped: they cannot fix the rotation.
+// One raw association of the search: NT user and NT prior indices into the
+// given point lists, and its cost (step 2 criterion, m^2).
+struct StandardAssociation {
+  double cost = 0.0;
+  std::vector<int> user;
+  std::vector<int> prior;
+
+  friend auto operator<=>(const StandardAssociation&, const StandardAssociation&) = default;
+};
+
+// Step 2 alone: the pool_size associations of lowest cost between NT of the
+// user and NT of the prior points, best first (ties by indices). Exhaustive
+// with branch and bound. Associations whose user points all lie within
+// min_span_m of each other are skipped.
+std::vector<StandardAssociation> SearchStandardAssociations(std::span<const MatchPoint> user,
+                                                            std::span<const MatchPoint> prior,
+                                                            int nt, int pool_size,
+                                                            double min_span_m);
+
 std::vector<MatchCandidate> StandardMethodCandidates(const HybridMap& user, const HybridMap& prior,
                                                      const MatchingOptions& options);
 

@@ -15,6 +15,18 @@ void VisibilityMap::Reserve(std::size_t num_cells) {
   index_.reserve(num_cells);
 }
 
+std::size_t VisibilityMap::ApproximateMemoryBytes() const {
+  std::size_t bytes = cells_.capacity() * sizeof(Cell);
+  for (const Cell& cell : cells_) {
+    if (cell.counters.capacity() > kInlineCounters) {
+      bytes += cell.counters.capacity() * sizeof(TxCounters);
+    }
+  }
+  // flat_hash_map: one slot and one control byte per bucket.
+  bytes += index_.bucket_count() * (sizeof(std::pair<std::uint64_t, std::uint32_t>) + 1);
+  return bytes;
+}
+
 VisibilityMap::Cell& VisibilityMap::FindOrCreate(HexCell cell) {
   const auto [it, inserted] =
       index_.try_emplace(CellKey(cell), static_cast<std::uint32_t>(cells_.size()));

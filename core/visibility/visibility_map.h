@@ -33,7 +33,8 @@ struct TxCounters {
 // O(1) expected. Counters of a cell are kept sorted by transmitter id.
 class VisibilityMap {
  public:
-  using Counters = absl::InlinedVector<TxCounters, 4>;
+  static constexpr std::size_t kInlineCounters = 4;
+  using Counters = absl::InlinedVector<TxCounters, kInlineCounters>;
   struct Cell {
     HexCell cell;
     Counters counters;
@@ -62,6 +63,9 @@ class VisibilityMap {
   std::size_t num_cells() const { return cells_.size(); }
   bool empty() const { return cells_.empty(); }
   void Reserve(std::size_t num_cells);
+  // Heap and inline bytes held by the cells, counters and index (capacity,
+  // not size), for sizing deployments.
+  std::size_t ApproximateMemoryBytes() const;
 
   // Sum of W_Y and of W_N over all cells, per transmitter id.
   std::map<TransmitterId, std::pair<double, double>> Totals() const;

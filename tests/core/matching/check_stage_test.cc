@@ -1,0 +1,99 @@
+#include "core/matching/check_stage.h"
+
+#include <gtest/gtest.h>
+
+namespace fleetmap {
+namespace {
+
+// User map: transmitter 0 seen in cells (0..9, 0), not seen in (0..9, 1).
+// Prior map (same frame): transmitter 5 likewise. A candidate that shifts
+// the prior by one row flips seen and not seen: every common cell mismatches.
+class CheckStageTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    for (int q = 0; q < 10; ++q) {
+      user_.visibility.Add({q, 0}, 0, 2, 0);
+      user_.visibility.Add({q, 1}, 0, 0, 2);
+      prior_.visibility.Add({q, 0}, 5, 3, 0);
+      prior_.visibility.Add({q, 1}, 5, 0, 3);
+    }
+  }
+  static MatchCandidate Candidate(const Rigid2d& user_from_prior) {
+    return MatchCandidate{user_from_prior, {{0, 5}}, 0.0, 0.0};
+  }
+  Rigid2d RowShift() const { return Rigid2d(0.0, user_.visibility.grid().CellCenter({0, 1})); }
+  Rigid2d FarAway() const { return Rigid2d(0.0, Eigen::Vector2d(1000.0, 0.0)); }
+
+  HybridMap user_;
+  HybridMap prior_;
+  MatchingOptions options_;
+};
+
+TEST_F(CheckStageTest, AcceptsTheFirstCandidateUnderTheThreshold) {
+  const std::vector<MatchCandidate> list{Candidate(RowShift()), Candidate(Rigid2d::Identity())};
+  const CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  ASSERT_EQ(r.checks.size(), 2u);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedMismatch);
+  EXPECT_EQ(*r.checks[0].mismatch.v_ratio(), 1.0);
+  EXPECT_EQ(r.checks[1].outcome, CheckOutcome::kAccepted);
+  EXPECT_EQ(r.checks[1].mismatch.n_common, 20);
+  EXPECT_EQ(*r.accepted, 1u);
+}
+
+TEST_F(CheckStageTest, StopsAfterMaxListSize) {
+  options_.max_list_size = 1;
+  const std::vector<MatchCandidate> list{Candidate(RowShift()), Candidate(Rigid2d::Identity())};
+  const CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  EXPECT_EQ(r.checks.size(), 1u);
+  EXPECT_FALSE(r.accepted.has_value());
+}
+
+TEST_F(CheckStageTest, FirstCandidateWithoutOverlapIsKeptAsTheThesisSays) {
+  const std::vector<MatchCandidate> list{Candidate(FarAway()), Candidate(Rigid2d::Identity())};
+  const CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  ASSERT_EQ(r.checks.size(), 1u);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kAcceptedWithoutOverlap);
+  EXPECT_EQ(*r.accepted, 0u);
+}
+
+TEST_F(CheckStageTest, LaterCandidateWithoutOverlapIsNeverAccepted) {
+  const std::vector<MatchCandidate> list{Candidate(RowShift()), Candidate(FarAway())};
+  const CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  ASSERT_EQ(r.checks.size(), 2u);
+  EXPECT_EQ(r.checks[1].outcome, CheckOutcome::kRejectedNoOverlap);
+  EXPECT_FALSE(r.accepted.has_value());
+}
+
+TEST_F(CheckStageTest, NoOverlapAcceptanceCanBeTurnedOff) {
+  options_.accept_first_without_overlap = false;
+  const std::vector<MatchCandidate> list{Candidate(FarAway())};
+  EXPECT_FALSE(RunCheckStage(user_, prior_, list, options_).accepted.has_value());
+}
+
+TEST_F(CheckStageTest, MinimumOverlapTurnsSmallOverlapsIntoNoOverlap) {
+  options_.min_common_cells = 21;  // the true candidate overlaps in 20
+  options_.accept_first_without_overlap = false;
+  const std::vector<MatchCandidate> list{Candidate(Rigid2d::Identity())};
+  const CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedNoOverlap);
+}
+
+TEST_F(CheckStageTest, ThresholdDecidesBetweenAcceptAndReject) {
+  // Half the common cells mismatch under a candidate that maps the prior's
+  // seen row onto both rows: compare V_ratio 0.5 with thresholds around it.
+  prior_.visibility = VisibilityMap(1.0);
+  for (int q = 0; q < 10; ++q) {
+    prior_.visibility.Add({q, 0}, 5, 3, 0);
+    prior_.visibility.Add({q, 1}, 5, 3, 0);
+  }
+  const std::vector<MatchCandidate> list{Candidate(Rigid2d::Identity())};
+  options_.v_threshold = 0.5;
+  EXPECT_EQ(RunCheckStage(user_, prior_, list, options_).checks[0].outcome,
+            CheckOutcome::kAccepted);
+  options_.v_threshold = 0.49;
+  EXPECT_EQ(RunCheckStage(user_, prior_, list, options_).checks[0].outcome,
+            CheckOutcome::kRejectedMismatch);
+}
+
+}  // namespace
+}  // namespace fleetmap

@@ -1,0 +1,56 @@
+#include "core/matching/matching_options.h"
+
+#include <cmath>
+#include <functional>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace fleetmap {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(MatchingOptionsTest, DefaultsAreValid) { EXPECT_TRUE(MatchingOptions{}.Validate()); }
+
+struct Rule {
+  std::string field;
+  std::function<void(MatchingOptions&)> breaks;
+};
+
+class MatchingOptionsRuleTest : public ::testing::TestWithParam<Rule> {};
+
+TEST_P(MatchingOptionsRuleTest, ViolationNamesTheField) {
+  MatchingOptions options;
+  GetParam().breaks(options);
+  const Status status = options.Validate();
+  ASSERT_FALSE(status);
+  EXPECT_THAT(status.error(), HasSubstr("MatchingOptions." + GetParam().field + ": value"));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryRule, MatchingOptionsRuleTest,
+    ::testing::Values(
+        Rule{"nt", [](MatchingOptions& o) { o.nt = 1; }},
+        Rule{"nt", [](MatchingOptions& o) { o.nt = 7; }},
+        Rule{"reliable_max_std_m", [](MatchingOptions& o) { o.reliable_max_std_m = 0; }},
+        Rule{"reliable_max_std_m", [](MatchingOptions& o) { o.reliable_max_std_m = NAN; }},
+        Rule{"association_distance_m", [](MatchingOptions& o) { o.association_distance_m = -1; }},
+        Rule{"association_distance_m",
+             [](MatchingOptions& o) { o.association_distance_m = INFINITY; }},
+        Rule{"rotation_step_deg", [](MatchingOptions& o) { o.rotation_step_deg = 0; }},
+        Rule{"rotation_step_deg", [](MatchingOptions& o) { o.rotation_step_deg = 200; }},
+        Rule{"max_list_size", [](MatchingOptions& o) { o.max_list_size = 0; }},
+        Rule{"h_threshold", [](MatchingOptions& o) { o.h_threshold = 0; }},
+        Rule{"h_threshold", [](MatchingOptions& o) { o.h_threshold = 1.5; }},
+        Rule{"v_threshold", [](MatchingOptions& o) { o.v_threshold = -0.1; }},
+        Rule{"v_threshold", [](MatchingOptions& o) { o.v_threshold = 1.1; }},
+        Rule{"min_common_cells", [](MatchingOptions& o) { o.min_common_cells = 0; }},
+        Rule{"candidate_pool_size", [](MatchingOptions& o) { o.candidate_pool_size = 10; }},
+        Rule{"particle_grid_m", [](MatchingOptions& o) { o.particle_grid_m = 0; }}),
+    [](const auto& param_info) {
+      return param_info.param.field + "_" + std::to_string(param_info.index);
+    });
+
+}  // namespace
+}  // namespace fleetmap

@@ -1,0 +1,132 @@
+#include "core/visibility/visibility_map.h"
+
+#include <numbers>
+#include <random>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/testing/test_maps.h"
+
+namespace fleetmap {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::FieldsAre;
+
+TEST(VisibilityMapTest, AddAccumulatesCountersSortedById) {
+  VisibilityMap map(1.0);
+  map.Add({0, 0}, 5, 1.0, 0.0);
+  map.Add({0, 0}, 2, 0.0, 1.0);
+  map.Add({0, 0}, 5, 0.5, 0.25);
+  map.Add({1, -1}, 2, 2.0, 0.0);
+  ASSERT_EQ(map.num_cells(), 2u);
+  const VisibilityMap::Cell* cell = map.Find({0, 0});
+  ASSERT_NE(cell, nullptr);
+  EXPECT_THAT(cell->counters, ElementsAre(FieldsAre(2u, 0.0, 1.0), FieldsAre(5u, 1.5, 0.25)));
+  EXPECT_EQ(map.Find({9, 9}), nullptr);
+  EXPECT_FALSE(map.Counter({0, 0}, 3).has_value());
+  EXPECT_EQ(map.Counter({1, -1}, 2)->seen, 2.0);
+  const auto totals = map.Totals();
+  EXPECT_EQ(totals.at(2), std::make_pair(2.0, 1.0));
+  EXPECT_EQ(totals.at(5), std::make_pair(1.5, 0.25));
+}
+
+TEST(VisibilityMapDeathTest, RejectsNegativeOrNonFiniteCounters) {
+  VisibilityMap map(1.0);
+  EXPECT_DEATH(map.Add({0, 0}, 1, -1.0, 0.0), "counters must be finite");
+  EXPECT_DEATH(map.Add({0, 0}, 1, 0.0, std::nan("")), "counters must be finite");
+}
+
+TEST(VisibilityMapTest, TransformPreservesCounterTotals) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    const VisibilityMap map =
+        testing::RandomVisibilityMap(rng, 0.5 + trial * 0.1, 400, {1, 2, 7}, true);
+    const VisibilityMap moved = TransformVisibilityMap(map, testing::RandomRigid(rng, 1e3));
+    EXPECT_EQ(moved.Totals(), map.Totals());  // integer counts: exact
+    EXPECT_LE(moved.num_cells(), map.num_cells());
+    EXPECT_GT(moved.num_cells(), map.num_cells() * 7 / 10);  // collisions are the exception
+  }
+}
+
+TEST(VisibilityMapTest, IdentityAndWholeCellShiftsAreExact) {
+  std::mt19937 rng(6);
+  const VisibilityMap map = testing::RandomVisibilityMap(rng, 1.0, 300, {0, 1}, false);
+  EXPECT_EQ(TransformVisibilityMap(map, Rigid2d::Identity()), map);
+  // A shift by the centre of cell (3, -2) moves every cell by (3, -2).
+  const Rigid2d shift(0.0, map.grid().CellCenter({3, -2}));
+  const VisibilityMap moved = TransformVisibilityMap(map, shift);
+  ASSERT_EQ(moved.num_cells(), map.num_cells());
+  for (const auto& cell : map.cells()) {
+    const auto* m = moved.Find({cell.cell.q + 3, cell.cell.r - 2});
+    ASSERT_NE(m, nullptr);
+    EXPECT_EQ(m->counters, cell.counters);
+  }
+}
+
+TEST(VisibilityMapTest, RotationBySixtyDegreesAboutACenterIsAGridSymmetry) {
+  std::mt19937 rng(8);
+  const VisibilityMap map = testing::RandomVisibilityMap(rng, 1.0, 200, {4}, false);
+  const VisibilityMap moved =
+      TransformVisibilityMap(map, Rigid2d(std::numbers::pi / 3, Eigen::Vector2d::Zero()));
+  EXPECT_EQ(moved.num_cells(), map.num_cells());  // a bijection: no collisions
+  EXPECT_EQ(moved.Totals(), map.Totals());
+}
+
+TEST(VisibilityMapTest, AddMapSumsCommonCellsAndCopiesTheRest) {
+  VisibilityMap a(1.0), b(1.0);
+  a.Add({0, 0}, 1, 1.0, 2.0);
+  a.Add({1, 0}, 1, 3.0, 0.0);
+  b.Add({0, 0}, 1, 0.5, 0.5);  // eqs. 3.15, 3.16
+  b.Add({0, 0}, 2, 1.0, 0.0);
+  b.Add({5, 5}, 2, 0.0, 4.0);
+  VisibilityMap c = a;
+  c.AddMap(b);
+  EXPECT_EQ(c.num_cells(), 3u);
+  EXPECT_THAT(c.Find({0, 0})->counters,
+              ElementsAre(FieldsAre(1u, 1.5, 2.5), FieldsAre(2u, 1.0, 0.0)));
+  EXPECT_THAT(c.Find({1, 0})->counters, ElementsAre(FieldsAre(1u, 3.0, 0.0)));
+  EXPECT_THAT(c.Find({5, 5})->counters, ElementsAre(FieldsAre(2u, 0.0, 4.0)));
+}
+
+TEST(VisibilityMapTest, CombinationIsCommutativeInTheCounts) {
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 10; ++trial) {
+    const VisibilityMap a = testing::RandomVisibilityMap(rng, 1.0, 300, {0, 1, 2}, true);
+    const VisibilityMap b = testing::RandomVisibilityMap(rng, 1.0, 300, {1, 2, 3}, true);
+    VisibilityMap ab = a;
+    ab.AddMap(b);
+    VisibilityMap ba = b;
+    ba.AddMap(a);
+    EXPECT_EQ(ab, ba);
+  }
+}
+
+TEST(VisibilityMapTest, RenameTransmittersMapsAndDrops) {
+  VisibilityMap map(1.0);
+  map.Add({0, 0}, 1, 1.0, 0.0);
+  map.Add({0, 0}, 2, 0.0, 1.0);
+  map.Add({0, 1}, 3, 2.0, 2.0);
+  const VisibilityMap renamed = map.RenameTransmitters({{1, 20}, {2, 10}});
+  EXPECT_THAT(renamed.Find({0, 0})->counters,
+              ElementsAre(FieldsAre(10u, 0.0, 1.0), FieldsAre(20u, 1.0, 0.0)));
+  EXPECT_EQ(renamed.Find({0, 1}), nullptr);  // id 3 dropped, the cell with it
+}
+
+// 10^5 cells with 32 transmitters each (eq. 3.2 for a large map) fit
+// comfortably: the dense cell store holds 32 counters of 24 bytes per cell.
+TEST(VisibilityMapTest, HundredThousandCellsWithThirtyTwoTransmittersFit) {
+  VisibilityMap map(0.5);
+  map.Reserve(100000);
+  for (int i = 0; i < 100000; ++i) {
+    const HexCell cell{i % 400 - 200, i / 400 - 125};
+    for (TransmitterId id = 0; id < 32; ++id) map.Add(cell, id, 1.0, 0.0);
+  }
+  EXPECT_EQ(map.num_cells(), 100000u);
+  EXPECT_EQ(map.Totals().at(31).first, 100000.0);
+  EXPECT_LT(map.ApproximateMemoryBytes(), 128u << 20);
+}
+
+}  // namespace
+}  // namespace fleetmap

@@ -1,0 +1,100 @@
+#include "core/visibility/visibility_metric.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "tests/testing/test_maps.h"
+
+namespace fleetmap {
+namespace {
+
+TEST(HexRatioTest, FollowsEquations312And313) {
+  // One visit: alpha = 1.
+  EXPECT_DOUBLE_EQ(HexRatio(1.0, 0.0), 0.75);
+  EXPECT_DOUBLE_EQ(HexRatio(0.0, 1.0), 0.25);
+  // Many visits: alpha becomes negligible.
+  EXPECT_NEAR(HexRatio(1000.0, 0.0), 1.0, 1e-6);
+  EXPECT_NEAR(HexRatio(300.0, 100.0), 0.75, 1e-5);
+  // Two seen, one not seen: (2 + 1/6) / (3 + 1/3).
+  EXPECT_DOUBLE_EQ(HexRatio(2.0, 1.0), (2.0 + 1.0 / 6.0) / (3.0 + 1.0 / 3.0));
+}
+
+TEST(HexRatioTest, NoEvidenceIsTheLimitOneHalf) {
+  EXPECT_EQ(HexRatio(0.0, 0.0), 0.5);
+  // Continuity: the ratio tends to 1/2 as W_Y + W_N -> 0, whatever the split.
+  EXPECT_NEAR(HexRatio(1e-9, 0.0), 0.5, 1e-8);
+  EXPECT_NEAR(HexRatio(0.0, 1e-9), 0.5, 1e-8);
+}
+
+class VisibilityMismatchTest : public ::testing::Test {
+ protected:
+  VisibilityMap user_{1.0};
+  VisibilityMap prior_{1.0};
+  const std::vector<Association> pairs_{{1, 11}, {2, 12}};
+};
+
+TEST_F(VisibilityMismatchTest, CountsCommonAndMarkedHexagons) {
+  // (0,0): both pairs agree. (1,0): pair 2 disagrees (seen vs not seen).
+  // (2,0): only in the user map. (3,0): only in the prior map.
+  user_.Add({0, 0}, 1, 2, 0);
+  user_.Add({0, 0}, 2, 0, 2);
+  prior_.Add({0, 0}, 11, 3, 0);
+  prior_.Add({0, 0}, 12, 0, 1);
+  user_.Add({1, 0}, 1, 1, 0);
+  user_.Add({1, 0}, 2, 1, 0);
+  prior_.Add({1, 0}, 11, 1, 0);
+  prior_.Add({1, 0}, 12, 0, 1);
+  user_.Add({2, 0}, 1, 1, 0);
+  prior_.Add({3, 0}, 11, 1, 0);
+  const VisibilityMismatch m = ComputeVisibilityMismatch(user_, prior_, pairs_, 0.4);
+  EXPECT_EQ(m.n_common, 2);
+  EXPECT_EQ(m.n_marked, 1);
+  EXPECT_DOUBLE_EQ(*m.v_ratio(), 0.5);  // eq. 3.11
+}
+
+TEST_F(VisibilityMismatchTest, ThresholdIsStrictAsInEquation314) {
+  user_.Add({0, 0}, 1, 1, 0);    // H = 0.75
+  prior_.Add({0, 0}, 11, 0, 1);  // H = 0.25, difference exactly 0.5
+  EXPECT_EQ(ComputeVisibilityMismatch(user_, prior_, pairs_, 0.5).n_marked, 1);
+  EXPECT_EQ(ComputeVisibilityMismatch(user_, prior_, pairs_, 0.5000001).n_marked, 0);
+}
+
+TEST_F(VisibilityMismatchTest, PairsWithoutEvidenceOnOneSideDoNotTakePart) {
+  // Cell (0,0): only transmitter 2 known to the user, only 11 to the prior:
+  // no pair has evidence on both sides, so the cell is not common.
+  user_.Add({0, 0}, 2, 0, 3);
+  prior_.Add({0, 0}, 11, 3, 0);
+  // Cell (1,0): zero counters are no evidence either.
+  user_.Add({1, 0}, 1, 0, 0);
+  prior_.Add({1, 0}, 11, 5, 0);
+  // Cell (2,0): an unassociated transmitter (3) disagrees but is not compared.
+  user_.Add({2, 0}, 1, 2, 0);
+  user_.Add({2, 0}, 3, 2, 0);
+  prior_.Add({2, 0}, 11, 2, 0);
+  const VisibilityMismatch m = ComputeVisibilityMismatch(user_, prior_, pairs_, 0.4);
+  EXPECT_EQ(m.n_common, 1);
+  EXPECT_EQ(m.n_marked, 0);
+}
+
+TEST_F(VisibilityMismatchTest, NoCommonHexagonGivesNoRatio) {
+  user_.Add({0, 0}, 1, 1, 0);
+  prior_.Add({5, 5}, 11, 1, 0);
+  EXPECT_FALSE(ComputeVisibilityMismatch(user_, prior_, pairs_, 0.4).v_ratio().has_value());
+}
+
+TEST(VisibilityMismatchPropertyTest, MapAgainstItselfIsZero) {
+  std::mt19937 rng(21);
+  for (int trial = 0; trial < 20; ++trial) {
+    const std::vector<TransmitterId> ids{0, 1, 2, 3};
+    const VisibilityMap map = testing::RandomVisibilityMap(rng, 1.0, 200, ids, true);
+    std::vector<Association> self;
+    for (const TransmitterId id : ids) self.push_back({id, id});
+    const VisibilityMismatch m = ComputeVisibilityMismatch(map, map, self, 0.01);
+    EXPECT_GT(m.n_common, 0);
+    EXPECT_EQ(*m.v_ratio(), 0.0);
+  }
+}
+
+}  // namespace
+}  // namespace fleetmap

@@ -1,0 +1,80 @@
+#include "tests/testing/test_maps.h"
+
+#include <numbers>
+
+#include <absl/container/flat_hash_set.h>
+
+namespace fleetmap::testing {
+
+VisibilityMap RandomVisibilityMap(std::mt19937& rng, double hex_side_m, int num_cells,
+                                  const std::vector<TransmitterId>& ids, bool sparse) {
+  VisibilityMap map(hex_side_m);
+  const HexGrid& grid = map.grid();
+  const double radius = hex_side_m * std::sqrt(static_cast<double>(num_cells)) * 1.2;
+  std::uniform_real_distribution<double> coord(-radius, radius);
+  std::uniform_real_distribution<double> count(0.0, 4.0);
+  std::bernoulli_distribution keep(sparse ? 0.7 : 1.0);
+  absl::flat_hash_set<std::uint64_t> used;
+  while (static_cast<int>(map.num_cells()) < num_cells) {
+    const HexCell cell = grid.PointToCell(coord(rng), coord(rng));
+    if (!used.insert(CellKey(cell)).second) continue;
+    bool any = false;
+    for (const TransmitterId id : ids) {
+      if (!keep(rng)) continue;
+      map.Add(cell, id, std::round(count(rng)), std::round(count(rng)));
+      any = true;
+    }
+    if (!any) map.Add(cell, ids.front(), 1.0, 0.0);
+  }
+  return map;
+}
+
+Rigid2d RandomRigid(std::mt19937& rng, double max_translation_m) {
+  std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
+  std::uniform_real_distribution<double> t(-max_translation_m, max_translation_m);
+  return Rigid2d(angle(rng), Eigen::Vector2d(t(rng), t(rng)));
+}
+
+HybridMap RandomWorldMap(std::mt19937& rng, int num_transmitters, double extent_m,
+                         double min_separation_m, double walk_radius_m, double hex_side_m) {
+  HybridMap map;
+  map.frame_id = "world";
+  map.agent_id = "test";
+  map.visibility = VisibilityMap(hex_side_m);
+  std::uniform_real_distribution<double> coord(-extent_m, extent_m);
+  while (static_cast<int>(map.transmitters.size()) < num_transmitters) {
+    const Eigen::Vector2d p(coord(rng), coord(rng));
+    bool far = true;
+    for (const Transmitter& t : map.transmitters)
+      far &= (t.position - p).norm() >= min_separation_m;
+    if (!far) continue;
+    Transmitter t;
+    t.id = static_cast<TransmitterId>(map.transmitters.size() * 3 + 1);
+    t.position = p;
+    t.covariance = Eigen::Matrix2d::Identity() * 0.01;
+    map.transmitters.push_back(t);
+  }
+  // Visibility: transmitter k is seen where n_k . x < c_k.
+  std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
+  std::uniform_real_distribution<double> offset(-walk_radius_m / 2, walk_radius_m / 2);
+  std::vector<std::pair<Eigen::Vector2d, double>> regions;
+  for (std::size_t k = 0; k < map.transmitters.size(); ++k) {
+    const double a = angle(rng);
+    regions.emplace_back(Eigen::Vector2d(std::cos(a), std::sin(a)), offset(rng));
+  }
+  const HexGrid& grid = map.visibility.grid();
+  const int n = static_cast<int>(walk_radius_m / hex_side_m) + 2;
+  for (int q = -2 * n; q <= 2 * n; ++q) {
+    for (int r = -2 * n; r <= 2 * n; ++r) {
+      const Eigen::Vector2d c = grid.CellCenter({q, r});
+      if (c.norm() > walk_radius_m) continue;
+      for (std::size_t k = 0; k < map.transmitters.size(); ++k) {
+        const bool seen = regions[k].first.dot(c) < regions[k].second;
+        map.visibility.Add({q, r}, map.transmitters[k].id, seen ? 2.0 : 0.0, seen ? 0.0 : 2.0);
+      }
+    }
+  }
+  return map;
+}
+
+}  // namespace fleetmap::testing

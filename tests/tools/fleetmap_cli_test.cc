@@ -1,0 +1,126 @@
+// The `fleetmap` binary, run as a user would.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/io/map_file.h"
+#include "tests/testing/subprocess.h"
+#include "tests/testing/temp_dir.h"
+
+namespace fleetmap {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunCommand;
+
+const std::string kCli = FLEETMAP_CLI;
+const std::string kUser = FLEETMAP_SOURCE_DIR "/examples/fig3_6/user.txtpb";
+const std::string kPrior = FLEETMAP_SOURCE_DIR "/examples/fig3_6/prior.txtpb";
+
+class FleetmapCliTest : public ::testing::Test {
+ protected:
+  testing::ScopedTempDir dir_;
+};
+
+TEST_F(FleetmapCliTest, EverySubcommandHasHelp) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{kCli, "--help"},
+                                               {kCli, "match", "--help"},
+                                               {kCli, "inspect", "--help"}}) {
+    const auto r = RunCommand(args);
+    EXPECT_EQ(r.exit_code, 0) << args.back();
+    EXPECT_THAT(r.out, HasSubstr("Usage"));
+  }
+}
+
+TEST_F(FleetmapCliTest, MatchPrintsJsonAndWritesTheCombinedMap) {
+  const std::string out = (dir_ / "combined.fmap").string();
+  const auto r = RunCommand(
+      {kCli, "match", kUser, kPrior, "--method", "standard", "--nt", "3", "--json", "-o", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json["verdict"], "merged");
+  EXPECT_EQ(json["accepted_rank"], 2);
+  EXPECT_EQ(json["tried"][0]["outcome"], "rejected_mismatch");
+  EXPECT_NEAR(json["user_from_prior"]["rotation_deg"].get<double>(), -37.0, 0.5);
+  const auto combined = ReadMapFile(out);
+  ASSERT_TRUE(combined) << combined.error();
+  EXPECT_EQ(combined->transmitters.size(), 4u);
+  const auto inspect = RunCommand({kCli, "inspect", out});
+  EXPECT_EQ(inspect.exit_code, 0);
+  EXPECT_THAT(inspect.out, HasSubstr("transmitters: 4"));
+}
+
+TEST_F(FleetmapCliTest, NoCheckTakesTheWrongFirstCandidate) {
+  const auto r =
+      RunCommand({kCli, "match", kUser, kPrior, "--method", "rotation", "--no-check", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json["verdict"], "merged");
+  EXPECT_EQ(json["check_stage"], false);
+  EXPECT_GT(json["mismatch"]["v_ratio"].get<double>(), 0.5);
+}
+
+TEST_F(FleetmapCliTest, HumanOutputNamesVerdictAndTransform) {
+  const auto r = RunCommand({kCli, "match", kUser, kPrior});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("verdict: merged"));
+  EXPECT_THAT(r.out, HasSubstr("user_from_prior: rotation -37."));
+}
+
+TEST_F(FleetmapCliTest, RejectedMatchWritesNoFile) {
+  const std::string out = (dir_ / "none.fmap").string();
+  // V_threshold 0 and a list of one: the wrong first candidate is refused.
+  const auto r = RunCommand(
+      {kCli, "match", kUser, kPrior, "--v-threshold", "0", "--list-size", "1", "-o", out});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("verdict: rejected"));
+  EXPECT_THAT(r.out, HasSubstr("no combined map written"));
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST_F(FleetmapCliTest, BadInputsFailWithClearMessages) {
+  const auto bad_file = dir_ / "bad.txtpb";
+  std::ofstream(bad_file) << "visibility { hex_side_m: -1 }\n";
+  auto r = RunCommand({kCli, "match", kUser, bad_file.string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, HasSubstr(bad_file.string() + ": visibility.hex_side_m: value -1"));
+
+  r = RunCommand({kCli, "inspect", (dir_ / "missing.fmap").string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, HasSubstr("missing.fmap: cannot open"));
+
+  r = RunCommand({kCli, "match", kUser, kPrior, "--nt", "9"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, HasSubstr("MatchingOptions.nt: value 9"));
+
+  r = RunCommand({kCli, "match", kUser, kPrior, "--method", "magic"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, HasSubstr("magic"));
+
+  const auto bad_config = dir_ / "matching.txtpb";
+  std::ofstream(bad_config) << "nt: 3\nlist_sise: 4\n";
+  r = RunCommand({kCli, "match", kUser, kPrior, "--config", bad_config.string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, HasSubstr(bad_config.string() + ":2:"));
+}
+
+TEST_F(FleetmapCliTest, ConfigFileIsOverriddenByFlags) {
+  const auto r = RunCommand({kCli, "match", kUser, kPrior, "--config",
+                             FLEETMAP_SOURCE_DIR "/config/matching-rotation.txtpb", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["method"], "rotation");
+  const auto o = RunCommand({kCli, "match", kUser, kPrior, "--config",
+                             FLEETMAP_SOURCE_DIR "/config/matching-rotation.txtpb", "--method",
+                             "standard", "--nt", "2", "--json"});
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(nlohmann::json::parse(o.out)["method"], "standard");
+  EXPECT_EQ(nlohmann::json::parse(o.out)["nt"], 2);
+}
+
+}  // namespace
+}  // namespace fleetmap
