@@ -42,9 +42,10 @@ endif()
 # headers are included as SYSTEM).
 # -Wno-stringop-overread: GCC 12 false positive inside Eigen's SSE code
 # (Eigen::umeyama on 2-D matrices), GCC bug 105651. -Wno-maybe-uninitialized:
-# GCC 12 false positives at -O2 inside absl::InlinedVector moves.
+# GCC 12 false positives at -O2 inside absl::InlinedVector moves. -Wno-restrict:
+# GCC 12 false positive on std::string concatenation at -O3, GCC bug 105329.
 set(FLEETMAP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-    -Wno-sign-conversion -Wno-stringop-overread -Wno-maybe-uninitialized -Werror)
+    -Wno-sign-conversion -Wno-stringop-overread -Wno-maybe-uninitialized -Wno-restrict -Werror)
 function(fleetmap_warnings target)
   target_compile_options(${target} PRIVATE ${FLEETMAP_WARNINGS})
 endfunction()

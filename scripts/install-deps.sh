@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git python3
   clang-format
   # DDS: Cyclone DDS C API and its IDL compiler (idlc).
   cyclonedds-dev cyclonedds-tools

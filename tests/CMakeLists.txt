@@ -30,3 +30,8 @@ fleetmap_test(fleetmap_cli_test tools/fleetmap_cli_test.cc)
 target_compile_definitions(fleetmap_cli_test PRIVATE FLEETMAP_CLI="$<TARGET_FILE:fleetmap>")
 target_link_libraries(fleetmap_cli_test PRIVATE nlohmann_json::nlohmann_json)
 add_dependencies(fleetmap_cli_test fleetmap)
+
+if(FLEETMAP_BUILD_BENCHMARKS)
+  fleetmap_test(bench_baseline_test bench/thesis_check_stage_test.cc)
+  target_link_libraries(bench_baseline_test PRIVATE fleetmap_bench_baselines)
+endif()

@@ -17,27 +17,6 @@ HexGrid::HexGrid(double side_m) : side_m_(side_m), inv_side_m_(1.0 / side_m) {
   FLEETMAP_CHECK(std::isfinite(side_m) && side_m > 0.0, "hex side must be finite and > 0");
 }
 
-HexCell HexGrid::PointToCell(double x, double y) const {
-  // Fractional axial coordinates of the pointy-top layout.
-  const double qf = (kSqrt3 / 3.0 * x - y / 3.0) * inv_side_m_;
-  const double rf = (2.0 / 3.0 * y) * inv_side_m_;
-  const double sf = -qf - rf;
-  // Cube rounding, half up (translation invariant), then restore q + r + s = 0
-  // by recomputing the coordinate that rounding moved most.
-  double rq = std::floor(qf + 0.5);
-  double rr = std::floor(rf + 0.5);
-  double rs = std::floor(sf + 0.5);
-  const double dq = std::abs(rq - qf);
-  const double dr = std::abs(rr - rf);
-  const double ds = std::abs(rs - sf);
-  if (dq > dr && dq > ds) {
-    rq = -rr - rs;
-  } else if (dr > ds) {
-    rr = -rq - rs;
-  }
-  return {static_cast<std::int32_t>(rq), static_cast<std::int32_t>(rr)};
-}
-
 Eigen::Vector2d HexGrid::CellCenter(HexCell cell) const {
   return {side_m_ * kSqrt3 * (cell.q + 0.5 * cell.r), side_m_ * 1.5 * cell.r};
 }

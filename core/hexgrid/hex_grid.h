@@ -2,6 +2,7 @@
 #define FLEETMAP_CORE_HEXGRID_HEX_GRID_H_
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include <Eigen/Core>
@@ -46,7 +47,26 @@ class HexGrid {
   HexCell PointToCell(const Eigen::Vector2d& point) const {
     return PointToCell(point.x(), point.y());
   }
-  HexCell PointToCell(double x, double y) const;
+  // x and y must be finite with |x|, |y| < 2^30 side lengths.
+  HexCell PointToCell(double x, double y) const {
+    // Fractional axial coordinates of the pointy-top layout.
+    const double qf = (kSqrt3Over3 * x - y / 3.0) * inv_side_m_;
+    const double rf = (2.0 / 3.0 * y) * inv_side_m_;
+    const double sf = -qf - rf;
+    // Cube rounding, half up (translation invariant), then restore
+    // q + r + s = 0 by recomputing the coordinate that rounding moved most.
+    double rq = Floor(qf + 0.5);
+    double rr = Floor(rf + 0.5);
+    const double rs = Floor(sf + 0.5);
+    const double dq = std::abs(rq - qf);
+    const double dr = std::abs(rr - rf);
+    const double ds = std::abs(rs - sf);
+    const bool fix_q = dq > dr && dq > ds;
+    const bool fix_r = !fix_q && dr > ds;
+    rq = fix_q ? -rr - rs : rq;
+    rr = fix_r ? -rq - rs : rr;
+    return {static_cast<std::int32_t>(rq), static_cast<std::int32_t>(rr)};
+  }
   Eigen::Vector2d CellCenter(HexCell cell) const;
   // The six neighbours, counter-clockwise starting with (q + 1, r).
   static std::array<HexCell, 6> Neighbors(HexCell cell);
@@ -58,6 +78,13 @@ class HexGrid {
   double CellArea() const;
 
  private:
+  static constexpr double kSqrt3Over3 = 0.57735026918962576451;
+  // std::floor for |v| < 2^62, without a libm call on baseline x86-64.
+  static double Floor(double v) {
+    const double t = static_cast<double>(static_cast<std::int64_t>(v));
+    return t > v ? t - 1.0 : t;
+  }
+
   double side_m_;
   double inv_side_m_;
 };

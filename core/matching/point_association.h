@@ -60,14 +60,20 @@ struct CandidateSeed {
   double criterion = 0.0;
 };
 
-enum class CriterionOrder { kLowerIsBetter, kHigherIsBetter };
+enum class CriterionOrder {
+  // Standard method: lower cost first; ties (frequent: with NT = 2,
+  // (a, b) -> (x, y) and (a, b) -> (y, x) always cost the same) go to the
+  // candidate with more associations after extension, then lower residual.
+  kLowerIsBetter,
+  // Rotation method: more associations in the sweep first, ties by residual
+  // (3.3.1.2).
+  kHigherIsBetter,
+};
 
 // The method's ordered list: completes every seed (CompleteCandidate), orders
-// by criterion; ties (frequent: with NT = 2, (a, b) -> (x, y) and
-// (a, b) -> (y, x) always cost the same) go to the candidate with more
-// associations after extension, then to the lower residual. Then drops any candidate whose
-// association set equals an earlier one's (trying the same match twice teaches nothing) and keeps
-// at most options.max_list_size.
+// it as above, then drops any candidate whose association set equals an
+// earlier one's (trying the same match twice teaches nothing) and keeps at
+// most max_list_size.
 std::vector<MatchCandidate> BuildCandidateList(std::span<const MatchPoint> user_points,
                                                std::span<const MatchPoint> prior_points,
                                                std::span<const CandidateSeed> seeds,

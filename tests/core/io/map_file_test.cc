@@ -113,6 +113,7 @@ struct Corruption {
   std::function<void(proto::HybridMap&)> apply;
   std::string expected;
 };
+void PrintTo(const Corruption& c, std::ostream* os) { *os << c.name; }
 
 class MapValidationTest : public MapFileTest, public ::testing::WithParamInterface<Corruption> {};
 

@@ -25,6 +25,9 @@ struct MethodCase {
   int nt;
   bool check_stage;
 };
+void PrintTo(const MethodCase& c, std::ostream* os) {
+  *os << MatchingMethodName(c.method) << " nt=" << c.nt << " check=" << c.check_stage;
+}
 
 class RecoversRandomTransformTest : public ::testing::TestWithParam<MethodCase> {};
 

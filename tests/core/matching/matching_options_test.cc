@@ -17,6 +17,7 @@ struct Rule {
   std::string field;
   std::function<void(MatchingOptions&)> breaks;
 };
+void PrintTo(const Rule& rule, std::ostream* os) { *os << rule.field; }
 
 class MatchingOptionsRuleTest : public ::testing::TestWithParam<Rule> {};
 

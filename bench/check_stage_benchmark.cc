@@ -1,0 +1,162 @@
+// Check-stage time per candidate against N_hex (issue: 10^2 ... 10^5 cells,
+// 8 transmitters): fleetmap's fused evaluator, the plain hash-map transform
+// followed by the comparison, and the thesis' nested loops (4.3.2) as the
+// baseline. Results and the command: docs/BENCHMARKS.md.
+#include <random>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "bench/thesis_check_stage.h"
+#include "core/visibility/mismatch_evaluator.h"
+#include "core/visibility/visibility_metric.h"
+
+namespace fleetmap::bench {
+namespace {
+
+constexpr int kTransmitters = 8;
+constexpr double kSide = 1.0;
+constexpr double kHThreshold = 0.4;
+
+// A compact user map of n cells (a hexagonal disc around the origin) with
+// counters for 8 transmitters, and a prior map that is the same area seen
+// from another frame, so that almost every prior cell is common.
+struct Scenario {
+  explicit Scenario(int n) : user(kSide), prior(kSide) {
+    std::mt19937 rng(static_cast<unsigned>(n));
+    std::uniform_int_distribution<int> count(0, 3);
+    for (int ring = 0; static_cast<int>(user.num_cells()) < n; ++ring) {
+      for (int q = -ring; q <= ring && static_cast<int>(user.num_cells()) < n; ++q) {
+        for (int r = std::max(-ring, -q - ring); r <= std::min(ring, -q + ring); ++r) {
+          if (HexGrid::Distance({0, 0}, {q, r}) != ring) continue;
+          if (static_cast<int>(user.num_cells()) >= n) break;
+          for (TransmitterId id = 0; id < kTransmitters; ++id) {
+            user.Add({q, r}, id, count(rng), count(rng));
+          }
+        }
+      }
+    }
+    prior_from_user = Rigid2d(0.7, Eigen::Vector2d(123.4, -56.7));
+    const VisibilityMap moved = TransformVisibilityMap(user, prior_from_user);
+    for (const auto& cell : moved.cells()) {
+      for (const TxCounters& t : cell.counters)
+        prior.Add(cell.cell, t.id + 100, t.seen, t.not_seen);
+    }
+    for (TransmitterId id = 0; id < kTransmitters; ++id) associations.push_back({id, id + 100});
+    // A few candidate transforms near the true one, as a candidate list has.
+    for (int k = 0; k < 8; ++k) {
+      candidates.push_back(Rigid2d(0.01 * k, Eigen::Vector2d(0.3 * k, -0.2 * k)) *
+                           prior_from_user.inverse());
+    }
+  }
+  VisibilityMap user;
+  VisibilityMap prior;
+  Rigid2d prior_from_user;
+  std::vector<Association> associations;
+  std::vector<Rigid2d> candidates;
+};
+
+void SetCounters(benchmark::State& state, const Scenario& s) {
+  state.counters["N_hex"] = static_cast<double>(s.user.num_cells());
+  state.SetItemsProcessed(state.iterations());  // items = candidates checked
+}
+
+// One candidate with the fused evaluator (the maps compiled once per match,
+// amortized over the candidate list; the one-off cost is BM_EvaluatorSetup).
+void BM_CheckStageFleetmap(benchmark::State& state) {
+  const Scenario s(static_cast<int>(state.range(0)));
+  VisibilityMismatchEvaluator evaluator(s.user, s.prior, kHThreshold);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        evaluator.Evaluate(s.candidates[k++ % s.candidates.size()], s.associations));
+  }
+  SetCounters(state, s);
+}
+
+void BM_EvaluatorSetup(benchmark::State& state) {
+  const Scenario s(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    VisibilityMismatchEvaluator evaluator(s.user, s.prior, kHThreshold);
+    benchmark::DoNotOptimize(&evaluator);
+  }
+  SetCounters(state, s);
+}
+
+// One candidate as transform (hash map) then compare, without fusion.
+void BM_CheckStageTransformThenCompare(benchmark::State& state) {
+  const Scenario s(static_cast<int>(state.range(0)));
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const VisibilityMap moved =
+        TransformVisibilityMap(s.prior, s.candidates[k++ % s.candidates.size()]);
+    benchmark::DoNotOptimize(ComputeVisibilityMismatch(s.user, moved, s.associations, kHThreshold));
+  }
+  SetCounters(state, s);
+}
+
+// One candidate with the thesis' nested loops (4.3.2): the baseline.
+void BM_CheckStageThesisBaseline(benchmark::State& state) {
+  const Scenario s(static_cast<int>(state.range(0)));
+  const ListHexMap user = ToList(s.user);
+  const ListHexMap prior = ToList(s.prior);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const ListHexMap moved =
+        ThesisTransform(prior, s.user.grid(), s.candidates[k++ % s.candidates.size()]);
+    benchmark::DoNotOptimize(ThesisCompare(user, moved, s.associations, kHThreshold));
+  }
+  SetCounters(state, s);
+}
+
+// Building a visibility map of 10^5 cells x 32 transmitters (the size the
+// issue asks to fit comfortably), with its memory as a counter.
+void BM_BuildLargeVisibilityMap(benchmark::State& state) {
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    VisibilityMap map(0.5);
+    map.Reserve(100000);
+    for (int i = 0; i < 100000; ++i) {
+      const HexCell cell{i % 400 - 200, i / 400 - 125};
+      for (TransmitterId id = 0; id < 32; ++id) map.Add(cell, id, 1.0, 0.0);
+    }
+    bytes = map.ApproximateMemoryBytes();
+    benchmark::DoNotOptimize(map.num_cells());
+  }
+  state.counters["MiB"] = static_cast<double>(bytes) / (1 << 20);
+}
+BENCHMARK(BM_BuildLargeVisibilityMap)->Unit(benchmark::kMillisecond);
+
+BENCHMARK(BM_CheckStageFleetmap)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(30000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EvaluatorSetup)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(30000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CheckStageTransformThenCompare)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(30000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMicrosecond);
+// 10^5 cells would take minutes per iteration with the nested loops.
+BENCHMARK(BM_CheckStageThesisBaseline)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(30000)
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace fleetmap::bench
+
+BENCHMARK_MAIN();

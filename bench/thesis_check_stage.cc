@@ -1,0 +1,89 @@
+#include "bench/thesis_check_stage.h"
+
+#include <cmath>
+
+namespace fleetmap::bench {
+namespace {
+
+const TxCounters* FindCounter(const std::vector<TxCounters>& counters, TransmitterId id) {
+  for (const TxCounters& t : counters) {
+    if (t.id == id) return &t;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+ListHexMap ToList(const VisibilityMap& map) {
+  ListHexMap list;
+  list.reserve(map.num_cells());
+  for (const auto& cell : map.cells()) {
+    list.push_back(
+        {cell.cell, std::vector<TxCounters>(cell.counters.begin(), cell.counters.end())});
+  }
+  return list;
+}
+
+ListHexMap ThesisTransform(const ListHexMap& prior, const HexGrid& grid,
+                           const Rigid2d& user_from_prior) {
+  ListHexMap moved;
+  for (const ListHexagon& hex : prior) {
+    const HexCell target = grid.PointToCell(user_from_prior * grid.CellCenter(hex.cell));
+    ListHexagon* existing = nullptr;
+    for (ListHexagon& m : moved) {  // the inner loop of 4.3.2
+      if (m.cell == target) {
+        existing = &m;
+        break;
+      }
+    }
+    if (existing == nullptr) {
+      moved.push_back({target, hex.counters});
+      continue;
+    }
+    for (const TxCounters& t : hex.counters) {
+      bool added = false;
+      for (TxCounters& e : existing->counters) {
+        if (e.id == t.id) {
+          e.seen += t.seen;
+          e.not_seen += t.not_seen;
+          added = true;
+          break;
+        }
+      }
+      if (!added) existing->counters.push_back(t);
+    }
+  }
+  return moved;
+}
+
+VisibilityMismatch ThesisCompare(const ListHexMap& user, const ListHexMap& prior_in_user,
+                                 std::span<const Association> associations, double h_threshold) {
+  VisibilityMismatch result;
+  for (const ListHexagon& u : user) {
+    for (const ListHexagon& p : prior_in_user) {  // N_hex,u * N_hex,p
+      if (!(u.cell == p.cell)) continue;
+      bool compared = false;
+      bool marked = false;
+      for (const Association& a : associations) {
+        const TxCounters* cu = FindCounter(u.counters, a.user_id);
+        const TxCounters* cp = FindCounter(p.counters, a.prior_id);
+        if (cu == nullptr || cp == nullptr || cu->seen + cu->not_seen <= 0.0 ||
+            cp->seen + cp->not_seen <= 0.0) {
+          continue;
+        }
+        compared = true;
+        if (!(std::abs(HexRatio(cu->seen, cu->not_seen) - HexRatio(cp->seen, cp->not_seen)) <
+              h_threshold)) {
+          marked = true;
+        }
+      }
+      if (compared) {
+        ++result.n_common;
+        if (marked) ++result.n_marked;
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace fleetmap::bench

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Builds fleetmap and runs every test: first a RelWithDebInfo build in build/,
+# then an AddressSanitizer + UndefinedBehaviorSanitizer build in build-asan/.
+#   scripts/test.sh            # both builds
+#   scripts/test.sh --no-asan  # the plain build only
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=${FLEETMAP_JOBS:-2}
+
+echo "== build and test (RelWithDebInfo, build/)"
+scripts/build.sh build
+ctest --test-dir build -j "$jobs" --output-on-failure --timeout 300
+
+if [ "${1:-}" != "--no-asan" ]; then
+  echo "== build and test (ASan + UBSan, build-asan/)"
+  scripts/build.sh build-asan -DFLEETMAP_SANITIZE=ON -DFLEETMAP_BUILD_BENCHMARKS=ON
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600
+fi
