@@ -14,6 +14,9 @@ add_library(fleetmap_core STATIC
   matching/point_association.cc
   matching/rotation_matcher.cc
   matching/standard_matcher.cc
+  scenario/exact_predicates.cc
+  scenario/scenario.cc
+  scenario/scenario_geometry.cc
   transform/rigid2d.cc
   visibility/mismatch_evaluator.cc
   visibility/visibility_map.cc
@@ -23,5 +26,5 @@ target_include_directories(fleetmap_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(fleetmap_core
   PUBLIC fleetmap_idl Eigen3::Eigen absl::flat_hash_map absl::flat_hash_set
          absl::inlined_vector
-  PRIVATE ZLIB::ZLIB)
+  PRIVATE ZLIB::ZLIB CGAL::CGAL)
 fleetmap_warnings(fleetmap_core)

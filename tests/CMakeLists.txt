@@ -12,6 +12,7 @@ function(fleetmap_test name)
 endfunction()
 
 fleetmap_test(core_test
+  config/shipped_configs_test.cc
   core/hexgrid/hex_grid_test.cc
   core/io/map_file_test.cc
   core/io/options_file_test.cc
@@ -20,6 +21,7 @@ fleetmap_test(core_test
   core/matching/fig3_6_example_test.cc
   core/matching/map_combiner_test.cc
   core/matching/matching_options_test.cc
+  core/scenario/scenario_test.cc
   core/transform/rigid2d_test.cc
   core/visibility/mismatch_evaluator_test.cc
   core/visibility/visibility_map_test.cc

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   fleetmap::tools::RegisterMatchCommand(app, exit_code);
   fleetmap::tools::RegisterInspectCommand(app, exit_code);
+  fleetmap::tools::RegisterScenarioCommand(app, exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }

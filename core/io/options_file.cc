@@ -1,6 +1,5 @@
 #include "core/io/options_file.h"
 
-#include "core/io/atomic_file.h"
 #include "core/io/text_proto.h"
 
 namespace fleetmap {
@@ -45,10 +44,8 @@ proto::MatchingOptions ToProto(const MatchingOptions& o) {
 }
 
 Result<MatchingOptions> ReadMatchingOptionsFile(const std::filesystem::path& path) {
-  Result<std::string> text = ReadWholeFile(path);
-  if (!text) return Error(text.error());
   proto::MatchingOptions message;
-  if (Status s = ParseTextProto(*text, path.string(), message); !s) return Error(s.error());
+  if (Status s = ReadTextProtoFile(path, message); !s) return Error(s.error());
   if (message.method() != proto::MATCHING_METHOD_UNSPECIFIED &&
       message.method() != proto::MATCHING_METHOD_STANDARD &&
       message.method() != proto::MATCHING_METHOD_ROTATION) {

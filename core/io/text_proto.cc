@@ -3,6 +3,8 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include "core/io/atomic_file.h"
+
 namespace fleetmap {
 namespace {
 
@@ -32,6 +34,12 @@ Status ParseTextProto(std::string_view text, std::string_view source,
                  (errors.error().empty() ? std::string("invalid text format") : errors.error()));
   }
   return {};
+}
+
+Status ReadTextProtoFile(const std::filesystem::path& path, google::protobuf::Message& message) {
+  Result<std::string> text = ReadWholeFile(path);
+  if (!text) return Error(text.error());
+  return ParseTextProto(*text, path.string(), message);
 }
 
 std::string PrintTextProto(const google::protobuf::Message& message) {

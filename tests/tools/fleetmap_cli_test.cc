@@ -30,7 +30,8 @@ class FleetmapCliTest : public ::testing::Test {
 TEST_F(FleetmapCliTest, EverySubcommandHasHelp) {
   for (const std::vector<std::string>& args : {std::vector<std::string>{kCli, "--help"},
                                                {kCli, "match", "--help"},
-                                               {kCli, "inspect", "--help"}}) {
+                                               {kCli, "inspect", "--help"},
+                                               {kCli, "scenario", "--help"}}) {
     const auto r = RunCommand(args);
     EXPECT_EQ(r.exit_code, 0) << args.back();
     EXPECT_THAT(r.out, HasSubstr("Usage"));
@@ -120,6 +121,29 @@ TEST_F(FleetmapCliTest, ConfigFileIsOverriddenByFlags) {
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_EQ(nlohmann::json::parse(o.out)["method"], "standard");
   EXPECT_EQ(nlohmann::json::parse(o.out)["nt"], 2);
+}
+
+TEST_F(FleetmapCliTest, ScenarioSummarizesAndWritesTheTrueMap) {
+  const std::string out = (dir_ / "truth.fmap").string();
+  const auto r =
+      RunCommand({kCli, "scenario", FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb",
+                  "--hex-side", "1", "--true-map", out, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json["transmitters"].size(), 7u);
+  EXPECT_EQ(json["tracks"].size(), 14u);
+  const auto truth = ReadMapFile(out);
+  ASSERT_TRUE(truth) << truth.error();
+  EXPECT_EQ(truth->visibility.hex_side_m(), 1.0);
+  EXPECT_EQ(truth->transmitters.size(), 7u);
+}
+
+TEST_F(FleetmapCliTest, ScenarioRejectsBadFiles) {
+  const auto bad = dir_ / "bad.txtpb";
+  std::ofstream(bad) << "name: \"x\"\nwalkable_area { x: 0 y: 0 }\n";
+  const auto r = RunCommand({kCli, "scenario", bad.string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, HasSubstr(bad.string() + ": walkable_area: 1 vertices"));
 }
 
 }  // namespace

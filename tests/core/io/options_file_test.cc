@@ -11,20 +11,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// Every options file shipped in config/ loads and validates.
-TEST(OptionsFileTest, EveryShippedMatchingConfigLoads) {
-  int loaded = 0;
-  for (const auto& entry :
-       std::filesystem::recursive_directory_iterator(FLEETMAP_SOURCE_DIR "/config")) {
-    const std::string name = entry.path().filename().string();
-    if (!name.starts_with("matching") || entry.path().extension() != ".txtpb") continue;
-    const Result<MatchingOptions> options = ReadMatchingOptionsFile(entry.path());
-    EXPECT_TRUE(options) << options.error();
-    ++loaded;
-  }
-  EXPECT_GE(loaded, 2);
-}
-
 TEST(OptionsFileTest, ShippedDefaultsFileEqualsTheBuiltInDefaults) {
   const auto options = ReadMatchingOptionsFile(FLEETMAP_SOURCE_DIR "/config/matching.txtpb");
   ASSERT_TRUE(options) << options.error();
