@@ -14,6 +14,8 @@ packages=(
   libprotobuf-dev protobuf-compiler zlib1g-dev
   # Flat hash maps for the visibility maps.
   libabsl-dev
+  # Pictures.
+  libcairo2-dev
   # Command line, logging, JSON output.
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   # Tests and benchmarks.

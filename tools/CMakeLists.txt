@@ -1,8 +1,13 @@
 # The `fleetmap` command-line tool.
-add_library(fleetmap_tools STATIC report.cc match_command.cc inspect_command.cc
-                                  scenario_command.cc)
-target_link_libraries(fleetmap_tools PUBLIC fleetmap_core CLI11::CLI11 nlohmann_json::nlohmann_json
-                                           fmt::fmt)
+# Pictures (cairo): scenarios, hybrid maps, matches.
+add_library(fleetmap_render STATIC render/map_renderer.cc)
+target_link_libraries(fleetmap_render PUBLIC fleetmap_core PRIVATE PkgConfig::CAIRO fmt::fmt)
+fleetmap_warnings(fleetmap_render)
+
+add_library(fleetmap_tools STATIC report.cc matching_flags.cc match_command.cc inspect_command.cc
+                                  scenario_command.cc render_command.cc)
+target_link_libraries(fleetmap_tools PUBLIC fleetmap_core fleetmap_render CLI11::CLI11
+                                           nlohmann_json::nlohmann_json fmt::fmt)
 fleetmap_warnings(fleetmap_tools)
 
 add_executable(fleetmap fleetmap_main.cc)

@@ -10,6 +10,7 @@ namespace fleetmap::tools {
 void RegisterMatchCommand(CLI::App& app, int& exit_code);
 void RegisterInspectCommand(CLI::App& app, int& exit_code);
 void RegisterScenarioCommand(CLI::App& app, int& exit_code);
+void RegisterRenderCommand(CLI::App& app, int& exit_code);
 
 }  // namespace fleetmap::tools
 

@@ -146,5 +146,46 @@ TEST_F(FleetmapCliTest, ScenarioRejectsBadFiles) {
   EXPECT_THAT(r.err, HasSubstr(bad.string() + ": walkable_area: 1 vertices"));
 }
 
+std::string Head(const std::filesystem::path& path, std::size_t n) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(n, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(n));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head;
+}
+
+TEST_F(FleetmapCliTest, RenderWritesPngAndSvg) {
+  const auto png = dir_ / "match.png";
+  auto r = RunCommand(
+      {kCli, "render", "match", kUser, kPrior, "--transmitter", "2", "-o", png.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("verdict: merged"));
+  EXPECT_EQ(Head(png, 8), "\x89PNG\r\n\x1a\n");
+  const auto svg = dir_ / "room.svg";
+  r = RunCommand({kCli, "render", "scenario",
+                  FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb", "--transmitter",
+                  "vTx3", "-o", svg.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(Head(svg, 200), HasSubstr("<svg"));
+  const auto map_png = dir_ / "map.png";
+  r = RunCommand({kCli, "render", "map", kUser, "--transmitter", "2", "-o", map_png.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(std::filesystem::file_size(map_png), 1000u);
+}
+
+TEST_F(FleetmapCliTest, RenderRejectsBadArguments) {
+  auto r = RunCommand({kCli, "render", "scenario",
+                       FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb",
+                       "--transmitter", "vTx99", "-o", (dir_ / "x.png").string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, HasSubstr("no transmitter named \"vTx99\""));
+  r = RunCommand({kCli, "render", "map", kUser, "-o", (dir_ / "no" / "dir.png").string()});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, HasSubstr("cannot create temporary file"));
+  r = RunCommand({kCli, "render", "map", kUser});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.err, HasSubstr("--output"));
+}
+
 }  // namespace
 }  // namespace fleetmap

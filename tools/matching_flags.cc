@@ -1,0 +1,64 @@
+#include "tools/matching_flags.h"
+
+#include "core/io/options_file.h"
+
+namespace fleetmap::tools {
+
+void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags) {
+  const MatchingOptions defaults;
+  cmd.add_option("--config", flags.config_path,
+                 "matching options (text-format fleetmap.proto.MatchingOptions, e.g. "
+                 "config/matching.txtpb); the flags below override it")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--method", flags.method, "classical method")
+      ->check(CLI::IsMember({"standard", "rotation"}));
+  cmd.add_option("--nt", flags.values.nt, "standard method: transmitters NT (2..6)")
+      ->default_str(std::to_string(defaults.nt));
+  cmd.add_option("--reliable-std", flags.values.reliable_max_std_m,
+                 "max position std of transmitters used for matching, m")
+      ->default_str(std::to_string(defaults.reliable_max_std_m));
+  cmd.add_option("--distance", flags.values.association_distance_m,
+                 "association distance threshold, m")
+      ->default_str(std::to_string(defaults.association_distance_m));
+  cmd.add_option("--rotation-step", flags.values.rotation_step_deg,
+                 "rotation method: sweep step, degrees")
+      ->default_str(std::to_string(defaults.rotation_step_deg));
+  cmd.add_option("--list-size", flags.values.max_list_size, "N_list: candidates tried at most")
+      ->default_str(std::to_string(defaults.max_list_size));
+  cmd.add_option("--h-threshold", flags.values.h_threshold, "H_threshold of eq. 3.14")
+      ->default_str(std::to_string(defaults.h_threshold));
+  cmd.add_option("--v-threshold", flags.values.v_threshold, "V_threshold of the check stage")
+      ->default_str(std::to_string(defaults.v_threshold));
+  cmd.add_option("--min-common", flags.values.min_common_cells,
+                 "common hexagons needed to judge a candidate")
+      ->default_str(std::to_string(defaults.min_common_cells));
+  cmd.add_flag("--no-check", flags.no_check, "take the first candidate (no check stage)");
+}
+
+Result<MatchingOptions> ResolveMatchingOptions(const MatchingFlags& flags, const CLI::App& cmd) {
+  MatchingOptions options;
+  if (!flags.config_path.empty()) {
+    Result<MatchingOptions> loaded = ReadMatchingOptionsFile(flags.config_path);
+    if (!loaded) return Error(loaded.error());
+    options = *loaded;
+  }
+  const auto given = [&](const char* name) { return cmd.count(name) > 0; };
+  const MatchingOptions& v = flags.values;
+  if (given("--method")) {
+    options.method =
+        flags.method == "rotation" ? MatchingMethod::kRotation : MatchingMethod::kStandard;
+  }
+  if (given("--nt")) options.nt = v.nt;
+  if (given("--reliable-std")) options.reliable_max_std_m = v.reliable_max_std_m;
+  if (given("--distance")) options.association_distance_m = v.association_distance_m;
+  if (given("--rotation-step")) options.rotation_step_deg = v.rotation_step_deg;
+  if (given("--list-size")) options.max_list_size = v.max_list_size;
+  if (given("--h-threshold")) options.h_threshold = v.h_threshold;
+  if (given("--v-threshold")) options.v_threshold = v.v_threshold;
+  if (given("--min-common")) options.min_common_cells = v.min_common_cells;
+  if (flags.no_check) options.check_stage = false;
+  if (Status valid = options.Validate(); !valid) return Error(valid.error());
+  return options;
+}
+
+}  // namespace fleetmap::tools

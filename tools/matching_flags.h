@@ -1,0 +1,30 @@
+#ifndef FLEETMAP_TOOLS_MATCHING_FLAGS_H_
+#define FLEETMAP_TOOLS_MATCHING_FLAGS_H_
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "core/common/result.h"
+#include "core/matching/matching_options.h"
+
+namespace fleetmap::tools {
+
+// The matching options a subcommand takes on its command line.
+struct MatchingFlags {
+  std::string config_path;
+  std::string method;
+  bool no_check = false;
+  MatchingOptions values;  // flag values; applied only where a flag is given
+};
+
+// Adds --config, --method, --nt, --reliable-std, --distance, --rotation-step,
+// --list-size, --h-threshold, --v-threshold, --min-common and --no-check.
+void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags);
+
+// Defaults, then the --config file, then the flags given; validated.
+Result<MatchingOptions> ResolveMatchingOptions(const MatchingFlags& flags, const CLI::App& cmd);
+
+}  // namespace fleetmap::tools
+
+#endif  // FLEETMAP_TOOLS_MATCHING_FLAGS_H_
