@@ -17,6 +17,7 @@ add_library(fleetmap_core STATIC
   scenario/exact_predicates.cc
   scenario/scenario.cc
   scenario/scenario_geometry.cc
+  simulation/measurement_simulator.cc
   transform/rigid2d.cc
   visibility/mismatch_evaluator.cc
   visibility/visibility_map.cc

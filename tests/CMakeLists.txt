@@ -22,6 +22,7 @@ fleetmap_test(core_test
   core/matching/map_combiner_test.cc
   core/matching/matching_options_test.cc
   core/scenario/scenario_test.cc
+  core/simulation/measurement_simulator_test.cc
   core/transform/rigid2d_test.cc
   core/visibility/mismatch_evaluator_test.cc
   core/visibility/visibility_map_test.cc

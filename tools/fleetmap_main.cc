@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   fleetmap::tools::RegisterInspectCommand(app, exit_code);
   fleetmap::tools::RegisterScenarioCommand(app, exit_code);
   fleetmap::tools::RegisterRenderCommand(app, exit_code);
+  fleetmap::tools::RegisterSimulateCommand(app, exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }

@@ -124,8 +124,11 @@ Result<Scenario> FromProto(const proto::Scenario& m) {
     }
     auto p = Point(t.position(), field + ".position");
     if (!p) return Error(p.error());
-    s.transmitters.push_back(
-        {t.id(), t.name().empty() ? "Tx" + std::to_string(t.id()) : t.name(), *p});
+    if (t.has_clock_offset_m() && !std::isfinite(t.clock_offset_m())) {
+      return Error(field + ".clock_offset_m: value " + Str(t.clock_offset_m()) + " is not finite");
+    }
+    s.transmitters.push_back({t.id(), t.name().empty() ? "Tx" + std::to_string(t.id()) : t.name(),
+                              *p, t.clock_offset_m()});
   }
 
   auto walkable = Polygon(m.walkable_area(), "walkable_area");

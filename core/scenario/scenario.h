@@ -27,6 +27,7 @@ struct ScenarioTransmitter {
   TransmitterId id = 0;
   std::string name;
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double clock_offset_m = 0.0;  // c * tau_0, shared by its virtual images
 };
 
 struct ScenarioTrack {

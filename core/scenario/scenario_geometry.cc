@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/result.h"
 #include "core/scenario/exact_predicates.h"
 
 namespace fleetmap {
@@ -17,7 +18,7 @@ Eigen::Vector2d MirrorAtLine(const Eigen::Vector2d& point, const Eigen::Vector2d
 ScenarioGeometry::ScenarioGeometry(const Scenario& scenario) : scenario_(scenario) {
   TransmitterId next = 0;
   for (const ScenarioTransmitter& t : scenario.transmitters) {
-    transmitters_.push_back({t.id, t.name, false, t.position, t.id, -1});
+    transmitters_.push_back({t.id, t.name, false, t.position, t.id, -1, t.clock_offset_m});
     next = std::max(next, t.id + 1);
   }
   // Reflecting segments in reflector-id order, so that vTx<k> images at
@@ -35,10 +36,19 @@ ScenarioGeometry::ScenarioGeometry(const Scenario& scenario) : scenario_(scenari
       const ScenarioSegment& seg = scenario.segments[s];
       std::string name = "vTx" + std::to_string(seg.reflector_id);
       if (several) name += "-" + t.name;
-      transmitters_.push_back(
-          {next++, std::move(name), true, MirrorAtLine(t.position, seg.a, seg.b), t.id, s});
+      transmitters_.push_back({next++, std::move(name), true,
+                               MirrorAtLine(t.position, seg.a, seg.b), t.id, s, t.clock_offset_m});
     }
   }
+}
+
+const SceneTransmitter& ScenarioGeometry::Physical(const SceneTransmitter& transmitter) const {
+  // Physical transmitters come first, in scenario order.
+  for (const SceneTransmitter& t : transmitters_) {
+    if (!t.is_virtual && t.id == transmitter.physical_id) return t;
+  }
+  FLEETMAP_CHECK(false, "no physical transmitter " + std::to_string(transmitter.physical_id));
+  return transmitter;
 }
 
 bool ScenarioGeometry::IsClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
@@ -64,10 +74,7 @@ bool ScenarioGeometry::IsVisible(const SceneTransmitter& transmitter,
   const Eigen::Vector2d w = seg.a - point;
   const double t = (w.x() * e.y() - w.y() * e.x()) / denom;
   const Eigen::Vector2d reflection = point + t * d;
-  const Eigen::Vector2d& physical =
-      std::find_if(transmitters_.begin(), transmitters_.end(), [&](const SceneTransmitter& x) {
-        return !x.is_virtual && x.id == transmitter.physical_id;
-      })->position;
+  const Eigen::Vector2d& physical = Physical(transmitter).position;
   return IsClear(physical, reflection, transmitter.segment) &&
          IsClear(reflection, point, transmitter.segment);
 }
@@ -124,7 +131,7 @@ HybridMap ScenarioGeometry::TrueMap(double hex_side_m) const {
     tx.id = t.id;
     tx.kind = t.is_virtual ? TransmitterKind::kVirtual : TransmitterKind::kPhysical;
     tx.position = t.position;
-    if (!t.is_virtual) tx.clock_offset_m = 0.0;
+    tx.clock_offset_m = t.clock_offset_m;
     map.transmitters.push_back(tx);
     keep[t.id] = t.id;
   }

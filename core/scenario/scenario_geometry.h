@@ -22,6 +22,7 @@ struct SceneTransmitter {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   TransmitterId physical_id = 0;  // the physical transmitter it images
   int segment = -1;               // index of the reflecting segment, if virtual
+  double clock_offset_m = 0.0;    // c * tau_0 of the physical transmitter
 };
 
 // Geometry queries on a scenario with CGAL's exact-predicates kernel: a
@@ -40,6 +41,10 @@ class ScenarioGeometry {
   // Whether the straight path a-b touches no blocking segment, except the
   // segment with index `ignore` (-1: none).
   bool IsClear(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int ignore = -1) const;
+
+  // The physical transmitter a scene transmitter belongs to (itself if
+  // physical).
+  const SceneTransmitter& Physical(const SceneTransmitter& transmitter) const;
 
   // Line of sight from a receiver at `point` to the transmitter: a physical
   // one when the direct path is clear; a virtual one when the path to its

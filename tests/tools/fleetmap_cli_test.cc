@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -185,6 +186,32 @@ TEST_F(FleetmapCliTest, RenderRejectsBadArguments) {
   r = RunCommand({kCli, "render", "map", kUser});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.err, HasSubstr("--output"));
+}
+
+TEST_F(FleetmapCliTest, SimulatePrintsOneJsonLinePerEpoch) {
+  const auto r =
+      RunCommand({kCli, "simulate", FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb",
+                  "--track", "13", "--seed", "3", "--truth"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  int epochs = 0;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["components"].size(), j["truth"]["visible"].size());
+    ++epochs;
+  }
+  EXPECT_EQ(epochs, 44);
+  const auto bad =
+      RunCommand({kCli, "simulate", FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb",
+                  "--track", "99"});
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.err, HasSubstr("no track with id 99"));
+  const auto noise =
+      RunCommand({kCli, "simulate", FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb",
+                  "--track", "1", "--toa-std", "-1"});
+  EXPECT_NE(noise.exit_code, 0);
+  EXPECT_THAT(noise.err, HasSubstr("SimulationOptions.toa_std_m: value -1"));
 }
 
 }  // namespace
