@@ -22,6 +22,7 @@ add_library(fleetmap_core STATIC
   visibility/mismatch_evaluator.cc
   visibility/visibility_map.cc
   visibility/visibility_metric.cc
+  visibility/visibility_recorder.cc
 )
 target_include_directories(fleetmap_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(fleetmap_core

@@ -27,6 +27,7 @@ fleetmap_test(core_test
   core/visibility/mismatch_evaluator_test.cc
   core/visibility/visibility_map_test.cc
   core/visibility/visibility_metric_test.cc
+  core/visibility/visibility_recorder_test.cc
 )
 
 fleetmap_test(fleetmap_cli_test tools/fleetmap_cli_test.cc)
