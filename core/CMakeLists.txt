@@ -1,5 +1,6 @@
 # Algorithms. No DDS here (docs/STYLE: core/ knows nothing of DDS).
 add_library(fleetmap_core STATIC
+  evaluation/match_evaluation.cc
   hexgrid/hex_grid.cc
   io/atomic_file.cc
   io/map_file.cc
@@ -28,5 +29,5 @@ target_include_directories(fleetmap_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(fleetmap_core
   PUBLIC fleetmap_idl Eigen3::Eigen absl::flat_hash_map absl::flat_hash_set
          absl::inlined_vector
-  PRIVATE ZLIB::ZLIB CGAL::CGAL)
+  PRIVATE ZLIB::ZLIB CGAL::CGAL fmt::fmt)
 fleetmap_warnings(fleetmap_core)

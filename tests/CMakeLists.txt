@@ -13,6 +13,7 @@ endfunction()
 
 fleetmap_test(core_test
   config/shipped_configs_test.cc
+  core/evaluation/match_evaluation_test.cc
   core/hexgrid/hex_grid_test.cc
   core/io/map_file_test.cc
   core/io/options_file_test.cc

@@ -67,6 +67,24 @@ Transmitter MergeTransmitters(const Transmitter& a, const Transmitter& b, double
   return merged;
 }
 
+absl::flat_hash_map<TransmitterId, TransmitterId> CombinedIdsFromPrior(
+    const HybridMap& user, const HybridMap& prior, std::span<const Association> associations) {
+  absl::flat_hash_map<TransmitterId, TransmitterId> combined_from_prior;
+  for (const Association& a : associations) {
+    FLEETMAP_CHECK(user.FindTransmitter(a.user_id) != nullptr,
+                   "association names unknown user transmitter " + std::to_string(a.user_id));
+    combined_from_prior[a.prior_id] = a.user_id;
+  }
+  std::vector<TransmitterId> prior_ids;
+  for (const Transmitter& t : prior.transmitters) prior_ids.push_back(t.id);
+  std::sort(prior_ids.begin(), prior_ids.end());
+  TransmitterId next_id = user.NextFreeId();
+  for (const TransmitterId id : prior_ids) {
+    if (!combined_from_prior.contains(id)) combined_from_prior[id] = next_id++;
+  }
+  return combined_from_prior;
+}
+
 HybridMap CombineMaps(const HybridMap& user, const HybridMap& prior, const Rigid2d& user_from_prior,
                       std::span<const Association> associations, double particle_grid_m) {
   FLEETMAP_CHECK(user.visibility.hex_side_m() == prior.visibility.hex_side_m(),
@@ -76,26 +94,21 @@ HybridMap CombineMaps(const HybridMap& user, const HybridMap& prior, const Rigid
       user.revision,     std::max(user.creation_time_unix_ns, prior.creation_time_unix_ns),
       user.transmitters, user.visibility};
 
-  // Prior id -> combined id.
-  absl::flat_hash_map<TransmitterId, TransmitterId> combined_from_prior;
-  for (const Association& a : associations) combined_from_prior[a.prior_id] = a.user_id;
+  const absl::flat_hash_map<TransmitterId, TransmitterId> combined_from_prior =
+      CombinedIdsFromPrior(user, prior, associations);
   std::vector<Transmitter> prior_sorted = prior.transmitters;
   std::sort(prior_sorted.begin(), prior_sorted.end(),
             [](const Transmitter& x, const Transmitter& y) { return x.id < y.id; });
-  TransmitterId next_id = user.NextFreeId();
   for (const Transmitter& t : prior_sorted) {
     const Transmitter moved = TransformTransmitter(t, user_from_prior);
-    const auto it = combined_from_prior.find(t.id);
-    if (it != combined_from_prior.end()) {
-      auto target = std::find_if(combined.transmitters.begin(), combined.transmitters.end(),
-                                 [&](const Transmitter& u) { return u.id == it->second; });
-      FLEETMAP_CHECK(target != combined.transmitters.end(),
-                     "association names unknown user transmitter");
+    const TransmitterId id = combined_from_prior.at(t.id);
+    const auto target = std::find_if(combined.transmitters.begin(), combined.transmitters.end(),
+                                     [&](const Transmitter& u) { return u.id == id; });
+    if (target != combined.transmitters.end()) {  // associated: ids above the user's are new
       *target = MergeTransmitters(*target, moved, particle_grid_m);
     } else {
-      combined_from_prior[t.id] = next_id;
       Transmitter added = moved;
-      added.id = next_id++;
+      added.id = id;
       combined.transmitters.push_back(std::move(added));
     }
   }

@@ -4,6 +4,8 @@
 #include <span>
 #include <vector>
 
+#include <absl/container/flat_hash_map.h>
+
 #include "core/map/hybrid_map.h"
 
 namespace fleetmap {
@@ -23,10 +25,15 @@ Transmitter MergeTransmitters(const Transmitter& a, const Transmitter& b, double
 // weighted mean of the cloud are preserved. Output ordered by cell.
 std::vector<Particle> ThinParticles(std::span<const Particle> particles, double grid_m);
 
+// The id every prior transmitter gets in the combined map: the associated
+// user id, or a new id from user.NextFreeId() in prior id order.
+absl::flat_hash_map<TransmitterId, TransmitterId> CombinedIdsFromPrior(
+    const HybridMap& user, const HybridMap& prior, std::span<const Association> associations);
+
 // The combined map of thesis 3.3.2 step 4, in the user frame: the prior map
 // is moved by user_from_prior; associated transmitters are merged; prior
-// transmitters without association are added under new ids (from
-// user.NextFreeId(), in prior id order); the prior hexagon map, with its
+// transmitters without association are added under new ids
+// (CombinedIdsFromPrior); the prior hexagon map, with its
 // transmitter ids renamed accordingly, is added to the user's (eqs. 3.15,
 // 3.16). Metadata is the user map's, creation time the later one.
 HybridMap CombineMaps(const HybridMap& user, const HybridMap& prior, const Rigid2d& user_from_prior,
