@@ -1,6 +1,7 @@
 # GoogleTest suite; tests/ mirrors the source tree.
 add_library(fleetmap_testing STATIC testing/test_maps.cc testing/subprocess.cc)
 target_link_libraries(fleetmap_testing PUBLIC fleetmap_core GTest::gmock)
+target_compile_definitions(fleetmap_testing PRIVATE FLEETMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 fleetmap_warnings(fleetmap_testing)
 
 function(fleetmap_test name)
@@ -24,6 +25,7 @@ fleetmap_test(core_test
   core/matching/matching_options_test.cc
   core/scenario/scenario_test.cc
   core/simulation/measurement_simulator_test.cc
+  core/slam/channel_slam_test.cc
   core/transform/rigid2d_test.cc
   core/visibility/mismatch_evaluator_test.cc
   core/visibility/visibility_map_test.cc

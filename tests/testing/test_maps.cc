@@ -3,6 +3,7 @@
 #include <numbers>
 
 #include <absl/container/flat_hash_set.h>
+#include <gtest/gtest.h>
 
 namespace fleetmap::testing {
 
@@ -27,6 +28,16 @@ VisibilityMap RandomVisibilityMap(std::mt19937& rng, double hex_side_m, int num_
     if (!any) map.Add(cell, ids.front(), 1.0, 0.0);
   }
   return map;
+}
+
+Scenario ShippedScenario(const std::string& name) {
+  Result<Scenario> s =
+      ReadScenarioFile(std::string(FLEETMAP_SOURCE_DIR "/config/scenarios/") + name + ".txtpb");
+  if (!s) {
+    ADD_FAILURE() << s.error();
+    return {};
+  }
+  return *s;
 }
 
 Rigid2d RandomRigid(std::mt19937& rng, double max_translation_m) {

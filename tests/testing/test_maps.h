@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 
 #include "core/map/hybrid_map.h"
+#include "core/scenario/scenario.h"
 #include "core/transform/rigid2d.h"
 
 namespace fleetmap::testing {
@@ -26,6 +27,10 @@ VisibilityMap RandomVisibilityMap(std::mt19937& rng, double hex_side_m, int num_
 // disc of radius walk_radius_m.
 HybridMap RandomWorldMap(std::mt19937& rng, int num_transmitters, double extent_m,
                          double min_separation_m, double walk_radius_m, double hex_side_m);
+
+// A scenario shipped in config/scenarios (name without extension); a load
+// error fails the calling test.
+Scenario ShippedScenario(const std::string& name);
 
 // A random rigid transform: angle uniform over the circle, translation
 // uniform in [-max_translation_m, max_translation_m]^2.

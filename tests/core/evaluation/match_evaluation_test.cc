@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "core/scenario/scenario_geometry.h"
+#include "tests/testing/test_maps.h"
 
 namespace fleetmap {
 namespace {
@@ -18,9 +19,7 @@ using ::testing::HasSubstr;
 class MatchEvaluationTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    auto s = ReadScenarioFile(FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb");
-    ASSERT_TRUE(s) << s.error();
-    scenario_ = *s;
+    scenario_ = testing::ShippedScenario("symmetric_room");
     const ScenarioGeometry geometry(scenario_);
     const HybridMap world = geometry.TrueMap(1.0);
     for (const Transmitter& t : world.transmitters) truth_.world_position[t.id] = t.position;

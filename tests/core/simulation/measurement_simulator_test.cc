@@ -6,6 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/testing/test_maps.h"
+
 namespace fleetmap {
 namespace {
 
@@ -14,9 +16,7 @@ using ::testing::HasSubstr;
 class MeasurementSimulatorTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    auto s = ReadScenarioFile(FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb");
-    ASSERT_TRUE(s) << s.error();
-    scenario_ = *s;
+    scenario_ = testing::ShippedScenario("symmetric_room");
     scenario_.transmitters[0].clock_offset_m = 3.5;
     geometry_ = std::make_unique<ScenarioGeometry>(scenario_);
   }

@@ -1,0 +1,124 @@
+#ifndef FLEETMAP_CORE_SLAM_CHANNEL_SLAM_H_
+#define FLEETMAP_CORE_SLAM_CHANNEL_SLAM_H_
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <absl/container/flat_hash_map.h>
+
+#include "core/common/result.h"
+#include "core/map/hybrid_map.h"
+#include "core/simulation/measurement_simulator.h"
+#include "core/visibility/visibility_recorder.h"
+
+namespace fleetmap {
+
+// Options of the simplified Channel-SLAM (thesis 2.2, position estimation
+// only). The thesis gives no values; these are ours (docs/slam.md).
+struct ChannelSlamOptions {
+  int user_particles = 100;         // N_p,u
+  int transmitter_particles = 200;  // N_p,TX when a transmitter is first seen
+  // Motion model (2.18-2.21): each user particle draws its velocity from the
+  // IMU speed and heading with these standard deviations, plus position noise.
+  double speed_std_mps = 0.05;
+  double heading_std_rad = 0.0175;
+  double position_std_m = 0.01;  // v_u per step
+  // Static transmitters (2.17): noise per step on position and clock offset.
+  double transmitter_std_m = 0.005;
+  double clock_std_m = 0.005;
+  // Likelihood (2.22): the measurement noise assumed by the filter.
+  double toa_std_m = 0.1;
+  double aoa_std_rad = 0.035;
+  // Resampling when N_eff (2.8) falls below this fraction of the particles.
+  double resample_fraction = 0.5;
+  // Grid resampling (2.2.3), "only a certain number of particles are allowed
+  // to exist in a specified area": when a transmitter's particles are
+  // resampled, their new number is particles_per_cell times the number of
+  // cells of this side (x, y, clock offset) the resampled cloud occupies,
+  // between min_transmitter_particles and the current number, so it falls as
+  // the estimate converges. Resampled particles are jittered by
+  // roughening_m (position and clock offset) so that copies do not stay
+  // identical.
+  double grid_cell_m = 0.2;
+  int particles_per_cell = 4;
+  int min_transmitter_particles = 30;
+  double roughening_m = 0.02;
+  // Hexagon sides of the visibility maps filled in the same run (4.1).
+  std::vector<double> hex_sides_m = {2.0, 1.0, 0.5};
+  std::uint64_t seed = 1;
+
+  Status Validate() const;
+};
+
+// The position-estimation stage of Channel-SLAM as a Rao-Blackwellized
+// particle filter (thesis 2.2.2): a user particle filter over position and
+// velocity (2.11), and inside every user particle one particle filter per
+// transmitter over position and clock offset (2.12). It sees measurements
+// only (MeasurementEpoch); its frame has the first position at the origin
+// and the IMU's heading reference.
+//
+// Per epoch: every user particle moves with a velocity drawn from the IMU
+// (2.18-2.21); every transmitter particle moves by the static model's noise
+// (2.17) and is weighted by the TOA and AOA likelihood (2.27-2.29); the user
+// particle's weight is multiplied by each transmitter's summed weighted
+// likelihood (2.30); weights are normalized and resampled when N_eff is low
+// (2.8). A signal component seen for the first time starts a transmitter
+// spread along its measured AOA from the particle out to the measured TOA
+// (the TOA fixes distance plus clock offset, not the distance, 2.2.3), with
+// clock offset TOA minus distance. Each user particle counts visibility with
+// the rule of 3.1 in a map per hexagon size.
+class ChannelSlam {
+ public:
+  explicit ChannelSlam(const ChannelSlamOptions& options);
+
+  void Process(const MeasurementEpoch& epoch);
+
+  // Weighted mean of the user particles' positions, filter frame.
+  Eigen::Vector2d MeanPosition() const;
+  std::size_t num_epochs() const { return num_epochs_; }
+
+  // Map merging (end of 2.2.3) for each hexagon size: every transmitter's
+  // particles of all user particles, weighted by the user particles' weights,
+  // merged and thinned on a grid of particle_grid_m (the cloud, its mean and
+  // covariance, the weighted clock offset); visibility counters merged with
+  // the same weights (3.9, 3.10). Transmitter ids are the component track
+  // ids. Filter frame.
+  std::vector<HybridMap> Maps(const std::string& agent_id, double particle_grid_m) const;
+
+ private:
+  struct TxParticle {
+    double x, y, clock, weight;
+  };
+  struct TransmitterFilter {
+    TransmitterId id = 0;
+    std::vector<TxParticle> particles;
+  };
+  struct UserParticle {
+    Eigen::Vector2d position = Eigen::Vector2d::Zero();
+    Eigen::Vector2d velocity = Eigen::Vector2d::Zero();
+    double log_weight = 0.0;
+    std::vector<TransmitterFilter> transmitters;
+    std::vector<VisibilityRecorder> recorders;  // one per hex size
+  };
+
+  void Initialize(UserParticle& user, const SignalComponent& c);
+  // Updates the transmitter filter and returns the log of its summed
+  // weighted likelihood (2.30).
+  double Update(const UserParticle& user, TransmitterFilter& tx, const SignalComponent& c);
+  void ResampleTransmitter(TransmitterFilter& tx);
+  void ResampleUsers(const std::vector<double>& weights);
+
+  ChannelSlamOptions options_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> unit_{0.0, 1.0};
+  std::vector<UserParticle> users_;
+  std::size_t num_epochs_ = 0;
+  double last_time_s_ = 0.0;
+};
+
+}  // namespace fleetmap
+
+#endif  // FLEETMAP_CORE_SLAM_CHANNEL_SLAM_H_

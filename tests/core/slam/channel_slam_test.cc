@@ -1,0 +1,124 @@
+#include "core/slam/channel_slam.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/io/map_file.h"
+#include "tests/testing/test_maps.h"
+
+namespace fleetmap {
+namespace {
+
+using ::testing::HasSubstr;
+
+class ChannelSlamTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    scenario_ = testing::ShippedScenario("symmetric_room");
+    geometry_ = std::make_unique<ScenarioGeometry>(scenario_);
+  }
+  SimulatedRun Simulate(std::uint32_t track_id, std::uint64_t seed) const {
+    SimulationOptions options;
+    options.seed = seed;
+    for (const ScenarioTrack& t : scenario_.tracks) {
+      if (t.id == track_id) return SimulateTrack(*geometry_, t, options);
+    }
+    ADD_FAILURE() << "no track " << track_id;
+    return {};
+  }
+  Scenario scenario_;
+  std::unique_ptr<ScenarioGeometry> geometry_;
+};
+
+// The filter, fed measurements only, ends near the true position and puts
+// every transmitter it is sure of within the 2 m of the thesis' criterion.
+TEST_F(ChannelSlamTest, ConvergesOnTheDiamondTour) {
+  const SimulatedRun run = Simulate(10, 5);
+  ChannelSlam slam(ChannelSlamOptions{});
+  for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
+  // The filter frame starts at the first position, so truth = filter + start.
+  const Eigen::Vector2d start = run.truth.front().position;
+  EXPECT_LT((slam.MeanPosition() + start - run.truth.back().position).norm(), 1.0);
+  const std::vector<HybridMap> maps = slam.Maps("agent", 0.1);
+  ASSERT_EQ(maps.size(), 3u);
+  ASSERT_GE(maps[0].transmitters.size(), 5u);
+  int reliable = 0;
+  for (const Transmitter& t : maps[0].transmitters) {
+    if (PositionStdDev(t) > 1.0) continue;
+    ++reliable;
+    const Eigen::Vector2d truth = geometry_->transmitters()[t.id].position;
+    EXPECT_LT((t.position + start - truth).norm(), 2.0) << "transmitter " << t.id;
+    EXPECT_FALSE(t.particles.empty());
+  }
+  EXPECT_GE(reliable, 5);
+}
+
+TEST_F(ChannelSlamTest, StartsAtTheOriginOfItsOwnFrame) {
+  const SimulatedRun run = Simulate(13, 1);
+  ChannelSlam slam(ChannelSlamOptions{});
+  slam.Process(run.measurements.front());
+  EXPECT_EQ(slam.MeanPosition(), Eigen::Vector2d::Zero());
+}
+
+TEST_F(ChannelSlamTest, FillsOneVisibilityMapPerHexSizeFromTheSameRun) {
+  const SimulatedRun run = Simulate(4, 2);
+  ChannelSlam slam(ChannelSlamOptions{});
+  for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
+  const std::vector<HybridMap> maps = slam.Maps("agent", 0.1);
+  ASSERT_EQ(maps.size(), 3u);
+  EXPECT_EQ(maps[0].visibility.hex_side_m(), 2.0);
+  EXPECT_EQ(maps[2].visibility.hex_side_m(), 0.5);
+  EXPECT_LT(maps[0].visibility.num_cells(), maps[1].visibility.num_cells());
+  EXPECT_LT(maps[1].visibility.num_cells(), maps[2].visibility.num_cells());
+  // Same transmitters in every map (4.1: a fair comparison of hex sizes).
+  for (std::size_t k = 0; k < maps[0].transmitters.size(); ++k) {
+    EXPECT_EQ(maps[0].transmitters[k].position, maps[2].transmitters[k].position);
+  }
+  // Weighted counters (3.9, 3.10): Tx0, seen almost everywhere, has far more
+  // seen than not-seen weight.
+  const auto totals = maps[1].visibility.Totals();
+  EXPECT_GT(totals.at(0).first, 5.0 * totals.at(0).second);
+  // Every map is a valid map file.
+  EXPECT_TRUE(FromProto(ToProto(maps[2])));
+}
+
+TEST_F(ChannelSlamTest, SameSeedSameMap) {
+  const SimulatedRun run = Simulate(13, 3);
+  std::string first;
+  for (int repeat = 0; repeat < 2; ++repeat) {
+    ChannelSlam slam(ChannelSlamOptions{});
+    for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
+    const std::string bytes = ToProto(slam.Maps("agent", 0.1)[1]).SerializeAsString();
+    if (repeat == 0)
+      first = bytes;
+    else
+      EXPECT_EQ(bytes, first);
+  }
+}
+
+TEST(ChannelSlamOptionsTest, EveryRuleNamesTheField) {
+  EXPECT_TRUE(ChannelSlamOptions{}.Validate());
+  const auto error = [](auto&& change) {
+    ChannelSlamOptions o;
+    change(o);
+    return o.Validate().error();
+  };
+  EXPECT_THAT(error([](auto& o) { o.user_particles = 0; }),
+              HasSubstr("ChannelSlamOptions.user_particles"));
+  EXPECT_THAT(error([](auto& o) { o.transmitter_particles = 0; }),
+              HasSubstr("transmitter_particles"));
+  EXPECT_THAT(error([](auto& o) { o.min_transmitter_particles = 1000; }),
+              HasSubstr("min_transmitter_particles: value 1000"));
+  EXPECT_THAT(error([](auto& o) { o.toa_std_m = 0; }), HasSubstr("toa_std_m: value 0"));
+  EXPECT_THAT(error([](auto& o) { o.heading_std_rad = -1; }), HasSubstr("heading_std_rad"));
+  EXPECT_THAT(error([](auto& o) { o.resample_fraction = 1.5; }), HasSubstr("resample_fraction"));
+  EXPECT_THAT(error([](auto& o) { o.particles_per_cell = 0; }), HasSubstr("particles_per_cell"));
+  EXPECT_THAT(error([](auto& o) { o.hex_sides_m = {}; }), HasSubstr("hex_sides_m"));
+  EXPECT_THAT(error([](auto& o) {
+                o.hex_sides_m = {1.0, -2.0};
+              }),
+              HasSubstr("hex_sides_m[1]: value -2"));
+}
+
+}  // namespace
+}  // namespace fleetmap
