@@ -1,6 +1,7 @@
 # Algorithms. No DDS here (docs/STYLE: core/ knows nothing of DDS).
 add_library(fleetmap_core STATIC
   evaluation/match_evaluation.cc
+  evaluation/thesis_evaluation.cc
   hexgrid/hex_grid.cc
   io/atomic_file.cc
   io/map_file.cc

@@ -12,6 +12,7 @@ void RegisterInspectCommand(CLI::App& app, int& exit_code);
 void RegisterScenarioCommand(CLI::App& app, int& exit_code);
 void RegisterRenderCommand(CLI::App& app, int& exit_code);
 void RegisterSimulateCommand(CLI::App& app, int& exit_code);
+void RegisterEvalCommand(CLI::App& app, int& exit_code);
 
 }  // namespace fleetmap::tools
 

@@ -214,5 +214,45 @@ TEST_F(FleetmapCliTest, SimulatePrintsOneJsonLinePerEpoch) {
   EXPECT_THAT(noise.err, HasSubstr("SimulationOptions.toa_std_m: value -1"));
 }
 
+// The whole protocol on a small scenario: the room with two of its tracks,
+// so three maps (two SLAM maps and the truth) and three pairs.
+TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
+  std::ifstream room(FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb");
+  std::string text, line;
+  while (std::getline(room, line)) {
+    if (line.rfind("tracks", 0) == 0 || line.rfind("  waypoints", 0) == 0) continue;
+    text += line + "\n";
+  }
+  text +=
+      "tracks { id: 1 waypoints { x: 2 y: 2 } waypoints { x: 14 y: 2 } waypoints { x: 14 y: 9 } "
+      "}\n";
+  text +=
+      "tracks { id: 2 waypoints { x: 2 y: 14 } waypoints { x: 2 y: 3 } waypoints { x: 9 y: 3 } }\n";
+  const auto scenario = dir_ / "small.txtpb";
+  std::ofstream(scenario) << text;
+  const auto out = dir_ / "eval";
+  const auto r =
+      RunCommand({kCli, "eval", "--scenario", scenario.string(), "-o", out.string()}, 300);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("map  3/3: truth"));
+  EXPECT_THAT(r.out, HasSubstr("3 maps (2 tracks and the true map), 3 pairs"));
+  for (const char* name : {"table_4_1.md", "table_4_2.md", "table_4_1.csv", "table_4_2.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / name)) << name;
+  }
+  // Every row of Table 4.1 accounts for the three pairs.
+  std::ifstream csv(out / "table_4_1.csv");
+  std::getline(csv, line);  // header
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> fields;
+    std::stringstream ss(line.substr(line.rfind('"') + 2));
+    for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+    ASSERT_EQ(fields.size(), 8u) << line;
+    EXPECT_EQ(std::stoi(fields[4]) + std::stoi(fields[7]), 3) << line;  // total + excluded
+    ++rows;
+  }
+  EXPECT_EQ(rows, 8);
+}
+
 }  // namespace
 }  // namespace fleetmap

@@ -1,0 +1,101 @@
+#include "core/evaluation/thesis_evaluation.h"
+
+#include <numbers>
+#include <random>
+
+#include <fmt/format.h>
+
+namespace fleetmap {
+
+std::string MethodConfig::Label() const {
+  return method == MatchingMethod::kRotation ? "Rotation" : fmt::format("Standard, NT = {}", nt);
+}
+
+std::vector<EvaluationMap> BuildEvaluationMaps(
+    const ScenarioGeometry& geometry, const ThesisEvaluationOptions& options,
+    const std::function<void(int, int, const std::string&)>& progress) {
+  const Scenario& scenario = geometry.scenario();
+  const int total = static_cast<int>(scenario.tracks.size()) + 1;
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
+  std::uniform_real_distribution<double> shift(-100.0, 100.0);
+  std::vector<EvaluationMap> maps;
+  for (const ScenarioTrack& track : scenario.tracks) {
+    SimulationOptions sim = options.simulation;
+    sim.seed = options.seed * 1000003u + track.id;  // every track its own noise
+    const SimulatedRun run = SimulateTrack(geometry, track, sim);
+    ChannelSlamOptions slam_options = options.slam;
+    slam_options.seed = options.seed * 7919u + track.id;
+    ChannelSlam slam(slam_options);
+    for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
+    // The filter frame starts at the first true position, heading as the
+    // world; the stored map is moved at random (4.1, Fig. 4.5).
+    const Rigid2d world_from_filter(0.0, run.truth.front().position);
+    const Rigid2d stored_from_filter(angle(rng), Eigen::Vector2d(shift(rng), shift(rng)));
+    EvaluationMap map;
+    map.name = fmt::format("track {:02d} {}", track.id, track.name);
+    for (const HybridMap& m : slam.Maps(map.name, options.particle_grid_m)) {
+      map.per_hex.push_back(TransformHybridMap(m, stored_from_filter));
+    }
+    map.world_from_map = world_from_filter * stored_from_filter.inverse();
+    maps.push_back(std::move(map));
+    progress(static_cast<int>(maps.size()), total, maps.back().name);
+  }
+  EvaluationMap truth;
+  truth.name = "truth";
+  for (const double side : options.slam.hex_sides_m)
+    truth.per_hex.push_back(geometry.TrueMap(side));
+  maps.push_back(std::move(truth));
+  progress(total, total, "truth");
+  return maps;
+}
+
+std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std::size_t h,
+                                    const MethodConfig& config,
+                                    const ThesisEvaluationOptions& options,
+                                    const EvaluationTruth& truth) {
+  MatchingOptions base = options.matching;
+  base.method = config.method;
+  base.nt = config.nt;
+  const double side = maps.front().per_hex[h].visibility.hex_side_m();
+  TableRow plain_row{config.Label(), side, false};
+  TableRow check_row{config.Label() + " + Check stage", side, true};
+  const auto count = [](TableRow& row, const MatchEvaluation& e) {
+    switch (e.outcome) {
+      case MatchOutcome::kSuccess:
+        ++row.successful;
+        break;
+      case MatchOutcome::kFailure:
+        ++row.unsuccessful;
+        break;
+      case MatchOutcome::kExcluded:
+        ++row.excluded;
+        break;
+    }
+    row.wrong_merges += e.wrong_merge;
+  };
+  for (std::size_t i = 0; i < maps.size(); ++i) {
+    for (std::size_t j = i + 1; j < maps.size(); ++j) {
+      const HybridMap& user = maps[i].per_hex[h];
+      const HybridMap& prior = maps[j].per_hex[h];
+      MatchingOptions plain = base;
+      plain.check_stage = false;
+      MatchingOptions checked = base;
+      checked.check_stage = true;
+      const Result<MatchResult> r_plain = MatchMaps(user, prior, plain);
+      const Result<MatchResult> r_check = MatchMaps(user, prior, checked);
+      FLEETMAP_CHECK(r_plain && r_check, "matching failed: options were validated");
+      const MatchEvaluation e_plain =
+          EvaluateMatch(user, maps[i].world_from_map, prior, maps[j].world_from_map, *r_plain,
+                        nullptr, truth, options.particle_grid_m);
+      const MatchEvaluation e_check =
+          EvaluateMatch(user, maps[i].world_from_map, prior, maps[j].world_from_map, *r_check,
+                        &e_plain, truth, options.particle_grid_m);
+      count(plain_row, e_plain);
+      count(check_row, e_check);
+    }
+  }
+  return {plain_row, check_row};
+}
+
+}  // namespace fleetmap

@@ -1,0 +1,70 @@
+#ifndef FLEETMAP_CORE_EVALUATION_THESIS_EVALUATION_H_
+#define FLEETMAP_CORE_EVALUATION_THESIS_EVALUATION_H_
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/evaluation/match_evaluation.h"
+#include "core/matching/matching_options.h"
+#include "core/scenario/scenario_geometry.h"
+#include "core/simulation/measurement_simulator.h"
+#include "core/slam/channel_slam.h"
+
+namespace fleetmap {
+
+// The evaluation protocol of thesis 4.1-4.2 on a scenario: one Channel-SLAM
+// map per track (and hex size), each moved by a random rigid transform as if
+// its start pose were unknown, plus the true map; every unordered pair
+// matched by every configuration and judged by the success criterion.
+struct ThesisEvaluationOptions {
+  std::uint64_t seed = 1;  // simulation seeds, random transforms
+  SimulationOptions simulation;
+  ChannelSlamOptions slam;
+  MatchingOptions matching;  // base options; method, NT and check stage set per row
+  double particle_grid_m = 0.1;
+};
+
+// One map of the protocol: a track's SLAM map or the true map, per hex size
+// (ChannelSlamOptions::hex_sides_m), with the truth kept beside it.
+struct EvaluationMap {
+  std::string name;                // "track 01 bottom line", "truth"
+  std::vector<HybridMap> per_hex;  // in the map's own (randomly moved) frame
+  Rigid2d world_from_map;          // for evaluation only
+};
+
+// Runs the simulator and Channel-SLAM for every track and builds the true
+// maps. progress(done, total, name) is called after each map.
+std::vector<EvaluationMap> BuildEvaluationMaps(
+    const ScenarioGeometry& geometry, const ThesisEvaluationOptions& options,
+    const std::function<void(int, int, const std::string&)>& progress);
+
+struct MethodConfig {
+  MatchingMethod method = MatchingMethod::kStandard;
+  int nt = 3;
+  std::string Label() const;
+};
+
+struct TableRow {
+  std::string label;  // "Standard, NT = 3 + Check stage"
+  double hex_side_m = 1.0;
+  bool check_stage = false;
+  int successful = 0;
+  int unsuccessful = 0;
+  int excluded = 0;
+  int wrong_merges = 0;  // merged and unsuccessful: accepted wrong merges
+  int total() const { return successful + unsuccessful; }
+  double success_rate() const { return total() == 0 ? 0.0 : double(successful) / total(); }
+};
+
+// All pairs (i < j: map i is the user, j the prior) at hex size index h,
+// for the configuration with and without the check stage: two rows.
+std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std::size_t h,
+                                    const MethodConfig& config,
+                                    const ThesisEvaluationOptions& options,
+                                    const EvaluationTruth& truth);
+
+}  // namespace fleetmap
+
+#endif  // FLEETMAP_CORE_EVALUATION_THESIS_EVALUATION_H_

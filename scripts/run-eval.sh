@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Regenerates the evaluation results in docs/evaluation/: the thesis' protocol
+# (fleetmap eval) on the symmetric room, once with the default matching
+# options (thesis-faithful) and once with config/matching-strict.txtpb.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/build.sh build >/dev/null
+build/tools/fleetmap eval --seed 1 -o docs/evaluation/defaults
+build/tools/fleetmap eval --seed 1 --config config/matching-strict.txtpb -o docs/evaluation/strict

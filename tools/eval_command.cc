@@ -1,0 +1,186 @@
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "core/evaluation/thesis_evaluation.h"
+#include "core/io/atomic_file.h"
+#include "core/scenario/scenario.h"
+#include "tools/commands.h"
+#include "tools/matching_flags.h"
+
+namespace fleetmap::tools {
+namespace {
+
+// Thesis 002, Tables 4.1 and 4.2: successful / total per row, for comparison.
+struct ThesisRow {
+  int successful;
+  int total;
+};
+const std::map<std::string, ThesisRow>& ThesisTable() {
+  static const auto* table = new std::map<std::string, ThesisRow>{
+      {"1|Rotation", {19, 105}},
+      {"1|Rotation + Check stage", {40, 105}},
+      {"1|Standard, NT = 2", {31, 105}},
+      {"1|Standard, NT = 2 + Check stage", {61, 105}},
+      {"1|Standard, NT = 3", {27, 102}},
+      {"1|Standard, NT = 3 + Check stage", {80, 102}},
+      {"1|Standard, NT = 4", {32, 94}},
+      {"1|Standard, NT = 4 + Check stage", {79, 94}},
+      {"2|Standard, NT = 2 + Check stage", {52, 105}},
+      {"2|Standard, NT = 3 + Check stage", {72, 102}},
+      {"2|Standard, NT = 4 + Check stage", {73, 94}},
+      {"0.5|Standard, NT = 2 + Check stage", {65, 105}},
+      {"0.5|Standard, NT = 3 + Check stage", {82, 102}},
+      {"0.5|Standard, NT = 4 + Check stage", {80, 94}},
+  };
+  return *table;
+}
+
+std::string ThesisCell(const TableRow& row) {
+  const auto it = ThesisTable().find(fmt::format("{:g}|{}", row.hex_side_m, row.label));
+  if (it == ThesisTable().end()) return "-";
+  return fmt::format("{}/{} ({:.2f}%)", it->second.successful, it->second.total,
+                     100.0 * it->second.successful / it->second.total);
+}
+
+std::string MarkdownTable(const std::vector<TableRow>& rows, bool with_hex) {
+  std::string out = with_hex ? "| NT | Hexagon side | " : "| Map matching method | ";
+  out +=
+      "Successful | Unsuccessful | Total | Success rate | Wrong merges accepted | "
+      "Excluded | Thesis |\n";
+  out += with_hex ? "|---:|---:|" : "|---|";
+  out += "---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const TableRow& r : rows) {
+    if (with_hex) {
+      out += fmt::format("| {} | {:g} m | ", r.label.substr(r.label.find("NT = ") + 5, 1),
+                         r.hex_side_m);
+    } else {
+      out += "| " + r.label + " | ";
+    }
+    out +=
+        fmt::format("{} | {} | {} | {:.2f}% | {} | {} | {} |\n", r.successful, r.unsuccessful,
+                    r.total(), 100.0 * r.success_rate(), r.wrong_merges, r.excluded, ThesisCell(r));
+  }
+  return out;
+}
+
+std::string Csv(const std::vector<TableRow>& rows) {
+  std::string out =
+      "method,hex_side_m,check_stage,successful,unsuccessful,total,success_rate,wrong_merges,"
+      "excluded\n";
+  for (const TableRow& r : rows) {
+    out += fmt::format("\"{}\",{:g},{},{},{},{},{:.4f},{},{}\n", r.label, r.hex_side_m,
+                       r.check_stage, r.successful, r.unsuccessful, r.total(), r.success_rate(),
+                       r.wrong_merges, r.excluded);
+  }
+  return out;
+}
+
+}  // namespace
+
+void RegisterEvalCommand(CLI::App& app, int& exit_code) {
+  struct Args {
+    std::string scenario_path = FLEETMAP_DEFAULT_SCENARIO;
+    std::string out_dir;
+    ThesisEvaluationOptions options;
+    MatchingFlags matching;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "eval",
+      "The thesis' evaluation (4.1-4.2): Channel-SLAM maps of every track plus the true map, all "
+      "pairs matched by the rotation and standard (NT = 2, 3, 4) methods with and without the "
+      "check stage, judged by the success criterion; prints and writes Tables 4.1 and 4.2.");
+  cmd->add_option("--scenario", args->scenario_path, "scenario file")->capture_default_str();
+  cmd->add_option("--seed", args->options.seed, "seed of the whole run")->capture_default_str();
+  cmd->add_option("-o,--out", args->out_dir,
+                  "write table_4_1.{md,csv} and table_4_2.{md,csv} into this directory");
+  AddMatchingFlags(*cmd, args->matching);
+  cmd->callback([args, cmd, &exit_code] {
+    exit_code = 1;
+    const Result<MatchingOptions> matching = ResolveMatchingOptions(args->matching, *cmd);
+    if (!matching) {
+      std::cerr << "fleetmap eval: " << matching.error() << "\n";
+      return;
+    }
+    args->options.matching = *matching;
+    Result<Scenario> scenario = ReadScenarioFile(args->scenario_path);
+    if (!scenario) {
+      std::cerr << "fleetmap eval: " << scenario.error() << "\n";
+      return;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const auto elapsed = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    };
+    const ScenarioGeometry geometry(*scenario);
+    const std::vector<EvaluationMap> maps = BuildEvaluationMaps(
+        geometry, args->options, [&](int done, int total, const std::string& name) {
+          std::cerr << fmt::format("[{:6.1f} s] map {:2d}/{}: {}\n", elapsed(), done, total, name);
+        });
+    EvaluationTruth truth;
+    for (const SceneTransmitter& t : geometry.transmitters())
+      truth.world_position[t.id] = t.position;
+
+    const auto& sides = args->options.slam.hex_sides_m;
+    const auto index_of = [&](double side) {
+      return static_cast<std::size_t>(std::find(sides.begin(), sides.end(), side) - sides.begin());
+    };
+    const std::size_t pairs = maps.size() * (maps.size() - 1) / 2;
+    std::vector<TableRow> table_41, table_42;
+    for (const MethodConfig config :
+         {MethodConfig{MatchingMethod::kRotation, 0}, MethodConfig{MatchingMethod::kStandard, 2},
+          MethodConfig{MatchingMethod::kStandard, 3}, MethodConfig{MatchingMethod::kStandard, 4}}) {
+      MethodConfig c = config;
+      if (c.method == MatchingMethod::kRotation) c.nt = args->options.matching.nt;
+      for (const TableRow& row : EvaluatePairs(maps, index_of(1.0), c, args->options, truth)) {
+        table_41.push_back(row);
+      }
+      std::cerr << fmt::format("[{:6.1f} s] {} pairs matched: {}\n", elapsed(), pairs, c.Label());
+    }
+    for (const double side : {2.0, 1.0, 0.5}) {
+      for (const int nt : {2, 3, 4}) {
+        const auto rows =
+            EvaluatePairs(maps, index_of(side), MethodConfig{MatchingMethod::kStandard, nt},
+                          args->options, truth);
+        table_42.push_back(rows[1]);
+      }
+      std::cerr << fmt::format("[{:6.1f} s] hex side {} m done\n", elapsed(), side);
+    }
+    const std::string header = fmt::format(
+        "Scenario {}, seed {}, {} maps ({} tracks and the true map), {} pairs; "
+        "V_threshold {}, H_threshold {}, N_list {}.\n\n",
+        scenario->name, args->options.seed, maps.size(), maps.size() - 1, pairs,
+        args->options.matching.v_threshold, args->options.matching.h_threshold,
+        args->options.matching.max_list_size);
+    const std::string t41 = MarkdownTable(table_41, false);
+    const std::string t42 = MarkdownTable(table_42, true);
+    std::cout << header << "Table 4.1 (hexagon side 1 m)\n\n"
+              << t41 << "\nTable 4.2 (standard method "
+              << "with the check stage)\n\n"
+              << t42;
+    if (!args->out_dir.empty()) {
+      std::filesystem::create_directories(args->out_dir);
+      const std::filesystem::path dir = args->out_dir;
+      for (const auto& [name, text] : {std::pair{"table_4_1.md", header + t41},
+                                       {"table_4_2.md", header + t42},
+                                       {"table_4_1.csv", Csv(table_41)},
+                                       {"table_4_2.csv", Csv(table_42)}}) {
+        if (Status s = WriteFileAtomically(dir / name, text); !s) {
+          std::cerr << "fleetmap eval: " << s.error() << "\n";
+          return;
+        }
+      }
+      std::cerr << "wrote the tables to " << args->out_dir << "\n";
+    }
+    std::cerr << fmt::format("done in {:.1f} s\n", elapsed());
+    exit_code = 0;
+  });
+}
+
+}  // namespace fleetmap::tools
