@@ -7,9 +7,27 @@ import json
 import sys
 
 
-def main(path):
+def slam_table(data):
+    print("| track | simulated (s) | computation (ms, median) | real-time factor |")
+    print("|---:|---:|---:|---:|")
+    for b in data["benchmarks"]:
+        if b.get("aggregate_name") != "median":
+            continue
+        track = b["name"].split("/")[1].split("_")[0]
+        print(f"| {track} | {b['simulated_s']:.1f} | {b['real_time']:,.0f} | "
+              f"{b['realtime_factor']:.1f}x |")
+
+
+def main(path, slam=False):
     with open(path) as f:
         data = json.load(f)
+    if slam:
+        ctx = data["context"]
+        print(f"Run on {ctx.get('host_name', '?')}, {ctx['num_cpus']} CPUs at "
+              f"{ctx['mhz_per_cpu']} MHz, {ctx['date']}")
+        print()
+        slam_table(data)
+        return
     times = {}  # (name, n) -> microseconds
     large_map = None
     for b in data["benchmarks"]:
@@ -45,4 +63,7 @@ def main(path):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    if sys.argv[1] == "--slam":
+        main(sys.argv[2], slam=True)
+    else:
+        main(sys.argv[1])

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds fleetmap in Release and runs the benchmarks, writing the raw results
 # to docs/benchmarks/*.json and printing the tables of docs/BENCHMARKS.md
-# (times per candidate and the speed-up over the thesis' nested loops, as a
-# ratio from the same run).
+# (check stage: times per candidate and the speed-up over the thesis' nested
+# loops, as a ratio from the same run; Channel-SLAM: real-time factors).
 #   scripts/run-benchmarks.sh [--quick]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,10 +10,14 @@ min_time=0.5
 [ "${1:-}" = "--quick" ] && min_time=0.05
 
 cmake -S . -B build-release -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLEETMAP_BUILD_TESTS=OFF >/dev/null
-cmake --build build-release -j2 --target check_stage_benchmark >/dev/null
+cmake --build build-release -j2 --target check_stage_benchmark slam_benchmark >/dev/null
 mkdir -p docs/benchmarks
 echo "running bench/check_stage_benchmark (min time ${min_time}s per case) ..." >&2
 ./build-release/bench/check_stage_benchmark --benchmark_min_time="$min_time" \
   --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
   --benchmark_out=docs/benchmarks/check_stage.json --benchmark_out_format=json >&2
 python3 scripts/benchmark_table.py docs/benchmarks/check_stage.json
+echo "running bench/slam_benchmark ..." >&2
+./build-release/bench/slam_benchmark --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
+  --benchmark_out=docs/benchmarks/slam.json --benchmark_out_format=json >&2
+python3 scripts/benchmark_table.py --slam docs/benchmarks/slam.json
