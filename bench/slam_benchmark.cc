@@ -18,10 +18,7 @@ void BM_ChannelSlamTrack(benchmark::State& state) {
     return;
   }
   const ScenarioGeometry geometry(*scenario);
-  const ScenarioTrack* track = nullptr;
-  for (const ScenarioTrack& t : scenario->tracks) {
-    if (t.id == static_cast<std::uint32_t>(state.range(0))) track = &t;
-  }
+  const ScenarioTrack* track = scenario->FindTrack(static_cast<std::uint32_t>(state.range(0)));
   SimulationOptions sim;
   sim.seed = 5;
   const SimulatedRun run = SimulateTrack(geometry, *track, sim);

@@ -5,7 +5,8 @@ target_link_libraries(fleetmap_render PUBLIC fleetmap_core PRIVATE PkgConfig::CA
 fleetmap_warnings(fleetmap_render)
 
 add_library(fleetmap_tools STATIC report.cc matching_flags.cc match_command.cc inspect_command.cc
-                                  scenario_command.cc render_command.cc simulate_command.cc eval_command.cc)
+                                  scenario_command.cc render_command.cc simulate_command.cc eval_command.cc
+                                  slam_command.cc)
 target_link_libraries(fleetmap_tools PUBLIC fleetmap_core fleetmap_render CLI11::CLI11
                                            nlohmann_json::nlohmann_json fmt::fmt)
 fleetmap_warnings(fleetmap_tools)

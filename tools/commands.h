@@ -13,6 +13,7 @@ void RegisterScenarioCommand(CLI::App& app, int& exit_code);
 void RegisterRenderCommand(CLI::App& app, int& exit_code);
 void RegisterSimulateCommand(CLI::App& app, int& exit_code);
 void RegisterEvalCommand(CLI::App& app, int& exit_code);
+void RegisterSlamCommand(CLI::App& app, int& exit_code);
 
 }  // namespace fleetmap::tools
 

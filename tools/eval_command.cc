@@ -69,6 +69,28 @@ std::string MarkdownTable(const std::vector<TableRow>& rows, bool with_hex) {
   return out;
 }
 
+// Why the rows failed, and how often nothing could check the accepted match.
+std::string ReasonsTable(const std::vector<TableRow>& rows) {
+  const std::vector<std::string> kinds{"wrong association", "not associated: duplicated",
+                                       "combined transmitter off",
+                                       "check stage lost a right merge"};
+  std::string out =
+      "| Configuration | Hexagon side | Merged on the first candidate | "
+      "Accepted without overlap |";
+  for (const std::string& k : kinds) out += " Failed: " + k + " |";
+  out += "\n|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const TableRow& r : rows) {
+    out += fmt::format("| {} | {:g} m | {} | {} |", r.label, r.hex_side_m, r.accepted_first,
+                       r.accepted_without_overlap);
+    for (const std::string& k : kinds) {
+      const auto it = r.failure_reasons.find(k);
+      out += fmt::format(" {} |", it == r.failure_reasons.end() ? 0 : it->second);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
 std::string Csv(const std::vector<TableRow>& rows) {
   std::string out =
       "method,hex_side_m,check_stage,successful,unsuccessful,total,success_rate,wrong_merges,"
@@ -160,15 +182,20 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
         args->options.matching.max_list_size);
     const std::string t41 = MarkdownTable(table_41, false);
     const std::string t42 = MarkdownTable(table_42, true);
+    std::vector<TableRow> all = table_41;
+    all.insert(all.end(), table_42.begin(), table_42.end());
+    const std::string reasons = ReasonsTable(all);
     std::cout << header << "Table 4.1 (hexagon side 1 m)\n\n"
               << t41 << "\nTable 4.2 (standard method "
               << "with the check stage)\n\n"
-              << t42;
+              << t42 << "\nFailure reasons (a pair can fail for several)\n\n"
+              << reasons;
     if (!args->out_dir.empty()) {
       std::filesystem::create_directories(args->out_dir);
       const std::filesystem::path dir = args->out_dir;
       for (const auto& [name, text] : {std::pair{"table_4_1.md", header + t41},
                                        {"table_4_2.md", header + t42},
+                                       {"failure_reasons.md", header + reasons},
                                        {"table_4_1.csv", Csv(table_41)},
                                        {"table_4_2.csv", Csv(table_42)}}) {
         if (Status s = WriteFileAtomically(dir / name, text); !s) {

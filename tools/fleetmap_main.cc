@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   fleetmap::tools::RegisterScenarioCommand(app, exit_code);
   fleetmap::tools::RegisterRenderCommand(app, exit_code);
   fleetmap::tools::RegisterSimulateCommand(app, exit_code);
+  fleetmap::tools::RegisterSlamCommand(app, exit_code);
   fleetmap::tools::RegisterEvalCommand(app, exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;

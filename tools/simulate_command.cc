@@ -49,10 +49,7 @@ void RegisterSimulateCommand(CLI::App& app, int& exit_code) {
       std::cerr << "fleetmap simulate: " << scenario.error() << "\n";
       return;
     }
-    const ScenarioTrack* track = nullptr;
-    for (const ScenarioTrack& t : scenario->tracks) {
-      if (t.id == args->track) track = &t;
-    }
+    const ScenarioTrack* track = scenario->FindTrack(args->track);
     if (track == nullptr) {
       std::cerr << "fleetmap simulate: " << args->scenario_path << ": --track: no track with id "
                 << args->track << "\n";

@@ -2,6 +2,7 @@
 
 #include <numbers>
 #include <random>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -11,34 +12,43 @@ std::string MethodConfig::Label() const {
   return method == MatchingMethod::kRotation ? "Rotation" : fmt::format("Standard, NT = {}", nt);
 }
 
+EvaluationMap BuildTrackMap(const ScenarioGeometry& geometry, const ScenarioTrack& track,
+                            const ThesisEvaluationOptions& options) {
+  SimulationOptions sim = options.simulation;
+  sim.seed = options.seed * 1000003u + track.id;  // every track its own noise
+  const SimulatedRun run = SimulateTrack(geometry, track, sim);
+  ChannelSlamOptions slam_options = options.slam;
+  slam_options.seed = options.seed * 7919u + track.id;
+  ChannelSlam slam(slam_options);
+  for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
+  // The filter frame starts at the first true position, heading as the
+  // world; the stored map is moved at random (4.1, Fig. 4.5).
+  std::mt19937_64 rng(options.seed * 15485863u + track.id);
+  std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
+  std::uniform_real_distribution<double> shift(-100.0, 100.0);
+  const double a = angle(rng);
+  const double sx = shift(rng);
+  const double sy = shift(rng);
+  const Rigid2d stored_from_filter(a, Eigen::Vector2d(sx, sy));
+  const Rigid2d world_from_filter(0.0, run.truth.front().position);
+  EvaluationMap map;
+  map.name = fmt::format("track {:02d} {}", track.id, track.name);
+  for (const HybridMap& m :
+       slam.Maps(fmt::format("track{:02d}", track.id), options.particle_grid_m)) {
+    map.per_hex.push_back(TransformHybridMap(m, stored_from_filter));
+  }
+  map.world_from_map = world_from_filter * stored_from_filter.inverse();
+  return map;
+}
+
 std::vector<EvaluationMap> BuildEvaluationMaps(
     const ScenarioGeometry& geometry, const ThesisEvaluationOptions& options,
     const std::function<void(int, int, const std::string&)>& progress) {
   const Scenario& scenario = geometry.scenario();
   const int total = static_cast<int>(scenario.tracks.size()) + 1;
-  std::mt19937_64 rng(options.seed);
-  std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
-  std::uniform_real_distribution<double> shift(-100.0, 100.0);
   std::vector<EvaluationMap> maps;
   for (const ScenarioTrack& track : scenario.tracks) {
-    SimulationOptions sim = options.simulation;
-    sim.seed = options.seed * 1000003u + track.id;  // every track its own noise
-    const SimulatedRun run = SimulateTrack(geometry, track, sim);
-    ChannelSlamOptions slam_options = options.slam;
-    slam_options.seed = options.seed * 7919u + track.id;
-    ChannelSlam slam(slam_options);
-    for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
-    // The filter frame starts at the first true position, heading as the
-    // world; the stored map is moved at random (4.1, Fig. 4.5).
-    const Rigid2d world_from_filter(0.0, run.truth.front().position);
-    const Rigid2d stored_from_filter(angle(rng), Eigen::Vector2d(shift(rng), shift(rng)));
-    EvaluationMap map;
-    map.name = fmt::format("track {:02d} {}", track.id, track.name);
-    for (const HybridMap& m : slam.Maps(map.name, options.particle_grid_m)) {
-      map.per_hex.push_back(TransformHybridMap(m, stored_from_filter));
-    }
-    map.world_from_map = world_from_filter * stored_from_filter.inverse();
-    maps.push_back(std::move(map));
+    maps.push_back(BuildTrackMap(geometry, track, options));
     progress(static_cast<int>(maps.size()), total, maps.back().name);
   }
   EvaluationMap truth;
@@ -58,9 +68,33 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
   base.method = config.method;
   base.nt = config.nt;
   const double side = maps.front().per_hex[h].visibility.hex_side_m();
-  TableRow plain_row{config.Label(), side, false};
-  TableRow check_row{config.Label() + " + Check stage", side, true};
-  const auto count = [](TableRow& row, const MatchEvaluation& e) {
+  TableRow plain_row;
+  plain_row.label = config.Label();
+  plain_row.hex_side_m = side;
+  TableRow check_row = plain_row;
+  check_row.label += " + Check stage";
+  check_row.check_stage = true;
+  const auto kind_of = [](const std::string& reason) -> std::string {
+    if (reason.starts_with("wrong association")) return "wrong association";
+    if (reason.find("not associated") != std::string::npos) return "not associated: duplicated";
+    if (reason.find("from the truth") != std::string::npos) return "combined transmitter off";
+    if (reason.find("lost a right merge") != std::string::npos)
+      return "check stage lost a right merge";
+    return "";
+  };
+  const auto count = [&kind_of](TableRow& row, const MatchEvaluation& e, const MatchResult& r) {
+    if (r.verdict == MatchVerdict::kMerged) {
+      row.accepted_first += *r.accepted_candidate == 0;
+      row.accepted_without_overlap +=
+          !r.tried.empty() && r.tried.back().outcome == CheckOutcome::kAcceptedWithoutOverlap;
+    }
+    if (e.outcome == MatchOutcome::kFailure) {
+      std::set<std::string> kinds;
+      for (const std::string& reason : e.reasons) {
+        if (const std::string k = kind_of(reason); !k.empty()) kinds.insert(k);
+      }
+      for (const std::string& k : kinds) ++row.failure_reasons[k];
+    }
     switch (e.outcome) {
       case MatchOutcome::kSuccess:
         ++row.successful;
@@ -91,8 +125,8 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
       const MatchEvaluation e_check =
           EvaluateMatch(user, maps[i].world_from_map, prior, maps[j].world_from_map, *r_check,
                         &e_plain, truth, options.particle_grid_m);
-      count(plain_row, e_plain);
-      count(check_row, e_check);
+      count(plain_row, e_plain, *r_plain);
+      count(check_row, e_check, *r_check);
     }
   }
   return {plain_row, check_row};

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,13 @@ struct EvaluationMap {
   Rigid2d world_from_map;          // for evaluation only
 };
 
+// Simulates one track and runs Channel-SLAM on it: the maps per hex size,
+// moved by a random rigid transform drawn from the seed and the track id (so
+// that `fleetmap slam` and `fleetmap eval` build the same maps), and the
+// truth. The simulator's and the filter's seeds derive from the same two.
+EvaluationMap BuildTrackMap(const ScenarioGeometry& geometry, const ScenarioTrack& track,
+                            const ThesisEvaluationOptions& options);
+
 // Runs the simulator and Channel-SLAM for every track and builds the true
 // maps. progress(done, total, name) is called after each map.
 std::vector<EvaluationMap> BuildEvaluationMaps(
@@ -53,7 +61,13 @@ struct TableRow {
   int successful = 0;
   int unsuccessful = 0;
   int excluded = 0;
-  int wrong_merges = 0;  // merged and unsuccessful: accepted wrong merges
+  int wrong_merges = 0;              // merged and unsuccessful: accepted wrong merges
+  int accepted_without_overlap = 0;  // merged on a first candidate nothing could check
+  int accepted_first = 0;            // merged on the method's first candidate
+  // Failure reasons by kind ("wrong association", "not associated: duplicated",
+  // "combined transmitter off", "check stage lost a right merge"), counted
+  // once per failed pair and kind.
+  std::map<std::string, int> failure_reasons;
   int total() const { return successful + unsuccessful; }
   double success_rate() const { return total() == 0 ? 0.0 : double(successful) / total(); }
 };

@@ -186,6 +186,13 @@ double ScenarioTrack::LengthM() const {
   return length;
 }
 
+const ScenarioTrack* Scenario::FindTrack(std::uint32_t id) const {
+  for (const ScenarioTrack& t : tracks) {
+    if (t.id == id) return &t;
+  }
+  return nullptr;
+}
+
 Result<Scenario> ReadScenarioFile(const std::filesystem::path& path) {
   proto::Scenario message;
   if (Status s = ReadTextProtoFile(path, message); !s) return Error(s.error());

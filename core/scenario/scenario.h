@@ -50,6 +50,9 @@ struct Scenario {
   std::vector<ScenarioTransmitter> transmitters;
   std::vector<Eigen::Vector2d> walkable_area;
   std::vector<ScenarioTrack> tracks;
+
+  // The track with this id, or nullptr.
+  const ScenarioTrack* FindTrack(std::uint32_t id) const;
 };
 
 // Reads and validates a text-format scenario. Errors name the file, the field

@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/map_file.h"
+#include "core/io/text_proto.h"
+#include "idl/map_truth.pb.h"
 #include "tests/testing/subprocess.h"
 #include "tests/testing/temp_dir.h"
 
@@ -212,6 +214,31 @@ TEST_F(FleetmapCliTest, SimulatePrintsOneJsonLinePerEpoch) {
                   "--track", "1", "--toa-std", "-1"});
   EXPECT_NE(noise.exit_code, 0);
   EXPECT_THAT(noise.err, HasSubstr("SimulationOptions.toa_std_m: value -1"));
+}
+
+TEST_F(FleetmapCliTest, SlamWritesMapsPerHexSizeAndTheTruthBeside) {
+  const auto out = dir_ / "slam";
+  const auto r =
+      RunCommand({kCli, "slam", FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb",
+                  "--track", "10", "--seed", "2", "-o", out.string()},
+                 300);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* side : {"2", "1", "0.5"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / ("track10_hex" + std::string(side) + ".fmap")))
+        << side;
+  }
+  const auto map = ReadMapFile(out / "track10_hex1.fmap");
+  ASSERT_TRUE(map) << map.error();
+  proto::MapTruth truth;
+  ASSERT_TRUE(ReadTextProtoFile(out / "track10.truth.txtpb", truth));
+  const Rigid2d world_from_map(
+      truth.world_from_map_rotation_rad(),
+      {truth.world_from_map_translation_m().x(), truth.world_from_map_translation_m().y()});
+  // Tx0 (id 0) is at (8, 8) in the world; the stored map is moved at random.
+  const Transmitter* tx0 = map->FindTransmitter(0);
+  ASSERT_NE(tx0, nullptr);
+  EXPECT_GT((tx0->position - Eigen::Vector2d(8, 8)).norm(), 2.0);
+  EXPECT_LT((world_from_map * tx0->position - Eigen::Vector2d(8, 8)).norm(), 2.0);
 }
 
 // The whole protocol on a small scenario: the room with two of its tracks,

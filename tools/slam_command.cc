@@ -1,0 +1,83 @@
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "core/evaluation/thesis_evaluation.h"
+#include "core/io/atomic_file.h"
+#include "core/io/map_file.h"
+#include "core/io/text_proto.h"
+#include "idl/map_truth.pb.h"
+#include "tools/commands.h"
+
+namespace fleetmap::tools {
+
+void RegisterSlamCommand(CLI::App& app, int& exit_code) {
+  struct Args {
+    std::string scenario_path;
+    std::uint32_t track = 0;
+    std::string out_dir;
+    ThesisEvaluationOptions options;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand(
+      "slam",
+      "Simulate one track and run Channel-SLAM on it; write its hybrid map for every hexagon "
+      "size, moved at random as if the start pose were unknown, and the truth beside it.");
+  cmd->add_option("SCENARIO", args->scenario_path, "scenario file")->required();
+  cmd->add_option("--track", args->track, "track id")->required();
+  cmd->add_option("--seed", args->options.seed, "seed (the same as fleetmap eval's)")
+      ->capture_default_str();
+  cmd->add_option("-o,--out", args->out_dir,
+                  "directory for trackNN_hexS.fmap and trackNN.truth.txtpb (evaluation only)")
+      ->required();
+  cmd->callback([args, &exit_code] {
+    exit_code = 1;
+    Result<Scenario> scenario = ReadScenarioFile(args->scenario_path);
+    if (!scenario) {
+      std::cerr << "fleetmap slam: " << scenario.error() << "\n";
+      return;
+    }
+    const ScenarioTrack* track = scenario->FindTrack(args->track);
+    if (track == nullptr) {
+      std::cerr << "fleetmap slam: " << args->scenario_path << ": --track: no track with id "
+                << args->track << "\n";
+      return;
+    }
+    const ScenarioGeometry geometry(*scenario);
+    std::cerr << fmt::format("running Channel-SLAM on {} ({:.1f} m) ...\n", track->name,
+                             track->LengthM());
+    const EvaluationMap map = BuildTrackMap(geometry, *track, args->options);
+    std::error_code ec;
+    std::filesystem::create_directories(args->out_dir, ec);
+    const std::filesystem::path dir = args->out_dir;
+    const std::string stem = fmt::format("track{:02d}", track->id);
+    for (const HybridMap& m : map.per_hex) {
+      const auto path = dir / fmt::format("{}_hex{:g}.fmap", stem, m.visibility.hex_side_m());
+      if (Status s = WriteMapFile(m, path); !s) {
+        std::cerr << "fleetmap slam: " << s.error() << "\n";
+        return;
+      }
+      std::cout << fmt::format("wrote {} ({} transmitters, {} hexagons)\n", path.string(),
+                               m.transmitters.size(), m.visibility.num_cells());
+    }
+    proto::MapTruth truth;
+    truth.set_scenario(scenario->name);
+    truth.set_track_id(track->id);
+    truth.set_seed(args->options.seed);
+    truth.set_world_from_map_rotation_rad(map.world_from_map.angle());
+    truth.mutable_world_from_map_translation_m()->set_x(map.world_from_map.translation().x());
+    truth.mutable_world_from_map_translation_m()->set_y(map.world_from_map.translation().y());
+    const auto truth_path = dir / (stem + ".truth.txtpb");
+    if (Status s = WriteFileAtomically(truth_path, PrintTextProto(truth)); !s) {
+      std::cerr << "fleetmap slam: " << s.error() << "\n";
+      return;
+    }
+    std::cout << "wrote " << truth_path.string() << " (evaluation only)\n";
+    exit_code = 0;
+  });
+}
+
+}  // namespace fleetmap::tools
