@@ -7,3 +7,4 @@ cd "$(dirname "$0")/.."
 scripts/build.sh build >/dev/null
 build/tools/fleetmap eval --seed 1 -o docs/evaluation/defaults
 build/tools/fleetmap eval --seed 1 --config config/matching-strict.txtpb -o docs/evaluation/strict
+build/tools/fleetmap eval --seed 1 --config config/matching-strict-best.txtpb -o docs/evaluation/strict-best

@@ -7,13 +7,15 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${FLEETMAP_JOBS:-2}
 
-echo "== build and test (RelWithDebInfo, build/)"
+echo "== build and test (RelWithDebInfo, build/) $(date +%T)"
 scripts/build.sh build
 ctest --test-dir build -j "$jobs" --output-on-failure --timeout 300
 
 if [ "${1:-}" != "--no-asan" ]; then
-  echo "== build and test (ASan + UBSan, build-asan/)"
-  scripts/build.sh build-asan -DFLEETMAP_SANITIZE=ON -DFLEETMAP_BUILD_BENCHMARKS=ON
+  echo "== build and test (ASan + UBSan, build-asan/) $(date +%T)"
+  # Benchmarks are not built here: their baseline's test runs in build/.
+  scripts/build.sh build-asan -DFLEETMAP_SANITIZE=ON -DFLEETMAP_BUILD_BENCHMARKS=OFF
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600
 fi
+echo "== done $(date +%T)"

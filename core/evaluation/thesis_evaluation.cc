@@ -86,7 +86,7 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
     if (r.verdict == MatchVerdict::kMerged) {
       row.accepted_first += *r.accepted_candidate == 0;
       row.accepted_without_overlap +=
-          !r.tried.empty() && r.tried.back().outcome == CheckOutcome::kAcceptedWithoutOverlap;
+          r.tried[*r.accepted_candidate].outcome == CheckOutcome::kAcceptedWithoutOverlap;
     }
     if (e.outcome == MatchOutcome::kFailure) {
       std::set<std::string> kinds;

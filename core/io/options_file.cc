@@ -21,6 +21,12 @@ MatchingOptions ApplyProto(const proto::MatchingOptions& m, MatchingOptions o) {
   }
   if (m.has_candidate_pool_size()) o.candidate_pool_size = m.candidate_pool_size();
   if (m.has_particle_grid_m()) o.particle_grid_m = m.particle_grid_m();
+  if (m.has_selection() && m.selection() == proto::CANDIDATE_SELECTION_BEST_VISIBILITY) {
+    o.selection = MatchingOptions::Selection::kBestVisibility;
+  }
+  if (m.has_selection() && m.selection() == proto::CANDIDATE_SELECTION_FIRST_PASSING) {
+    o.selection = MatchingOptions::Selection::kFirstPassing;
+  }
   return o;
 }
 
@@ -40,6 +46,9 @@ proto::MatchingOptions ToProto(const MatchingOptions& o) {
   m.set_accept_first_without_overlap(o.accept_first_without_overlap);
   m.set_candidate_pool_size(o.candidate_pool_size);
   m.set_particle_grid_m(o.particle_grid_m);
+  m.set_selection(o.selection == MatchingOptions::Selection::kBestVisibility
+                      ? proto::CANDIDATE_SELECTION_BEST_VISIBILITY
+                      : proto::CANDIDATE_SELECTION_FIRST_PASSING);
   return m;
 }
 
@@ -51,6 +60,10 @@ Result<MatchingOptions> ReadMatchingOptionsFile(const std::filesystem::path& pat
       message.method() != proto::MATCHING_METHOD_ROTATION) {
     return Error(path.string() + ": method: value " + std::to_string(message.method()) +
                  " is not a MatchingMethod");
+  }
+  if (message.has_selection() && !proto::CandidateSelection_IsValid(message.selection())) {
+    return Error(path.string() + ": selection: value " + std::to_string(message.selection()) +
+                 " is not a CandidateSelection");
   }
   MatchingOptions options = ApplyProto(message, MatchingOptions{});
   if (Status s = options.Validate(); !s) return Error(path.string() + ": " + s.error());

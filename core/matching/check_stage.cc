@@ -18,6 +18,8 @@ std::string_view CheckOutcomeName(CheckOutcome outcome) {
       return "rejected_no_overlap";
     case CheckOutcome::kNotChecked:
       return "not_checked";
+    case CheckOutcome::kPassedNotBest:
+      return "passed_not_best";
   }
   return "unknown";
 }
@@ -29,6 +31,7 @@ CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
   if (candidates.empty()) return result;
   VisibilityMismatchEvaluator evaluator(user.visibility, prior.visibility, options.h_threshold);
   const std::size_t n = std::min<std::size_t>(candidates.size(), options.max_list_size);
+  const bool best = options.selection == MatchingOptions::Selection::kBestVisibility;
   for (std::size_t i = 0; i < n; ++i) {
     CandidateCheck check;
     check.candidate_index = i;
@@ -43,10 +46,27 @@ CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
                           : CheckOutcome::kRejectedMismatch;
     }
     result.checks.push_back(check);
-    if (check.outcome == CheckOutcome::kAccepted ||
-        check.outcome == CheckOutcome::kAcceptedWithoutOverlap) {
+    if (check.outcome == CheckOutcome::kAcceptedWithoutOverlap ||
+        (!best && check.outcome == CheckOutcome::kAccepted)) {
       result.accepted = result.checks.size() - 1;
-      break;
+      return result;
+    }
+  }
+  if (best) {
+    // The passing candidate with the lowest V_ratio; ties to the earlier.
+    for (std::size_t k = 0; k < result.checks.size(); ++k) {
+      const CandidateCheck& c = result.checks[k];
+      if (c.outcome != CheckOutcome::kAccepted) continue;
+      if (!result.accepted ||
+          *c.mismatch.v_ratio() < *result.checks[*result.accepted].mismatch.v_ratio()) {
+        result.accepted = k;
+      }
+    }
+    // Candidates that passed but were not chosen are reported as rejected.
+    for (std::size_t k = 0; k < result.checks.size(); ++k) {
+      if (result.checks[k].outcome == CheckOutcome::kAccepted && k != result.accepted) {
+        result.checks[k].outcome = CheckOutcome::kPassedNotBest;
+      }
     }
   }
   return result;

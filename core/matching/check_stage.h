@@ -19,6 +19,7 @@ enum class CheckOutcome {
   kRejectedMismatch,        // V_ratio > V_threshold
   kRejectedNoOverlap,       // later candidate, nothing to judge it by
   kNotChecked,              // check stage disabled: taken as the method gave it
+  kPassedNotBest,           // passed, but another candidate agreed better (kBestVisibility)
 };
 
 std::string_view CheckOutcomeName(CheckOutcome outcome);
@@ -38,7 +39,8 @@ struct CheckStageResult {
 // max_list_size entries), moves the prior map by each candidate (transmitters
 // and hexagon map, on the fixed grid) and compares its visibility with the
 // user map over the candidate's associations (V_ratio, eq. 3.11); the first
-// candidate with V_ratio <= v_threshold is accepted. See
+// candidate with V_ratio <= v_threshold is accepted, or, with
+// Selection::kBestVisibility, the passing one with the lowest V_ratio. See
 // MatchingOptions::accept_first_without_overlap for maps that do not overlap.
 CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
                                std::span<const MatchCandidate> candidates,

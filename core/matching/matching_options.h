@@ -52,6 +52,13 @@ struct MatchingOptions {
   // accepted when it has no overlap. Later candidates without overlap are
   // never accepted (the classical method's own choice was already refuted).
   bool accept_first_without_overlap = true;
+  // Which passing candidate the check stage accepts. The thesis (3.3.2) takes
+  // the first of the list with V_ratio <= v_threshold; kBestVisibility checks
+  // all max_list_size candidates and takes the one with the lowest V_ratio
+  // among those with at least min_common_cells compared hexagons (ties: the
+  // earlier in the list), if it passes.
+  enum class Selection { kFirstPassing, kBestVisibility };
+  Selection selection = Selection::kFirstPassing;
   // Standard method: raw associations kept by the search (best cost first)
   // before extension and de-duplication; must be >= max_list_size.
   int candidate_pool_size = 2000;

@@ -56,6 +56,15 @@ TEST_F(OptionsFileErrorTest, UnsetFieldsKeepDefaultsAndSetOnesApply) {
   EXPECT_EQ(r->nt, MatchingOptions{}.nt);
 }
 
+TEST_F(OptionsFileErrorTest, SelectionIsReadAndUnknownValuesAreRejected) {
+  const auto r = ReadMatchingOptionsFile(Write("selection: CANDIDATE_SELECTION_BEST_VISIBILITY\n"));
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_EQ(r->selection, MatchingOptions::Selection::kBestVisibility);
+  const auto bad = ReadMatchingOptionsFile(Write("selection: 7\n"));
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), HasSubstr("selection: value 7 is not a CandidateSelection"));
+}
+
 TEST_F(OptionsFileErrorTest, MissingFileIsAnError) {
   EXPECT_THAT(ReadMatchingOptionsFile("/nonexistent/matching.txtpb").error(),
               HasSubstr("/nonexistent/matching.txtpb: cannot open"));

@@ -95,5 +95,33 @@ TEST_F(CheckStageTest, ThresholdDecidesBetweenAcceptAndReject) {
             CheckOutcome::kRejectedMismatch);
 }
 
+// One prior hexagon disagrees: the identity has V_ratio 1/20; shifted one
+// hexagon along q, the disagreeing one falls outside the user map (V_ratio 0
+// over 18). The thesis' rule takes the first passing candidate, the
+// best-visibility rule the better one.
+TEST_F(CheckStageTest, BestVisibilityTakesTheLowestPassingRatio) {
+  prior_.visibility = VisibilityMap(1.0);
+  for (int q = 0; q < 10; ++q) {
+    prior_.visibility.Add({q, 0}, 5, q == 0 ? 0 : 3, q == 0 ? 3 : 0);
+    prior_.visibility.Add({q, 1}, 5, 0, 3);
+  }
+  const Rigid2d shift(0.0, -user_.visibility.grid().CellCenter({1, 0}));
+  const std::vector<MatchCandidate> list{Candidate(Rigid2d::Identity()), Candidate(shift)};
+  CheckStageResult first = RunCheckStage(user_, prior_, list, options_);
+  EXPECT_EQ(*first.accepted, 0u);
+  EXPECT_DOUBLE_EQ(*first.checks[0].mismatch.v_ratio(), 0.05);
+  options_.selection = MatchingOptions::Selection::kBestVisibility;
+  CheckStageResult best = RunCheckStage(user_, prior_, list, options_);
+  ASSERT_EQ(best.checks.size(), 2u);
+  EXPECT_EQ(*best.accepted, 1u);
+  EXPECT_EQ(*best.checks[1].mismatch.v_ratio(), 0.0);
+  EXPECT_EQ(best.checks[0].outcome, CheckOutcome::kPassedNotBest);
+  EXPECT_EQ(best.checks[1].outcome, CheckOutcome::kAccepted);
+  // Nothing passes: nothing is accepted.
+  options_.v_threshold = 0.0;
+  const std::vector<MatchCandidate> one{Candidate(Rigid2d::Identity())};
+  EXPECT_FALSE(RunCheckStage(user_, prior_, one, options_).accepted.has_value());
+}
+
 }  // namespace
 }  // namespace fleetmap
