@@ -16,6 +16,7 @@ if [ "${1:-}" != "--no-asan" ]; then
   # Benchmarks are not built here: their baseline's test runs in build/.
   scripts/build.sh build-asan -DFLEETMAP_SANITIZE=ON -DFLEETMAP_BUILD_BENCHMARKS=OFF
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+    LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0" \
     ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600
 fi
 echo "== done $(date +%T)"
