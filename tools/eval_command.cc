@@ -174,6 +174,28 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
       }
       std::cerr << fmt::format("[{:6.1f} s] hex side {} m done\n", elapsed(), side);
     }
+    // Fig. 4.7: the standard method with the check stage against N_list.
+    std::string sweep =
+        "| NT | N_list | Success rate | Successful combined maps | Wrong merges accepted |\n"
+        "|---:|---:|---:|---:|---:|\n";
+    std::string sweep_csv =
+        "nt,n_list,successful,total,success_rate,combined_successful,wrong_merges\n";
+    for (const int nt : {3, 4}) {
+      for (const int n_list : {1, 2, 3, 5, 10, 20, 30, 50, 100, 150, 200, 250}) {
+        ThesisEvaluationOptions swept = args->options;
+        swept.matching.max_list_size = n_list;
+        swept.matching.candidate_pool_size = std::max(swept.matching.candidate_pool_size, n_list);
+        const TableRow row = EvaluatePairs(
+            maps, index_of(1.0), MethodConfig{MatchingMethod::kStandard, nt}, swept, truth)[1];
+        const int combined_ok = row.successful - row.rejected_successes;
+        sweep += fmt::format(
+            "| {} | {} | {:.2f}% | {:.2f}% | {} |\n", nt, n_list, 100.0 * row.success_rate(),
+            row.total() == 0 ? 0.0 : 100.0 * combined_ok / row.total(), row.wrong_merges);
+        sweep_csv += fmt::format("{},{},{},{},{:.4f},{},{}\n", nt, n_list, row.successful,
+                                 row.total(), row.success_rate(), combined_ok, row.wrong_merges);
+      }
+    }
+    std::cerr << fmt::format("[{:6.1f} s] list-size sweep done\n", elapsed());
     const std::string header = fmt::format(
         "Scenario {}, seed {}, {} maps ({} tracks and the true map), {} pairs; "
         "V_threshold {}, H_threshold {}, N_list {}.\n\n",
@@ -189,13 +211,16 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
               << t41 << "\nTable 4.2 (standard method "
               << "with the check stage)\n\n"
               << t42 << "\nFailure reasons (a pair can fail for several)\n\n"
-              << reasons;
+              << reasons << "\nFig. 4.7 (standard method + check stage, hexagon side 1 m)\n\n"
+              << sweep;
     if (!args->out_dir.empty()) {
       std::filesystem::create_directories(args->out_dir);
       const std::filesystem::path dir = args->out_dir;
       for (const auto& [name, text] : {std::pair{"table_4_1.md", header + t41},
                                        {"table_4_2.md", header + t42},
                                        {"failure_reasons.md", header + reasons},
+                                       {"fig_4_7.md", header + sweep},
+                                       {"fig_4_7.csv", sweep_csv},
                                        {"table_4_1.csv", Csv(table_41)},
                                        {"table_4_2.csv", Csv(table_42)}}) {
         if (Status s = WriteFileAtomically(dir / name, text); !s) {

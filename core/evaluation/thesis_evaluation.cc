@@ -88,6 +88,7 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
       row.accepted_without_overlap +=
           r.tried[*r.accepted_candidate].outcome == CheckOutcome::kAcceptedWithoutOverlap;
     }
+    row.rejected_successes += e.outcome == MatchOutcome::kSuccess && !e.merged;
     if (e.outcome == MatchOutcome::kFailure) {
       std::set<std::string> kinds;
       for (const std::string& reason : e.reasons) {

@@ -63,7 +63,10 @@ struct TableRow {
   int excluded = 0;
   int wrong_merges = 0;              // merged and unsuccessful: accepted wrong merges
   int accepted_without_overlap = 0;  // merged on a first candidate nothing could check
-  int accepted_first = 0;            // merged on the method's first candidate
+  // Successes without a combined map: the check stage rejected every
+  // candidate and so avoided the plain method's wrong merge (4.3.1).
+  int rejected_successes = 0;
+  int accepted_first = 0;  // merged on the method's first candidate
   // Failure reasons by kind ("wrong association", "not associated: duplicated",
   // "combined transmitter off", "check stage lost a right merge"), counted
   // once per failed pair and kind.

@@ -263,7 +263,8 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("map  3/3: truth"));
   EXPECT_THAT(r.out, HasSubstr("3 maps (2 tracks and the true map), 3 pairs"));
-  for (const char* name : {"table_4_1.md", "table_4_2.md", "table_4_1.csv", "table_4_2.csv"}) {
+  for (const char* name : {"table_4_1.md", "table_4_2.md", "table_4_1.csv", "table_4_2.csv",
+                           "failure_reasons.md", "fig_4_7.md", "fig_4_7.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(out / name)) << name;
   }
   // Every row of Table 4.1 accounts for the three pairs.
