@@ -62,25 +62,12 @@ VisibilityMismatch ThesisCompare(const ListHexMap& user, const ListHexMap& prior
   for (const ListHexagon& u : user) {
     for (const ListHexagon& p : prior_in_user) {  // N_hex,u * N_hex,p
       if (!(u.cell == p.cell)) continue;
-      bool compared = false;
-      bool marked = false;
+      HexagonComparison hexagon;
       for (const Association& a : associations) {
-        const TxCounters* cu = FindCounter(u.counters, a.user_id);
-        const TxCounters* cp = FindCounter(p.counters, a.prior_id);
-        if (cu == nullptr || cp == nullptr || cu->seen + cu->not_seen <= 0.0 ||
-            cp->seen + cp->not_seen <= 0.0) {
-          continue;
-        }
-        compared = true;
-        if (!(std::abs(HexRatio(cu->seen, cu->not_seen) - HexRatio(cp->seen, cp->not_seen)) <
-              h_threshold)) {
-          marked = true;
-        }
+        hexagon.AddPair(FindCounter(u.counters, a.user_id), FindCounter(p.counters, a.prior_id),
+                        h_threshold);
       }
-      if (compared) {
-        ++result.n_common;
-        if (marked) ++result.n_marked;
-      }
+      hexagon.CountInto(result);
     }
   }
   return result;

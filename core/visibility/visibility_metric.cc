@@ -11,6 +11,20 @@ double HexRatio(double seen, double not_seen) {
   return (seen + alpha / 2.0) / (total + alpha);  // eq. 3.12
 }
 
+void HexagonComparison::AddPair(const TxCounters* user, const TxCounters* prior,
+                                double h_threshold) {
+  if (user == nullptr || prior == nullptr || user->seen + user->not_seen <= 0.0 ||
+      prior->seen + prior->not_seen <= 0.0) {
+    return;  // no evidence on one side: the pair takes no part
+  }
+  compared = true;
+  // Eq. 3.14: the hexagon stays unmarked only if every pair agrees.
+  if (!(std::abs(HexRatio(user->seen, user->not_seen) - HexRatio(prior->seen, prior->not_seen)) <
+        h_threshold)) {
+    marked = true;
+  }
+}
+
 VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
                                              const VisibilityMap& prior_in_user,
                                              std::span<const Association> associations,
@@ -18,23 +32,13 @@ VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
   VisibilityMismatch result;
   for (const VisibilityMap::Cell& cell : prior_in_user.cells()) {
     if (user.Find(cell.cell) == nullptr) continue;
-    bool compared = false;
-    bool marked = false;
+    HexagonComparison hexagon;
     for (const Association& a : associations) {
       const auto u = user.Counter(cell.cell, a.user_id);
       const auto p = prior_in_user.Counter(cell.cell, a.prior_id);
-      if (!u || !p || u->seen + u->not_seen <= 0.0 || p->seen + p->not_seen <= 0.0) continue;
-      compared = true;
-      // Eq. 3.14: the hexagon stays unmarked only if every pair agrees.
-      if (!(std::abs(HexRatio(u->seen, u->not_seen) - HexRatio(p->seen, p->not_seen)) <
-            h_threshold)) {
-        marked = true;
-      }
+      hexagon.AddPair(u ? &*u : nullptr, p ? &*p : nullptr, h_threshold);
     }
-    if (compared) {
-      ++result.n_common;
-      if (marked) ++result.n_marked;
-    }
+    hexagon.CountInto(result);
   }
   return result;
 }

@@ -33,6 +33,26 @@ struct VisibilityMismatch {
   friend bool operator==(const VisibilityMismatch&, const VisibilityMismatch&) = default;
 };
 
+// The comparison of one common hexagon (3.2, eq. 3.14), fed one associated
+// transmitter pair at a time: a pair takes part only if both maps hold
+// counters for it with W_Y + W_N > 0; the hexagon is compared if any pair
+// takes part and marked if any taking-part pair has |H_u - H_p| >=
+// h_threshold. Every implementation of the metric uses it, so the rule is
+// stated once.
+struct HexagonComparison {
+  bool compared = false;
+  bool marked = false;
+
+  // user or prior may be nullptr (no counters for the transmitter).
+  void AddPair(const TxCounters* user, const TxCounters* prior, double h_threshold);
+  // Adds this hexagon to N_common and N_marked.
+  void CountInto(VisibilityMismatch& mismatch) const {
+    if (!compared) return;
+    ++mismatch.n_common;
+    if (marked) ++mismatch.n_marked;
+  }
+};
+
 // The visibility mismatch ratio (3.2, eqs. 3.11 and 3.14) between the user map
 // and a prior map already moved into the user frame, over the associated
 // transmitter pairs.
