@@ -58,6 +58,7 @@ set(FLEETMAP_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(idl)
 add_subdirectory(core)
+add_subdirectory(transport)
 add_subdirectory(agent)
 add_subdirectory(merger)
 add_subdirectory(tools)

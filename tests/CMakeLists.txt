@@ -42,3 +42,9 @@ if(FLEETMAP_BUILD_BENCHMARKS)
   fleetmap_test(bench_baseline_test bench/thesis_check_stage_test.cc)
   target_link_libraries(bench_baseline_test PRIVATE fleetmap_bench_baselines)
 endif()
+
+fleetmap_test(merger_test merger/fleet_merger_test.cc)
+target_link_libraries(merger_test PRIVATE fleetmap_merger)
+
+fleetmap_test(transport_test transport/convert_test.cc)
+target_link_libraries(transport_test PRIVATE fleetmap_transport)

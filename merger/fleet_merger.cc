@@ -1,0 +1,521 @@
+#include "merger/fleet_merger.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "core/io/map_file.h"
+#include "core/io/options_file.h"
+#include "core/matching/map_combiner.h"
+
+namespace fleetmap {
+namespace {
+
+// FNV-1a, 32 bits: the global id of a transmitter derives from its first
+// member's agent id and local id (stable while that member stays first).
+std::uint32_t GlobalIdSeed(const std::string& agent_id, TransmitterId id) {
+  std::uint32_t h = 2166136261u;
+  const auto mix = [&h](unsigned char c) {
+    h ^= c;
+    h *= 16777619u;
+  };
+  for (const char c : agent_id) mix(static_cast<unsigned char>(c));
+  mix(0);
+  for (int shift = 0; shift < 32; shift += 8) mix(static_cast<unsigned char>(id >> shift));
+  return h;
+}
+
+int CountReliable(const HybridMap& map, double max_std_m) {
+  return static_cast<int>(
+      std::count_if(map.transmitters.begin(), map.transmitters.end(),
+                    [max_std_m](const Transmitter& t) { return IsReliable(t, max_std_m); }));
+}
+
+bool SameTransform(const Rigid2d& a, const Rigid2d& b) {
+  return a.angle() == b.angle() && a.translation() == b.translation();
+}
+
+// Union-find over (placed agent, transmitter) nodes that never joins two
+// transmitters of the same agent.
+class TransmitterUnion {
+ public:
+  explicit TransmitterUnion(std::vector<int> agent_of_node)
+      : parent_(agent_of_node.size()), agents_(agent_of_node.size()) {
+    std::iota(parent_.begin(), parent_.end(), 0);
+    for (std::size_t i = 0; i < agent_of_node.size(); ++i) agents_[i] = {agent_of_node[i]};
+  }
+  int Find(int x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  }
+  // False (and nothing joined) when both sides hold a transmitter of one agent.
+  bool Join(int a, int b) {
+    a = Find(a);
+    b = Find(b);
+    if (a == b) return true;
+    for (const int agent : agents_[b]) {
+      if (agents_[a].contains(agent)) return false;
+    }
+    if (agents_[a].size() < agents_[b].size()) std::swap(a, b);
+    parent_[b] = a;
+    agents_[a].insert(agents_[b].begin(), agents_[b].end());
+    agents_[b].clear();
+    return true;
+  }
+
+ private:
+  std::vector<int> parent_;
+  std::vector<std::set<int>> agents_;
+};
+
+}  // namespace
+
+std::string_view AgentVerdictName(AgentVerdict verdict) {
+  switch (verdict) {
+    case AgentVerdict::kMerged:
+      return "merged";
+    case AgentVerdict::kAnchor:
+      return "anchor";
+    case AgentVerdict::kRejected:
+      return "rejected";
+    case AgentVerdict::kNotEnoughTransmitters:
+      return "not enough reliable transmitters";
+    case AgentVerdict::kWaitingForAnchor:
+      return "waiting for an anchor";
+    case AgentVerdict::kInvalid:
+      return "invalid";
+  }
+  return "?";
+}
+
+bool operator==(const AlignmentReport& a, const AlignmentReport& b) {
+  return a.agent_id == b.agent_id && a.revision == b.revision && a.verdict == b.verdict &&
+         a.reason == b.reason && a.merged_revision == b.merged_revision &&
+         SameTransform(a.global_from_agent, b.global_from_agent) &&
+         a.reference_agent_id == b.reference_agent_id && a.associations == b.associations &&
+         a.v_ratio == b.v_ratio && a.n_common == b.n_common &&
+         a.candidates_tried == b.candidates_tried;
+}
+
+Status MergerOptions::Validate() const {
+  if (merger_id.empty()) return std::unexpected(std::string("merger_id: must not be empty"));
+  if (!std::isfinite(hex_side_m) || hex_side_m <= 0.0) {
+    return std::unexpected(fmt::format("hex_side_m: value {} must be finite and > 0", hex_side_m));
+  }
+  if (max_cells == 0) return std::unexpected(std::string("max_cells: value 0 must be >= 1"));
+  if (max_transmitters == 0) {
+    return std::unexpected(std::string("max_transmitters: value 0 must be >= 1"));
+  }
+  if (!std::isfinite(snapshot_period_s) || snapshot_period_s <= 0.0) {
+    return std::unexpected(
+        fmt::format("snapshot_period_s: value {} must be finite and > 0", snapshot_period_s));
+  }
+  if (Status s = matching.Validate(); !s) return std::unexpected("matching." + s.error());
+  return {};
+}
+
+Result<MergerOptions> MergerOptionsFromProto(const proto::MergerConfig& config,
+                                             const std::string& source) {
+  MergerOptions o;
+  if (config.has_merger_id()) o.merger_id = config.merger_id();
+  if (config.has_anchor_agent_id()) o.anchor_agent_id = config.anchor_agent_id();
+  if (config.has_hex_side_m()) o.hex_side_m = config.hex_side_m();
+  o.matching = ApplyProto(config.matching(), MatchingOptions{});
+  o.particle_grid_m = o.matching.particle_grid_m;
+  if (config.has_max_cells()) o.max_cells = config.max_cells();
+  if (config.has_max_transmitters()) o.max_transmitters = config.max_transmitters();
+  if (config.has_snapshot_period_s()) o.snapshot_period_s = config.snapshot_period_s();
+  if (Status s = o.Validate(); !s) return std::unexpected(source + ": " + s.error());
+  return o;
+}
+
+FleetMerger::FleetMerger(MergerOptions options)
+    : options_(std::move(options)), merged_(HybridMap{}) {
+  merged_.visibility = VisibilityMap(options_.hex_side_m);
+  merged_.agent_id = options_.merger_id;
+  merged_.frame_id = options_.merger_id + "/global";
+  anchor_ = options_.anchor_agent_id;
+}
+
+std::uint64_t FleetMerger::latest_revision(const std::string& agent_id) const {
+  const auto it = agents_.find(agent_id);
+  return it == agents_.end() ? 0 : it->second.latest.revision;
+}
+
+std::optional<std::string> FleetMerger::Check(const HybridMap& map) const {
+  if (map.agent_id.empty()) return "agent_id: must not be empty";
+  if (map.revision == 0) return "revision: value 0; revisions start at 1";
+  if (map.visibility.hex_side_m() != options_.hex_side_m) {
+    return fmt::format("visibility.hex_side_m: value {} differs from the merger's {}",
+                       map.visibility.hex_side_m(), options_.hex_side_m);
+  }
+  if (map.visibility.num_cells() > options_.max_cells) {
+    return fmt::format("visibility: {} cells, more than max_cells = {}", map.visibility.num_cells(),
+                       options_.max_cells);
+  }
+  if (map.transmitters.size() > options_.max_transmitters) {
+    return fmt::format("transmitters: {} transmitters, more than max_transmitters = {}",
+                       map.transmitters.size(), options_.max_transmitters);
+  }
+  return std::nullopt;
+}
+
+AlignmentReport FleetMerger::Invalid(const std::string& agent_id, std::uint64_t revision,
+                                     const std::string& reason) const {
+  AlignmentReport report;
+  if (const auto it = reports_.find(agent_id); it != reports_.end()) report = it->second;
+  report.agent_id = agent_id;
+  report.revision = revision;
+  report.verdict = AgentVerdict::kInvalid;
+  report.reason =
+      fmt::format("revision {} rejected: {}; {}", revision, reason,
+                  report.merged_revision == 0
+                      ? std::string("nothing of this agent is merged")
+                      : fmt::format("revision {} stays merged", report.merged_revision));
+  return report;
+}
+
+std::vector<AlignmentReport> FleetMerger::Submit(std::vector<HybridMap> maps) {
+  std::vector<AlignmentReport> out;
+  std::set<std::string> stored;
+  for (HybridMap& map : maps) {
+    const bool identified = !map.agent_id.empty() && map.revision != 0;
+    if (identified && map.revision <= latest_revision(map.agent_id)) continue;  // duplicate, late
+    std::optional<std::string> error = Check(map);
+    if (!error) {
+      // The canonical form, as a map file or DDS sample holds it (cells in
+      // (q, r) order, symmetric covariances), validated by the same rules:
+      // equal content then accumulates and rounds alike, restored or not.
+      Result<HybridMap> canonical = FromProto(ToProto(map));
+      if (canonical) {
+        map = std::move(*canonical);
+      } else {
+        error = canonical.error();
+      }
+    }
+    if (error) {
+      out.push_back(Invalid(map.agent_id, map.revision, *error));
+      continue;
+    }
+    const std::string id = map.agent_id;
+    if (const auto it = agents_.find(id); it == agents_.end()) {
+      agents_.emplace(id, AgentEntry{std::move(map), std::nullopt});
+    } else {
+      AgentEntry& entry = it->second;
+      const auto report = reports_.find(id);
+      if (report != reports_.end() && report->second.merged_revision == entry.latest.revision) {
+        entry.last_aligned = std::move(entry.latest);
+      }
+      entry.latest = std::move(map);
+    }
+    stored.insert(id);
+  }
+  if (stored.empty()) return out;
+  const std::map<std::string, AlignmentReport> before = reports_;
+  Rebuild();
+  for (const auto& [id, report] : reports_) {
+    const auto old = before.find(id);
+    if (stored.contains(id) || old == before.end() || !(old->second == report)) {
+      out.push_back(report);
+    }
+  }
+  return out;
+}
+
+const MatchResult& FleetMerger::PairMatch(const HybridMap& agent, const HybridMap& reference) {
+  const PairKey key{agent.agent_id, agent.revision, reference.agent_id, reference.revision};
+  if (const auto it = cache_.find(key); it != cache_.end()) return it->second;
+  // The reference is the thesis' user map, the agent's the prior moved onto it.
+  Result<MatchResult> r = MatchMaps(reference, agent, options_.matching);
+  MatchResult result;
+  if (r) {
+    result = std::move(*r);
+  } else {
+    result.verdict = MatchVerdict::kRejected;
+    result.reason = r.error();
+  }
+  return cache_.emplace(key, std::move(result)).first->second;
+}
+
+void FleetMerger::Rebuild() {
+  // 1. The anchor.
+  if (anchor_.empty()) {
+    for (const auto& [id, entry] : agents_) {
+      if (CountReliable(entry.latest, options_.matching.reliable_max_std_m) >=
+          options_.matching.nt) {
+        anchor_ = id;
+        break;
+      }
+    }
+  }
+  struct Placed {
+    std::string id;
+    const HybridMap* map;
+    Rigid2d global_from_agent;
+    std::string reference;
+    const MatchResult* result = nullptr;  // null for the anchor
+  };
+  std::vector<Placed> placed;
+  std::set<PairKey> used;
+  std::map<std::string, AlignmentReport> reports;
+  const auto anchor_it = agents_.find(anchor_);
+  if (anchor_it != agents_.end()) {
+    placed.push_back({anchor_, &anchor_it->second.latest, Rigid2d::Identity(), "", nullptr});
+  }
+  // 2. Place agents one at a time, smallest id first, until none matches.
+  std::set<std::string> unplaced;
+  for (const auto& [id, entry] : agents_) {
+    if (id != anchor_) unplaced.insert(id);
+  }
+  std::map<std::string, std::vector<const MatchResult*>> failures;
+  for (bool progress = !placed.empty(); progress;) {
+    progress = false;
+    failures.clear();
+    for (const std::string& id : unplaced) {
+      const AgentEntry& entry = agents_.at(id);
+      std::vector<const HybridMap*> revisions = {&entry.latest};
+      if (entry.last_aligned) revisions.push_back(&*entry.last_aligned);
+      for (const HybridMap* map : revisions) {
+        for (const Placed& ref : placed) {
+          const MatchResult& r = PairMatch(*map, *ref.map);
+          used.insert({map->agent_id, map->revision, ref.map->agent_id, ref.map->revision});
+          if (r.verdict == MatchVerdict::kMerged) {
+            // r.user_from_prior is reference_from_agent.
+            placed.push_back({id, map, ref.global_from_agent * r.user_from_prior, ref.id, &r});
+            progress = true;
+            break;
+          }
+          if (map == &entry.latest) failures[id].push_back(&r);
+        }
+        if (progress) break;
+      }
+      if (progress) {
+        const std::string placed_id = id;  // id refers into unplaced
+        unplaced.erase(placed_id);
+        break;
+      }
+    }
+  }
+  std::erase_if(cache_, [&used](const auto& kv) { return !used.contains(kv.first); });
+
+  // 3. Global transmitters.
+  std::vector<int> agent_of_node;
+  std::vector<std::size_t> first_node(placed.size());
+  for (std::size_t p = 0; p < placed.size(); ++p) {
+    first_node[p] = agent_of_node.size();
+    agent_of_node.insert(agent_of_node.end(), placed[p].map->transmitters.size(),
+                         static_cast<int>(p));
+  }
+  std::vector<absl::flat_hash_map<TransmitterId, int>> node_of(placed.size());
+  for (std::size_t p = 0; p < placed.size(); ++p) {
+    const auto& txs = placed[p].map->transmitters;
+    for (std::size_t i = 0; i < txs.size(); ++i) {
+      node_of[p][txs[i].id] = static_cast<int>(first_node[p] + i);
+    }
+  }
+  std::map<std::string, std::size_t> index_of;
+  for (std::size_t p = 0; p < placed.size(); ++p) index_of[placed[p].id] = p;
+  TransmitterUnion components(agent_of_node);
+  for (std::size_t p = 1; p < placed.size(); ++p) {
+    const std::size_t ref = index_of.at(placed[p].reference);
+    for (const Association& a : placed[p].result->associations) {
+      (void)components.Join(node_of[ref].at(a.user_id), node_of[p].at(a.prior_id));
+    }
+  }
+  // Members per component, in node order (placement order, then map order).
+  std::map<int, std::vector<int>> members;
+  for (int n = 0; n < static_cast<int>(agent_of_node.size()); ++n) {
+    members[components.Find(n)].push_back(n);
+  }
+  std::vector<std::vector<int>> ordered;
+  for (auto& [root, nodes] : members) ordered.push_back(std::move(nodes));
+  std::sort(ordered.begin(), ordered.end(),
+            [](const auto& a, const auto& b) { return a.front() < b.front(); });
+  const auto transmitter_of = [&](int node, std::size_t& p) -> const Transmitter& {
+    p = static_cast<std::size_t>(agent_of_node[node]);
+    return placed[p].map->transmitters[node - first_node[p]];
+  };
+  std::vector<TransmitterId> global_of_node(agent_of_node.size());
+  std::set<TransmitterId> taken;
+  HybridMap merged;
+  merged.agent_id = options_.merger_id;
+  merged.frame_id = options_.merger_id + "/global";
+  merged.visibility = VisibilityMap(options_.hex_side_m);
+  for (const std::vector<int>& nodes : ordered) {
+    std::size_t p = 0;
+    const Transmitter& first = transmitter_of(nodes.front(), p);
+    TransmitterId gid = GlobalIdSeed(placed[p].id, first.id);
+    while (!taken.insert(gid).second) ++gid;
+    Transmitter fused = TransformTransmitter(first, placed[p].global_from_agent);
+    for (std::size_t k = 1; k < nodes.size(); ++k) {
+      const Transmitter& t = transmitter_of(nodes[k], p);
+      fused = MergeTransmitters(fused, TransformTransmitter(t, placed[p].global_from_agent),
+                                options_.particle_grid_m);
+    }
+    fused.id = gid;
+    merged.transmitters.push_back(std::move(fused));
+    for (const int n : nodes) global_of_node[n] = gid;
+  }
+  std::sort(merged.transmitters.begin(), merged.transmitters.end(),
+            [](const Transmitter& a, const Transmitter& b) { return a.id < b.id; });
+
+  // 4. Visibility: the sum of the placed maps in the global frame.
+  std::vector<std::pair<std::string, std::uint64_t>> placement;
+  for (std::size_t p = 0; p < placed.size(); ++p) {
+    absl::flat_hash_map<TransmitterId, TransmitterId> rename;
+    for (const auto& [local, node] : node_of[p]) rename[local] = global_of_node[node];
+    const VisibilityMap& source = placed[p].map->visibility;
+    const VisibilityMap moved =
+        p == 0 ? source : TransformVisibilityMap(source, placed[p].global_from_agent);
+    merged.visibility.AddMap(moved.RenameTransmitters(rename));
+    merged.creation_time_unix_ns =
+        std::max(merged.creation_time_unix_ns, placed[p].map->creation_time_unix_ns);
+    placement.emplace_back(placed[p].id, placed[p].map->revision);
+  }
+
+  // Reports.
+  for (std::size_t p = 0; p < placed.size(); ++p) {
+    AlignmentReport report;
+    report.agent_id = placed[p].id;
+    const AgentEntry& entry = agents_.at(placed[p].id);
+    report.revision = entry.latest.revision;
+    report.merged_revision = placed[p].map->revision;
+    report.global_from_agent = placed[p].global_from_agent;
+    for (const auto& [local, node] : node_of[p]) {
+      report.associations.push_back({local, global_of_node[node]});
+    }
+    std::sort(report.associations.begin(), report.associations.end());
+    if (p == 0) {
+      report.verdict = AgentVerdict::kAnchor;
+      report.reason = "defines the global frame";
+    } else {
+      const MatchResult& r = *placed[p].result;
+      report.verdict = AgentVerdict::kMerged;
+      report.reference_agent_id = placed[p].reference;
+      report.v_ratio = r.mismatch.v_ratio().value_or(-1.0);
+      report.n_common = r.mismatch.n_common;
+      report.candidates_tried = static_cast<int>(r.tried.size());
+      report.reason = fmt::format("matched against {}: {}", placed[p].reference, r.reason);
+      if (report.merged_revision != report.revision) {
+        report.reason =
+            fmt::format("revision {} matched no merged map; revision {} stays merged ({})",
+                        report.revision, report.merged_revision, report.reason);
+      }
+    }
+    reports[report.agent_id] = std::move(report);
+  }
+  for (const std::string& id : unplaced) {
+    AlignmentReport report;
+    report.agent_id = id;
+    report.revision = agents_.at(id).latest.revision;
+    if (placed.empty()) {
+      report.verdict = AgentVerdict::kWaitingForAnchor;
+      report.reason =
+          anchor_.empty()
+              ? fmt::format("no agent has {} reliable transmitters yet", options_.matching.nt)
+              : fmt::format("the anchor agent {} has not published yet", anchor_);
+    } else {
+      const auto& tried = failures[id];
+      const bool any_candidates = std::any_of(tried.begin(), tried.end(), [](const MatchResult* r) {
+        return r->verdict != MatchVerdict::kNotEnoughReliableTransmitters;
+      });
+      report.verdict =
+          any_candidates ? AgentVerdict::kRejected : AgentVerdict::kNotEnoughTransmitters;
+      for (const MatchResult* r : tried)
+        report.candidates_tried += static_cast<int>(r->tried.size());
+      report.reason =
+          fmt::format("matched none of the {} merged maps; against {}: {}", placed.size(),
+                      placed.front().id, tried.empty() ? "" : tried.front()->reason);
+    }
+    reports[id] = std::move(report);
+  }
+
+  // Agents merged at their latest revision need no older one.
+  for (auto& [id, entry] : agents_) {
+    const auto it = reports.find(id);
+    if (it != reports.end() && it->second.merged_revision == entry.latest.revision) {
+      entry.last_aligned.reset();
+    }
+  }
+  bool changed = placement != placement_;
+  for (const auto& [id, report] : reports) {
+    const auto old = reports_.find(id);
+    const bool was_merged = old != reports_.end() && old->second.merged_revision != 0;
+    if (report.merged_revision != 0 &&
+        (!was_merged || !SameTransform(old->second.global_from_agent, report.global_from_agent) ||
+         old->second.associations != report.associations)) {
+      changed = true;
+    }
+  }
+  if (changed) ++merged_revision_;
+  merged.revision = merged_revision_;
+  merged_ = std::move(merged);
+  placement_ = std::move(placement);
+  reports_ = std::move(reports);
+}
+
+proto::MergerState FleetMerger::ToState() const {
+  proto::MergerState state;
+  state.set_merger_id(options_.merger_id);
+  state.set_anchor_agent_id(anchor_);
+  state.set_merged_revision(merged_revision_);
+  for (const auto& [id, entry] : agents_) {
+    proto::MergerAgentState& a = *state.add_agents();
+    a.set_agent_id(id);
+    *a.mutable_latest() = ToProto(entry.latest);
+    if (entry.last_aligned) *a.mutable_last_aligned() = ToProto(*entry.last_aligned);
+  }
+  *state.mutable_merged() = ToProto(merged_);
+  return state;
+}
+
+Result<FleetMerger> FleetMerger::FromState(const proto::MergerState& state, MergerOptions options) {
+  if (state.merger_id() != options.merger_id) {
+    return std::unexpected(fmt::format("merger_id: the state is of merger \"{}\", not \"{}\"",
+                                       state.merger_id(), options.merger_id));
+  }
+  if (!options.anchor_agent_id.empty() && !state.anchor_agent_id().empty() &&
+      state.anchor_agent_id() != options.anchor_agent_id) {
+    return std::unexpected(
+        fmt::format("anchor_agent_id: the state's anchor \"{}\" is not the configured \"{}\"",
+                    state.anchor_agent_id(), options.anchor_agent_id));
+  }
+  FleetMerger merger(std::move(options));
+  if (merger.anchor_.empty()) merger.anchor_ = state.anchor_agent_id();
+  for (int i = 0; i < state.agents_size(); ++i) {
+    const proto::MergerAgentState& a = state.agents(i);
+    const auto load = [&](const proto::HybridMap& m, std::string_view field) -> Result<HybridMap> {
+      Result<HybridMap> map = FromProto(m);
+      if (!map) return std::unexpected(fmt::format("agents[{}].{}.{}", i, field, map.error()));
+      if (map->agent_id != a.agent_id()) {
+        return std::unexpected(fmt::format("agents[{}].{}.agent_id: \"{}\" is not \"{}\"", i, field,
+                                           map->agent_id, a.agent_id()));
+      }
+      if (const auto error = merger.Check(*map)) {
+        return std::unexpected(fmt::format("agents[{}].{}.{}", i, field, *error));
+      }
+      return map;
+    };
+    Result<HybridMap> latest = load(a.latest(), "latest");
+    if (!latest) return std::unexpected(latest.error());
+    AgentEntry entry{std::move(*latest), std::nullopt};
+    if (a.has_last_aligned()) {
+      Result<HybridMap> last = load(a.last_aligned(), "last_aligned");
+      if (!last) return std::unexpected(last.error());
+      entry.last_aligned = std::move(*last);
+    }
+    if (!merger.agents_.emplace(a.agent_id(), std::move(entry)).second) {
+      return std::unexpected(
+          fmt::format("agents[{}].agent_id: \"{}\" appears twice", i, a.agent_id()));
+    }
+  }
+  merger.Rebuild();
+  merger.merged_revision_ = state.merged_revision();
+  merger.merged_.revision = state.merged_revision();
+  return merger;
+}
+
+}  // namespace fleetmap

@@ -1,0 +1,141 @@
+#ifndef FLEETMAP_MERGER_FLEET_MERGER_H_
+#define FLEETMAP_MERGER_FLEET_MERGER_H_
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "core/common/result.h"
+#include "core/map/hybrid_map.h"
+#include "core/matching/map_matcher.h"
+#include "core/matching/matching_options.h"
+#include "idl/fleet.pb.h"
+
+// The merger's algorithm, free of DDS (docs/merger.md): it keeps every agent's
+// latest map, aligns each into the global frame and fuses them.
+namespace fleetmap {
+
+struct MergerOptions {
+  std::string merger_id = "merger";
+  std::string anchor_agent_id;  // empty: the first agent with >= nt reliable transmitters
+  double hex_side_m = 1.0;
+  MatchingOptions matching;
+  std::size_t max_cells = 2'000'000;
+  std::size_t max_transmitters = 10'000;
+  double snapshot_period_s = 1.0;  // used by the service, not here
+  double particle_grid_m = 0.1;    // = matching.particle_grid_m
+
+  Status Validate() const;
+};
+
+// Reads config/merger.txtpb-style files (proto::MergerConfig) over the
+// defaults; unknown keys and invalid values are errors naming file and field.
+Result<MergerOptions> MergerOptionsFromProto(const proto::MergerConfig& config,
+                                             const std::string& source);
+
+enum class AgentVerdict {
+  kMerged,                 // aligned and fused
+  kAnchor,                 // defines the global frame
+  kRejected,               // no candidate against any merged map passed the check stage
+  kNotEnoughTransmitters,  // no merged map gave the method enough reliable transmitters
+  kWaitingForAnchor,       // no anchor yet
+  kInvalid,                // the sample broke a validation rule; nothing changed
+};
+std::string_view AgentVerdictName(AgentVerdict verdict);
+
+struct AlignmentReport {
+  std::string agent_id;
+  std::uint64_t revision = 0;  // the revision this report is about
+  AgentVerdict verdict = AgentVerdict::kWaitingForAnchor;
+  std::string reason;
+  // The revision merged now (0: none) and its transform.
+  std::uint64_t merged_revision = 0;
+  Rigid2d global_from_agent;
+  std::string reference_agent_id;  // matched against; empty for the anchor
+  // user_id: the agent's transmitter; prior_id: the merged map's.
+  std::vector<Association> associations;
+  double v_ratio = -1.0;  // of the accepted candidate; -1 when none
+  int n_common = 0;
+  int candidates_tried = 0;
+
+  friend bool operator==(const AlignmentReport&, const AlignmentReport&);
+};
+
+// Keeps the latest valid map of every agent and derives the merged map from
+// them. The derivation is a pure function of (latest maps, each agent's last
+// merged revision, the anchor, the options), computed anew after every
+// change, so that duplicated, reordered or delayed samples, and a restart
+// from a snapshot, give the same merged map:
+//
+//  1. The anchor (configured, or the first agent whose map has at least nt
+//     reliable transmitters; sticky once chosen) is placed at the identity.
+//  2. Repeatedly, the unplaced agent with the smallest id that matches a
+//     placed agent (tried in placement order) with the configured method and
+//     the check stage is placed: global_from_agent = global_from_reference *
+//     reference_from_agent. Its latest revision is tried first, then its
+//     last merged one. Pairwise results are cached by (agent, revision,
+//     reference, revision).
+//  3. Transmitters joined by the accepted associations form one global
+//     transmitter (two transmitters of one agent are never joined); its
+//     estimate fuses the members' (MergeTransmitters) in placement order; its
+//     id is derived from its first member's (agent id, transmitter id).
+//  4. The visibility counters are the sum over placed agents of their maps
+//     moved into the global frame (3.3.2, eqs. 3.15, 3.16), renamed to global
+//     ids: never a history added up.
+class FleetMerger {
+ public:
+  explicit FleetMerger(MergerOptions options);
+
+  // Takes a batch of decoded agent maps. A map is ignored when its revision
+  // is not above the stored one (a duplicate or a late sample), rejected
+  // with a kInvalid report when it breaks a rule (hex size, sizes, empty
+  // agent id, revision 0), else stored. Then the merged map is rebuilt.
+  // Returns one report per stored or rejected map, plus one for every other
+  // agent whose alignment changed.
+  std::vector<AlignmentReport> Submit(std::vector<HybridMap> maps);
+
+  // A sample that could not be decoded: a kInvalid report; nothing changes.
+  AlignmentReport Invalid(const std::string& agent_id, std::uint64_t revision,
+                          const std::string& reason) const;
+
+  const HybridMap& merged() const { return merged_; }
+  // Increases whenever the merged map's content changes.
+  std::uint64_t merged_revision() const { return merged_revision_; }
+  const std::string& anchor() const { return anchor_; }
+  // The agents merged, in placement order, with the revision merged.
+  const std::vector<std::pair<std::string, std::uint64_t>>& placement() const { return placement_; }
+  // The current report of every known agent, by agent id.
+  const std::map<std::string, AlignmentReport>& reports() const { return reports_; }
+  std::uint64_t latest_revision(const std::string& agent_id) const;
+
+  proto::MergerState ToState() const;
+  // Restores a snapshot (validating every map in it) and rebuilds.
+  static Result<FleetMerger> FromState(const proto::MergerState& state, MergerOptions options);
+
+ private:
+  struct AgentEntry {
+    HybridMap latest;
+    std::optional<HybridMap> last_aligned;  // when older than latest
+  };
+  using PairKey = std::tuple<std::string, std::uint64_t, std::string, std::uint64_t>;
+
+  std::optional<std::string> Check(const HybridMap& map) const;
+  void Rebuild();
+  const MatchResult& PairMatch(const HybridMap& agent, const HybridMap& reference);
+
+  MergerOptions options_;
+  std::map<std::string, AgentEntry> agents_;
+  std::string anchor_;
+  std::map<PairKey, MatchResult> cache_;
+  HybridMap merged_;
+  std::uint64_t merged_revision_ = 0;
+  std::vector<std::pair<std::string, std::uint64_t>> placement_;
+  std::map<std::string, AlignmentReport> reports_;
+};
+
+}  // namespace fleetmap
+
+#endif  // FLEETMAP_MERGER_FLEET_MERGER_H_

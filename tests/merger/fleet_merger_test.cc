@@ -1,0 +1,279 @@
+#include "merger/fleet_merger.h"
+
+#include <algorithm>
+#include <random>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/io/map_file.h"
+#include "tests/testing/test_maps.h"
+
+namespace fleetmap {
+namespace {
+
+using ::testing::ElementsAre;
+using testing::IsNearlyRigid;
+using ::testing::Pair;
+
+// The world as agent `id` maps it: the first `fraction` of the world's cells
+// (cumulative, like a growing SLAM map), in the agent's own frame.
+HybridMap AgentView(const HybridMap& world, const Rigid2d& agent_from_world, const std::string& id,
+                    std::uint64_t revision, double fraction) {
+  HybridMap part = world;
+  part.visibility = VisibilityMap(world.visibility.hex_side_m());
+  const auto& cells = world.visibility.cells();
+  const auto n = static_cast<std::size_t>(fraction * static_cast<double>(cells.size()));
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const TxCounters& c : cells[i].counters) {
+      part.visibility.Add(cells[i].cell, c.id, c.seen, c.not_seen);
+    }
+  }
+  HybridMap map = TransformHybridMap(part, agent_from_world);
+  map.agent_id = id;
+  map.frame_id = id + "/map";
+  map.revision = revision;
+  return map;
+}
+
+// Serialized merged map without its revision: equal content, equal bytes.
+std::string Content(const HybridMap& merged) {
+  HybridMap copy = merged;
+  copy.revision = 0;
+  return ToProto(copy).SerializeAsString();
+}
+
+class FleetMergerTest : public ::testing::Test {
+ protected:
+  FleetMergerTest() {
+    std::mt19937 rng(7);
+    world_ = testing::RandomWorldMap(rng, 8, 20.0, 4.0, 15.0, 1.0);
+    for (int a = 0; a < 3; ++a) agent_from_world_.push_back(testing::RandomRigid(rng, 50.0));
+    options_.anchor_agent_id = "a0";
+  }
+  HybridMap View(int agent, std::uint64_t revision, double fraction = 1.0) const {
+    return AgentView(world_, agent_from_world_[agent], "a" + std::to_string(agent), revision,
+                     fraction);
+  }
+  // The per-global-transmitter totals the merged map must hold: the sum over
+  // the reports' merged revisions of each agent's totals, renamed.
+  static std::map<TransmitterId, std::pair<double, double>> ExpectedTotals(
+      const FleetMerger& merger, const std::map<std::string, HybridMap>& merged_maps) {
+    std::map<TransmitterId, std::pair<double, double>> totals;
+    for (const auto& [id, map] : merged_maps) {
+      const AlignmentReport& r = merger.reports().at(id);
+      for (const auto& [local, sums] : map.visibility.Totals()) {
+        const auto a = std::find_if(r.associations.begin(), r.associations.end(),
+                                    [local](const Association& x) { return x.user_id == local; });
+        EXPECT_NE(a, r.associations.end()) << "transmitter " << local << " of " << id;
+        if (a == r.associations.end()) continue;
+        totals[a->prior_id].first += sums.first;
+        totals[a->prior_id].second += sums.second;
+      }
+    }
+    return totals;
+  }
+  static void ExpectTotalsNear(const std::map<TransmitterId, std::pair<double, double>>& actual,
+                               const std::map<TransmitterId, std::pair<double, double>>& expected) {
+    ASSERT_EQ(actual.size(), expected.size());
+    for (const auto& [id, sums] : expected) {
+      ASSERT_TRUE(actual.contains(id)) << id;
+      EXPECT_NEAR(actual.at(id).first, sums.first, 1e-9) << id;
+      EXPECT_NEAR(actual.at(id).second, sums.second, 1e-9) << id;
+    }
+  }
+
+  HybridMap world_;
+  std::vector<Rigid2d> agent_from_world_;
+  MergerOptions options_;
+};
+
+TEST_F(FleetMergerTest, AlignsEveryAgentIntoTheAnchorFrame) {
+  FleetMerger merger(options_);
+  const auto reports = merger.Submit({View(0, 1), View(1, 1), View(2, 1)});
+  ASSERT_EQ(reports.size(), 3u);
+  EXPECT_EQ(merger.anchor(), "a0");
+  EXPECT_EQ(merger.reports().at("a0").verdict, AgentVerdict::kAnchor);
+  for (int a = 1; a < 3; ++a) {
+    const AlignmentReport& r = merger.reports().at("a" + std::to_string(a));
+    ASSERT_EQ(r.verdict, AgentVerdict::kMerged) << r.reason;
+    const Rigid2d truth = agent_from_world_[0] * agent_from_world_[a].inverse();
+    EXPECT_THAT(r.global_from_agent, IsNearlyRigid(truth, 1e-6, 1e-6));
+    EXPECT_EQ(r.merged_revision, 1u);
+    EXPECT_EQ(r.associations.size(), world_.transmitters.size());
+  }
+  // Every agent's transmitters fuse into one global transmitter each.
+  EXPECT_EQ(merger.merged().transmitters.size(), world_.transmitters.size());
+  ExpectTotalsNear(
+      merger.merged().visibility.Totals(),
+      ExpectedTotals(merger, {{"a0", View(0, 1)}, {"a1", View(1, 1)}, {"a2", View(2, 1)}}));
+  EXPECT_EQ(merger.merged_revision(), 1u);
+}
+
+TEST_F(FleetMergerTest, CumulativeRevisionsReplaceRatherThanAdd) {
+  FleetMerger merger(options_);
+  merger.Submit({View(0, 1, 0.5), View(1, 1, 0.5)});
+  merger.Submit({View(1, 2, 0.8)});
+  merger.Submit({View(0, 2, 1.0), View(1, 3, 1.0)});
+  ASSERT_EQ(merger.reports().at("a1").verdict, AgentVerdict::kMerged);
+  EXPECT_EQ(merger.reports().at("a1").merged_revision, 3u);
+  ExpectTotalsNear(merger.merged().visibility.Totals(),
+                   ExpectedTotals(merger, {{"a0", View(0, 2)}, {"a1", View(1, 3)}}));
+  // The same as a merger that only ever saw the latest revisions.
+  FleetMerger fresh(options_);
+  fresh.Submit({View(0, 2, 1.0), View(1, 3, 1.0)});
+  EXPECT_TRUE(Content(merger.merged()) == Content(fresh.merged()));
+}
+
+TEST_F(FleetMergerTest, OrderDuplicationAndDelayDoNotChangeTheResult) {
+  std::vector<HybridMap> samples;
+  for (int a = 0; a < 3; ++a) {
+    for (std::uint64_t rev = 1; rev <= 3; ++rev)
+      samples.push_back(View(a, rev, 0.4 + 0.2 * static_cast<double>(rev)));
+  }
+  FleetMerger reference(options_);
+  reference.Submit(samples);
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<HybridMap> shuffled = samples;
+    shuffled.insert(shuffled.end(), samples.begin(), samples.end());  // duplicates
+    std::shuffle(shuffled.begin(), shuffled.end(), rng);
+    FleetMerger merger(options_);
+    for (HybridMap& m : shuffled) merger.Submit({m});  // one at a time, delayed ones late
+    EXPECT_TRUE(Content(merger.merged()) == Content(reference.merged())) << "trial " << trial;
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(merger.latest_revision("a" + std::to_string(a)), 3u);
+    }
+  }
+}
+
+TEST_F(FleetMergerTest, InvalidSamplesAreReportedAndChangeNothing) {
+  FleetMerger merger(options_);
+  merger.Submit({View(0, 1), View(1, 1)});
+  const std::string before = Content(merger.merged());
+  const std::uint64_t revision_before = merger.merged_revision();
+
+  HybridMap other_hex = View(1, 2);
+  other_hex.visibility = VisibilityMap(2.0);
+  other_hex.visibility.Add({0, 0}, other_hex.transmitters.front().id, 1.0, 0.0);
+  HybridMap no_revision = View(2, 0);
+  HybridMap too_big = View(2, 1);
+  options_.max_cells = 10;
+  FleetMerger small(options_);
+  const auto small_reports = small.Submit({too_big});
+  ASSERT_EQ(small_reports.size(), 1u);
+  EXPECT_EQ(small_reports[0].verdict, AgentVerdict::kInvalid);
+  EXPECT_THAT(small_reports[0].reason, ::testing::HasSubstr("more than max_cells = 10"));
+
+  const auto reports = merger.Submit({other_hex, no_revision});
+  ASSERT_EQ(reports.size(), 2u);
+  EXPECT_EQ(reports[0].verdict, AgentVerdict::kInvalid);
+  EXPECT_THAT(reports[0].reason, ::testing::HasSubstr("visibility.hex_side_m: value 2 differs"));
+  EXPECT_THAT(reports[0].reason, ::testing::HasSubstr("revision 1 stays merged"));
+  EXPECT_EQ(reports[0].merged_revision, 1u);
+  EXPECT_EQ(reports[1].verdict, AgentVerdict::kInvalid);
+  EXPECT_THAT(reports[1].reason, ::testing::HasSubstr("revision: value 0"));
+  const AlignmentReport decode = merger.Invalid("a1", 9, "visibility.seen: value nan");
+  EXPECT_EQ(decode.verdict, AgentVerdict::kInvalid);
+
+  EXPECT_TRUE(Content(merger.merged()) == before);
+  EXPECT_EQ(merger.merged_revision(), revision_before);
+  EXPECT_EQ(merger.latest_revision("a1"), 1u);
+  EXPECT_EQ(merger.latest_revision("a2"), 0u);
+  EXPECT_EQ(merger.reports().at("a1").verdict, AgentVerdict::kMerged);
+}
+
+TEST_F(FleetMergerTest, ARejectedAgentStaysUnmergedUntilARevisionPasses) {
+  options_.matching.accept_first_without_overlap = false;
+  FleetMerger merger(options_);
+  // a2 maps a different world: nothing it holds agrees with the anchor's.
+  std::mt19937 rng(99);
+  HybridMap stranger = testing::RandomWorldMap(rng, 8, 20.0, 4.0, 15.0, 1.0);
+  stranger.agent_id = "a2";
+  stranger.revision = 1;
+  merger.Submit({View(0, 1), View(1, 1), stranger});
+  const AlignmentReport& r = merger.reports().at("a2");
+  EXPECT_THAT(r.verdict,
+              ::testing::AnyOf(AgentVerdict::kRejected, AgentVerdict::kNotEnoughTransmitters));
+  EXPECT_EQ(r.merged_revision, 0u);
+  EXPECT_THAT(merger.placement(), ElementsAre(Pair("a0", 1u), Pair("a1", 1u)));
+  // Its next revision maps the same world as the others: merged.
+  merger.Submit({View(2, 2)});
+  EXPECT_EQ(merger.reports().at("a2").verdict, AgentVerdict::kMerged);
+  EXPECT_THAT(merger.placement(), ElementsAre(Pair("a0", 1u), Pair("a1", 1u), Pair("a2", 2u)));
+  // A later revision that matches nothing leaves revision 2 merged.
+  stranger.revision = 3;
+  merger.Submit({stranger});
+  const AlignmentReport& after = merger.reports().at("a2");
+  EXPECT_EQ(after.verdict, AgentVerdict::kMerged);
+  EXPECT_EQ(after.revision, 3u);
+  EXPECT_EQ(after.merged_revision, 2u);
+  EXPECT_THAT(after.reason, ::testing::HasSubstr("revision 2 stays merged"));
+}
+
+TEST_F(FleetMergerTest, WithoutAConfiguredAnchorTheFirstQualifyingAgentIsTheAnchor) {
+  options_.anchor_agent_id.clear();
+  FleetMerger merger(options_);
+  HybridMap poor = View(0, 1);
+  poor.transmitters.resize(2);  // fewer than nt = 3
+  poor.visibility =
+      poor.visibility.RenameTransmitters({{poor.transmitters[0].id, poor.transmitters[0].id},
+                                          {poor.transmitters[1].id, poor.transmitters[1].id}});
+  merger.Submit({poor});
+  EXPECT_EQ(merger.anchor(), "");
+  EXPECT_EQ(merger.reports().at("a0").verdict, AgentVerdict::kWaitingForAnchor);
+  merger.Submit({View(2, 1)});
+  EXPECT_EQ(merger.anchor(), "a2");
+  merger.Submit({View(1, 1)});
+  EXPECT_EQ(merger.anchor(), "a2");  // sticky
+  EXPECT_EQ(merger.reports().at("a1").verdict, AgentVerdict::kMerged);
+}
+
+TEST_F(FleetMergerTest, StateRoundTripRebuildsTheSameMergedMap) {
+  FleetMerger merger(options_);
+  merger.Submit({View(0, 1), View(1, 2, 0.7), View(2, 1, 0.9)});
+  const proto::MergerState state = merger.ToState();
+  proto::MergerState parsed;
+  ASSERT_TRUE(parsed.ParseFromString(state.SerializeAsString()));
+  Result<FleetMerger> restored = FleetMerger::FromState(parsed, options_);
+  ASSERT_TRUE(restored) << restored.error();
+  EXPECT_TRUE(Content(restored->merged()) == Content(merger.merged()));
+  EXPECT_EQ(restored->merged_revision(), merger.merged_revision());
+  EXPECT_EQ(restored->reports(), merger.reports());
+  // A duplicate after the restart changes nothing.
+  EXPECT_TRUE(restored->Submit({View(1, 2, 0.7)}).empty());
+
+  proto::MergerState corrupt = state;
+  corrupt.mutable_agents(1)->mutable_latest()->mutable_visibility()->mutable_cells(0)->set_seen(
+      0, -1.0);
+  const Result<FleetMerger> bad = FleetMerger::FromState(corrupt, options_);
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), ::testing::StartsWith("agents[1].latest."));
+  MergerOptions other = options_;
+  other.merger_id = "other";
+  EXPECT_FALSE(FleetMerger::FromState(state, other));
+}
+
+TEST(MergerOptionsTest, ValidatesEveryField) {
+  proto::MergerConfig config;
+  config.set_hex_side_m(-1.0);
+  const auto r = MergerOptionsFromProto(config, "m.txtpb");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error(), "m.txtpb: hex_side_m: value -1 must be finite and > 0");
+  config.set_hex_side_m(0.5);
+  config.mutable_matching()->set_nt(9);
+  const auto r2 = MergerOptionsFromProto(config, "m.txtpb");
+  ASSERT_FALSE(r2);
+  EXPECT_THAT(r2.error(), ::testing::StartsWith("m.txtpb: matching."));
+  config.mutable_matching()->clear_nt();
+  config.set_snapshot_period_s(0.0);
+  EXPECT_FALSE(MergerOptionsFromProto(config, "m.txtpb"));
+  config.set_snapshot_period_s(2.0);
+  const auto ok = MergerOptionsFromProto(config, "m.txtpb");
+  ASSERT_TRUE(ok) << ok.error();
+  EXPECT_EQ(ok->hex_side_m, 0.5);
+  EXPECT_EQ(ok->snapshot_period_s, 2.0);
+}
+
+}  // namespace
+}  // namespace fleetmap

@@ -1,0 +1,119 @@
+#include "transport/convert.h"
+
+#include <cmath>
+#include <random>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/io/map_file.h"
+#include "tests/testing/test_maps.h"
+
+namespace fleetmap::dds {
+namespace {
+
+using ::testing::HasSubstr;
+
+HybridMap SampleMap() {
+  std::mt19937 rng(5);
+  HybridMap map = testing::RandomWorldMap(rng, 6, 20.0, 3.0, 12.0, 1.0);
+  map.agent_id = "agent07";
+  map.frame_id = "agent07/map";
+  map.revision = 42;
+  map.creation_time_unix_ns = 1'700'000'000'000'000'000;
+  map.transmitters[0].kind = TransmitterKind::kVirtual;
+  map.transmitters[1].kind = TransmitterKind::kPhysical;
+  map.transmitters[1].clock_offset_m = 3.25;
+  map.transmitters[2].particles = {{{1.0, 2.0}, 0.25}, {{1.5, 2.5}, 0.75}};
+  return map;
+}
+
+TEST(ConvertTest, AgentMapRoundTripsThroughTheIdlSample) {
+  const HybridMap map = SampleMap();
+  const IdlAgentMap sample(map);
+  EXPECT_STREQ(sample.sample().agent_id, "agent07");
+  EXPECT_EQ(sample.sample().hybrid_map.visibility.q._length, map.visibility.num_cells());
+  Result<HybridMap> back = FromIdl(sample.sample().hybrid_map, IdlString(sample.sample().agent_id));
+  ASSERT_TRUE(back) << back.error();
+  // Equal to what a map file holds: byte for byte the same protobuf.
+  EXPECT_EQ(ToProto(*back).SerializeAsString(), ToProto(map).SerializeAsString());
+  EXPECT_EQ(back->transmitters[1].clock_offset_m, 3.25);
+  EXPECT_FALSE(back->transmitters[0].clock_offset_m.has_value());
+  EXPECT_EQ(back->transmitters[2].particles.size(), 2u);
+  EXPECT_EQ(back->visibility, map.visibility);
+}
+
+TEST(ConvertTest, AnEmptyMapRoundTrips) {
+  HybridMap map;
+  map.agent_id = "a";
+  map.revision = 1;
+  map.visibility = VisibilityMap(0.5);
+  const IdlAgentMap sample(map);
+  Result<HybridMap> back = FromIdl(sample.sample().hybrid_map, "a");
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_TRUE(back->transmitters.empty());
+  EXPECT_EQ(back->visibility.hex_side_m(), 0.5);
+}
+
+// Copies of the sample's arrays that a test may break.
+struct Mutable {
+  explicit Mutable(const fleetmap_dds_HybridMap& s) : sample(s) {
+    q.assign(s.visibility.q._buffer, s.visibility.q._buffer + s.visibility.q._length);
+    seen.assign(s.visibility.seen._buffer, s.visibility.seen._buffer + s.visibility.seen._length);
+    sample.visibility.q._buffer = q.data();
+    sample.visibility.seen._buffer = seen.data();
+  }
+  fleetmap_dds_HybridMap sample;
+  std::vector<std::int32_t> q;
+  std::vector<double> seen;
+};
+
+TEST(ConvertTest, MalformedSamplesNameTheField) {
+  const HybridMap map = SampleMap();
+  const IdlAgentMap good(map);
+  {
+    Mutable m(good.sample().hybrid_map);
+    m.sample.visibility.q._length -= 1;
+    const auto r = FromIdl(m.sample, "agent07");
+    ASSERT_FALSE(r);
+    EXPECT_THAT(r.error(), HasSubstr("visibility.q/r/num_counters: lengths"));
+  }
+  {
+    Mutable m(good.sample().hybrid_map);
+    m.sample.visibility.seen._length -= 1;
+    const auto r = FromIdl(m.sample, "agent07");
+    ASSERT_FALSE(r);
+    EXPECT_THAT(r.error(), HasSubstr("but num_counters sums to"));
+  }
+  {
+    Mutable m(good.sample().hybrid_map);
+    m.seen[3] = std::nan("");
+    const auto r = FromIdl(m.sample, "agent07");
+    ASSERT_FALSE(r);
+    EXPECT_THAT(r.error(), HasSubstr("nan"));
+  }
+  {
+    Mutable m(good.sample().hybrid_map);
+    m.seen[0] = -1.0;
+    EXPECT_FALSE(FromIdl(m.sample, "agent07"));
+  }
+  {
+    fleetmap_dds_HybridMap s = good.sample().hybrid_map;
+    std::vector<fleetmap_dds_Transmitter> txs(s.transmitters._buffer,
+                                              s.transmitters._buffer + s.transmitters._length);
+    txs[0].kind = 7;
+    s.transmitters._buffer = txs.data();
+    const auto r = FromIdl(s, "agent07");
+    ASSERT_FALSE(r);
+    EXPECT_THAT(r.error(), HasSubstr("transmitters[0].kind"));
+    txs[0].kind = 0;
+    txs[1].id = txs[0].id;  // duplicated id
+    EXPECT_FALSE(FromIdl(s, "agent07"));
+    txs[1].id = 999999;  // counters now name an unknown transmitter
+    const auto unknown = FromIdl(s, "agent07");
+    ASSERT_FALSE(unknown);
+  }
+}
+
+}  // namespace
+}  // namespace fleetmap::dds

@@ -1,0 +1,155 @@
+#include "transport/convert.h"
+
+#include <span>
+#include <type_traits>
+
+#include <fmt/format.h>
+
+#include "core/io/map_file.h"
+
+namespace fleetmap::dds {
+namespace {
+
+template <typename Seq, typename T>
+void PointAt(Seq& seq, std::vector<T>& storage) {
+  seq._maximum = static_cast<std::uint32_t>(storage.size());
+  seq._length = static_cast<std::uint32_t>(storage.size());
+  seq._buffer = storage.empty() ? nullptr : storage.data();
+  seq._release = false;
+}
+
+template <typename Seq>
+std::span<const std::remove_pointer_t<decltype(Seq::_buffer)>> View(const Seq& seq) {
+  if (seq._length == 0 || seq._buffer == nullptr) return {};
+  return {seq._buffer, seq._length};
+}
+
+}  // namespace
+
+IdlHybridMap::IdlHybridMap(const proto::HybridMap& map) : frame_id_(map.frame_id()) {
+  transmitters_.resize(map.transmitters_size());
+  particles_.resize(map.transmitters_size());
+  for (int i = 0; i < map.transmitters_size(); ++i) {
+    const proto::Transmitter& t = map.transmitters(i);
+    fleetmap_dds_Transmitter& out = transmitters_[i];
+    out.id = t.id();
+    out.kind = static_cast<std::uint32_t>(t.kind());
+    out.x = t.position().x();
+    out.y = t.position().y();
+    out.cov_xx = t.covariance().xx();
+    out.cov_xy = t.covariance().xy();
+    out.cov_yy = t.covariance().yy();
+    out.has_clock_offset = t.has_clock_offset_m();
+    out.clock_offset_m = t.clock_offset_m();
+    TransmitterStorage& p = particles_[i];
+    for (const proto::Particle& particle : t.particles()) {
+      p.x.push_back(particle.x());
+      p.y.push_back(particle.y());
+      p.w.push_back(particle.weight());
+    }
+    PointAt(out.particle_x, p.x);
+    PointAt(out.particle_y, p.y);
+    PointAt(out.particle_weight, p.w);
+  }
+  const proto::VisibilityMap& vis = map.visibility();
+  q_.reserve(vis.cells_size());
+  r_.reserve(vis.cells_size());
+  num_counters_.reserve(vis.cells_size());
+  for (const proto::HexCell& cell : vis.cells()) {
+    q_.push_back(cell.q());
+    r_.push_back(cell.r());
+    num_counters_.push_back(static_cast<std::uint32_t>(cell.transmitter_ids_size()));
+    ids_.insert(ids_.end(), cell.transmitter_ids().begin(), cell.transmitter_ids().end());
+    seen_.insert(seen_.end(), cell.seen().begin(), cell.seen().end());
+    not_seen_.insert(not_seen_.end(), cell.not_seen().begin(), cell.not_seen().end());
+  }
+  sample_.frame_id = frame_id_.data();
+  sample_.revision = map.revision();
+  sample_.creation_time_unix_ns = map.creation_time_unix_ns();
+  PointAt(sample_.transmitters, transmitters_);
+  sample_.visibility.hex_side_m = vis.hex_side_m();
+  PointAt(sample_.visibility.q, q_);
+  PointAt(sample_.visibility.r, r_);
+  PointAt(sample_.visibility.num_counters, num_counters_);
+  PointAt(sample_.visibility.transmitter_id, ids_);
+  PointAt(sample_.visibility.seen, seen_);
+  PointAt(sample_.visibility.not_seen, not_seen_);
+}
+
+IdlAgentMap::IdlAgentMap(const HybridMap& map)
+    : agent_id_(map.agent_id), map_(std::make_unique<IdlHybridMap>(ToProto(map))) {
+  sample_.agent_id = agent_id_.data();
+  sample_.hybrid_map = map_->sample();
+}
+
+Result<proto::HybridMap> ToProtoMap(const fleetmap_dds_HybridMap& sample) {
+  proto::HybridMap out;
+  out.set_frame_id(IdlString(sample.frame_id));
+  out.set_revision(sample.revision);
+  out.set_creation_time_unix_ns(sample.creation_time_unix_ns);
+  const auto transmitters = View(sample.transmitters);
+  for (std::size_t i = 0; i < transmitters.size(); ++i) {
+    const fleetmap_dds_Transmitter& t = transmitters[i];
+    const auto px = View(t.particle_x), py = View(t.particle_y), pw = View(t.particle_weight);
+    if (px.size() != py.size() || px.size() != pw.size()) {
+      return std::unexpected(
+          fmt::format("transmitters[{}].particle_x/y/weight: lengths {}, {} and {} differ", i,
+                      px.size(), py.size(), pw.size()));
+    }
+    proto::Transmitter& o = *out.add_transmitters();
+    o.set_id(t.id);
+    o.set_kind(static_cast<proto::TransmitterKind>(t.kind));
+    o.mutable_position()->set_x(t.x);
+    o.mutable_position()->set_y(t.y);
+    o.mutable_covariance()->set_xx(t.cov_xx);
+    o.mutable_covariance()->set_xy(t.cov_xy);
+    o.mutable_covariance()->set_yy(t.cov_yy);
+    if (t.has_clock_offset) o.set_clock_offset_m(t.clock_offset_m);
+    for (std::size_t k = 0; k < px.size(); ++k) {
+      proto::Particle& p = *o.add_particles();
+      p.set_x(px[k]);
+      p.set_y(py[k]);
+      p.set_weight(pw[k]);
+    }
+  }
+  const fleetmap_dds_VisibilityMap& vis = sample.visibility;
+  const auto q = View(vis.q), r = View(vis.r);
+  const auto n = View(vis.num_counters);
+  const auto ids = View(vis.transmitter_id);
+  const auto seen = View(vis.seen), not_seen = View(vis.not_seen);
+  if (r.size() != q.size() || n.size() != q.size()) {
+    return std::unexpected(fmt::format("visibility.q/r/num_counters: lengths {}, {} and {} differ",
+                                       q.size(), r.size(), n.size()));
+  }
+  std::size_t total = 0;
+  for (const std::uint32_t c : n) total += c;
+  if (ids.size() != total || seen.size() != total || not_seen.size() != total) {
+    return std::unexpected(fmt::format(
+        "visibility.transmitter_id/seen/not_seen: lengths {}, {} and {}, but num_counters sums "
+        "to {}",
+        ids.size(), seen.size(), not_seen.size(), total));
+  }
+  proto::VisibilityMap& ov = *out.mutable_visibility();
+  ov.set_hex_side_m(vis.hex_side_m);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    proto::HexCell& cell = *ov.add_cells();
+    cell.set_q(q[i]);
+    cell.set_r(r[i]);
+    for (std::uint32_t c = 0; c < n[i]; ++c, ++k) {
+      cell.add_transmitter_ids(ids[k]);
+      cell.add_seen(seen[k]);
+      cell.add_not_seen(not_seen[k]);
+    }
+  }
+  return out;
+}
+
+Result<HybridMap> FromIdl(const fleetmap_dds_HybridMap& sample, const std::string& agent_id) {
+  auto message = ToProtoMap(sample);
+  if (!message) return std::unexpected(message.error());
+  message->set_agent_id(agent_id);
+  return FromProto(*message);
+}
+
+}  // namespace fleetmap::dds

@@ -1,0 +1,70 @@
+#ifndef FLEETMAP_TRANSPORT_CONVERT_H_
+#define FLEETMAP_TRANSPORT_CONVERT_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/common/result.h"
+#include "core/map/hybrid_map.h"
+#include "idl/fleetmap.h"
+#include "idl/hybrid_map.pb.h"
+
+// Conversions between core maps and their DDS samples. The protobuf message
+// (idl/hybrid_map.proto) is the hub: core -> proto (canonical cell order) ->
+// IDL for writing, IDL -> proto -> core for reading, so that a DDS sample is
+// validated by exactly the rules of a map file (FromProto, map_file.h) plus
+// the structural rules of the IDL arrays.
+namespace fleetmap::dds {
+
+// An IDL HybridMap together with the storage its sequences and strings point
+// into (_release = false). Neither copyable nor movable: the C struct holds
+// pointers into the members.
+class IdlHybridMap {
+ public:
+  explicit IdlHybridMap(const proto::HybridMap& map);
+  IdlHybridMap(const IdlHybridMap&) = delete;
+  IdlHybridMap& operator=(const IdlHybridMap&) = delete;
+
+  // Valid while this object lives.
+  const fleetmap_dds_HybridMap& sample() const { return sample_; }
+
+ private:
+  struct TransmitterStorage {
+    std::vector<double> x, y, w;
+  };
+  fleetmap_dds_HybridMap sample_{};
+  std::string frame_id_;
+  std::vector<fleetmap_dds_Transmitter> transmitters_;
+  std::vector<TransmitterStorage> particles_;
+  std::vector<std::int32_t> q_, r_;
+  std::vector<std::uint32_t> num_counters_;
+  std::vector<std::uint32_t> ids_;
+  std::vector<double> seen_, not_seen_;
+};
+
+// An AgentMap sample of a core map (its agent_id is the key).
+class IdlAgentMap {
+ public:
+  explicit IdlAgentMap(const HybridMap& map);
+  const fleetmap_dds_AgentMap& sample() const { return sample_; }
+
+ private:
+  std::string agent_id_;
+  std::unique_ptr<IdlHybridMap> map_;
+  fleetmap_dds_AgentMap sample_{};
+};
+
+// Structural checks of the IDL arrays, then the field copy. Errors name the
+// field: "visibility.num_counters: 3 cells but q has 4".
+Result<proto::HybridMap> ToProtoMap(const fleetmap_dds_HybridMap& sample);
+
+// ToProtoMap + FromProto: a validated core map, with agent_id set.
+Result<HybridMap> FromIdl(const fleetmap_dds_HybridMap& sample, const std::string& agent_id);
+
+// Null-safe view of an IDL string.
+inline std::string IdlString(const char* s) { return s == nullptr ? std::string() : s; }
+
+}  // namespace fleetmap::dds
+
+#endif  // FLEETMAP_TRANSPORT_CONVERT_H_

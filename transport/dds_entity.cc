@@ -1,0 +1,75 @@
+#include "transport/dds_entity.h"
+
+#include <cstdlib>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+namespace fleetmap::dds {
+
+std::string DdsError(std::string_view call, dds_return_t rc) {
+  return fmt::format("{}: {} (DDS return code {})", call, dds_strretcode(rc), rc);
+}
+
+void Entity::Reset() {
+  if (handle_ > 0) {
+    // A child already deleted with its parent reports DDS_RETCODE_BAD_PARAMETER
+    // or ALREADY_DELETED; nothing else can fail here and a destructor cannot
+    // report, so the code is dropped on purpose.
+    (void)dds_delete(handle_);
+  }
+  handle_ = 0;
+}
+
+Result<Entity> MakeEntity(std::string_view call, dds_entity_t rc) {
+  if (rc < 0) return std::unexpected(DdsError(call, rc));
+  return Entity(rc);
+}
+
+std::string UseDefaultDdsConfig() {
+  if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') {
+    return uri;
+  }
+  const std::filesystem::path path =
+      std::filesystem::path(FLEETMAP_CONFIG_DIR) / "cyclonedds-localhost.xml";
+  const std::string uri = "file://" + path.string();
+  ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  return uri;
+}
+
+Result<Participant> Participant::Create(dds_domainid_t domain) {
+  UseDefaultDdsConfig();
+  Participant p;
+  auto e = MakeEntity(fmt::format("dds_create_participant(domain {})", domain),
+                      dds_create_participant(domain, nullptr, nullptr));
+  if (!e) return std::unexpected(e.error());
+  p.participant_ = std::move(*e);
+  return p;
+}
+
+Result<WaitSet> WaitSet::Create(const Participant& participant) {
+  WaitSet w;
+  auto ws = MakeEntity("dds_create_waitset", dds_create_waitset(participant.get()));
+  if (!ws) return std::unexpected(ws.error());
+  w.waitset_ = std::move(*ws);
+  auto guard =
+      MakeEntity("dds_create_guardcondition", dds_create_guardcondition(participant.get()));
+  if (!guard) return std::unexpected(guard.error());
+  w.guard_ = std::move(*guard);
+  if (Status s = w.Attach(w.guard_.get()); !s) return std::unexpected(s.error());
+  return w;
+}
+
+Status WaitSet::Attach(dds_entity_t entity) {
+  const dds_return_t rc = dds_waitset_attach(waitset_.get(), entity, entity);
+  if (rc < 0) return std::unexpected(DdsError("dds_waitset_attach", rc));
+  return {};
+}
+
+Result<int> WaitSet::Wait(std::chrono::nanoseconds timeout) const {
+  const dds_return_t rc = dds_waitset_wait(waitset_.get(), nullptr, 0, ToDdsDuration(timeout));
+  if (rc < 0) return std::unexpected(DdsError("dds_waitset_wait", rc));
+  return static_cast<int>(rc);
+}
+
+}  // namespace fleetmap::dds

@@ -1,0 +1,47 @@
+#include "transport/topics.h"
+
+namespace fleetmap::dds {
+
+Qos TopicQos(TopicKind kind) {
+  Qos qos;
+  dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(30));
+  dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 1);
+  if (kind == TopicKind::kAgentStatus) {
+    dds_qset_durability(qos.get(), DDS_DURABILITY_VOLATILE);
+    dds_qset_liveliness(qos.get(), DDS_LIVELINESS_AUTOMATIC, ToDdsDuration(kStatusLease));
+    dds_qset_deadline(qos.get(), ToDdsDuration(kStatusLease));
+  } else {
+    dds_qset_durability(qos.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+  }
+  return qos;
+}
+
+Result<Endpoints> Endpoints::Create(const Participant& participant, const std::string& partition) {
+  Endpoints e;
+  e.participant_ = participant.get();
+  Qos qos;
+  dds_qset_partition1(qos.get(), partition.c_str());
+  auto pub = MakeEntity("dds_create_publisher",
+                        dds_create_publisher(participant.get(), qos.get(), nullptr));
+  if (!pub) return std::unexpected(pub.error());
+  auto sub = MakeEntity("dds_create_subscriber",
+                        dds_create_subscriber(participant.get(), qos.get(), nullptr));
+  if (!sub) return std::unexpected(sub.error());
+  e.publisher_ = std::move(*pub);
+  e.subscriber_ = std::move(*sub);
+  return e;
+}
+
+Result<dds_entity_t> Endpoints::FindTopic(TopicKind kind, const char* name,
+                                          const dds_topic_descriptor_t* descriptor) {
+  if (auto it = topics_.find(kind); it != topics_.end()) return it->second.get();
+  const Qos qos = TopicQos(kind);
+  auto t = MakeEntity(std::string("dds_create_topic(") + name + ")",
+                      dds_create_topic(participant_, descriptor, name, qos.get(), nullptr));
+  if (!t) return std::unexpected(t.error());
+  const dds_entity_t handle = t->get();
+  topics_.emplace(kind, std::move(*t));
+  return handle;
+}
+
+}  // namespace fleetmap::dds
