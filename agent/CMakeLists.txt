@@ -1,1 +1,11 @@
-# fleetmap-agent (issue 4). Nothing is built here yet; see README.md.
+# fleetmap-agent: Channel-SLAM of one simulated track, its map on DDS.
+add_library(fleetmap_agent STATIC agent_options.cc)
+target_link_libraries(fleetmap_agent PUBLIC fleetmap_core fleetmap_transport PRIVATE fmt::fmt)
+fleetmap_warnings(fleetmap_agent)
+
+add_executable(fleetmap-agent agent_main.cc)
+target_link_libraries(fleetmap-agent PRIVATE fleetmap_agent fleetmap_merger_dds CLI11::CLI11
+                                             spdlog::spdlog)
+target_compile_definitions(fleetmap-agent PRIVATE
+  FLEETMAP_CONFIG_DIR="${FLEETMAP_SOURCE_DIR}/config")
+fleetmap_warnings(fleetmap-agent)

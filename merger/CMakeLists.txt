@@ -3,3 +3,13 @@
 add_library(fleetmap_merger STATIC fleet_merger.cc)
 target_link_libraries(fleetmap_merger PUBLIC fleetmap_core PRIVATE fmt::fmt)
 fleetmap_warnings(fleetmap_merger)
+
+add_library(fleetmap_merger_dds STATIC merger_messages.cc)
+target_link_libraries(fleetmap_merger_dds PUBLIC fleetmap_merger fleetmap_transport PRIVATE fmt::fmt)
+fleetmap_warnings(fleetmap_merger_dds)
+
+add_executable(fleetmap-merger merger_main.cc)
+target_link_libraries(fleetmap-merger PRIVATE fleetmap_merger_dds CLI11::CLI11 spdlog::spdlog)
+target_compile_definitions(fleetmap-merger PRIVATE
+  FLEETMAP_CONFIG_DIR="${FLEETMAP_SOURCE_DIR}/config")
+fleetmap_warnings(fleetmap-merger)

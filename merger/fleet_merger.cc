@@ -142,7 +142,7 @@ FleetMerger::FleetMerger(MergerOptions options)
 
 std::uint64_t FleetMerger::latest_revision(const std::string& agent_id) const {
   const auto it = agents_.find(agent_id);
-  return it == agents_.end() ? 0 : it->second.latest.revision;
+  return it == agents_.end() ? 0 : it->second.revision;
 }
 
 std::optional<std::string> FleetMerger::Check(const HybridMap& map) const {
@@ -201,16 +201,7 @@ std::vector<AlignmentReport> FleetMerger::Submit(std::vector<HybridMap> maps) {
       continue;
     }
     const std::string id = map.agent_id;
-    if (const auto it = agents_.find(id); it == agents_.end()) {
-      agents_.emplace(id, AgentEntry{std::move(map), std::nullopt});
-    } else {
-      AgentEntry& entry = it->second;
-      const auto report = reports_.find(id);
-      if (report != reports_.end() && report->second.merged_revision == entry.latest.revision) {
-        entry.last_aligned = std::move(entry.latest);
-      }
-      entry.latest = std::move(map);
-    }
+    agents_[id] = std::move(map);
     stored.insert(id);
   }
   if (stored.empty()) return out;
@@ -244,8 +235,7 @@ void FleetMerger::Rebuild() {
   // 1. The anchor.
   if (anchor_.empty()) {
     for (const auto& [id, entry] : agents_) {
-      if (CountReliable(entry.latest, options_.matching.reliable_max_std_m) >=
-          options_.matching.nt) {
+      if (CountReliable(entry, options_.matching.reliable_max_std_m) >= options_.matching.nt) {
         anchor_ = id;
         break;
       }
@@ -263,7 +253,7 @@ void FleetMerger::Rebuild() {
   std::map<std::string, AlignmentReport> reports;
   const auto anchor_it = agents_.find(anchor_);
   if (anchor_it != agents_.end()) {
-    placed.push_back({anchor_, &anchor_it->second.latest, Rigid2d::Identity(), "", nullptr});
+    placed.push_back({anchor_, &anchor_it->second, Rigid2d::Identity(), "", nullptr});
   }
   // 2. Place agents one at a time, smallest id first, until none matches.
   std::set<std::string> unplaced;
@@ -275,22 +265,17 @@ void FleetMerger::Rebuild() {
     progress = false;
     failures.clear();
     for (const std::string& id : unplaced) {
-      const AgentEntry& entry = agents_.at(id);
-      std::vector<const HybridMap*> revisions = {&entry.latest};
-      if (entry.last_aligned) revisions.push_back(&*entry.last_aligned);
-      for (const HybridMap* map : revisions) {
-        for (const Placed& ref : placed) {
-          const MatchResult& r = PairMatch(*map, *ref.map);
-          used.insert({map->agent_id, map->revision, ref.map->agent_id, ref.map->revision});
-          if (r.verdict == MatchVerdict::kMerged) {
-            // r.user_from_prior is reference_from_agent.
-            placed.push_back({id, map, ref.global_from_agent * r.user_from_prior, ref.id, &r});
-            progress = true;
-            break;
-          }
-          if (map == &entry.latest) failures[id].push_back(&r);
+      const HybridMap& map = agents_.at(id);
+      for (const Placed& ref : placed) {
+        const MatchResult& r = PairMatch(map, *ref.map);
+        used.insert({map.agent_id, map.revision, ref.map->agent_id, ref.map->revision});
+        if (r.verdict == MatchVerdict::kMerged) {
+          // r.user_from_prior is reference_from_agent.
+          placed.push_back({id, &map, ref.global_from_agent * r.user_from_prior, ref.id, &r});
+          progress = true;
+          break;
         }
-        if (progress) break;
+        failures[id].push_back(&r);
       }
       if (progress) {
         const std::string placed_id = id;  // id refers into unplaced
@@ -380,8 +365,7 @@ void FleetMerger::Rebuild() {
   for (std::size_t p = 0; p < placed.size(); ++p) {
     AlignmentReport report;
     report.agent_id = placed[p].id;
-    const AgentEntry& entry = agents_.at(placed[p].id);
-    report.revision = entry.latest.revision;
+    report.revision = placed[p].map->revision;
     report.merged_revision = placed[p].map->revision;
     report.global_from_agent = placed[p].global_from_agent;
     for (const auto& [local, node] : node_of[p]) {
@@ -399,18 +383,13 @@ void FleetMerger::Rebuild() {
       report.n_common = r.mismatch.n_common;
       report.candidates_tried = static_cast<int>(r.tried.size());
       report.reason = fmt::format("matched against {}: {}", placed[p].reference, r.reason);
-      if (report.merged_revision != report.revision) {
-        report.reason =
-            fmt::format("revision {} matched no merged map; revision {} stays merged ({})",
-                        report.revision, report.merged_revision, report.reason);
-      }
     }
     reports[report.agent_id] = std::move(report);
   }
   for (const std::string& id : unplaced) {
     AlignmentReport report;
     report.agent_id = id;
-    report.revision = agents_.at(id).latest.revision;
+    report.revision = agents_.at(id).revision;
     if (placed.empty()) {
       report.verdict = AgentVerdict::kWaitingForAnchor;
       report.reason =
@@ -433,13 +412,6 @@ void FleetMerger::Rebuild() {
     reports[id] = std::move(report);
   }
 
-  // Agents merged at their latest revision need no older one.
-  for (auto& [id, entry] : agents_) {
-    const auto it = reports.find(id);
-    if (it != reports.end() && it->second.merged_revision == entry.latest.revision) {
-      entry.last_aligned.reset();
-    }
-  }
   bool changed = placement != placement_;
   for (const auto& [id, report] : reports) {
     const auto old = reports_.find(id);
@@ -465,8 +437,7 @@ proto::MergerState FleetMerger::ToState() const {
   for (const auto& [id, entry] : agents_) {
     proto::MergerAgentState& a = *state.add_agents();
     a.set_agent_id(id);
-    *a.mutable_latest() = ToProto(entry.latest);
-    if (entry.last_aligned) *a.mutable_last_aligned() = ToProto(*entry.last_aligned);
+    *a.mutable_latest() = ToProto(entry);
   }
   *state.mutable_merged() = ToProto(merged_);
   return state;
@@ -501,13 +472,7 @@ Result<FleetMerger> FleetMerger::FromState(const proto::MergerState& state, Merg
     };
     Result<HybridMap> latest = load(a.latest(), "latest");
     if (!latest) return std::unexpected(latest.error());
-    AgentEntry entry{std::move(*latest), std::nullopt};
-    if (a.has_last_aligned()) {
-      Result<HybridMap> last = load(a.last_aligned(), "last_aligned");
-      if (!last) return std::unexpected(last.error());
-      entry.last_aligned = std::move(*last);
-    }
-    if (!merger.agents_.emplace(a.agent_id(), std::move(entry)).second) {
+    if (!merger.agents_.emplace(a.agent_id(), std::move(*latest)).second) {
       return std::unexpected(
           fmt::format("agents[{}].agent_id: \"{}\" appears twice", i, a.agent_id()));
     }

@@ -65,18 +65,20 @@ struct AlignmentReport {
 };
 
 // Keeps the latest valid map of every agent and derives the merged map from
-// them. The derivation is a pure function of (latest maps, each agent's last
-// merged revision, the anchor, the options), computed anew after every
-// change, so that duplicated, reordered or delayed samples, and a restart
-// from a snapshot, give the same merged map:
+// them. The derivation is a pure function of (latest maps, the anchor, the
+// options), computed anew after every change, so that duplicated, reordered
+// or delayed samples, a late merger and a restart from a snapshot all give
+// the same merged map. In particular an agent whose latest revision matches
+// nothing is not merged, even if an older revision was: which older
+// revisions a merger saw depends on when it ran (KEEP_LAST 1 delivers only
+// the latest to a late reader), and the result must not (docs/merger.md):
 //
 //  1. The anchor (configured, or the first agent whose map has at least nt
 //     reliable transmitters; sticky once chosen) is placed at the identity.
 //  2. Repeatedly, the unplaced agent with the smallest id that matches a
 //     placed agent (tried in placement order) with the configured method and
 //     the check stage is placed: global_from_agent = global_from_reference *
-//     reference_from_agent. Its latest revision is tried first, then its
-//     last merged one. Pairwise results are cached by (agent, revision,
+//     reference_from_agent. Pairwise results are cached by (agent, revision,
 //     reference, revision).
 //  3. Transmitters joined by the accepted associations form one global
 //     transmitter (two transmitters of one agent are never joined); its
@@ -116,10 +118,6 @@ class FleetMerger {
   static Result<FleetMerger> FromState(const proto::MergerState& state, MergerOptions options);
 
  private:
-  struct AgentEntry {
-    HybridMap latest;
-    std::optional<HybridMap> last_aligned;  // when older than latest
-  };
   using PairKey = std::tuple<std::string, std::uint64_t, std::string, std::uint64_t>;
 
   std::optional<std::string> Check(const HybridMap& map) const;
@@ -127,7 +125,7 @@ class FleetMerger {
   const MatchResult& PairMatch(const HybridMap& agent, const HybridMap& reference);
 
   MergerOptions options_;
-  std::map<std::string, AgentEntry> agents_;
+  std::map<std::string, HybridMap> agents_;  // latest valid map per agent
   std::string anchor_;
   std::map<PairKey, MatchResult> cache_;
   HybridMap merged_;

@@ -12,32 +12,38 @@ std::string MethodConfig::Label() const {
   return method == MatchingMethod::kRotation ? "Rotation" : fmt::format("Standard, NT = {}", nt);
 }
 
-EvaluationMap BuildTrackMap(const ScenarioGeometry& geometry, const ScenarioTrack& track,
-                            const ThesisEvaluationOptions& options) {
-  SimulationOptions sim = options.simulation;
-  sim.seed = options.seed * 1000003u + track.id;  // every track its own noise
-  const SimulatedRun run = SimulateTrack(geometry, track, sim);
-  ChannelSlamOptions slam_options = options.slam;
-  slam_options.seed = options.seed * 7919u + track.id;
-  ChannelSlam slam(slam_options);
-  for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
-  // The filter frame starts at the first true position, heading as the
-  // world; the stored map is moved at random (4.1, Fig. 4.5).
+TrackRun MakeTrackRun(const ThesisEvaluationOptions& options, const ScenarioTrack& track) {
+  TrackRun run;
+  run.simulation = options.simulation;
+  run.simulation.seed = options.seed * 1000003u + track.id;  // every track its own noise
+  run.slam = options.slam;
+  run.slam.seed = options.seed * 7919u + track.id;
+  // The stored map is moved at random (4.1, Fig. 4.5).
   std::mt19937_64 rng(options.seed * 15485863u + track.id);
   std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
   std::uniform_real_distribution<double> shift(-100.0, 100.0);
   const double a = angle(rng);
   const double sx = shift(rng);
   const double sy = shift(rng);
-  const Rigid2d stored_from_filter(a, Eigen::Vector2d(sx, sy));
+  run.stored_from_filter = Rigid2d(a, Eigen::Vector2d(sx, sy));
+  return run;
+}
+
+EvaluationMap BuildTrackMap(const ScenarioGeometry& geometry, const ScenarioTrack& track,
+                            const ThesisEvaluationOptions& options) {
+  const TrackRun track_run = MakeTrackRun(options, track);
+  const SimulatedRun run = SimulateTrack(geometry, track, track_run.simulation);
+  ChannelSlam slam(track_run.slam);
+  for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
+  // The filter frame starts at the first true position, heading as the world.
   const Rigid2d world_from_filter(0.0, run.truth.front().position);
   EvaluationMap map;
   map.name = fmt::format("track {:02d} {}", track.id, track.name);
   for (const HybridMap& m :
        slam.Maps(fmt::format("track{:02d}", track.id), options.particle_grid_m)) {
-    map.per_hex.push_back(TransformHybridMap(m, stored_from_filter));
+    map.per_hex.push_back(TransformHybridMap(m, track_run.stored_from_filter));
   }
-  map.world_from_map = world_from_filter * stored_from_filter.inverse();
+  map.world_from_map = world_from_filter * track_run.stored_from_filter.inverse();
   return map;
 }
 

@@ -35,6 +35,19 @@ struct EvaluationMap {
   Rigid2d world_from_map;          // for evaluation only
 };
 
+// The seeds and unknown start pose of one track's run, shared by fleetmap
+// slam, fleetmap eval and fleetmap-agent so that they all build the same map:
+// the simulator's and the filter's options with their seeds derived from
+// options.seed and the track id, and the random rigid transform
+// stored_from_filter that moves the filter frame (first true position at the
+// origin, world heading) to the map's own frame.
+struct TrackRun {
+  SimulationOptions simulation;
+  ChannelSlamOptions slam;
+  Rigid2d stored_from_filter;
+};
+TrackRun MakeTrackRun(const ThesisEvaluationOptions& options, const ScenarioTrack& track);
+
 // Simulates one track and runs Channel-SLAM on it: the maps per hex size,
 // moved by a random rigid transform drawn from the seed and the track id (so
 // that `fleetmap slam` and `fleetmap eval` build the same maps), and the

@@ -201,14 +201,18 @@ TEST_F(FleetMergerTest, ARejectedAgentStaysUnmergedUntilARevisionPasses) {
   merger.Submit({View(2, 2)});
   EXPECT_EQ(merger.reports().at("a2").verdict, AgentVerdict::kMerged);
   EXPECT_THAT(merger.placement(), ElementsAre(Pair("a0", 1u), Pair("a1", 1u), Pair("a2", 2u)));
-  // A later revision that matches nothing leaves revision 2 merged.
+  // A later revision that matches nothing takes it out again: the merged map
+  // is that of the latest revisions, whatever came before.
   stranger.revision = 3;
   merger.Submit({stranger});
   const AlignmentReport& after = merger.reports().at("a2");
-  EXPECT_EQ(after.verdict, AgentVerdict::kMerged);
+  EXPECT_NE(after.verdict, AgentVerdict::kMerged);
   EXPECT_EQ(after.revision, 3u);
-  EXPECT_EQ(after.merged_revision, 2u);
-  EXPECT_THAT(after.reason, ::testing::HasSubstr("revision 2 stays merged"));
+  EXPECT_EQ(after.merged_revision, 0u);
+  EXPECT_THAT(merger.placement(), ElementsAre(Pair("a0", 1u), Pair("a1", 1u)));
+  FleetMerger fresh(options_);
+  fresh.Submit({View(0, 1), View(1, 1), stranger});
+  EXPECT_TRUE(Content(fresh.merged()) == Content(merger.merged()));
 }
 
 TEST_F(FleetMergerTest, WithoutAConfiguredAnchorTheFirstQualifyingAgentIsTheAnchor) {

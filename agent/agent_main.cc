@@ -1,0 +1,296 @@
+// fleetmap-agent: runs the simulated Channel-SLAM of one scenario track in its
+// own frame and publishes its cumulative hybrid map on DDS every
+// publish_period_s simulated seconds and at the end, each with a higher
+// revision; listens to the merged map and reports how well its own map
+// agrees with it (docs/agent.md).
+#include <chrono>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "agent/agent_options.h"
+#include "core/evaluation/thesis_evaluation.h"
+#include "core/io/text_proto.h"
+#include "core/scenario/scenario.h"
+#include "core/scenario/scenario_geometry.h"
+#include "core/slam/channel_slam.h"
+#include "core/visibility/visibility_metric.h"
+#include "merger/merger_messages.h"
+#include "transport/shutdown.h"
+#include "transport/topics.h"
+
+namespace fleetmap {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::int64_t NowUnixNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+class Agent {
+ public:
+  explicit Agent(AgentOptions options) : options_(std::move(options)) {}
+
+  Status Open() {
+    auto participant = dds::Participant::Create(options_.dds.domain_id);
+    if (!participant) return std::unexpected(participant.error());
+    participant_ = std::move(*participant);
+    auto endpoints = dds::Endpoints::Create(participant_, options_.dds.partition);
+    if (!endpoints) return std::unexpected(endpoints.error());
+    endpoints_ = std::move(*endpoints);
+    auto maps = endpoints_.MakeWriter<fleetmap_dds_AgentMap>();
+    if (!maps) return std::unexpected(maps.error());
+    map_writer_ = std::move(*maps);
+    auto status = endpoints_.MakeWriter<fleetmap_dds_AgentStatus>();
+    if (!status) return std::unexpected(status.error());
+    status_writer_ = std::move(*status);
+    auto merged = endpoints_.MakeReader<fleetmap_dds_MergedMap>();
+    if (!merged) return std::unexpected(merged.error());
+    merged_reader_ = std::move(*merged);
+    auto reports = endpoints_.MakeReader<fleetmap_dds_AlignmentReport>();
+    if (!reports) return std::unexpected(reports.error());
+    report_reader_ = std::move(*reports);
+    return {};
+  }
+
+  Status Run() {
+    Result<Scenario> scenario = ReadScenarioFile(options_.scenario);
+    if (!scenario) return std::unexpected(scenario.error());
+    const ScenarioTrack* track = scenario->FindTrack(options_.track);
+    if (track == nullptr) {
+      return std::unexpected(
+          fmt::format("{}: track: no track with id {}", options_.scenario, options_.track));
+    }
+    const ScenarioGeometry geometry(*scenario);
+    ThesisEvaluationOptions eval;
+    eval.seed = options_.seed;
+    eval.slam.hex_sides_m = {options_.hex_side_m};
+    const TrackRun track_run = MakeTrackRun(eval, *track);
+    const SimulatedRun run = SimulateTrack(geometry, *track, track_run.simulation);
+    ChannelSlam slam(track_run.slam);
+    stored_from_filter_ = track_run.stored_from_filter;
+    particle_grid_m_ = eval.particle_grid_m;
+    const double duration_s = run.measurements.empty() ? 0.0 : run.measurements.back().time_s;
+    spdlog::info("{}: track {} \"{}\", {:.1f} m, {:.1f} s simulated at rate {}", options_.agent_id,
+                 track->id, track->name, track->LengthM(), duration_s, options_.rate);
+
+    const Clock::time_point start = Clock::now();
+    double next_publish_s = options_.publish_period_s;
+    for (std::size_t i = 0; i < run.measurements.size() && !StopRequested(); ++i) {
+      const MeasurementEpoch& epoch = run.measurements[i];
+      if (options_.rate > 0.0) {
+        std::this_thread::sleep_until(
+            start + std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double>(epoch.time_s / options_.rate)));
+      }
+      slam.Process(epoch);
+      progress_ = duration_s > 0.0 ? epoch.time_s / duration_s : 1.0;
+      if (epoch.time_s >= next_publish_s && i + 1 < run.measurements.size()) {
+        if (Status s = Publish(slam); !s) return s;
+        next_publish_s += options_.publish_period_s;
+      }
+      if (Status s = Service(); !s) return s;
+    }
+    if (StopRequested()) {
+      spdlog::info("{}: stopping on signal {}", options_.agent_id, StopSignal());
+      return SendStatus(fleetmap_dds_kAgentFinished);
+    }
+    progress_ = 1.0;
+    if (Status s = Publish(slam); !s) return s;
+    // Wait for the merger's verdict on the last revision.
+    const Clock::time_point deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(options_.wait_for_merge_s));
+    while (!StopRequested() && Clock::now() < deadline &&
+           !(report_ && report_->revision == revision_)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (Status s = Service(); !s) return s;
+    }
+    if (report_ && report_->revision == revision_) {
+      spdlog::info("{}: revision {} {}: {}", options_.agent_id, revision_,
+                   AgentVerdictName(report_->verdict), report_->reason);
+    } else {
+      spdlog::warn("{}: no alignment report for revision {} within {} s", options_.agent_id,
+                   revision_, options_.wait_for_merge_s);
+    }
+    if (Status s = SendStatus(fleetmap_dds_kAgentFinished); !s) return s;
+    // Let reliable readers acknowledge before the writers go away.
+    (void)map_writer_.WaitForAcks(std::chrono::seconds(2));
+    (void)status_writer_.WaitForAcks(std::chrono::seconds(1));
+    return {};
+  }
+
+ private:
+  Status Publish(const ChannelSlam& slam) {
+    std::vector<HybridMap> maps = slam.Maps(options_.agent_id, particle_grid_m_);
+    HybridMap map = TransformHybridMap(maps.front(), stored_from_filter_);
+    map.agent_id = options_.agent_id;
+    map.frame_id = options_.agent_id + "/map";
+    map.revision = ++revision_;
+    map.creation_time_unix_ns = NowUnixNs();
+    const dds::IdlAgentMap sample(map);
+    if (Status s = map_writer_.Write(sample.sample()); !s) return s;
+    spdlog::info("{}: published revision {} ({} transmitters, {} hexagons) at {:.0f}%",
+                 options_.agent_id, revision_, map.transmitters.size(), map.visibility.num_cells(),
+                 100.0 * progress_);
+    own_map_ = std::move(map);
+    return SendStatus(fleetmap_dds_kAgentRunning);
+  }
+
+  // Heartbeat, merged map and reports; cheap when there is nothing new.
+  Status Service() {
+    if (Clock::now() - last_status_ >= dds::kStatusPeriod) {
+      if (Status s = SendStatus(fleetmap_dds_kAgentRunning); !s) return s;
+    }
+    bool fresh = false;
+    auto reports = report_reader_.Take(
+        [this, &fresh](const fleetmap_dds_AlignmentReport& s, const dds::SampleMeta& meta) {
+          if (!meta.valid_data || dds::IdlString(s.agent_id) != options_.agent_id) return;
+          report_ = ReportFromIdl(s);
+          fresh = true;
+        });
+    if (!reports) return std::unexpected(reports.error());
+    auto merged = merged_reader_.Take(
+        [this, &fresh](const fleetmap_dds_MergedMap& s, const dds::SampleMeta& meta) {
+          if (!meta.valid_data) return;
+          Result<MergedMapMessage> m = MergedMapFromIdl(s);
+          if (!m) {
+            spdlog::warn("{}: merged map rejected: {}", options_.agent_id, m.error());
+            return;
+          }
+          merged_ = std::move(m->map);
+          fresh = true;
+        });
+    if (!merged) return std::unexpected(merged.error());
+    if (fresh) UpdateAgreement();
+    return {};
+  }
+
+  // V_ratio (eq. 3.11) of the own map, moved by the merger's transform, against
+  // the merged map, over the transmitters the merger associated.
+  void UpdateAgreement() {
+    if (!report_ || !merged_ || !own_map_ || report_->merged_revision != own_map_->revision) {
+      return;
+    }
+    if (report_->verdict != AgentVerdict::kMerged && report_->verdict != AgentVerdict::kAnchor) {
+      return;
+    }
+    std::vector<Association> merged_to_own;
+    for (const Association& a : report_->associations)
+      merged_to_own.push_back({a.prior_id, a.user_id});
+    const VisibilityMap own_in_global =
+        TransformVisibilityMap(own_map_->visibility, report_->global_from_agent);
+    const VisibilityMismatch m =
+        ComputeVisibilityMismatch(merged_->visibility, own_in_global, merged_to_own, 0.4);
+    v_ratio_ = m.v_ratio().value_or(-1.0);
+    spdlog::info("{}: agreement with merged map revision {}: V_ratio {:.3f} over {} hexagons",
+                 options_.agent_id, merged_->revision, v_ratio_, m.n_common);
+  }
+
+  Status SendStatus(std::uint32_t state) {
+    fleetmap_dds_AgentStatus s{};
+    s.agent_id = options_.agent_id.data();
+    s.state = state;
+    s.revision = revision_;
+    s.progress = progress_;
+    s.v_ratio_with_merged = v_ratio_;
+    last_status_ = Clock::now();
+    return status_writer_.Write(s);
+  }
+
+  AgentOptions options_;
+  Rigid2d stored_from_filter_;
+  double particle_grid_m_ = 0.1;
+  std::uint64_t revision_ = 0;
+  double progress_ = 0.0;
+  double v_ratio_ = -1.0;
+  Clock::time_point last_status_{};
+  std::optional<HybridMap> own_map_;
+  std::optional<HybridMap> merged_;
+  std::optional<AlignmentReport> report_;
+  dds::Participant participant_;
+  dds::Endpoints endpoints_;
+  dds::Writer<fleetmap_dds_AgentMap> map_writer_;
+  dds::Writer<fleetmap_dds_AgentStatus> status_writer_;
+  dds::Reader<fleetmap_dds_MergedMap> merged_reader_;
+  dds::Reader<fleetmap_dds_AlignmentReport> report_reader_;
+};
+
+int Main(int argc, char** argv) {
+  std::string config_path = std::string(FLEETMAP_CONFIG_DIR) + "/agent.txtpb";
+  std::optional<std::string> scenario, agent_id, partition;
+  std::optional<std::uint32_t> track, domain;
+  std::optional<double> rate, period, hex, wait;
+  std::optional<std::uint64_t> seed;
+  std::string log_level = "info";
+  CLI::App app(
+      "fleetmap-agent: Channel-SLAM of one scenario track, its map published on DDS "
+      "(docs/agent.md).");
+  app.add_option("-c,--config", config_path, "agent config (proto AgentConfig, text format)")
+      ->capture_default_str();
+  app.add_option("--scenario", scenario, "scenario file (overrides scenario)");
+  app.add_option("--track", track, "track id (overrides track)");
+  app.add_option("--agent-id", agent_id, "agent id, the DDS key (default agentNN)");
+  app.add_option("--rate", rate, "simulated seconds per second; 0: as fast as possible");
+  app.add_option("--publish-period", period, "simulated seconds between publications");
+  app.add_option("--hex-side", hex, "hexagon side of the published map, metres");
+  app.add_option("--seed", seed, "simulation and filter seed");
+  app.add_option("--wait-for-merge", wait, "seconds to wait for the last revision's report");
+  app.add_option("--domain", domain, "DDS domain id");
+  app.add_option("--partition", partition, "DDS partition");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_default_logger(spdlog::stderr_color_st("agent"));
+  spdlog::set_level(spdlog::level::from_str(log_level));
+
+  proto::AgentConfig config;
+  if (Status s = ReadTextProtoFile(config_path, config); !s) {
+    std::cerr << "fleetmap-agent: " << s.error() << "\n";
+    return 2;
+  }
+  if (scenario) config.set_scenario(*scenario);
+  if (track) {
+    config.set_track(*track);
+    config.clear_agent_id();  // follows the track unless --agent-id says otherwise
+  }
+  if (agent_id) config.set_agent_id(*agent_id);
+  if (rate) config.set_rate(*rate);
+  if (period) config.set_publish_period_s(*period);
+  if (hex) config.set_hex_side_m(*hex);
+  if (seed) config.set_seed(*seed);
+  if (wait) config.set_wait_for_merge_s(*wait);
+  if (domain) config.mutable_dds()->set_domain_id(*domain);
+  if (partition) config.mutable_dds()->set_partition(*partition);
+  Result<AgentOptions> options = AgentOptionsFromProto(config, config_path);
+  if (!options) {
+    std::cerr << "fleetmap-agent: " << options.error() << "\n";
+    return 2;
+  }
+  InstallStopHandlers();
+  Agent agent(*options);
+  if (Status s = agent.Open(); !s) {
+    std::cerr << "fleetmap-agent: " << s.error() << "\n";
+    return 1;
+  }
+  if (Status s = agent.Run(); !s) {
+    std::cerr << "fleetmap-agent: " << s.error() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace fleetmap
+
+int main(int argc, char** argv) { return fleetmap::Main(argc, argv); }

@@ -1,0 +1,35 @@
+#ifndef FLEETMAP_AGENT_AGENT_OPTIONS_H_
+#define FLEETMAP_AGENT_AGENT_OPTIONS_H_
+
+#include <cstdint>
+#include <string>
+
+#include "core/common/result.h"
+#include "idl/fleet.pb.h"
+#include "transport/dds_options.h"
+
+namespace fleetmap {
+
+// Options of fleetmap-agent (proto AgentConfig, config/agent.txtpb).
+struct AgentOptions {
+  std::string scenario;
+  std::uint32_t track = 0;
+  std::string agent_id;           // default: "agentNN" after the track id
+  double rate = 1.0;              // simulated seconds per wall-clock second; 0: unthrottled
+  double publish_period_s = 5.0;  // simulated seconds between publications
+  double hex_side_m = 1.0;
+  std::uint64_t seed = 1;
+  double wait_for_merge_s = 10.0;
+  dds::DdsOptions dds;
+
+  Status Validate() const;
+};
+
+// The fields set in config over the defaults, validated; errors start with
+// source and name the field.
+Result<AgentOptions> AgentOptionsFromProto(const proto::AgentConfig& config,
+                                           const std::string& source);
+
+}  // namespace fleetmap
+
+#endif  // FLEETMAP_AGENT_AGENT_OPTIONS_H_

@@ -1,0 +1,271 @@
+// fleetmap-merger: subscribes to every agent's map, aligns and fuses them
+// (merger/fleet_merger.h), publishes the merged map and one alignment report
+// per agent revision, and keeps its state in --state-dir (docs/merger.md).
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <set>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "core/io/atomic_file.h"
+#include "core/io/text_proto.h"
+#include "merger/fleet_merger.h"
+#include "merger/merger_messages.h"
+#include "transport/dds_options.h"
+#include "transport/shutdown.h"
+#include "transport/topics.h"
+
+namespace fleetmap {
+namespace {
+
+constexpr char kStateFile[] = "merger_state.pb";
+
+struct Args {
+  std::string config = std::string(FLEETMAP_CONFIG_DIR) + "/merger.txtpb";
+  std::optional<std::string> state_dir;
+  std::optional<std::uint32_t> domain;
+  std::optional<std::string> partition;
+  std::optional<std::string> anchor;
+  std::optional<std::string> merger_id;
+  std::string log_level = "info";
+};
+
+class MergerService {
+ public:
+  MergerService(FleetMerger merger, MergerOptions options,
+                std::optional<std::filesystem::path> state)
+      : merger_(std::move(merger)), options_(std::move(options)), state_path_(std::move(state)) {}
+
+  Status Open(const dds::DdsOptions& dds_options) {
+    auto participant = dds::Participant::Create(dds_options.domain_id);
+    if (!participant) return std::unexpected(participant.error());
+    participant_ = std::move(*participant);
+    auto endpoints = dds::Endpoints::Create(participant_, dds_options.partition);
+    if (!endpoints) return std::unexpected(endpoints.error());
+    endpoints_ = std::move(*endpoints);
+    auto maps = endpoints_.MakeReader<fleetmap_dds_AgentMap>();
+    if (!maps) return std::unexpected(maps.error());
+    maps_ = std::move(*maps);
+    auto status = endpoints_.MakeReader<fleetmap_dds_AgentStatus>();
+    if (!status) return std::unexpected(status.error());
+    status_ = std::move(*status);
+    auto merged = endpoints_.MakeWriter<fleetmap_dds_MergedMap>();
+    if (!merged) return std::unexpected(merged.error());
+    merged_writer_ = std::move(*merged);
+    auto reports = endpoints_.MakeWriter<fleetmap_dds_AlignmentReport>();
+    if (!reports) return std::unexpected(reports.error());
+    report_writer_ = std::move(*reports);
+    auto waitset = dds::WaitSet::Create(participant_);
+    if (!waitset) return std::unexpected(waitset.error());
+    waitset_ = std::move(*waitset);
+    if (Status s = waitset_.Attach(maps_.condition()); !s) return s;
+    if (Status s = waitset_.Attach(status_.condition()); !s) return s;
+    return {};
+  }
+
+  Status Run() {
+    // A restored merged map is published at once, and every agent's report.
+    if (!merger_.reports().empty()) {
+      std::vector<AlignmentReport> reports;
+      for (const auto& [id, report] : merger_.reports()) reports.push_back(report);
+      if (Status s = Publish(reports, /*merged_changed=*/true); !s) return s;
+    }
+    auto last_snapshot = std::chrono::steady_clock::now();
+    while (!StopRequested()) {
+      auto woke = waitset_.Wait(std::chrono::milliseconds(100));
+      if (!woke) return std::unexpected(woke.error());
+      if (Status s = TakeStatus(); !s) return s;
+      std::vector<HybridMap> batch;
+      std::vector<AlignmentReport> reports;
+      auto taken =
+          maps_.Take([&](const fleetmap_dds_AgentMap& sample, const dds::SampleMeta& meta) {
+            if (!meta.valid_data) return;
+            const std::string agent = dds::IdlString(sample.agent_id);
+            Result<HybridMap> map = dds::FromIdl(sample.hybrid_map, agent);
+            if (!map) {
+              spdlog::warn("agent {} revision {}: rejected: {}", agent, sample.hybrid_map.revision,
+                           map.error());
+              reports.push_back(merger_.Invalid(agent, sample.hybrid_map.revision, map.error()));
+              return;
+            }
+            batch.push_back(std::move(*map));
+          });
+      if (!taken) return std::unexpected(taken.error());
+      if (batch.empty() && reports.empty()) {
+        if (Status s = MaybeSnapshot(last_snapshot, false); !s) return s;
+        continue;
+      }
+      const std::uint64_t before = merger_.merged_revision();
+      std::vector<AlignmentReport> decided = merger_.Submit(std::move(batch));
+      reports.insert(reports.end(), decided.begin(), decided.end());
+      for (const AlignmentReport& r : reports) {
+        spdlog::info("agent {} revision {}: {} (merged revision {}){}", r.agent_id, r.revision,
+                     AgentVerdictName(r.verdict), r.merged_revision,
+                     r.verdict == AgentVerdict::kMerged || r.verdict == AgentVerdict::kAnchor
+                         ? ""
+                         : ": " + r.reason);
+      }
+      const bool changed = merger_.merged_revision() != before;
+      dirty_ = dirty_ || !decided.empty();
+      if (Status s = Publish(reports, changed); !s) return s;
+      if (Status s = MaybeSnapshot(last_snapshot, false); !s) return s;
+    }
+    spdlog::info("stopping on signal {}", StopSignal());
+    return MaybeSnapshot(last_snapshot, true);
+  }
+
+ private:
+  Status Publish(const std::vector<AlignmentReport>& reports, bool merged_changed) {
+    for (const AlignmentReport& r : reports) {
+      const IdlAlignmentReport sample(r);
+      if (Status s = report_writer_.Write(sample.sample()); !s) return s;
+    }
+    if (merged_changed) {
+      const IdlMergedMap sample(merger_, options_.merger_id);
+      if (Status s = merged_writer_.Write(sample.sample()); !s) return s;
+      spdlog::info("merged map revision {}: {} agents, {} transmitters, {} hexagons",
+                   merger_.merged_revision(), merger_.placement().size(),
+                   merger_.merged().transmitters.size(), merger_.merged().visibility.num_cells());
+    }
+    return {};
+  }
+
+  Status TakeStatus() {
+    auto taken =
+        status_.Take([this](const fleetmap_dds_AgentStatus& s, const dds::SampleMeta& meta) {
+          const std::string agent = dds::IdlString(s.agent_id);
+          if (!meta.valid_data) {
+            if (meta.instance_state != DDS_IST_ALIVE && alive_.erase(agent) > 0) {
+              spdlog::info("agent {} is gone (liveliness lost or unregistered)", agent);
+            }
+            return;
+          }
+          if (alive_.insert(agent).second) spdlog::info("agent {} is alive", agent);
+        });
+    if (!taken) return std::unexpected(taken.error());
+    return {};
+  }
+
+  Status MaybeSnapshot(std::chrono::steady_clock::time_point& last, bool force) {
+    if (!state_path_ || !dirty_) return {};
+    const auto now = std::chrono::steady_clock::now();
+    if (!force && now - last < std::chrono::duration<double>(options_.snapshot_period_s)) return {};
+    if (Status s = WriteFileAtomically(*state_path_, merger_.ToState().SerializeAsString()); !s) {
+      return s;
+    }
+    last = now;
+    dirty_ = false;
+    return {};
+  }
+
+  FleetMerger merger_;
+  MergerOptions options_;
+  std::optional<std::filesystem::path> state_path_;
+  bool dirty_ = false;
+  std::set<std::string> alive_;
+  dds::Participant participant_;
+  dds::Endpoints endpoints_;
+  dds::Reader<fleetmap_dds_AgentMap> maps_;
+  dds::Reader<fleetmap_dds_AgentStatus> status_;
+  dds::Writer<fleetmap_dds_MergedMap> merged_writer_;
+  dds::Writer<fleetmap_dds_AlignmentReport> report_writer_;
+  dds::WaitSet waitset_;
+};
+
+int Main(int argc, char** argv) {
+  Args args;
+  CLI::App app(
+      "fleetmap-merger: aligns every agent's map into one global map and publishes it "
+      "(docs/merger.md).");
+  app.add_option("-c,--config", args.config, "merger config (proto MergerConfig, text format)")
+      ->capture_default_str();
+  app.add_option("--state-dir", args.state_dir,
+                 "directory of the persisted state; restored at start, written atomically");
+  app.add_option("--domain", args.domain, "DDS domain id (overrides dds.domain_id)");
+  app.add_option("--partition", args.partition, "DDS partition (overrides dds.partition)");
+  app.add_option("--anchor", args.anchor, "agent defining the global frame (overrides config)");
+  app.add_option("--merger-id", args.merger_id, "key of the merged map (overrides config)");
+  app.add_option("--log-level", args.log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
+      ->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_default_logger(spdlog::stderr_color_st("merger"));
+  spdlog::set_level(spdlog::level::from_str(args.log_level));
+
+  proto::MergerConfig config;
+  if (Status s = ReadTextProtoFile(args.config, config); !s) {
+    std::cerr << "fleetmap-merger: " << s.error() << "\n";
+    return 2;
+  }
+  if (args.anchor) config.set_anchor_agent_id(*args.anchor);
+  if (args.merger_id) config.set_merger_id(*args.merger_id);
+  if (args.domain) config.mutable_dds()->set_domain_id(*args.domain);
+  if (args.partition) config.mutable_dds()->set_partition(*args.partition);
+  Result<MergerOptions> options = MergerOptionsFromProto(config, args.config);
+  if (!options) {
+    std::cerr << "fleetmap-merger: " << options.error() << "\n";
+    return 2;
+  }
+  Result<dds::DdsOptions> dds_options = dds::DdsOptionsFromProto(config.dds(), args.config);
+  if (!dds_options) {
+    std::cerr << "fleetmap-merger: " << dds_options.error() << "\n";
+    return 2;
+  }
+
+  std::optional<std::filesystem::path> state_path;
+  std::optional<FleetMerger> merger;
+  if (args.state_dir) {
+    std::error_code ec;
+    std::filesystem::create_directories(*args.state_dir, ec);
+    if (ec) {
+      std::cerr << "fleetmap-merger: --state-dir " << *args.state_dir << ": " << ec.message()
+                << "\n";
+      return 2;
+    }
+    state_path = std::filesystem::path(*args.state_dir) / kStateFile;
+    if (std::filesystem::exists(*state_path)) {
+      Result<std::string> bytes = ReadWholeFile(*state_path);
+      proto::MergerState state;
+      if (!bytes || !state.ParseFromString(*bytes)) {
+        std::cerr << "fleetmap-merger: " << state_path->string() << ": "
+                  << (bytes ? "not a MergerState protobuf" : bytes.error()) << " (left as it is)\n";
+        return 2;
+      }
+      Result<FleetMerger> restored = FleetMerger::FromState(state, *options);
+      if (!restored) {
+        std::cerr << "fleetmap-merger: " << state_path->string() << ": " << restored.error()
+                  << " (left as it is)\n";
+        return 2;
+      }
+      merger.emplace(std::move(*restored));
+      spdlog::info("restored {} agents and merged map revision {} from {}",
+                   merger->reports().size(), merger->merged_revision(), state_path->string());
+    }
+  }
+  if (!merger) merger.emplace(*options);
+
+  InstallStopHandlers();
+  MergerService service(std::move(*merger), *options, state_path);
+  if (Status s = service.Open(*dds_options); !s) {
+    std::cerr << "fleetmap-merger: " << s.error() << "\n";
+    return 1;
+  }
+  spdlog::info("merger {} on domain {} partition {} (CYCLONEDDS_URI={})", options->merger_id,
+               dds_options->domain_id, dds_options->partition, dds::UseDefaultDdsConfig());
+  if (Status s = service.Run(); !s) {
+    std::cerr << "fleetmap-merger: " << s.error() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace fleetmap
+
+int main(int argc, char** argv) { return fleetmap::Main(argc, argv); }
