@@ -41,24 +41,14 @@ class Agent {
   explicit Agent(AgentOptions options) : options_(std::move(options)) {}
 
   Status Open() {
-    auto participant = dds::Participant::Create(options_.dds.domain_id);
-    if (!participant) return std::unexpected(participant.error());
-    participant_ = std::move(*participant);
-    auto endpoints = dds::Endpoints::Create(participant_, options_.dds.partition);
-    if (!endpoints) return std::unexpected(endpoints.error());
-    endpoints_ = std::move(*endpoints);
-    auto maps = endpoints_.MakeWriter<fleetmap_dds_AgentMap>();
-    if (!maps) return std::unexpected(maps.error());
-    map_writer_ = std::move(*maps);
-    auto status = endpoints_.MakeWriter<fleetmap_dds_AgentStatus>();
-    if (!status) return std::unexpected(status.error());
-    status_writer_ = std::move(*status);
-    auto merged = endpoints_.MakeReader<fleetmap_dds_MergedMap>();
-    if (!merged) return std::unexpected(merged.error());
-    merged_reader_ = std::move(*merged);
-    auto reports = endpoints_.MakeReader<fleetmap_dds_AlignmentReport>();
-    if (!reports) return std::unexpected(reports.error());
-    report_reader_ = std::move(*reports);
+    auto node = dds::Node::Open(options_.dds.domain_id, options_.dds.partition);
+    if (!node) return std::unexpected(node.error());
+    node_ = std::move(*node);
+    for (Status s :
+         {node_->endpoints.Open(map_writer_), node_->endpoints.Open(status_writer_),
+          node_->endpoints.Open(merged_reader_), node_->endpoints.Open(report_reader_)}) {
+      if (!s) return s;
+    }
     return {};
   }
 
@@ -83,6 +73,10 @@ class Agent {
     spdlog::info("{}: track {} \"{}\", {:.1f} m, {:.1f} s simulated at rate {}", options_.agent_id,
                  track->id, track->name, track->LengthM(), duration_s, options_.rate);
 
+    // Revisions continue across restarts of an agent: they start above the
+    // wall-clock time in milliseconds (times 1000), so that a merger that
+    // holds an earlier run's revisions takes the new ones (docs/agent.md).
+    revision_ = static_cast<std::uint64_t>(NowUnixNs() / 1'000'000) * 1000;
     const Clock::time_point start = Clock::now();
     double next_publish_s = options_.publish_period_s;
     for (std::size_t i = 0; i < run.measurements.size() && !StopRequested(); ++i) {
@@ -217,8 +211,7 @@ class Agent {
   std::optional<HybridMap> own_map_;
   std::optional<HybridMap> merged_;
   std::optional<AlignmentReport> report_;
-  dds::Participant participant_;
-  dds::Endpoints endpoints_;
+  std::unique_ptr<dds::Node> node_;
   dds::Writer<fleetmap_dds_AgentMap> map_writer_;
   dds::Writer<fleetmap_dds_AgentStatus> status_writer_;
   dds::Reader<fleetmap_dds_MergedMap> merged_reader_;

@@ -7,10 +7,12 @@
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain id="any">
     <General>
+      <!-- network:begin -->
       <Interfaces>
         <NetworkInterface name="lo"/>
       </Interfaces>
       <AllowMulticast>false</AllowMulticast>
+      <!-- network:end -->
       <!-- lo has a 64 KiB MTU: large datagrams cut a 10^5-cell map (~5 MB)
            into ~80 fragments instead of ~3500. -->
       <MaxMessageSize>65000B</MaxMessageSize>

@@ -113,6 +113,14 @@ Status MergerOptions::Validate() const {
     return std::unexpected(
         fmt::format("snapshot_period_s: value {} must be finite and > 0", snapshot_period_s));
   }
+  if (!std::isfinite(ambiguity_distance_m) || ambiguity_distance_m <= 0.0) {
+    return std::unexpected(
+        fmt::format("ambiguity_distance_m: value {} must be finite and > 0", ambiguity_distance_m));
+  }
+  if (reject_ambiguous && matching.selection != MatchingOptions::Selection::kBestVisibility) {
+    return std::unexpected(std::string(
+        "reject_ambiguous: needs every candidate checked (matching.selection best visibility)"));
+  }
   if (Status s = matching.Validate(); !s) return std::unexpected("matching." + s.error());
   return {};
 }
@@ -128,6 +136,9 @@ Result<MergerOptions> MergerOptionsFromProto(const proto::MergerConfig& config,
   if (config.has_max_cells()) o.max_cells = config.max_cells();
   if (config.has_max_transmitters()) o.max_transmitters = config.max_transmitters();
   if (config.has_snapshot_period_s()) o.snapshot_period_s = config.snapshot_period_s();
+  if (config.has_reject_ambiguous()) o.reject_ambiguous = config.reject_ambiguous();
+  if (config.has_ambiguity_distance_m()) o.ambiguity_distance_m = config.ambiguity_distance_m();
+  if (o.reject_ambiguous) o.matching.selection = MatchingOptions::Selection::kBestVisibility;
   if (Status s = o.Validate(); !s) return std::unexpected(source + ": " + s.error());
   return o;
 }
@@ -227,6 +238,27 @@ const MatchResult& FleetMerger::PairMatch(const HybridMap& agent, const HybridMa
   } else {
     result.verdict = MatchVerdict::kRejected;
     result.reason = r.error();
+  }
+  if (options_.reject_ambiguous && result.verdict == MatchVerdict::kMerged) {
+    // Another passing candidate that puts the agent elsewhere: ambiguous.
+    const Rigid2d& accepted = result.user_from_prior;
+    for (const CandidateCheck& c : result.tried) {
+      if (c.outcome != CheckOutcome::kPassedNotBest) continue;
+      const Rigid2d& other = result.candidates[c.candidate_index].user_from_prior;
+      double farthest = 0.0;
+      for (const Transmitter& t : agent.transmitters) {
+        farthest = std::max(farthest, (accepted * t.position - other * t.position).norm());
+      }
+      if (farthest > options_.ambiguity_distance_m) {
+        result.verdict = MatchVerdict::kRejected;
+        result.reason = fmt::format(
+            "ambiguous: candidates {} and {} both pass the check stage (V_ratio {:.3f} and "
+            "{:.3f}) but place transmitters up to {:.1f} m apart",
+            *result.accepted_candidate, c.candidate_index, result.mismatch.v_ratio().value_or(0.0),
+            c.mismatch.v_ratio().value_or(0.0), farthest);
+        break;
+      }
+    }
   }
   return cache_.emplace(key, std::move(result)).first->second;
 }

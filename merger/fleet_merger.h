@@ -27,6 +27,11 @@ struct MergerOptions {
   std::size_t max_transmitters = 10'000;
   double snapshot_period_s = 1.0;  // used by the service, not here
   double particle_grid_m = 0.1;    // = matching.particle_grid_m
+  // A match is rejected as ambiguous when another candidate that passed the
+  // check stage moves some transmitter of the agent more than
+  // ambiguity_distance_m from where the accepted candidate puts it.
+  bool reject_ambiguous = true;
+  double ambiguity_distance_m = 2.0;
 
   Status Validate() const;
 };

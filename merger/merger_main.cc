@@ -43,25 +43,15 @@ class MergerService {
       : merger_(std::move(merger)), options_(std::move(options)), state_path_(std::move(state)) {}
 
   Status Open(const dds::DdsOptions& dds_options) {
-    auto participant = dds::Participant::Create(dds_options.domain_id);
-    if (!participant) return std::unexpected(participant.error());
-    participant_ = std::move(*participant);
-    auto endpoints = dds::Endpoints::Create(participant_, dds_options.partition);
-    if (!endpoints) return std::unexpected(endpoints.error());
-    endpoints_ = std::move(*endpoints);
-    auto maps = endpoints_.MakeReader<fleetmap_dds_AgentMap>();
-    if (!maps) return std::unexpected(maps.error());
-    maps_ = std::move(*maps);
-    auto status = endpoints_.MakeReader<fleetmap_dds_AgentStatus>();
-    if (!status) return std::unexpected(status.error());
-    status_ = std::move(*status);
-    auto merged = endpoints_.MakeWriter<fleetmap_dds_MergedMap>();
-    if (!merged) return std::unexpected(merged.error());
-    merged_writer_ = std::move(*merged);
-    auto reports = endpoints_.MakeWriter<fleetmap_dds_AlignmentReport>();
-    if (!reports) return std::unexpected(reports.error());
-    report_writer_ = std::move(*reports);
-    auto waitset = dds::WaitSet::Create(participant_);
+    auto node = dds::Node::Open(dds_options.domain_id, dds_options.partition);
+    if (!node) return std::unexpected(node.error());
+    node_ = std::move(*node);
+    for (Status s :
+         {node_->endpoints.Open(maps_), node_->endpoints.Open(status_),
+          node_->endpoints.Open(merged_writer_), node_->endpoints.Open(report_writer_)}) {
+      if (!s) return s;
+    }
+    auto waitset = dds::WaitSet::Create(node_->participant);
     if (!waitset) return std::unexpected(waitset.error());
     waitset_ = std::move(*waitset);
     if (Status s = waitset_.Attach(maps_.condition()); !s) return s;
@@ -169,8 +159,7 @@ class MergerService {
   std::optional<std::filesystem::path> state_path_;
   bool dirty_ = false;
   std::set<std::string> alive_;
-  dds::Participant participant_;
-  dds::Endpoints endpoints_;
+  std::unique_ptr<dds::Node> node_;
   dds::Reader<fleetmap_dds_AgentMap> maps_;
   dds::Reader<fleetmap_dds_AgentStatus> status_;
   dds::Writer<fleetmap_dds_MergedMap> merged_writer_;

@@ -13,7 +13,6 @@ function(fleetmap_test name)
 endfunction()
 
 fleetmap_test(core_test
-  config/shipped_configs_test.cc
   core/evaluation/match_evaluation_test.cc
   core/hexgrid/hex_grid_test.cc
   core/io/map_file_test.cc
@@ -48,3 +47,16 @@ target_link_libraries(merger_test PRIVATE fleetmap_merger)
 
 fleetmap_test(transport_test transport/convert_test.cc)
 target_link_libraries(transport_test PRIVATE fleetmap_transport)
+
+# Real fleetmap-merger and fleetmap-agent processes over DDS on loopback.
+fleetmap_test(fleet_integration_test fleet/fleet_integration_test.cc)
+target_link_libraries(fleet_integration_test PRIVATE fleetmap_merger_dds fleetmap_process
+                                                     nlohmann_json::nlohmann_json)
+target_compile_definitions(fleet_integration_test PRIVATE
+  FLEETMAP_AGENT_BIN="$<TARGET_FILE:fleetmap-agent>"
+  FLEETMAP_MERGER_BIN="$<TARGET_FILE:fleetmap-merger>"
+  FLEETMAP_CLI="$<TARGET_FILE:fleetmap>")
+add_dependencies(fleet_integration_test fleetmap fleetmap-agent fleetmap-merger)
+
+fleetmap_test(config_test config/shipped_configs_test.cc)
+target_link_libraries(config_test PRIVATE fleetmap_agent fleetmap_merger fleetmap_transport)

@@ -4,17 +4,27 @@ add_library(fleetmap_render STATIC render/map_renderer.cc)
 target_link_libraries(fleetmap_render PUBLIC fleetmap_core PRIVATE PkgConfig::CAIRO fmt::fmt)
 fleetmap_warnings(fleetmap_render)
 
+# Child processes that are stopped with their owner (fleetmap fleet, tests).
+add_library(fleetmap_process STATIC process/child_process.cc)
+target_link_libraries(fleetmap_process PUBLIC fleetmap_core PRIVATE fmt::fmt)
+fleetmap_warnings(fleetmap_process)
+
 add_library(fleetmap_tools STATIC report.cc matching_flags.cc match_command.cc inspect_command.cc
                                   scenario_command.cc render_command.cc simulate_command.cc eval_command.cc
-                                  slam_command.cc)
-target_link_libraries(fleetmap_tools PUBLIC fleetmap_core fleetmap_render CLI11::CLI11
+                                  slam_command.cc fleet_command.cc)
+target_link_libraries(fleetmap_tools PUBLIC fleetmap_core fleetmap_render fleetmap_merger_dds
+                                           fleetmap_process CLI11::CLI11
                                            nlohmann_json::nlohmann_json fmt::fmt)
 fleetmap_warnings(fleetmap_tools)
 # Default scenario of `fleetmap eval`, relative to the working directory (the
 # repository root, as in the README).
 target_compile_definitions(fleetmap_tools PRIVATE
-  FLEETMAP_DEFAULT_SCENARIO="config/scenarios/symmetric_room.txtpb")
+  FLEETMAP_DEFAULT_SCENARIO="config/scenarios/symmetric_room.txtpb"
+  FLEETMAP_CONFIG_DIR="${FLEETMAP_SOURCE_DIR}/config"
+  FLEETMAP_AGENT_BIN="$<TARGET_FILE:fleetmap-agent>"
+  FLEETMAP_MERGER_BIN="$<TARGET_FILE:fleetmap-merger>")
 
 add_executable(fleetmap fleetmap_main.cc)
 target_link_libraries(fleetmap PRIVATE fleetmap_tools)
+add_dependencies(fleetmap fleetmap-agent fleetmap-merger)
 fleetmap_warnings(fleetmap)

@@ -14,6 +14,7 @@ void RegisterRenderCommand(CLI::App& app, int& exit_code);
 void RegisterSimulateCommand(CLI::App& app, int& exit_code);
 void RegisterEvalCommand(CLI::App& app, int& exit_code);
 void RegisterSlamCommand(CLI::App& app, int& exit_code);
+void RegisterFleetCommand(CLI::App& app, int& exit_code);
 
 }  // namespace fleetmap::tools
 

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   fleetmap::tools::RegisterSimulateCommand(app, exit_code);
   fleetmap::tools::RegisterSlamCommand(app, exit_code);
   fleetmap::tools::RegisterEvalCommand(app, exit_code);
+  fleetmap::tools::RegisterFleetCommand(app, exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;
 }

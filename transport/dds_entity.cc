@@ -37,6 +37,17 @@ std::string UseDefaultDdsConfig() {
   return uri;
 }
 
+Status CheckDdsConfig(const std::string& xml, dds_domainid_t domain, const std::string& source) {
+  const dds_entity_t d = dds_create_domain(domain, xml.c_str());
+  if (d < 0) {
+    return std::unexpected(source + ": not a valid Cyclone DDS configuration (" +
+                           DdsError("dds_create_domain", d) + ")");
+  }
+  const dds_return_t rc = dds_delete(d);
+  if (rc < 0) return std::unexpected(source + ": " + DdsError("dds_delete(domain)", rc));
+  return {};
+}
+
 Result<Participant> Participant::Create(dds_domainid_t domain) {
   UseDefaultDdsConfig();
   Participant p;

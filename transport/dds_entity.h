@@ -74,6 +74,12 @@ class Qos {
 // URI in effect.
 std::string UseDefaultDdsConfig();
 
+// Validates a Cyclone DDS XML configuration the way Cyclone reads it: creates
+// domain `domain` of this process with it and deletes it again. Unknown
+// elements and bad values are errors (Cyclone logs the details to stderr).
+// It opens sockets as configured: use it on loopback configurations only.
+Status CheckDdsConfig(const std::string& xml, dds_domainid_t domain, const std::string& source);
+
 // A domain participant. Entities created from it must be destroyed before it
 // (declare them after it); deleting it would delete them anyway.
 class Participant {

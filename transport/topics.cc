@@ -44,4 +44,15 @@ Result<dds_entity_t> Endpoints::FindTopic(TopicKind kind, const char* name,
   return handle;
 }
 
+Result<std::unique_ptr<Node>> Node::Open(std::uint32_t domain, const std::string& partition) {
+  auto node = std::make_unique<Node>();
+  auto participant = Participant::Create(domain);
+  if (!participant) return std::unexpected(participant.error());
+  node->participant = std::move(*participant);
+  auto endpoints = Endpoints::Create(node->participant, partition);
+  if (!endpoints) return std::unexpected(endpoints.error());
+  node->endpoints = std::move(*endpoints);
+  return node;
+}
+
 }  // namespace fleetmap::dds

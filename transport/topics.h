@@ -2,6 +2,7 @@
 #define FLEETMAP_TRANSPORT_TOPICS_H_
 
 #include <map>
+#include <memory>
 #include <string>
 
 #include "idl/fleetmap.h"
@@ -63,6 +64,22 @@ class Endpoints {
  public:
   static Result<Endpoints> Create(const Participant& participant, const std::string& partition);
 
+  // Opens out as a writer (reader) of T's topic: one line per endpoint.
+  template <typename T>
+  Status Open(Writer<T>& out) {
+    auto w = MakeWriter<T>();
+    if (!w) return std::unexpected(w.error());
+    out = std::move(*w);
+    return {};
+  }
+  template <typename T>
+  Status Open(Reader<T>& out) {
+    auto r = MakeReader<T>();
+    if (!r) return std::unexpected(r.error());
+    out = std::move(*r);
+    return {};
+  }
+
   template <typename T>
   Result<Writer<T>> MakeWriter() {
     auto topic =
@@ -98,6 +115,16 @@ class Endpoints {
   Entity publisher_;
   Entity subscriber_;
   std::map<TopicKind, Entity> topics_;
+};
+
+// What every fleet process opens first: a participant on the domain and the
+// endpoints of one partition. Declare it before the readers and writers made
+// from it, so that they are destroyed first.
+struct Node {
+  Participant participant;
+  Endpoints endpoints;
+
+  static Result<std::unique_ptr<Node>> Open(std::uint32_t domain, const std::string& partition);
 };
 
 }  // namespace fleetmap::dds

@@ -2,18 +2,42 @@
 // validated. A file no loader claims fails the test: a new kind of config
 // must come with its loader here.
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
+#include "agent/agent_options.h"
 #include "core/io/options_file.h"
+#include "core/io/text_proto.h"
 #include "core/scenario/scenario.h"
+#include "merger/fleet_merger.h"
+#include "transport/dds_entity.h"
 
 namespace fleetmap {
 namespace {
 
+std::string Slurp(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The text between the <!-- network:begin --> and <!-- network:end -->
+// markers, markers included.
+std::string NetworkBlock(const std::string& xml) {
+  const auto begin = xml.find("<!-- network:begin -->");
+  const auto end = xml.find("<!-- network:end -->");
+  if (begin == std::string::npos || end == std::string::npos) return "";
+  return xml.substr(begin, end - begin);
+}
+
 TEST(ShippedConfigsTest, EveryConfigFileLoads) {
   const std::filesystem::path root = FLEETMAP_SOURCE_DIR "/config";
+  const std::string localhost = Slurp(root / "cyclonedds-localhost.xml");
   int loaded = 0;
+  dds_domainid_t domain = 200;  // domains of this process only
   for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
     if (!entry.is_regular_file()) continue;
     const auto& path = entry.path();
@@ -25,13 +49,52 @@ TEST(ShippedConfigsTest, EveryConfigFileLoads) {
     } else if (relative.starts_with("matching") && path.extension() == ".txtpb") {
       const auto options = ReadMatchingOptionsFile(path);
       EXPECT_TRUE(options) << options.error();
+    } else if (relative == "merger.txtpb") {
+      proto::MergerConfig config;
+      const Status s = ReadTextProtoFile(path, config);
+      ASSERT_TRUE(s) << s.error();
+      const auto options = MergerOptionsFromProto(config, path.string());
+      EXPECT_TRUE(options) << options.error();
+    } else if (relative == "agent.txtpb") {
+      proto::AgentConfig config;
+      const Status s = ReadTextProtoFile(path, config);
+      ASSERT_TRUE(s) << s.error();
+      const auto options = AgentOptionsFromProto(config, path.string());
+      ASSERT_TRUE(options) << options.error();
+      // Its scenario is a shipped one (relative to the repository root).
+      EXPECT_TRUE(ReadScenarioFile(std::filesystem::path(FLEETMAP_SOURCE_DIR) / options->scenario));
+    } else if (relative == "cyclonedds-localhost.xml") {
+      EXPECT_NE(localhost.find("<NetworkInterface name=\"lo\"/>"), std::string::npos);
+      EXPECT_NE(localhost.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
+      EXPECT_NE(localhost.find("<Peer address=\"127.0.0.1\"/>"), std::string::npos);
+      const Status s = dds::CheckDdsConfig(localhost, domain++, relative);
+      EXPECT_TRUE(s) << s.error();
+    } else if (relative.starts_with("cyclonedds-") && path.extension() == ".xml") {
+      // Deployment variants are never started here (they name real
+      // interfaces): everything but their network block is checked by
+      // Cyclone with the loopback network block in its place.
+      std::string xml = Slurp(path);
+      const std::string block = NetworkBlock(xml);
+      ASSERT_FALSE(block.empty()) << "no <!-- network:begin/end --> block";
+      xml.replace(xml.find(block), block.size(), NetworkBlock(localhost));
+      const Status s = dds::CheckDdsConfig(xml, domain++, relative);
+      EXPECT_TRUE(s) << s.error();
     } else {
       ADD_FAILURE() << "no loader for config/" << relative;
       continue;
     }
     ++loaded;
   }
-  EXPECT_GE(loaded, 3);
+  EXPECT_GE(loaded, 8);
+}
+
+TEST(ShippedConfigsTest, CycloneRejectsAnUnknownElement) {
+  const std::string bad =
+      "<CycloneDDS><Domain id=\"any\"><General><NoSuchThing>1</NoSuchThing></General></Domain>"
+      "</CycloneDDS>";
+  const Status s = dds::CheckDdsConfig(bad, 199, "bad.xml");
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().find("bad.xml"), std::string::npos);
 }
 
 }  // namespace

@@ -16,26 +16,6 @@ using ::testing::ElementsAre;
 using testing::IsNearlyRigid;
 using ::testing::Pair;
 
-// The world as agent `id` maps it: the first `fraction` of the world's cells
-// (cumulative, like a growing SLAM map), in the agent's own frame.
-HybridMap AgentView(const HybridMap& world, const Rigid2d& agent_from_world, const std::string& id,
-                    std::uint64_t revision, double fraction) {
-  HybridMap part = world;
-  part.visibility = VisibilityMap(world.visibility.hex_side_m());
-  const auto& cells = world.visibility.cells();
-  const auto n = static_cast<std::size_t>(fraction * static_cast<double>(cells.size()));
-  for (std::size_t i = 0; i < n; ++i) {
-    for (const TxCounters& c : cells[i].counters) {
-      part.visibility.Add(cells[i].cell, c.id, c.seen, c.not_seen);
-    }
-  }
-  HybridMap map = TransformHybridMap(part, agent_from_world);
-  map.agent_id = id;
-  map.frame_id = id + "/map";
-  map.revision = revision;
-  return map;
-}
-
 // Serialized merged map without its revision: equal content, equal bytes.
 std::string Content(const HybridMap& merged) {
   HybridMap copy = merged;
@@ -52,8 +32,8 @@ class FleetMergerTest : public ::testing::Test {
     options_.anchor_agent_id = "a0";
   }
   HybridMap View(int agent, std::uint64_t revision, double fraction = 1.0) const {
-    return AgentView(world_, agent_from_world_[agent], "a" + std::to_string(agent), revision,
-                     fraction);
+    return testing::AgentView(world_, agent_from_world_[agent], "a" + std::to_string(agent),
+                              revision, fraction);
   }
   // The per-global-transmitter totals the merged map must hold: the sum over
   // the reports' merged revisions of each agent's totals, renamed.

@@ -46,6 +46,24 @@ Rigid2d RandomRigid(std::mt19937& rng, double max_translation_m) {
   return Rigid2d(angle(rng), Eigen::Vector2d(t(rng), t(rng)));
 }
 
+HybridMap AgentView(const HybridMap& world, const Rigid2d& agent_from_world, const std::string& id,
+                    std::uint64_t revision, double fraction) {
+  HybridMap part = world;
+  part.visibility = VisibilityMap(world.visibility.hex_side_m());
+  const auto& cells = world.visibility.cells();
+  const auto n = static_cast<std::size_t>(fraction * static_cast<double>(cells.size()));
+  for (std::size_t i = 0; i < n; ++i) {
+    for (const TxCounters& c : cells[i].counters) {
+      part.visibility.Add(cells[i].cell, c.id, c.seen, c.not_seen);
+    }
+  }
+  HybridMap map = TransformHybridMap(part, agent_from_world);
+  map.agent_id = id;
+  map.frame_id = id + "/map";
+  map.revision = revision;
+  return map;
+}
+
 HybridMap RandomWorldMap(std::mt19937& rng, int num_transmitters, double extent_m,
                          double min_separation_m, double walk_radius_m, double hex_side_m) {
   HybridMap map;

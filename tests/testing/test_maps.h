@@ -28,6 +28,11 @@ VisibilityMap RandomVisibilityMap(std::mt19937& rng, double hex_side_m, int num_
 HybridMap RandomWorldMap(std::mt19937& rng, int num_transmitters, double extent_m,
                          double min_separation_m, double walk_radius_m, double hex_side_m);
 
+// The world as agent `id` maps it: the first `fraction` of the world's cells
+// (cumulative, like a growing SLAM map), in the agent's own frame.
+HybridMap AgentView(const HybridMap& world, const Rigid2d& agent_from_world, const std::string& id,
+                    std::uint64_t revision, double fraction);
+
 // A scenario shipped in config/scenarios (name without extension); a load
 // error fails the calling test.
 Scenario ShippedScenario(const std::string& name);

@@ -1,0 +1,450 @@
+// Integration tests of the fleet: real fleetmap-merger and fleetmap-agent
+// processes over Cyclone DDS on loopback (config/cyclonedds-localhost.xml),
+// each test on its own domain id and partition. Every process a test starts
+// is a ChildProcess, stopped when the test ends, also on failure.
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/io/map_file.h"
+#include "core/io/text_proto.h"
+#include "merger/merger_messages.h"
+#include "tests/testing/subprocess.h"
+#include "tests/testing/temp_dir.h"
+#include "tests/testing/test_maps.h"
+#include "tools/process/child_process.h"
+#include "transport/topics.h"
+
+namespace fleetmap {
+namespace {
+
+using ::testing::HasSubstr;
+using Clock = std::chrono::steady_clock;
+
+const std::string kAgent = FLEETMAP_AGENT_BIN;
+const std::string kMerger = FLEETMAP_MERGER_BIN;
+const std::string kCli = FLEETMAP_CLI;
+const std::string kScenario = FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb";
+const std::string kMergerConfig = FLEETMAP_SOURCE_DIR "/config/merger.txtpb";
+
+// A partition no other test run shares.
+std::string UniquePartition(const std::string& name) {
+  return "test-" + name + "-" + std::to_string(getpid());
+}
+
+std::string Slurp(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Polls until pred() or timeout; returns pred().
+bool WaitFor(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (!pred()) {
+    if (Clock::now() > deadline) return pred();
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+// The test's own DDS participant: publishes agent maps, hears reports and
+// merged maps.
+class Bus {
+ public:
+  Bus(std::uint32_t domain, const std::string& partition) {
+    auto node = dds::Node::Open(domain, partition);
+    EXPECT_TRUE(node) << node.error();
+    node_ = std::move(*node);
+    for (Status s :
+         {node_->endpoints.Open(writer_), node_->endpoints.Open(merged_reader_),
+          node_->endpoints.Open(report_reader_), node_->endpoints.Open(status_reader_)}) {
+      EXPECT_TRUE(s) << s.error();
+    }
+  }
+
+  void Publish(const HybridMap& map) { Publish(dds::IdlAgentMap(map).sample()); }
+  void Publish(const fleetmap_dds_AgentMap& sample) {
+    const Status s = writer_.Write(sample);
+    ASSERT_TRUE(s) << s.error();
+  }
+
+  // Takes whatever arrived.
+  void Poll() {
+    (void)merged_reader_.Take([this](const fleetmap_dds_MergedMap& s, const dds::SampleMeta& meta) {
+      if (!meta.valid_data) return;
+      auto m = MergedMapFromIdl(s);
+      ASSERT_TRUE(m) << m.error();
+      merged = std::move(*m);
+      ++merged_samples;
+    });
+    (void)report_reader_.Take(
+        [this](const fleetmap_dds_AlignmentReport& s, const dds::SampleMeta& meta) {
+          if (!meta.valid_data) return;
+          AlignmentReport r = ReportFromIdl(s);
+          reports.push_back(r);
+          latest_report[r.agent_id] = r;
+        });
+    (void)status_reader_.Take(
+        [this](const fleetmap_dds_AgentStatus& s, const dds::SampleMeta& meta) {
+          if (meta.valid_data) status[dds::IdlString(s.agent_id)] = {s.state, s.revision};
+        });
+  }
+  bool WaitFor(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
+    return fleetmap::WaitFor(
+        [&] {
+          Poll();
+          return pred();
+        },
+        timeout);
+  }
+  const AlignmentReport* ReportFor(const std::string& agent, std::uint64_t revision) const {
+    for (const AlignmentReport& r : reports) {
+      if (r.agent_id == agent && r.revision == revision) return &r;
+    }
+    return nullptr;
+  }
+
+  std::optional<MergedMapMessage> merged;
+  int merged_samples = 0;
+  std::vector<AlignmentReport> reports;
+  std::map<std::string, AlignmentReport> latest_report;
+  std::map<std::string, std::pair<std::uint32_t, std::uint64_t>> status;  // state, revision
+
+ private:
+  std::unique_ptr<dds::Node> node_;
+  dds::Writer<fleetmap_dds_AgentMap> writer_;
+  dds::Reader<fleetmap_dds_MergedMap> merged_reader_;
+  dds::Reader<fleetmap_dds_AlignmentReport> report_reader_;
+  dds::Reader<fleetmap_dds_AgentStatus> status_reader_;
+};
+
+// A merged map's content without what differs between runs by design: its
+// revision and creation time.
+std::string Content(HybridMap map) {
+  map.revision = 0;
+  map.creation_time_unix_ns = 0;
+  return ToProto(map).SerializeAsString();
+}
+
+ChildProcess Start(const std::vector<std::string>& argv, const std::filesystem::path& log) {
+  auto p = ChildProcess::Spawn(argv, log);
+  EXPECT_TRUE(p) << p.error();
+  return std::move(*p);
+}
+
+ChildProcess StartMerger(std::uint32_t domain, const std::string& partition,
+                         const std::filesystem::path& dir, const std::string& log_name,
+                         std::optional<std::filesystem::path> state = std::nullopt) {
+  std::vector<std::string> argv = {
+      kMerger,       "--config", kMergerConfig, "--domain", std::to_string(domain),
+      "--partition", partition,  "--anchor",    "agent01"};
+  if (state) {
+    argv.push_back("--state-dir");
+    argv.push_back(state->string());
+  }
+  return Start(argv, dir / log_name);
+}
+
+ChildProcess StartAgent(std::uint32_t domain, const std::string& partition, int track, double rate,
+                        const std::filesystem::path& dir, double wait_for_merge = 30.0) {
+  return Start({kAgent, "--scenario", kScenario, "--track", std::to_string(track), "--rate",
+                std::to_string(rate), "--publish-period", "3", "--wait-for-merge",
+                std::to_string(wait_for_merge), "--domain", std::to_string(domain), "--partition",
+                partition},
+               dir / ("agent" + std::to_string(track) + ".log"));
+}
+
+// Waits for the agents to end and expects exit status 0 from each.
+void ExpectAgentsSucceed(std::vector<ChildProcess>& agents, const std::filesystem::path& dir,
+                         Bus& bus) {
+  for (ChildProcess& a : agents) {
+    ASSERT_TRUE(bus.WaitFor([&] { return a.Poll().has_value(); }, std::chrono::seconds(90)))
+        << "agent pid " << a.pid() << " still running";
+    EXPECT_EQ(*a.Poll(), 0) << Slurp(dir / "agent1.log");
+  }
+}
+
+TEST(FleetIntegrationTest, FleetCommandRunsMergesAndStopsEveryProcess) {
+  testing::ScopedTempDir dir;
+  const std::string partition = UniquePartition("fleet");
+  const auto r = testing::RunCommand(
+      {kCli, "fleet", "--scenario", kScenario, "--agents", "3", "--rate", "0", "--domain", "51",
+       "--partition", partition, "--out", dir.path().string(), "--merger-config", kMergerConfig},
+      180);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("agent01"));
+  EXPECT_THAT(r.out, HasSubstr("agents merged into merged map revision"));
+  const nlohmann::json summary = nlohmann::json::parse(Slurp(dir.path() / "summary.json"));
+  ASSERT_EQ(summary["agents"].size(), 3u);
+  int merged = 0;
+  for (const auto& a : summary["agents"]) {
+    EXPECT_NE(a["verdict"], "no report") << a.dump();
+    if (a["verdict"] == "merged" || a["verdict"] == "anchor") ++merged;
+  }
+  EXPECT_EQ(summary["agents_merged"], merged);
+  EXPECT_GE(merged, 1);  // the anchor at least
+  const Result<HybridMap> map = ReadMapFile(dir.path() / "merged.fmap");
+  ASSERT_TRUE(map) << map.error();
+  EXPECT_FALSE(map->visibility.empty());
+  EXPECT_GT(std::filesystem::file_size(dir.path() / "merged.png"), 1000u);
+  // Every process it started is gone: the merger's pid is in its log line.
+  const auto pos = r.err.find("merger (pid ");
+  ASSERT_NE(pos, std::string::npos) << r.err;
+  const pid_t merger_pid = std::stoi(r.err.substr(pos + 12));
+  EXPECT_NE(kill(merger_pid, 0), 0) << "merger " << merger_pid << " still running";
+}
+
+TEST(FleetIntegrationTest, BadCommandLinesAndConfigsFailClearly) {
+  const auto agents = testing::RunCommand({kCli, "fleet", "--scenario", kScenario, "--agents", "99",
+                                           "--domain", "52", "--partition", "x"});
+  EXPECT_EQ(agents.exit_code, 2);
+  EXPECT_THAT(agents.err, HasSubstr("--agents: value 99 is outside [1, 14]"));
+  testing::ScopedTempDir dir;
+  const auto bad = dir.path() / "bad.txtpb";
+  std::ofstream(bad) << "hex_side_m: 1.0\nno_such_key: 3\n";
+  const auto merger = testing::RunCommand({kMerger, "--config", bad.string()});
+  EXPECT_EQ(merger.exit_code, 2);
+  EXPECT_THAT(merger.err, HasSubstr("bad.txtpb"));
+  EXPECT_THAT(merger.err, HasSubstr("no_such_key"));
+  const auto agent = testing::RunCommand({kAgent, "--rate", "-1", "--domain", "52"});
+  EXPECT_EQ(agent.exit_code, 2);
+  EXPECT_THAT(agent.err, HasSubstr("rate: value -1 must be finite and >= 0"));
+  // A state file that is not a state is an error, and is left as it was.
+  const auto state_dir = dir.path() / "state";
+  std::filesystem::create_directories(state_dir);
+  std::ofstream(state_dir / "merger_state.pb") << "garbage";
+  const auto restore = testing::RunCommand(
+      {kMerger, "--state-dir", state_dir.string(), "--domain", "52", "--partition", "x"});
+  EXPECT_EQ(restore.exit_code, 2);
+  EXPECT_THAT(restore.err, HasSubstr("merger_state.pb"));
+  EXPECT_EQ(Slurp(state_dir / "merger_state.pb"), "garbage");
+}
+
+TEST(FleetIntegrationTest, ALateMergerStillGetsEveryAgentsLatestMap) {
+  testing::ScopedTempDir dir;
+  constexpr std::uint32_t kDomain = 53;
+  const std::string partition = UniquePartition("late");
+  Bus bus(kDomain, partition);
+  std::vector<ChildProcess> agents;
+  for (int track : {1, 2}) agents.push_back(StartAgent(kDomain, partition, track, 0.0, dir.path()));
+  // Both agents finish their tracks before any merger exists.
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        return Slurp(dir.path() / "agent1.log").find("at 100%") != std::string::npos &&
+               Slurp(dir.path() / "agent2.log").find("at 100%") != std::string::npos;
+      },
+      std::chrono::seconds(60)));
+  ASSERT_TRUE(bus.WaitFor([&] { return bus.status.size() == 2; }, std::chrono::seconds(10)));
+  ChildProcess merger = StartMerger(kDomain, partition, dir.path(), "merger.log");
+  ExpectAgentsSucceed(agents, dir.path(), bus);
+  // The merger reported on each agent's last revision.
+  for (const char* id : {"agent01", "agent02"}) {
+    const std::uint64_t last = bus.status.at(id).second;
+    EXPECT_TRUE(
+        bus.WaitFor([&] { return bus.ReportFor(id, last) != nullptr; }, std::chrono::seconds(10)))
+        << id << " revision " << last << "\n"
+        << Slurp(dir.path() / "merger.log");
+  }
+  ASSERT_TRUE(bus.WaitFor([&] { return bus.merged.has_value(); }, std::chrono::seconds(10)));
+  EXPECT_EQ(bus.merged->anchor_agent_id, "agent01");
+  EXPECT_EQ(merger.Stop(), 0) << Slurp(dir.path() / "merger.log");
+}
+
+// The merged map after agents of tracks 1..3 ran to their end, with or without
+// a merger killed by SIGKILL on the way.
+std::string FleetRun(std::uint32_t domain, const std::string& name, bool kill_merger) {
+  testing::ScopedTempDir dir;
+  const std::string partition = UniquePartition(name);
+  Bus bus(domain, partition);
+  const auto state = dir.path() / "state";
+  std::optional<ChildProcess> merger =
+      StartMerger(domain, partition, dir.path(), "merger.log", state);
+  std::vector<ChildProcess> agents;
+  for (int track : {1, 2, 3})
+    agents.push_back(StartAgent(domain, partition, track, 10.0, dir.path()));
+  if (kill_merger) {
+    // Mid-run: after the merger has merged something and written its state.
+    EXPECT_TRUE(bus.WaitFor([&] { return bus.merged.has_value(); }, std::chrono::seconds(30)));
+    EXPECT_TRUE(WaitFor([&] { return std::filesystem::exists(state / "merger_state.pb"); },
+                        std::chrono::seconds(10)));
+    merger->Signal(SIGKILL);
+    EXPECT_TRUE(WaitFor([&] { return merger->Poll().has_value(); }, std::chrono::seconds(5)));
+    EXPECT_EQ(*merger->Poll(), 128 + SIGKILL);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    merger = StartMerger(domain, partition, dir.path(), "merger2.log", state);
+  }
+  ExpectAgentsSucceed(agents, dir.path(), bus);
+  // Every agent's last report is in; the merged map that follows them is final.
+  bus.Poll();
+  std::map<std::string, std::uint64_t> last;
+  for (const auto& [id, s] : bus.status) last[id] = s.second;
+  EXPECT_EQ(last.size(), 3u);
+  EXPECT_TRUE(bus.WaitFor(
+      [&] {
+        for (const auto& [id, rev] : last) {
+          if (bus.ReportFor(id, rev) == nullptr) return false;
+        }
+        return last.size() == 3;
+      },
+      std::chrono::seconds(10)))
+      << [&] {
+           std::string s;
+           for (const auto& [id, rev] : last) {
+             const auto it = bus.latest_report.find(id);
+             s += id + " last " + std::to_string(rev) + " reported " +
+                  (it == bus.latest_report.end() ? std::string("none")
+                                                 : std::to_string(it->second.revision)) +
+                  "\n";
+           }
+           return s + Slurp(dir.path() / (kill_merger ? "merger2.log" : "merger.log"));
+         }();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  bus.Poll();
+  EXPECT_EQ(merger->Stop(), 0);
+  if (!bus.merged) {
+    ADD_FAILURE() << "no merged map";
+    return "";
+  }
+  if (kill_merger) {
+    EXPECT_THAT(Slurp(dir.path() / "merger2.log"), HasSubstr("restored"));
+  }
+  return Content(bus.merged->map);
+}
+
+TEST(FleetIntegrationTest, AMergerKilledAndRestartedEndsWithTheSameMergedMap) {
+  const std::string uninterrupted = FleetRun(54, "whole", false);
+  const std::string interrupted = FleetRun(55, "killed", true);
+  ASSERT_FALSE(uninterrupted.empty());
+  EXPECT_TRUE(interrupted == uninterrupted) << "merged maps differ (" << interrupted.size()
+                                            << " and " << uninterrupted.size() << " bytes)";
+}
+
+class PublishedMapsTest : public ::testing::Test {
+ protected:
+  PublishedMapsTest() {
+    std::mt19937 rng(11);
+    world_ = testing::RandomWorldMap(rng, 8, 20.0, 4.0, 15.0, 1.0);
+    a_from_world_ = testing::RandomRigid(rng, 50.0);
+    b_from_world_ = testing::RandomRigid(rng, 50.0);
+  }
+  HybridMap A(std::uint64_t rev, double fraction) const {
+    return testing::AgentView(world_, a_from_world_, "agent01", rev, fraction);
+  }
+  HybridMap B(std::uint64_t rev, double fraction) const {
+    return testing::AgentView(world_, b_from_world_, "agent02", rev, fraction);
+  }
+  HybridMap world_;
+  Rigid2d a_from_world_, b_from_world_;
+};
+
+TEST_F(PublishedMapsTest, DuplicatedAndReorderedRevisionsDoNotChangeTheResult) {
+  testing::ScopedTempDir dir;
+  constexpr std::uint32_t kDomain = 56;
+  const std::string partition = UniquePartition("dups");
+  Bus bus(kDomain, partition);
+  ChildProcess merger = StartMerger(kDomain, partition, dir.path(), "merger.log");
+  // As if only the latest revisions had ever been sent.
+  proto::MergerConfig config;
+  ASSERT_TRUE(ReadTextProtoFile(kMergerConfig, config));
+  config.set_anchor_agent_id("agent01");
+  const Result<MergerOptions> options = MergerOptionsFromProto(config, kMergerConfig);
+  ASSERT_TRUE(options) << options.error();
+  FleetMerger reference(*options);
+  reference.Submit({A(2, 1.0), B(3, 0.9)});
+  // Reordered and duplicated: a stale revision after a newer one, repeats.
+  const std::vector<HybridMap> sequence = {B(1, 0.6), A(2, 1.0), A(1, 0.5), B(1, 0.6),
+                                           A(2, 1.0), B(3, 0.9), B(2, 0.7)};
+  for (const HybridMap& m : sequence) {
+    bus.Publish(m);
+    // Each on its own, so that KEEP_LAST 1 cannot fold them together.
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+  ASSERT_TRUE(bus.WaitFor(
+      [&] {
+        return bus.ReportFor("agent02", 3) != nullptr && bus.merged &&
+               bus.merged->agents == reference.placement();
+      },
+      std::chrono::seconds(10)))
+      << Slurp(dir.path() / "merger.log");
+  EXPECT_EQ(bus.latest_report.at("agent01").revision, 2u);
+  EXPECT_EQ(bus.latest_report.at("agent02").revision, 3u);
+  EXPECT_TRUE(Content(bus.merged->map) == Content(reference.merged()));
+  EXPECT_EQ(merger.Stop(), 0);
+}
+
+TEST_F(PublishedMapsTest, AMalformedSampleIsRejectedAndReportedWhileTheMergedMapStays) {
+  testing::ScopedTempDir dir;
+  constexpr std::uint32_t kDomain = 57;
+  const std::string partition = UniquePartition("bad");
+  Bus bus(kDomain, partition);
+  ChildProcess merger = StartMerger(kDomain, partition, dir.path(), "merger.log");
+  bus.Publish(A(1, 1.0));
+  ASSERT_TRUE(bus.WaitFor([&] { return bus.merged.has_value(); }, std::chrono::seconds(10)))
+      << Slurp(dir.path() / "merger.log");
+  const std::string before = Content(bus.merged->map);
+  const int merged_samples = bus.merged_samples;
+
+  // NaN counters.
+  const dds::IdlAgentMap good(A(2, 1.0));
+  fleetmap_dds_AgentMap nan_sample = good.sample();
+  std::vector<double> seen(nan_sample.hybrid_map.visibility.seen._buffer,
+                           nan_sample.hybrid_map.visibility.seen._buffer +
+                               nan_sample.hybrid_map.visibility.seen._length);
+  seen[1] = std::nan("");
+  nan_sample.hybrid_map.visibility.seen._buffer = seen.data();
+  bus.Publish(nan_sample);
+  ASSERT_TRUE(bus.WaitFor([&] { return bus.ReportFor("agent01", 2) != nullptr; },
+                          std::chrono::seconds(10)));
+  const AlignmentReport* nan_report = bus.ReportFor("agent01", 2);
+  EXPECT_EQ(nan_report->verdict, AgentVerdict::kInvalid);
+  EXPECT_THAT(nan_report->reason, HasSubstr("nan"));
+  EXPECT_THAT(nan_report->reason, HasSubstr("revision 1 stays merged"));
+
+  // Arrays of different lengths.
+  const dds::IdlAgentMap good3(A(3, 1.0));
+  fleetmap_dds_AgentMap short_sample = good3.sample();
+  short_sample.hybrid_map.visibility.r._length -= 1;
+  bus.Publish(short_sample);
+  ASSERT_TRUE(bus.WaitFor([&] { return bus.ReportFor("agent01", 3) != nullptr; },
+                          std::chrono::seconds(10)));
+  EXPECT_EQ(bus.ReportFor("agent01", 3)->verdict, AgentVerdict::kInvalid);
+  EXPECT_THAT(bus.ReportFor("agent01", 3)->reason, HasSubstr("visibility.q/r/num_counters"));
+
+  // Another hexagon size.
+  HybridMap other = A(4, 1.0);
+  other.visibility = VisibilityMap(2.0);
+  other.visibility.Add({0, 0}, other.transmitters.front().id, 1.0, 0.0);
+  bus.Publish(other);
+  ASSERT_TRUE(bus.WaitFor([&] { return bus.ReportFor("agent01", 4) != nullptr; },
+                          std::chrono::seconds(10)));
+  EXPECT_THAT(bus.ReportFor("agent01", 4)->reason, HasSubstr("hex_side_m: value 2"));
+
+  // Nothing merged changed: no new merged map, the old one as it was.
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  bus.Poll();
+  EXPECT_EQ(bus.merged_samples, merged_samples);
+  EXPECT_TRUE(Content(bus.merged->map) == before);
+  EXPECT_THAT(Slurp(dir.path() / "merger.log"), HasSubstr("rejected"));
+  // And a good revision after them is merged.
+  bus.Publish(A(5, 1.0));
+  EXPECT_TRUE(bus.WaitFor([&] { return bus.merged && bus.merged->agents.front().second == 5; },
+                          std::chrono::seconds(10)));
+  EXPECT_EQ(merger.Stop(), 0);
+}
+
+}  // namespace
+}  // namespace fleetmap
