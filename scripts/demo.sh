@@ -1,23 +1,14 @@
 #!/usr/bin/env bash
-# The main job: builds fleetmap and runs the matching example of thesis
-# Fig. 3.6 (examples/fig3_6): first the classical standard method alone, which
-# merges with a wrong rotation, then with the visibility check stage, which
-# finds the true match, writes the combined map and draws the match
-# (out/fig3_6_match.png: user, prior and combined map, hexagons coloured by
-# the visibility of transmitter C).
+# The main job: builds fleetmap and runs a simulated fleet on localhost over
+# Cyclone DDS (loopback only, config/cyclonedds-localhost.xml): one merger and
+# one agent per track of the symmetric room (config/scenarios), each its own
+# process, every agent running Channel-SLAM in its own unknown frame at 20x
+# real time and publishing its map; the merger aligns and fuses them. Prints
+# a summary per agent (verdict, V_ratio, error against the simulator's truth)
+# and writes out/fleet/merged.fmap, merged.png, summary.json and logs/.
+#   scripts/demo.sh [extra fleetmap fleet flags, e.g. --agents 4 --rate 5]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh build >/dev/null
-cli=build/tools/fleetmap
-ex=examples/fig3_6
-mkdir -p out
-echo "== standard method, NT = 3, without the check stage"
-"$cli" match "$ex/user.txtpb" "$ex/prior.txtpb" --method standard --nt 3 --no-check
-echo
-echo "== standard method, NT = 3, with the visibility check stage"
-"$cli" match "$ex/user.txtpb" "$ex/prior.txtpb" --method standard --nt 3 -o out/fig3_6_combined.fmap
-echo
-"$cli" inspect out/fig3_6_combined.fmap
-echo
-"$cli" render match "$ex/user.txtpb" "$ex/prior.txtpb" --method standard --nt 3 --transmitter 2 \
-  -o out/fig3_6_match.png
+build/tools/fleetmap fleet --scenario config/scenarios/symmetric_room.txtpb --out out/fleet \
+  --partition "fleetmap-demo-$$" "$@"

@@ -37,6 +37,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+constexpr double kWrongMergeM = 2.0;
+
 struct FleetArgs {
   std::string scenario = FLEETMAP_DEFAULT_SCENARIO;
   int agents = 0;  // 0: one per track
@@ -290,9 +292,10 @@ int RunFleet(const FleetArgs& args) {
   summary["scenario"] = args.scenario;
   summary["anchor"] = o.merged->anchor_agent_id;
   summary["merged_revision"] = o.merged->map.revision;
-  std::cout << fmt::format("{:<9} {:>8} {:<34} {:>8} {:>8} {:>10} {:>10}\n", "agent", "revision",
+  std::cout << fmt::format("{:<9} {:>17} {:<34} {:>8} {:>8} {:>10} {:>16}\n", "agent", "revision",
                            "verdict", "V_ratio", "N_common", "rot [deg]", "error [m]");
   int merged_count = 0;
+  int wrong_count = 0;
   for (const AgentRun& a : agents) {
     const auto it = o.reports.find(a.id);
     nlohmann::json j;
@@ -300,7 +303,7 @@ int RunFleet(const FleetArgs& args) {
     j["track"] = a.track->id;
     if (it == o.reports.end()) {
       j["verdict"] = "no report";
-      std::cout << fmt::format("{:<9} {:>8} {:<34}\n", a.id, "-", "no report");
+      std::cout << fmt::format("{:<9} {:>17} {:<34}\n", a.id, "-", "no report");
       summary["agents"].push_back(j);
       continue;
     }
@@ -325,7 +328,12 @@ int RunFleet(const FleetArgs& args) {
       }
       const double error_m = sum / static_cast<double>(a.track->waypoints.size());
       rot = fmt::format("{:.2f}", rot_deg);
-      err = fmt::format("{:.2f}", error_m);
+      // Wrong as the success criterion of thesis 4.2 counts it: the map is
+      // placed more than 2 m from the truth on average over the track.
+      const bool wrong = error_m > kWrongMergeM;
+      err = fmt::format("{:.2f}{}", error_m, wrong ? " WRONG" : "");
+      wrong_count += wrong;
+      j["wrong_merge"] = wrong;
       j["rotation_error_deg"] = rot_deg;
       j["map_error_m"] = error_m;
       if (r.verdict == AgentVerdict::kMerged) {
@@ -335,16 +343,17 @@ int RunFleet(const FleetArgs& args) {
         j["n_common"] = r.n_common;
       }
     }
-    std::cout << fmt::format("{:<9} {:>8} {:<34} {:>8} {:>8} {:>10} {:>10}\n", a.id, r.revision,
+    std::cout << fmt::format("{:<9} {:>17} {:<34} {:>8} {:>8} {:>10} {:>16}\n", a.id, r.revision,
                              AgentVerdictName(r.verdict), v, nc, rot, err);
     summary["agents"].push_back(j);
   }
   summary["agents_merged"] = merged_count;
+  summary["wrong_merges"] = wrong_count;
   std::cout << fmt::format(
-      "{} of {} agents merged into merged map revision {} ({} transmitters, "
-      "{} hexagons); anchor {}\n",
+      "{} of {} agents merged into merged map revision {} ({} transmitters, {} hexagons); anchor "
+      "{}; {} wrong merges (placed > {} m from the truth)\n",
       merged_count, n, o.merged->map.revision, o.merged->map.transmitters.size(),
-      o.merged->map.visibility.num_cells(), o.merged->anchor_agent_id);
+      o.merged->map.visibility.num_cells(), o.merged->anchor_agent_id, wrong_count, kWrongMergeM);
 
   const auto merged_path = out / "merged.fmap";
   if (Status s = WriteMapFile(o.merged->map, merged_path); !s) {

@@ -32,6 +32,9 @@ void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags) {
   cmd.add_option("--min-common", flags.values.min_common_cells,
                  "common hexagons needed to judge a candidate")
       ->default_str(std::to_string(defaults.min_common_cells));
+  cmd.add_option("--min-informative", flags.values.min_informative_cells,
+                 "informative hexagons (a transmitter not seen) needed to judge a candidate")
+      ->default_str(std::to_string(defaults.min_informative_cells));
   cmd.add_flag("--no-check", flags.no_check, "take the first candidate (no check stage)");
 }
 
@@ -56,6 +59,7 @@ Result<MatchingOptions> ResolveMatchingOptions(const MatchingFlags& flags, const
   if (given("--h-threshold")) options.h_threshold = v.h_threshold;
   if (given("--v-threshold")) options.v_threshold = v.v_threshold;
   if (given("--min-common")) options.min_common_cells = v.min_common_cells;
+  if (given("--min-informative")) options.min_informative_cells = v.min_informative_cells;
   if (flags.no_check) options.check_stage = false;
   if (Status valid = options.Validate(); !valid) return Error(valid.error());
   return options;

@@ -24,7 +24,8 @@ std::string_view KindName(TransmitterKind kind) {
 }
 
 nlohmann::json MismatchJson(const VisibilityMismatch& m) {
-  nlohmann::json j{{"n_common", m.n_common}, {"n_marked", m.n_marked}};
+  nlohmann::json j{
+      {"n_common", m.n_common}, {"n_marked", m.n_marked}, {"n_informative", m.n_informative}};
   j["v_ratio"] = m.v_ratio() ? nlohmann::json(*m.v_ratio()) : nlohmann::json(nullptr);
   return j;
 }

@@ -16,6 +16,7 @@ MatchingOptions ApplyProto(const proto::MatchingOptions& m, MatchingOptions o) {
   if (m.has_v_threshold()) o.v_threshold = m.v_threshold();
   if (m.has_check_stage()) o.check_stage = m.check_stage();
   if (m.has_min_common_cells()) o.min_common_cells = m.min_common_cells();
+  if (m.has_min_informative_cells()) o.min_informative_cells = m.min_informative_cells();
   if (m.has_accept_first_without_overlap()) {
     o.accept_first_without_overlap = m.accept_first_without_overlap();
   }
@@ -43,6 +44,7 @@ proto::MatchingOptions ToProto(const MatchingOptions& o) {
   m.set_v_threshold(o.v_threshold);
   m.set_check_stage(o.check_stage);
   m.set_min_common_cells(o.min_common_cells);
+  m.set_min_informative_cells(o.min_informative_cells);
   m.set_accept_first_without_overlap(o.accept_first_without_overlap);
   m.set_candidate_pool_size(o.candidate_pool_size);
   m.set_particle_grid_m(o.particle_grid_m);

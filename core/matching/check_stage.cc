@@ -36,7 +36,8 @@ CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
     CandidateCheck check;
     check.candidate_index = i;
     check.mismatch = evaluator.Evaluate(candidates[i].user_from_prior, candidates[i].associations);
-    if (check.mismatch.n_common < options.min_common_cells) {
+    if (check.mismatch.n_common < options.min_common_cells ||
+        check.mismatch.n_informative < options.min_informative_cells) {
       check.outcome = (i == 0 && options.accept_first_without_overlap)
                           ? CheckOutcome::kAcceptedWithoutOverlap
                           : CheckOutcome::kRejectedNoOverlap;

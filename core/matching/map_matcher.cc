@@ -64,7 +64,8 @@ Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
       result.mismatch = accepted.mismatch;
       if (accepted.outcome == CheckOutcome::kAcceptedWithoutOverlap) {
         reason << "candidate 1 accepted without a visibility check: the maps share fewer than "
-               << options.min_common_cells << " comparable hexagons under it";
+               << options.min_common_cells << " comparable hexagons ("
+               << options.min_informative_cells << " informative) under it";
       } else {
         reason << "candidate " << accepted.candidate_index + 1 << " of " << result.candidates.size()
                << " passed the check stage (V_ratio " << *accepted.mismatch.v_ratio()

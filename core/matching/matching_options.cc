@@ -45,6 +45,9 @@ Status MatchingOptions::Validate() const {
   if (!std::isfinite(v_threshold) || v_threshold < 0.0 || v_threshold > 1.0) {
     return Error(Violation("v_threshold", v_threshold, "is outside [0, 1]"));
   }
+  if (min_informative_cells < 0) {
+    return Error(Violation("min_informative_cells", min_informative_cells, "must be >= 0"));
+  }
   if (min_common_cells < 1) {
     return Error(Violation("min_common_cells", min_common_cells, "must be >= 1"));
   }

@@ -47,6 +47,10 @@ struct MatchingOptions {
   // A candidate whose maps share fewer compared hexagons than this cannot be
   // judged by visibility ("no overlap").
   int min_common_cells = 1;
+  // ... and fewer informative ones (VisibilityMismatch::n_informative) than
+  // this cannot be judged either: agreement where every transmitter is seen
+  // everywhere says nothing about a symmetric layout. 0: the thesis' rule.
+  int min_informative_cells = 0;
   // Thesis 3.3: with no overlap "it is still possible to trust in the match
   // estimated by the original map matching method": the first candidate is
   // accepted when it has no overlap. Later candidates without overlap are

@@ -148,6 +148,8 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
     const double* user_h = &user_h_[static_cast<std::size_t>(row) * num_user_columns_];
     bool compared = false;
     bool marked = false;
+    bool informative = false;
+    const double seen_everywhere = 1.0 - h_threshold_;
     if (collision_[row] < 0) {
       const double* prior_h =
           &prior_h_[static_cast<std::size_t>(source_[row]) * num_prior_columns_];
@@ -157,6 +159,7 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
         const bool takes_part = !std::isnan(hu) && !std::isnan(hp);
         compared |= takes_part;
         marked |= takes_part && !(std::abs(hu - hp) < h_threshold_);
+        informative |= takes_part && std::min(hu, hp) < seen_everywhere;
       }
     } else {
       const double* acc = &accumulated_[collision_[row]];
@@ -166,12 +169,15 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
         const double not_seen = acc[2 * k + 1];
         if (std::isnan(hu) || seen + not_seen <= 0.0) continue;
         compared = true;
-        marked |= !(std::abs(hu - HexRatio(seen, not_seen)) < h_threshold_);
+        const double hp = HexRatio(seen, not_seen);
+        marked |= !(std::abs(hu - hp) < h_threshold_);
+        informative |= std::min(hu, hp) < seen_everywhere;
       }
     }
     if (compared) {
       ++result.n_common;
       if (marked) ++result.n_marked;
+      if (informative) ++result.n_informative;
     }
   }
   return result;

@@ -1,5 +1,6 @@
 #include "core/visibility/visibility_metric.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace fleetmap {
@@ -18,11 +19,11 @@ void HexagonComparison::AddPair(const TxCounters* user, const TxCounters* prior,
     return;  // no evidence on one side: the pair takes no part
   }
   compared = true;
+  const double hu = HexRatio(user->seen, user->not_seen);
+  const double hp = HexRatio(prior->seen, prior->not_seen);
   // Eq. 3.14: the hexagon stays unmarked only if every pair agrees.
-  if (!(std::abs(HexRatio(user->seen, user->not_seen) - HexRatio(prior->seen, prior->not_seen)) <
-        h_threshold)) {
-    marked = true;
-  }
+  if (!(std::abs(hu - hp) < h_threshold)) marked = true;
+  if (std::min(hu, hp) < 1.0 - h_threshold) informative = true;
 }
 
 VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,

@@ -24,6 +24,11 @@ double HexRatio(double seen, double not_seen);
 struct VisibilityMismatch {
   int n_common = 0;  // N_hex,common: hexagons compared (see below)
   int n_marked = 0;  // N_hex,marked: compared hexagons failing eq. 3.14
+  // Compared hexagons where some taking-part pair has H < 1 - h_threshold in
+  // either map: a transmitter (partly) not seen there. Only such hexagons
+  // can tell apart candidates that permute transmitters seen everywhere (a
+  // symmetric layout); ours, not the thesis' (docs/method.md).
+  int n_informative = 0;
 
   // V_ratio of eq. 3.11; empty when no hexagon could be compared.
   std::optional<double> v_ratio() const {
@@ -42,6 +47,7 @@ struct VisibilityMismatch {
 struct HexagonComparison {
   bool compared = false;
   bool marked = false;
+  bool informative = false;
 
   // user or prior may be nullptr (no counters for the transmitter).
   void AddPair(const TxCounters* user, const TxCounters* prior, double h_threshold);
@@ -50,6 +56,7 @@ struct HexagonComparison {
     if (!compared) return;
     ++mismatch.n_common;
     if (marked) ++mismatch.n_marked;
+    if (informative) ++mismatch.n_informative;
   }
 };
 

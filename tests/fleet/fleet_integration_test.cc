@@ -146,12 +146,22 @@ ChildProcess Start(const std::vector<std::string>& argv, const std::filesystem::
   return std::move(*p);
 }
 
+// Merges more than the shipped, cautious config on the symmetric room (right
+// or wrong alike): for tests of the machinery, not of matching quality.
+std::filesystem::path PermissiveConfig(const std::filesystem::path& dir) {
+  const auto path = dir / "merger-permissive.txtpb";
+  std::ofstream(path) << "matching { association_distance_m: 2.0 min_common_cells: 3 "
+                         "accept_first_without_overlap: false v_threshold: 0.1 }\n";
+  return path;
+}
+
 ChildProcess StartMerger(std::uint32_t domain, const std::string& partition,
                          const std::filesystem::path& dir, const std::string& log_name,
-                         std::optional<std::filesystem::path> state = std::nullopt) {
+                         std::optional<std::filesystem::path> state = std::nullopt,
+                         const std::string& config = kMergerConfig) {
   std::vector<std::string> argv = {
-      kMerger,       "--config", kMergerConfig, "--domain", std::to_string(domain),
-      "--partition", partition,  "--anchor",    "agent01"};
+      kMerger,       "--config", config,     "--domain", std::to_string(domain),
+      "--partition", partition,  "--anchor", "agent01"};
   if (state) {
     argv.push_back("--state-dir");
     argv.push_back(state->string());
@@ -271,8 +281,9 @@ std::string FleetRun(std::uint32_t domain, const std::string& name, bool kill_me
   const std::string partition = UniquePartition(name);
   Bus bus(domain, partition);
   const auto state = dir.path() / "state";
+  const std::string config = PermissiveConfig(dir.path()).string();
   std::optional<ChildProcess> merger =
-      StartMerger(domain, partition, dir.path(), "merger.log", state);
+      StartMerger(domain, partition, dir.path(), "merger.log", state, config);
   std::vector<ChildProcess> agents;
   for (int track : {1, 2, 3})
     agents.push_back(StartAgent(domain, partition, track, 10.0, dir.path()));
@@ -285,7 +296,7 @@ std::string FleetRun(std::uint32_t domain, const std::string& name, bool kill_me
     EXPECT_TRUE(WaitFor([&] { return merger->Poll().has_value(); }, std::chrono::seconds(5)));
     EXPECT_EQ(*merger->Poll(), 128 + SIGKILL);
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    merger = StartMerger(domain, partition, dir.path(), "merger2.log", state);
+    merger = StartMerger(domain, partition, dir.path(), "merger2.log", state, config);
   }
   ExpectAgentsSucceed(agents, dir.path(), bus);
   // Every agent's last report is in; the merged map that follows them is final.
@@ -322,6 +333,7 @@ std::string FleetRun(std::uint32_t domain, const std::string& name, bool kill_me
   if (kill_merger) {
     EXPECT_THAT(Slurp(dir.path() / "merger2.log"), HasSubstr("restored"));
   }
+  EXPECT_GE(bus.merged->agents.size(), 2u) << "too little merged for the comparison to mean much";
   return Content(bus.merged->map);
 }
 

@@ -123,5 +123,32 @@ TEST_F(CheckStageTest, BestVisibilityTakesTheLowestPassingRatio) {
   EXPECT_FALSE(RunCheckStage(user_, prior_, one, options_).accepted.has_value());
 }
 
+TEST_F(CheckStageTest, InformativeHexagonsAreThoseWhereATransmitterIsNotSeen) {
+  const std::vector<MatchCandidate> list{Candidate(Rigid2d::Identity())};
+  // Rows 0 (seen) and 1 (not seen) are compared; only row 1 can refute a
+  // candidate that permutes transmitters seen everywhere.
+  CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  EXPECT_EQ(r.checks[0].mismatch.n_common, 20);
+  EXPECT_EQ(r.checks[0].mismatch.n_informative, 10);
+  options_.min_informative_cells = 11;
+  options_.accept_first_without_overlap = false;
+  r = RunCheckStage(user_, prior_, list, options_);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedNoOverlap);
+  EXPECT_FALSE(r.accepted);
+  options_.min_informative_cells = 10;
+  r = RunCheckStage(user_, prior_, list, options_);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kAccepted);
+  // Where every transmitter is seen everywhere nothing is informative.
+  HybridMap seen_everywhere_user, seen_everywhere_prior;
+  for (int q = 0; q < 10; ++q) {
+    seen_everywhere_user.visibility.Add({q, 0}, 0, 2, 0);
+    seen_everywhere_prior.visibility.Add({q, 0}, 5, 3, 0);
+  }
+  r = RunCheckStage(seen_everywhere_user, seen_everywhere_prior, list, options_);
+  EXPECT_EQ(r.checks[0].mismatch.n_common, 10);
+  EXPECT_EQ(r.checks[0].mismatch.n_informative, 0);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedNoOverlap);
+}
+
 }  // namespace
 }  // namespace fleetmap
