@@ -20,6 +20,7 @@ add_library(fleetmap_core STATIC
   scenario/scenario.cc
   scenario/scenario_geometry.cc
   simulation/measurement_simulator.cc
+  simulation/synthetic_maps.cc
   slam/channel_slam.cc
   transform/rigid2d.cc
   visibility/mismatch_evaluator.cc

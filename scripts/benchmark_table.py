@@ -18,6 +18,39 @@ def slam_table(data):
               f"{b['realtime_factor']:.1f}x |")
 
 
+def fleet_tables(merger_path, fleet_path):
+    """The merger's cost per update and the fleet's latency and throughput."""
+    with open(merger_path) as f:
+        merger = json.load(f)
+    with open(fleet_path) as f:
+        fleet = json.load(f)
+    ctx = fleet["context"]
+    print(f"Run on {ctx.get('host_name', '?')}, {ctx['num_cpus']} CPUs at {ctx['mhz_per_cpu']} MHz, "
+          f"{ctx['date']}")
+    print()
+    print("| merger benchmark (no DDS) | cells | agents | ms per update |")
+    print("|---|---:|---:|---:|")
+    for b in merger["benchmarks"]:
+        parts = b["name"].split("/")
+        unit = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b["time_unit"]]
+        cells = parts[1] if len(parts) > 1 else "-"
+        agents = parts[2] if len(parts) > 2 else "-"
+        print(f"| {parts[0]} | {int(cells):,} | {agents} | {b['real_time'] * unit:,.1f} |")
+    print()
+    print("| end to end over DDS | cells | agents | p50 (ms) | p99 (ms) | updates/s processed | offered/s |")
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    for b in fleet["benchmarks"]:
+        parts = b["name"].split("/")
+        cells, agents = int(parts[1]), int(parts[2])
+        if "error_occurred" in b and b["error_occurred"]:
+            print(f"| {parts[0]} | {cells:,} | {agents} | error: {b.get('error_message', '')} | | | |")
+        elif parts[0] == "BM_Latency":
+            print(f"| latency | {cells:,} | {agents} | {b['p50_ms']:.1f} | {b['p99_ms']:.1f} | | |")
+        else:
+            print(f"| throughput | {cells:,} | {agents} | | | {b['updates_per_s']:.1f} | "
+                  f"{b['published_per_s']:.0f} |")
+
+
 def main(path, slam=False):
     with open(path) as f:
         data = json.load(f)
@@ -65,5 +98,7 @@ def main(path, slam=False):
 if __name__ == "__main__":
     if sys.argv[1] == "--slam":
         main(sys.argv[2], slam=True)
+    elif sys.argv[1] == "--fleet":
+        fleet_tables(sys.argv[2], sys.argv[3])
     else:
         main(sys.argv[1])

@@ -184,40 +184,55 @@ Result<HybridMap> FromProto(const proto::HybridMap& m) {
   const auto& vis = m.visibility();
   map.visibility.Reserve(vis.cells_size());
   absl::flat_hash_map<std::uint64_t, int> index_of_cell;
+  VisibilityMap::Counters counters;
   for (int c = 0; c < vis.cells_size(); ++c) {
     const proto::HexCell& cell = vis.cells(c);
-    const std::string field = "visibility.cells[" + std::to_string(c) + "]";
+    // Field names are built only for an error: a map holds 10^5 cells.
+    const auto field_of = [c] { return "visibility.cells[" + std::to_string(c) + "]"; };
     const HexCell hex{cell.q(), cell.r()};
     const auto [it, inserted] = index_of_cell.try_emplace(CellKey(hex), c);
     if (!inserted) {
-      return Error(field + ": cell (" + std::to_string(hex.q) + ", " + std::to_string(hex.r) +
+      return Error(field_of() + ": cell (" + std::to_string(hex.q) + ", " + std::to_string(hex.r) +
                    ") duplicates visibility.cells[" + std::to_string(it->second) + "]");
     }
     if (cell.seen_size() != cell.transmitter_ids_size() ||
         cell.not_seen_size() != cell.transmitter_ids_size()) {
-      return Error(field + ": " + std::to_string(cell.transmitter_ids_size()) +
+      return Error(field_of() + ": " + std::to_string(cell.transmitter_ids_size()) +
                    " transmitter_ids but " + std::to_string(cell.seen_size()) + " seen and " +
                    std::to_string(cell.not_seen_size()) + " not_seen counters");
     }
-    absl::flat_hash_set<TransmitterId> in_cell;
+    counters.clear();
     for (int k = 0; k < cell.transmitter_ids_size(); ++k) {
-      const std::string kf = "[" + std::to_string(k) + "]";
+      const auto kf = [k] { return "[" + std::to_string(k) + "]"; };
       const TransmitterId id = cell.transmitter_ids(k);
       if (!index_of_id.contains(id)) {
-        return Error(field + ".transmitter_ids" + kf + ": value " + std::to_string(id) +
+        return Error(field_of() + ".transmitter_ids" + kf() + ": value " + std::to_string(id) +
                      " is not the id of any transmitter of the map");
-      }
-      if (!in_cell.insert(id).second) {
-        return Error(field + ".transmitter_ids" + kf + ": value " + std::to_string(id) +
-                     " appears twice in the cell");
       }
       for (const auto& [v, name] :
            {std::pair{cell.seen(k), ".seen"}, std::pair{cell.not_seen(k), ".not_seen"}}) {
-        if (auto s = Finite(v, field + name + kf); !s) return Error(s.error());
-        if (v < 0.0) return Error(field + name + kf + ": value " + Value(v) + " is negative");
+        if (!std::isfinite(v)) {
+          return Error(field_of() + name + kf() + ": value " + Value(v) + " is not finite");
+        }
+        if (v < 0.0)
+          return Error(field_of() + name + kf() + ": value " + Value(v) + " is negative");
       }
-      map.visibility.Add(hex, id, cell.seen(k), cell.not_seen(k));
+      counters.push_back({id, cell.seen(k), cell.not_seen(k)});
     }
+    std::sort(counters.begin(), counters.end(),
+              [](const TxCounters& x, const TxCounters& y) { return x.id < y.id; });
+    for (std::size_t k = 1; k < counters.size(); ++k) {
+      if (counters[k - 1].id == counters[k].id) {
+        // Report the second occurrence in file order, as the field says.
+        int second = -1, seen_once = 0;
+        for (int i2 = 0; i2 < cell.transmitter_ids_size(); ++i2) {
+          if (cell.transmitter_ids(i2) == counters[k].id && ++seen_once == 2) second = i2;
+        }
+        return Error(field_of() + ".transmitter_ids[" + std::to_string(second) + "]: value " +
+                     std::to_string(counters[k].id) + " appears twice in the cell");
+      }
+    }
+    map.visibility.AddCounters(hex, counters);
   }
   return map;
 }

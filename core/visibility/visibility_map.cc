@@ -75,26 +75,63 @@ std::map<TransmitterId, std::pair<double, double>> VisibilityMap::Totals() const
   return totals;
 }
 
+void VisibilityMap::AddCounters(HexCell cell, std::span<const TxCounters> sorted) {
+  for (const TxCounters& t : sorted) {
+    FLEETMAP_CHECK(
+        std::isfinite(t.seen) && std::isfinite(t.not_seen) && t.seen >= 0.0 && t.not_seen >= 0.0,
+        "counters must be finite and >= 0, got seen=" + std::to_string(t.seen) +
+            " not_seen=" + std::to_string(t.not_seen));
+  }
+  const std::size_t before = cells_.size();
+  Counters& counters = FindOrCreate(cell).counters;
+  if (cells_.size() != before) {
+    counters.assign(sorted.begin(), sorted.end());  // a new cell
+    return;
+  }
+  // Both sorted by id: one merge pass (eqs. 3.15, 3.16 per common pair).
+  Counters merged;
+  auto a = counters.begin();
+  auto b = sorted.begin();
+  while (a != counters.end() || b != sorted.end()) {
+    if (b == sorted.end() || (a != counters.end() && a->id < b->id)) {
+      merged.push_back(*a++);
+    } else if (a == counters.end() || b->id < a->id) {
+      merged.push_back(*b++);
+    } else {
+      merged.push_back({a->id, a->seen + b->seen, a->not_seen + b->not_seen});
+      ++a;
+      ++b;
+    }
+  }
+  counters = std::move(merged);
+}
+
 void VisibilityMap::AddMap(const VisibilityMap& other) {
   FLEETMAP_CHECK(other.hex_side_m() == hex_side_m(), "maps of different hex sizes");
-  Reserve(cells_.size() + other.cells_.size());
-  for (const Cell& cell : other.cells_) {
-    for (const TxCounters& t : cell.counters) Add(cell.cell, t.id, t.seen, t.not_seen);
-  }
+  // Reserving on every call would rehash the index each time a map is added
+  // to a growing sum; reserve only into an empty map.
+  if (cells_.empty()) Reserve(other.cells_.size());
+  for (const Cell& cell : other.cells_) AddCounters(cell.cell, cell.counters);
 }
 
 VisibilityMap VisibilityMap::RenameTransmitters(
     const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old) const {
   VisibilityMap renamed(hex_side_m());
   renamed.Reserve(cells_.size());
+  Counters counters;
   for (const Cell& cell : cells_) {
+    counters.clear();
     for (const TxCounters& t : cell.counters) {
       const auto it = new_from_old.find(t.id);
-      if (it == new_from_old.end()) continue;
-      FLEETMAP_CHECK(!renamed.Counter(cell.cell, it->second).has_value(),
-                     "transmitter renaming is not injective");
-      renamed.Add(cell.cell, it->second, t.seen, t.not_seen);
+      if (it != new_from_old.end()) counters.push_back({it->second, t.seen, t.not_seen});
     }
+    if (counters.empty()) continue;
+    std::sort(counters.begin(), counters.end(),
+              [](const TxCounters& x, const TxCounters& y) { return x.id < y.id; });
+    for (std::size_t k = 1; k < counters.size(); ++k) {
+      FLEETMAP_CHECK(counters[k - 1].id != counters[k].id, "transmitter renaming is not injective");
+    }
+    renamed.AddCounters(cell.cell, counters);
   }
   return renamed;
 }
@@ -115,7 +152,7 @@ VisibilityMap TransformVisibilityMap(const VisibilityMap& source,
   target.Reserve(source.num_cells());
   for (const VisibilityMap::Cell& cell : source.cells()) {
     const HexCell moved = grid.PointToCell(target_from_source * grid.CellCenter(cell.cell));
-    for (const TxCounters& t : cell.counters) target.Add(moved, t.id, t.seen, t.not_seen);
+    target.AddCounters(moved, cell.counters);
   }
   return target;
 }

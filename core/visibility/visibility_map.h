@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <absl/container/flat_hash_map.h>
@@ -48,6 +49,9 @@ class VisibilityMap {
   // Adds seen / not_seen (finite, >= 0) to the counters of transmitter id in
   // cell, creating either as needed.
   void Add(HexCell cell, TransmitterId id, double seen, double not_seen);
+  // Adds the counters of one cell at once (sorted by id, ids unique; each
+  // finite and >= 0): one look-up for the cell instead of one per counter.
+  void AddCounters(HexCell cell, std::span<const TxCounters> sorted);
 
   // The cell, or nullptr when it holds no counters.
   const Cell* Find(HexCell cell) const;

@@ -458,5 +458,28 @@ TEST_F(PublishedMapsTest, AMalformedSampleIsRejectedAndReportedWhileTheMergedMap
   EXPECT_EQ(merger.Stop(), 0);
 }
 
+TEST(LargeMapTest, AMapOf100000CellsGoesThroughReliably) {
+  testing::ScopedTempDir dir;
+  constexpr std::uint32_t kDomain = 58;
+  const std::string partition = UniquePartition("large");
+  Bus bus(kDomain, partition);
+  ChildProcess merger = StartMerger(kDomain, partition, dir.path(), "merger.log");
+  std::mt19937 rng(5);
+  const double radius = std::sqrt(100000 * 2.598 / 3.14159);
+  HybridMap map = testing::RandomWorldMap(rng, 4, radius, radius / 3, radius, 1.0);
+  map.agent_id = "agent01";
+  map.revision = 1;
+  ASSERT_GE(map.visibility.num_cells(), 99000u);
+  bus.Publish(map);
+  ASSERT_TRUE(
+      bus.WaitFor([&] { return bus.ReportFor("agent01", 1) != nullptr; }, std::chrono::seconds(60)))
+      << Slurp(dir.path() / "merger.log");
+  EXPECT_EQ(bus.ReportFor("agent01", 1)->verdict, AgentVerdict::kAnchor);
+  // And the merged map of as many cells comes back.
+  ASSERT_TRUE(bus.WaitFor([&] { return bus.merged.has_value(); }, std::chrono::seconds(60)));
+  EXPECT_EQ(bus.merged->map.visibility.num_cells(), map.visibility.num_cells());
+  EXPECT_EQ(merger.Stop(), 0);
+}
+
 }  // namespace
 }  // namespace fleetmap

@@ -1,0 +1,260 @@
+// End-to-end benchmarks of the fleet on localhost (issue 4): a real
+// fleetmap-merger process, and this process standing in for N agents (one
+// DDS writer, one key per agent) and for a subscriber of the merged map.
+//
+// BM_Latency/cells/agents: the agents publish in turn at 1 Hz each (N updates
+// per second overall; at least 10 per second); an iteration is one publication, timed from the
+// write until the merged map that includes that revision arrives here. p50 and p99 over the
+// iterations are reported as counters (milliseconds).
+//
+// BM_Throughput/cells/agents: the agents publish new revisions in turn,
+// 250 per second in all, for 3 s; the counter is the number of distinct
+// (agent, revision) alignment reports the merger produced per second, i.e.
+// updates it fully processed (KEEP_LAST 1 lets it skip revisions it is too
+// slow for; those are not counted).
+//
+// Every agent maps the same synthetic world (core/simulation/synthetic_maps)
+// in its own frame, so every update is matched and fused for real.
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "core/simulation/synthetic_maps.h"
+#include "merger/merger_messages.h"
+#include "tools/process/child_process.h"
+#include "transport/topics.h"
+
+namespace fleetmap {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Fleet {
+  std::filesystem::path dir;
+  std::optional<ChildProcess> merger;
+  std::unique_ptr<dds::Node> node;
+  dds::Writer<fleetmap_dds_AgentMap> writer;
+  dds::Reader<fleetmap_dds_MergedMap> merged_reader;
+  dds::Reader<fleetmap_dds_AlignmentReport> report_reader;
+  std::vector<std::unique_ptr<dds::IdlAgentMap>> samples;  // one per agent
+  std::vector<HybridMap> maps;
+  std::uint64_t revision = 0;
+
+  ~Fleet() {
+    if (merger) merger->Stop();
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+};
+
+// The world: a disc of about `cells` hexagons of side 1 m with 16
+// transmitters; agent a sees all of it from its own random frame.
+std::unique_ptr<Fleet> StartFleet(benchmark::State& state, int cells, int agents) {
+  static int run = 0;
+  auto fleet = std::make_unique<Fleet>();
+  const std::string partition = "bench-" + std::to_string(getpid()) + "-" + std::to_string(run++);
+  fleet->dir = std::filesystem::temp_directory_path() / partition;
+  std::filesystem::create_directories(fleet->dir);
+  const auto config = fleet->dir / "merger.txtpb";
+  std::ofstream(config) << "anchor_agent_id: \"agent00\"\nmax_cells: 10000000\n";
+  auto merger = ChildProcess::Spawn({FLEETMAP_MERGER_BIN, "--config", config.string(), "--domain",
+                                     "77", "--partition", partition, "--log-level", "warn"},
+                                    fleet->dir / "merger.log");
+  if (!merger) {
+    state.SkipWithError(merger.error().c_str());
+    return nullptr;
+  }
+  fleet->merger = std::move(*merger);
+  auto node = dds::Node::Open(77, partition);
+  if (!node) {
+    state.SkipWithError(node.error().c_str());
+    return nullptr;
+  }
+  fleet->node = std::move(*node);
+  for (Status s : {fleet->node->endpoints.Open(fleet->writer),
+                   fleet->node->endpoints.Open(fleet->merged_reader),
+                   fleet->node->endpoints.Open(fleet->report_reader)}) {
+    if (!s) {
+      state.SkipWithError(s.error().c_str());
+      return nullptr;
+    }
+  }
+  std::mt19937 rng(3);
+  const double radius = std::sqrt(cells * 2.598 / 3.14159);  // hexagon area 2.598 m^2
+  const HybridMap world = RandomWorldMap(rng, 16, radius, radius / 4, radius, 1.0);
+  for (int a = 0; a < agents; ++a) {
+    char id[16];
+    std::snprintf(id, sizeof id, "agent%02d", a);
+    fleet->maps.push_back(AgentView(world, RandomRigid(rng, 100.0), id, 1, 1.0));
+  }
+  state.counters["cells"] = static_cast<double>(fleet->maps.front().visibility.num_cells());
+  return fleet;
+}
+
+// Publishes agent a's map with the next revision; returns it.
+std::uint64_t Publish(Fleet& fleet, int a) {
+  HybridMap& map = fleet.maps[a];
+  map.revision = ++fleet.revision;
+  const dds::IdlAgentMap sample(map);
+  (void)fleet.writer.Write(sample.sample());
+  return map.revision;
+}
+
+// Waits until a merged map holding (agent, revision) arrives; false on timeout.
+bool WaitMerged(Fleet& fleet, const std::string& agent, std::uint64_t revision,
+                std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  bool found = false;
+  while (!found && Clock::now() < deadline) {
+    (void)fleet.merged_reader.Take([&](const fleetmap_dds_MergedMap& s, const dds::SampleMeta& m) {
+      if (!m.valid_data) return;
+      for (std::uint32_t i = 0; i < s.agent_ids._length; ++i) {
+        if (dds::IdlString(s.agent_ids._buffer[i]) == agent &&
+            s.agent_revisions._buffer[i] >= revision) {
+          found = true;
+        }
+      }
+    });
+    if (!found) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  return found;
+}
+
+// StartFleet with range(0) cells and range(1) agents, every agent published
+// once and merged before anything is timed; null (and the state skipped) on
+// failure.
+std::unique_ptr<Fleet> StartAlignedFleet(benchmark::State& state) {
+  const int agents = static_cast<int>(state.range(1));
+  auto fleet = StartFleet(state, static_cast<int>(state.range(0)), agents);
+  if (!fleet) return nullptr;
+  for (int a = 0; a < agents; ++a) {
+    const std::uint64_t r = Publish(*fleet, a);
+    if (!WaitMerged(*fleet, fleet->maps[a].agent_id, r, std::chrono::seconds(60))) {
+      state.SkipWithError(("agent " + fleet->maps[a].agent_id + " never merged").c_str());
+      return nullptr;
+    }
+  }
+  return fleet;
+}
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(p * static_cast<double>(v.size() - 1))];
+}
+
+void BM_Latency(benchmark::State& state) {
+  const int agents = static_cast<int>(state.range(1));
+  auto fleet = StartAlignedFleet(state);
+  if (!fleet) return;
+  // 1 Hz per agent; fewer than 10 agents publish faster (10 updates/s in
+  // all) so that a case takes seconds.
+  const auto period = std::chrono::duration<double>(std::min(0.1, 1.0 / agents));
+  std::vector<double> latencies_ms;
+  int a = 0;
+  auto next = Clock::now();
+  for (auto _ : state) {
+    std::this_thread::sleep_until(next);
+    next += std::chrono::duration_cast<Clock::duration>(period);
+    const auto t0 = Clock::now();
+    const std::uint64_t r = Publish(*fleet, a);
+    const bool ok = WaitMerged(*fleet, fleet->maps[a].agent_id, r, std::chrono::seconds(10));
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (!ok) {
+      state.SkipWithError("no merged map within 10 s");
+      return;
+    }
+    state.SetIterationTime(s);
+    latencies_ms.push_back(1000.0 * s);
+    a = (a + 1) % agents;
+  }
+  state.counters["p50_ms"] = Percentile(latencies_ms, 0.50);
+  state.counters["p99_ms"] = Percentile(latencies_ms, 0.99);
+  state.counters["agents"] = agents;
+}
+
+// Offered load of BM_Throughput: above the 200 updates/s the merger should
+// sustain. (Unpaced writers flood loopback and starve the merger of CPU on
+// deserialization alone, which measures the host, not the merger.)
+constexpr int kOfferedPerSecond = 250;
+
+void BM_Throughput(benchmark::State& state) {
+  const int agents = static_cast<int>(state.range(1));
+  auto fleet = StartAlignedFleet(state);
+  if (!fleet) return;
+  std::set<std::pair<std::string, std::uint64_t>> processed;
+  const auto take_reports = [&] {
+    (void)fleet->report_reader.Take(
+        [&](const fleetmap_dds_AlignmentReport& s, const dds::SampleMeta& m) {
+          if (m.valid_data) processed.emplace(dds::IdlString(s.agent_id), s.revision);
+        });
+  };
+  double published = 0.0, elapsed_s = 0.0, rate = 0.0;
+  for (auto _ : state) {
+    take_reports();
+    processed.clear();
+    const std::uint64_t first = fleet->revision + 1;
+    const auto t0 = Clock::now();
+    int a = 0;
+    auto next = t0;
+    while (Clock::now() - t0 < std::chrono::seconds(3)) {
+      std::this_thread::sleep_until(next);
+      next += std::chrono::microseconds(1'000'000 / kOfferedPerSecond);
+      Publish(*fleet, a);
+      a = (a + 1) % agents;
+      published += 1.0;
+      take_reports();
+    }
+    // What was published in the window and processed by its end + 1 s.
+    const auto drain = Clock::now() + std::chrono::seconds(1);
+    while (Clock::now() < drain) {
+      take_reports();
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    elapsed_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    const auto n = std::count_if(processed.begin(), processed.end(),
+                                 [first](const auto& p) { return p.second >= first; });
+    rate = static_cast<double>(n) / elapsed_s;
+    state.SetIterationTime(elapsed_s);
+  }
+  state.counters["updates_per_s"] = rate;
+  state.counters["published_per_s"] =
+      published / std::max(elapsed_s, 1e-9) / static_cast<double>(state.iterations());
+  state.counters["agents"] = agents;
+}
+
+void LatencyArgs(benchmark::internal::Benchmark* b) {
+  // Cases that take minutes with the current merger (its cost per update
+  // grows with agents x cells, docs/BENCHMARKS.md) are left out.
+  for (const int agents : {1, 5, 20, 50}) b->Args({1000, agents});
+  for (const int agents : {1, 5, 20}) b->Args({10000, agents});
+  b->Args({100000, 1});
+}
+
+BENCHMARK(BM_Latency)
+    ->Apply(LatencyArgs)
+    ->UseManualTime()
+    ->Iterations(30)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Throughput)
+    ->Args({1000, 20})
+    ->Args({10000, 20})
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
+
+}  // namespace
+}  // namespace fleetmap
+
+BENCHMARK_MAIN();

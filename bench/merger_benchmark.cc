@@ -1,0 +1,81 @@
+// The merger's own cost per update, without DDS (merger/fleet_merger.h):
+// N agents mapping one synthetic world, each from its own frame; one
+// iteration submits a new revision of one agent and rebuilds the merged map.
+//   BM_SubmitOther/cells/agents: a non-anchor agent's update (one pairwise
+//     match against the anchor, then the rebuild);
+//   BM_SubmitAnchor/cells/agents: the anchor's update (every other agent is
+//     matched again: the merged map is a function of the latest maps);
+//   BM_MatchPair/cells: one MatchMaps of two such maps with the merger's
+//     default options.
+#include <random>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "core/simulation/synthetic_maps.h"
+#include "merger/fleet_merger.h"
+
+namespace fleetmap {
+namespace {
+
+std::vector<HybridMap> Agents(int cells, int agents) {
+  std::mt19937 rng(3);
+  const double radius = std::sqrt(cells * 2.598 / 3.14159);
+  const HybridMap world = RandomWorldMap(rng, 16, radius, radius / 4, radius, 1.0);
+  std::vector<HybridMap> maps;
+  for (int a = 0; a < agents; ++a) {
+    char id[16];
+    std::snprintf(id, sizeof id, "agent%02d", a);
+    maps.push_back(AgentView(world, RandomRigid(rng, 100.0), id, 1, 1.0));
+  }
+  return maps;
+}
+
+MergerOptions Options() {
+  proto::MergerConfig config;
+  config.set_anchor_agent_id("agent00");
+  return *MergerOptionsFromProto(config, "bench");
+}
+
+void Submit(benchmark::State& state, bool anchor) {
+  const int cells = static_cast<int>(state.range(0));
+  const int agents = static_cast<int>(state.range(1));
+  std::vector<HybridMap> maps = Agents(cells, agents);
+  FleetMerger merger(Options());
+  merger.Submit(maps);
+  if (merger.placement().size() != maps.size()) {
+    state.SkipWithError("not every agent merged");
+    return;
+  }
+  std::uint64_t revision = 1;
+  HybridMap& m = maps[anchor ? 0 : 1];
+  for (auto _ : state) {
+    m.revision = ++revision;
+    benchmark::DoNotOptimize(merger.Submit({m}));
+  }
+  state.counters["cells"] = static_cast<double>(maps.front().visibility.num_cells());
+}
+
+void BM_SubmitOther(benchmark::State& state) { Submit(state, false); }
+void BM_SubmitAnchor(benchmark::State& state) { Submit(state, true); }
+
+void BM_MatchPair(benchmark::State& state) {
+  const std::vector<HybridMap> maps = Agents(static_cast<int>(state.range(0)), 2);
+  const MergerOptions options = Options();
+  for (auto _ : state) benchmark::DoNotOptimize(MatchMaps(maps[0], maps[1], options.matching));
+}
+
+BENCHMARK(BM_MatchPair)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SubmitOther)
+    ->Args({1000, 20})
+    ->Args({10000, 5})
+    ->Args({10000, 20})
+    ->Args({10000, 50})
+    ->Args({100000, 5})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SubmitAnchor)->Args({10000, 20})->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace fleetmap
+
+BENCHMARK_MAIN();
