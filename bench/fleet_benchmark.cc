@@ -9,7 +9,8 @@
 //
 // BM_Throughput/cells/agents: the agents publish new revisions in turn,
 // 250 per second in all, for 3 s; the counter is the number of distinct
-// (agent, revision) alignment reports the merger produced per second, i.e.
+// (agent, revision) alignment reports the merger produced per second (over
+// the window and 1 s after it), i.e.
 // updates it fully processed (KEEP_LAST 1 lets it skip revisions it is too
 // slow for; those are not counted).
 //
@@ -200,7 +201,7 @@ void BM_Throughput(benchmark::State& state) {
           if (m.valid_data) processed.emplace(dds::IdlString(s.agent_id), s.revision);
         });
   };
-  double published = 0.0, elapsed_s = 0.0, rate = 0.0;
+  double published = 0.0, window_s = 0.0, rate = 0.0;
   for (auto _ : state) {
     take_reports();
     processed.clear();
@@ -216,21 +217,21 @@ void BM_Throughput(benchmark::State& state) {
       published += 1.0;
       take_reports();
     }
+    window_s += std::chrono::duration<double>(Clock::now() - t0).count();
     // What was published in the window and processed by its end + 1 s.
     const auto drain = Clock::now() + std::chrono::seconds(1);
     while (Clock::now() < drain) {
       take_reports();
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    elapsed_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double elapsed_s = std::chrono::duration<double>(Clock::now() - t0).count();
     const auto n = std::count_if(processed.begin(), processed.end(),
                                  [first](const auto& p) { return p.second >= first; });
     rate = static_cast<double>(n) / elapsed_s;
     state.SetIterationTime(elapsed_s);
   }
   state.counters["updates_per_s"] = rate;
-  state.counters["published_per_s"] =
-      published / std::max(elapsed_s, 1e-9) / static_cast<double>(state.iterations());
+  state.counters["published_per_s"] = published / std::max(window_s, 1e-9);
   state.counters["agents"] = agents;
 }
 

@@ -380,14 +380,31 @@ void FleetMerger::Rebuild() {
             [](const Transmitter& a, const Transmitter& b) { return a.id < b.id; });
 
   // 4. Visibility: the sum of the placed maps in the global frame.
+  // Each agent's share (its map moved and renamed) is kept between rebuilds
+  // and made again only when its revision, transform or renaming changed.
   std::vector<std::pair<std::string, std::uint64_t>> placement;
+  std::map<std::string, Contribution> contributions;
   for (std::size_t p = 0; p < placed.size(); ++p) {
-    absl::flat_hash_map<TransmitterId, TransmitterId> rename;
-    for (const auto& [local, node] : node_of[p]) rename[local] = global_of_node[node];
-    const VisibilityMap& source = placed[p].map->visibility;
-    const VisibilityMap moved =
-        p == 0 ? source : TransformVisibilityMap(source, placed[p].global_from_agent);
-    merged.visibility.AddMap(moved.RenameTransmitters(rename));
+    std::vector<std::pair<TransmitterId, TransmitterId>> renaming;
+    for (const auto& [local, node] : node_of[p]) renaming.emplace_back(local, global_of_node[node]);
+    std::sort(renaming.begin(), renaming.end());
+    const auto cached = contributions_.find(placed[p].id);
+    Contribution share;
+    if (cached != contributions_.end() && cached->second.revision == placed[p].map->revision &&
+        SameTransform(cached->second.global_from_agent, placed[p].global_from_agent) &&
+        cached->second.renaming == renaming) {
+      share = std::move(cached->second);
+    } else {
+      const absl::flat_hash_map<TransmitterId, TransmitterId> rename(renaming.begin(),
+                                                                     renaming.end());
+      const VisibilityMap& source = placed[p].map->visibility;
+      share = Contribution{
+          placed[p].map->revision, placed[p].global_from_agent, renaming,
+          (p == 0 ? source : TransformVisibilityMap(source, placed[p].global_from_agent))
+              .RenameTransmitters(rename)};
+    }
+    merged.visibility.AddMap(share.visibility);
+    contributions.emplace(placed[p].id, std::move(share));
     merged.creation_time_unix_ns =
         std::max(merged.creation_time_unix_ns, placed[p].map->creation_time_unix_ns);
     placement.emplace_back(placed[p].id, placed[p].map->revision);
@@ -457,6 +474,7 @@ void FleetMerger::Rebuild() {
   if (changed) ++merged_revision_;
   merged.revision = merged_revision_;
   merged_ = std::move(merged);
+  contributions_ = std::move(contributions);
   placement_ = std::move(placement);
   reports_ = std::move(reports);
 }

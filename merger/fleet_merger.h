@@ -129,8 +129,18 @@ class FleetMerger {
   void Rebuild();
   const MatchResult& PairMatch(const HybridMap& agent, const HybridMap& reference);
 
+  // A placed agent's share of the merged counters: its map moved into the
+  // global frame and renamed to global transmitter ids.
+  struct Contribution {
+    std::uint64_t revision = 0;
+    Rigid2d global_from_agent;
+    std::vector<std::pair<TransmitterId, TransmitterId>> renaming;  // local -> global
+    VisibilityMap visibility{1.0};
+  };
+
   MergerOptions options_;
-  std::map<std::string, HybridMap> agents_;  // latest valid map per agent
+  std::map<std::string, HybridMap> agents_;
+  std::map<std::string, Contribution> contributions_;  // latest valid map per agent
   std::string anchor_;
   std::map<PairKey, MatchResult> cache_;
   HybridMap merged_;

@@ -2,7 +2,8 @@
 # Runs the simulated fleet of the symmetric room (fleetmap fleet, every agent
 # a process, DDS on loopback) under several merger settings and writes what
 # each merged, and how much of it wrongly (placed > 2 m from the simulator's
-# truth), to docs/evaluation/fleet_sweep.md. About 15 s per setting.
+# truth), to docs/evaluation/fleet_sweep.md, and two of the merged maps to
+# docs/images/fleet_merged{,_loose}.png. About 15 s per setting.
 #   scripts/run-fleet-sweep.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -47,6 +48,10 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 print(f"| {sys.argv[2]} | {s['agents_merged']} | {s['wrong_merges']} |")
 PY
+  # Pictures of the shipped setting and of the strict one without the
+  # informative minimum, whose wrong merges show outside the room.
+  [ "$i" = 0 ] && cp "$tmp/fleet$i/merged.png" docs/images/fleet_merged.png
+  [ "$i" = 2 ] && cp "$tmp/fleet$i/merged.png" docs/images/fleet_merged_loose.png
   i=$((i + 1))
 done
 mkdir -p docs/evaluation

@@ -201,10 +201,12 @@ int RunFleet(const FleetArgs& args) {
     run.process = std::move(*p);
     agents.push_back(std::move(run));
   }
+  std::string agent_pids;
+  for (const AgentRun& a : agents) agent_pids += " " + std::to_string(a.process->pid());
   std::cerr << fmt::format(
-      "fleetmap fleet: merger (pid {}) and {} agents on domain {} partition "
-      "{}; logs in {}\n",
-      merger->pid(), n, args.domain, args.partition, logs.string());
+      "fleetmap fleet: merger (pid {}) and {} agents (pids{}) on domain {} partition {}; logs in "
+      "{}\n",
+      merger->pid(), n, agent_pids, args.domain, args.partition, logs.string());
 
   const Clock::time_point start = Clock::now();
   Clock::time_point last_line = start;

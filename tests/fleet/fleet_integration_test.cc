@@ -188,6 +188,19 @@ void ExpectAgentsSucceed(std::vector<ChildProcess>& agents, const std::filesyste
   }
 }
 
+// The pids "fleetmap fleet" announces on its first line: merger, then agents.
+std::vector<pid_t> AnnouncedPids(const std::string& log) {
+  std::vector<pid_t> pids;
+  const auto merger = log.find("merger (pid ");
+  if (merger == std::string::npos) return pids;
+  pids.push_back(std::stoi(log.substr(merger + 12)));
+  const auto agents = log.find("(pids ", merger);
+  if (agents == std::string::npos) return pids;
+  std::istringstream in(log.substr(agents + 6, log.find(')', agents) - agents - 6));
+  for (pid_t p; in >> p;) pids.push_back(p);
+  return pids;
+}
+
 TEST(FleetIntegrationTest, FleetCommandRunsMergesAndStopsEveryProcess) {
   testing::ScopedTempDir dir;
   const std::string partition = UniquePartition("fleet");
@@ -211,11 +224,29 @@ TEST(FleetIntegrationTest, FleetCommandRunsMergesAndStopsEveryProcess) {
   ASSERT_TRUE(map) << map.error();
   EXPECT_FALSE(map->visibility.empty());
   EXPECT_GT(std::filesystem::file_size(dir.path() / "merged.png"), 1000u);
-  // Every process it started is gone: the merger's pid is in its log line.
-  const auto pos = r.err.find("merger (pid ");
-  ASSERT_NE(pos, std::string::npos) << r.err;
-  const pid_t merger_pid = std::stoi(r.err.substr(pos + 12));
-  EXPECT_NE(kill(merger_pid, 0), 0) << "merger " << merger_pid << " still running";
+  // Every process it started is gone.
+  const std::vector<pid_t> pids = AnnouncedPids(r.err);
+  ASSERT_EQ(pids.size(), 4u) << r.err;
+  for (const pid_t p : pids) EXPECT_NE(kill(p, 0), 0) << "pid " << p << " still running";
+}
+
+TEST(FleetIntegrationTest, CtrlCStopsEveryProcessTheFleetStarted) {
+  testing::ScopedTempDir dir;
+  const auto log = dir.path() / "fleet.log";
+  ChildProcess fleet =
+      Start({kCli, "fleet", "--scenario", kScenario, "--agents", "3", "--rate", "1", "--domain",
+             "59", "--partition", UniquePartition("ctrlc"), "--out", (dir.path() / "out").string()},
+            log);
+  ASSERT_TRUE(
+      WaitFor([&] { return AnnouncedPids(Slurp(log)).size() == 4; }, std::chrono::seconds(30)))
+      << Slurp(log);
+  const std::vector<pid_t> pids = AnnouncedPids(Slurp(log));
+  for (const pid_t p : pids) EXPECT_EQ(kill(p, 0), 0) << "pid " << p << " not running";
+  fleet.Signal(SIGINT);
+  ASSERT_TRUE(WaitFor([&] { return fleet.Poll().has_value(); }, std::chrono::seconds(30)));
+  EXPECT_EQ(*fleet.Poll(), 130) << Slurp(log);
+  EXPECT_THAT(Slurp(log), HasSubstr("interrupted; stopping every process"));
+  for (const pid_t p : pids) EXPECT_NE(kill(p, 0), 0) << "pid " << p << " still running";
 }
 
 TEST(FleetIntegrationTest, BadCommandLinesAndConfigsFailClearly) {
