@@ -17,6 +17,7 @@
 #include "agent/agent_options.h"
 #include "core/evaluation/thesis_evaluation.h"
 #include "core/io/text_proto.h"
+#include "core/matching/matching_options.h"
 #include "core/scenario/scenario.h"
 #include "core/scenario/scenario_geometry.h"
 #include "core/slam/channel_slam.h"
@@ -170,7 +171,7 @@ class Agent {
   }
 
   // V_ratio (eq. 3.11) of the own map, moved by the merger's transform, against
-  // the merged map, over the transmitters the merger associated.
+  // the merged map, over the transmitters the merger associated (default H_threshold).
   void UpdateAgreement() {
     if (!report_ || !merged_ || !own_map_ || report_->merged_revision != own_map_->revision) {
       return;
@@ -183,8 +184,8 @@ class Agent {
       merged_to_own.push_back({a.prior_id, a.user_id});
     const VisibilityMap own_in_global =
         TransformVisibilityMap(own_map_->visibility, report_->global_from_agent);
-    const VisibilityMismatch m =
-        ComputeVisibilityMismatch(merged_->visibility, own_in_global, merged_to_own, 0.4);
+    const VisibilityMismatch m = ComputeVisibilityMismatch(
+        merged_->visibility, own_in_global, merged_to_own, MatchingOptions{}.h_threshold);
     v_ratio_ = m.v_ratio().value_or(-1.0);
     spdlog::info("{}: agreement with merged map revision {}: V_ratio {:.3f} over {} hexagons",
                  options_.agent_id, merged_->revision, v_ratio_, m.n_common);

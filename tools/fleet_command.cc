@@ -150,7 +150,15 @@ int RunFleet(const FleetArgs& args) {
     std::cerr << "fleetmap fleet: " << s.error() << "\n";
     return 2;
   }
-  const double hex_side_m = merger_config.has_hex_side_m() ? merger_config.hex_side_m() : 1.0;
+  // Validated here too, so that a bad config fails before anything starts;
+  // the agents publish the merger's hexagon size.
+  const Result<MergerOptions> merger_options =
+      MergerOptionsFromProto(merger_config, args.merger_config);
+  if (!merger_options) {
+    std::cerr << "fleetmap fleet: " << merger_options.error() << "\n";
+    return 2;
+  }
+  const double hex_side_m = merger_options->hex_side_m;
   const std::filesystem::path out = args.out_dir;
   const std::filesystem::path logs = out / "logs";
   const std::filesystem::path state = out / "merger-state";
