@@ -88,7 +88,21 @@ void VisibilityMap::AddCounters(HexCell cell, std::span<const TxCounters> sorted
     counters.assign(sorted.begin(), sorted.end());  // a new cell
     return;
   }
-  // Both sorted by id: one merge pass (eqs. 3.15, 3.16 per common pair).
+  // Both sorted by id. Usually the cell already holds every id: add in place.
+  std::size_t found = 0;
+  for (auto a = counters.begin(); a != counters.end() && found < sorted.size(); ++a) {
+    if (a->id == sorted[found].id) ++found;
+  }
+  if (found == sorted.size()) {
+    auto a = counters.begin();
+    for (const TxCounters& t : sorted) {
+      while (a->id != t.id) ++a;
+      a->seen += t.seen;  // eqs. 3.15, 3.16
+      a->not_seen += t.not_seen;
+    }
+    return;
+  }
+  // Otherwise one merge pass.
   Counters merged;
   auto a = counters.begin();
   auto b = sorted.begin();
