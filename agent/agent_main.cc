@@ -101,18 +101,20 @@ class Agent {
     }
     progress_ = 1.0;
     if (Status s = Publish(slam); !s) return s;
-    // Wait for the merger's verdict on the last revision.
+    // Wait for the merger's settled verdict on the last revision (a
+    // provisional one, from its fast path, if that is all there is by then).
     const Clock::time_point deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(
                            std::chrono::duration<double>(options_.wait_for_merge_s));
     while (!StopRequested() && Clock::now() < deadline &&
-           !(report_ && report_->revision == revision_)) {
+           !(report_ && report_->revision == revision_ && !report_->provisional)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       if (Status s = Service(); !s) return s;
     }
     if (report_ && report_->revision == revision_) {
-      spdlog::info("{}: revision {} {}: {}", options_.agent_id, revision_,
-                   AgentVerdictName(report_->verdict), report_->reason);
+      spdlog::info("{}: revision {} {}{}: {}", options_.agent_id, revision_,
+                   AgentVerdictName(report_->verdict), report_->provisional ? " (provisional)" : "",
+                   report_->reason);
     } else {
       spdlog::warn("{}: no alignment report for revision {} within {} s", options_.agent_id,
                    revision_, options_.wait_for_merge_s);

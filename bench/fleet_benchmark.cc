@@ -20,8 +20,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <memory>
 #include <random>
 #include <set>
@@ -54,6 +56,10 @@ struct Fleet {
 
   ~Fleet() {
     if (merger) merger->Stop();
+    if (std::getenv("FLEETMAP_BENCH_MERGER_LOG") != nullptr) {
+      std::cerr << "merger log kept: " << (dir / "merger.log").string() << "\n";
+      return;
+    }
     std::error_code ec;
     std::filesystem::remove_all(dir, ec);
   }
@@ -69,9 +75,13 @@ std::unique_ptr<Fleet> StartFleet(benchmark::State& state, int cells, int agents
   std::filesystem::create_directories(fleet->dir);
   const auto config = fleet->dir / "merger.txtpb";
   std::ofstream(config) << "anchor_agent_id: \"agent00\"\nmax_cells: 10000000\n";
-  auto merger = ChildProcess::Spawn({FLEETMAP_MERGER_BIN, "--config", config.string(), "--domain",
-                                     "77", "--partition", partition, "--log-level", "warn"},
-                                    fleet->dir / "merger.log");
+  // FLEETMAP_BENCH_MERGER_LOG=debug logs the merger's time per batch (and
+  // keeps its log).
+  const char* log_level = std::getenv("FLEETMAP_BENCH_MERGER_LOG");
+  auto merger = ChildProcess::Spawn(
+      {FLEETMAP_MERGER_BIN, "--config", config.string(), "--domain", "77", "--partition", partition,
+       "--log-level", log_level != nullptr ? log_level : "warn"},
+      fleet->dir / "merger.log");
   if (!merger) {
     state.SkipWithError(merger.error().c_str());
     return nullptr;

@@ -5,6 +5,11 @@
 //     match against the anchor, then the rebuild);
 //   BM_SubmitAnchor/cells/agents: the anchor's update (every other agent is
 //     matched again: the merged map is a function of the latest maps);
+//   BM_FastOther, BM_FastAnchor: the same updates with SubmitMode::kFast
+//     (the service's mode while maps keep arriving: the agent's alignment
+//     re-verified, the sum updated for its share);
+//   BM_Settle/cells/agents: Settle() after one fast update of every agent
+//     (what the service does once maps stop arriving);
 //   BM_MatchPair/cells: one MatchMaps of two such maps with the merger's
 //     default options.
 #include <random>
@@ -12,6 +17,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "core/io/map_file.h"
 #include "core/simulation/synthetic_maps.h"
 #include "merger/fleet_merger.h"
 
@@ -26,7 +32,9 @@ std::vector<HybridMap> Agents(int cells, int agents) {
   for (int a = 0; a < agents; ++a) {
     char id[16];
     std::snprintf(id, sizeof id, "agent%02d", a);
-    maps.push_back(AgentView(world, RandomRigid(rng, 100.0), id, 1, 1.0));
+    // In the canonical form FromProto makes, as the service's maps come from
+    // DDS (SubmitInput::kDecoded).
+    maps.push_back(*FromProto(ToProto(AgentView(world, RandomRigid(rng, 100.0), id, 1, 1.0))));
   }
   return maps;
 }
@@ -37,7 +45,7 @@ MergerOptions Options() {
   return *MergerOptionsFromProto(config, "bench");
 }
 
-void Submit(benchmark::State& state, bool anchor) {
+void Submit(benchmark::State& state, bool anchor, SubmitMode mode) {
   const int cells = static_cast<int>(state.range(0));
   const int agents = static_cast<int>(state.range(1));
   std::vector<HybridMap> maps = Agents(cells, agents);
@@ -51,13 +59,37 @@ void Submit(benchmark::State& state, bool anchor) {
   HybridMap& m = maps[anchor ? 0 : 1];
   for (auto _ : state) {
     m.revision = ++revision;
-    benchmark::DoNotOptimize(merger.Submit({m}));
+    benchmark::DoNotOptimize(merger.Submit({m}, mode, SubmitInput::kDecoded));
+  }
+  if (mode == SubmitMode::kFast && !merger.provisional()) {
+    state.SkipWithError("the fast path did not apply");
   }
   state.counters["cells"] = static_cast<double>(maps.front().visibility.num_cells());
 }
 
-void BM_SubmitOther(benchmark::State& state) { Submit(state, false); }
-void BM_SubmitAnchor(benchmark::State& state) { Submit(state, true); }
+void BM_SubmitOther(benchmark::State& state) { Submit(state, false, SubmitMode::kCanonical); }
+void BM_SubmitAnchor(benchmark::State& state) { Submit(state, true, SubmitMode::kCanonical); }
+void BM_FastOther(benchmark::State& state) { Submit(state, false, SubmitMode::kFast); }
+void BM_FastAnchor(benchmark::State& state) { Submit(state, true, SubmitMode::kFast); }
+
+void BM_Settle(benchmark::State& state) {
+  std::vector<HybridMap> maps =
+      Agents(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  FleetMerger merger(Options());
+  merger.Submit(maps);
+  std::uint64_t revision = 1;
+  for (auto _ : state) {
+    state.PauseTiming();
+    ++revision;
+    for (HybridMap& m : maps) {
+      m.revision = revision;
+      merger.Submit({m}, SubmitMode::kFast, SubmitInput::kDecoded);
+    }
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(merger.Settle());
+  }
+  if (merger.placement().size() != maps.size()) state.SkipWithError("not every agent merged");
+}
 
 void BM_MatchPair(benchmark::State& state) {
   const std::vector<HybridMap> maps = Agents(static_cast<int>(state.range(0)), 2);
@@ -66,14 +98,16 @@ void BM_MatchPair(benchmark::State& state) {
 }
 
 BENCHMARK(BM_MatchPair)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_SubmitOther)
-    ->Args({1000, 20})
-    ->Args({10000, 5})
-    ->Args({10000, 20})
-    ->Args({10000, 50})
-    ->Args({100000, 5})
-    ->Unit(benchmark::kMillisecond);
+// (cells, agents) of the updates of a non-anchor agent.
+void OtherAgentSizes(benchmark::internal::Benchmark* b) {
+  b->Args({1000, 20})->Args({10000, 5})->Args({10000, 20})->Args({10000, 50})->Args({100000, 5});
+  b->Unit(benchmark::kMillisecond);
+}
+BENCHMARK(BM_SubmitOther)->Apply(OtherAgentSizes);
 BENCHMARK(BM_SubmitAnchor)->Args({10000, 20})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastOther)->Apply(OtherAgentSizes);
+BENCHMARK(BM_FastAnchor)->Args({10000, 20})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Settle)->Args({10000, 20})->Iterations(3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace fleetmap

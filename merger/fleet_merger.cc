@@ -97,7 +97,7 @@ bool operator==(const AlignmentReport& a, const AlignmentReport& b) {
          SameTransform(a.global_from_agent, b.global_from_agent) &&
          a.reference_agent_id == b.reference_agent_id && a.associations == b.associations &&
          a.v_ratio == b.v_ratio && a.n_common == b.n_common &&
-         a.candidates_tried == b.candidates_tried;
+         a.candidates_tried == b.candidates_tried && a.provisional == b.provisional;
 }
 
 Status MergerOptions::Validate() const {
@@ -116,6 +116,10 @@ Status MergerOptions::Validate() const {
   if (!std::isfinite(ambiguity_distance_m) || ambiguity_distance_m <= 0.0) {
     return std::unexpected(
         fmt::format("ambiguity_distance_m: value {} must be finite and > 0", ambiguity_distance_m));
+  }
+  if (!std::isfinite(settle_after_s) || settle_after_s < 0.0) {
+    return std::unexpected(
+        fmt::format("settle_after_s: value {} must be finite and >= 0", settle_after_s));
   }
   if (reject_ambiguous && matching.selection != MatchingOptions::Selection::kBestVisibility) {
     return std::unexpected(std::string(
@@ -138,6 +142,7 @@ Result<MergerOptions> MergerOptionsFromProto(const proto::MergerConfig& config,
   if (config.has_snapshot_period_s()) o.snapshot_period_s = config.snapshot_period_s();
   if (config.has_reject_ambiguous()) o.reject_ambiguous = config.reject_ambiguous();
   if (config.has_ambiguity_distance_m()) o.ambiguity_distance_m = config.ambiguity_distance_m();
+  if (config.has_settle_after_s()) o.settle_after_s = config.settle_after_s();
   if (o.reject_ambiguous) o.matching.selection = MatchingOptions::Selection::kBestVisibility;
   if (Status s = o.Validate(); !s) return std::unexpected(source + ": " + s.error());
   return o;
@@ -189,14 +194,15 @@ AlignmentReport FleetMerger::Invalid(const std::string& agent_id, std::uint64_t 
   return report;
 }
 
-std::vector<AlignmentReport> FleetMerger::Submit(std::vector<HybridMap> maps) {
+std::vector<AlignmentReport> FleetMerger::Submit(std::vector<HybridMap> maps, SubmitMode mode,
+                                                 SubmitInput input) {
   std::vector<AlignmentReport> out;
   std::set<std::string> stored;
   for (HybridMap& map : maps) {
     const bool identified = !map.agent_id.empty() && map.revision != 0;
     if (identified && map.revision <= latest_revision(map.agent_id)) continue;  // duplicate, late
     std::optional<std::string> error = Check(map);
-    if (!error) {
+    if (!error && input == SubmitInput::kAny) {
       // The canonical form, as a map file or DDS sample holds it (cells in
       // (q, r) order, symmetric covariances), validated by the same rules:
       // equal content then accumulates and rounds alike, restored or not.
@@ -217,7 +223,33 @@ std::vector<AlignmentReport> FleetMerger::Submit(std::vector<HybridMap> maps) {
   }
   if (stored.empty()) return out;
   const std::map<std::string, AlignmentReport> before = reports_;
+  if (mode == SubmitMode::kFast && FastUpdate(stored)) {
+    provisional_ = true;
+  } else {
+    Rebuild();
+    provisional_ = false;
+  }
+  std::vector<AlignmentReport> changed = ChangedReports(before, stored);
+  out.insert(out.end(), changed.begin(), changed.end());
+  return out;
+}
+
+std::vector<AlignmentReport> FleetMerger::Settle() {
+  if (!provisional_) return {};
+  const std::map<std::string, AlignmentReport> before = reports_;
+  const std::uint64_t revision = merged_revision_;
   Rebuild();
+  provisional_ = false;
+  // A new revision even when nothing moved: the sums are made afresh and the
+  // map is no longer provisional.
+  if (merged_revision_ == revision) merged_.revision = ++merged_revision_;
+  return ChangedReports(before, {});
+}
+
+std::vector<AlignmentReport> FleetMerger::ChangedReports(
+    const std::map<std::string, AlignmentReport>& before,
+    const std::set<std::string>& stored) const {
+  std::vector<AlignmentReport> out;
   for (const auto& [id, report] : reports_) {
     const auto old = before.find(id);
     if (stored.contains(id) || old == before.end() || !(old->second == report)) {
@@ -273,19 +305,12 @@ void FleetMerger::Rebuild() {
       }
     }
   }
-  struct Placed {
-    std::string id;
-    const HybridMap* map;
-    Rigid2d global_from_agent;
-    std::string reference;
-    const MatchResult* result = nullptr;  // null for the anchor
-  };
-  std::vector<Placed> placed;
+  std::vector<Placement> placed;
   std::set<PairKey> used;
-  std::map<std::string, AlignmentReport> reports;
   const auto anchor_it = agents_.find(anchor_);
   if (anchor_it != agents_.end()) {
-    placed.push_back({anchor_, &anchor_it->second, Rigid2d::Identity(), "", nullptr});
+    placed.push_back(
+        {anchor_, &anchor_it->second, "", Rigid2d::Identity(), Rigid2d::Identity(), {}});
   }
   // 2. Place agents one at a time, smallest id first, until none matches.
   std::set<std::string> unplaced;
@@ -298,12 +323,13 @@ void FleetMerger::Rebuild() {
     failures.clear();
     for (const std::string& id : unplaced) {
       const HybridMap& map = agents_.at(id);
-      for (const Placed& ref : placed) {
+      for (const Placement& ref : placed) {
         const MatchResult& r = PairMatch(map, *ref.map);
         used.insert({map.agent_id, map.revision, ref.map->agent_id, ref.map->revision});
         if (r.verdict == MatchVerdict::kMerged) {
           // r.user_from_prior is reference_from_agent.
-          placed.push_back({id, &map, ref.global_from_agent * r.user_from_prior, ref.id, &r});
+          placed.push_back(
+              {id, &map, ref.id, r.user_from_prior, ref.global_from_agent * r.user_from_prior, r});
           progress = true;
           break;
         }
@@ -316,8 +342,70 @@ void FleetMerger::Rebuild() {
       }
     }
   }
-  std::erase_if(cache_, [&used](const auto& kv) { return !used.contains(kv.first); });
 
+  std::map<std::string, AlignmentReport> reports;
+  for (const std::string& id : unplaced) {
+    AlignmentReport report;
+    report.agent_id = id;
+    report.revision = agents_.at(id).revision;
+    if (placed.empty()) {
+      report.verdict = AgentVerdict::kWaitingForAnchor;
+      report.reason =
+          anchor_.empty()
+              ? fmt::format("no agent has {} reliable transmitters yet", options_.matching.nt)
+              : fmt::format("the anchor agent {} has not published yet", anchor_);
+    } else {
+      const auto& tried = failures[id];
+      const bool any_candidates = std::any_of(tried.begin(), tried.end(), [](const MatchResult* r) {
+        return r->verdict != MatchVerdict::kNotEnoughReliableTransmitters;
+      });
+      report.verdict =
+          any_candidates ? AgentVerdict::kRejected : AgentVerdict::kNotEnoughTransmitters;
+      for (const MatchResult* r : tried)
+        report.candidates_tried += static_cast<int>(r->tried.size());
+      report.reason =
+          fmt::format("matched none of the {} merged maps; against {}: {}", placed.size(),
+                      placed.front().id, tried.empty() ? "" : tried.front()->reason);
+    }
+    reports[id] = std::move(report);
+  }
+  std::erase_if(cache_, [&used](const auto& kv) { return !used.contains(kv.first); });
+  Fuse(std::move(placed), std::move(reports), /*incremental=*/false);
+}
+
+bool FleetMerger::FastUpdate(const std::set<std::string>& stored) {
+  if (placed_.empty()) return false;
+  std::vector<Placement> placed = placed_;
+  std::map<std::string, std::size_t> index_of;
+  std::size_t found = 0;
+  for (std::size_t p = 0; p < placed.size(); ++p) {
+    Placement& entry = placed[p];
+    index_of[entry.id] = p;
+    if (!stored.contains(entry.id)) continue;
+    ++found;
+    if (p == 0) continue;  // the anchor stays at the identity
+    const HybridMap& reference = *placed[index_of.at(entry.reference)].map;
+    Result<MatchResult> verified =
+        VerifyMatch(reference, *entry.map, entry.match.associations, options_.matching);
+    if (!verified || verified->verdict != MatchVerdict::kMerged) return false;
+    entry.match = std::move(*verified);
+    entry.reference_from_agent = entry.match.user_from_prior;
+  }
+  if (found != stored.size()) return false;  // an agent not merged yet
+  for (std::size_t p = 1; p < placed.size(); ++p) {
+    placed[p].global_from_agent =
+        placed[index_of.at(placed[p].reference)].global_from_agent * placed[p].reference_from_agent;
+  }
+  std::map<std::string, AlignmentReport> unplaced;
+  for (const auto& [id, report] : reports_) {
+    if (!index_of.contains(id)) unplaced.emplace(id, report);
+  }
+  Fuse(std::move(placed), std::move(unplaced), /*incremental=*/true);
+  return true;
+}
+
+void FleetMerger::Fuse(std::vector<Placement> placed,
+                       std::map<std::string, AlignmentReport> reports, bool incremental) {
   // 3. Global transmitters.
   std::vector<int> agent_of_node;
   std::vector<std::size_t> first_node(placed.size());
@@ -338,8 +426,12 @@ void FleetMerger::Rebuild() {
   TransmitterUnion components(agent_of_node);
   for (std::size_t p = 1; p < placed.size(); ++p) {
     const std::size_t ref = index_of.at(placed[p].reference);
-    for (const Association& a : placed[p].result->associations) {
-      (void)components.Join(node_of[ref].at(a.user_id), node_of[p].at(a.prior_id));
+    for (const Association& a : placed[p].match.associations) {
+      // On the fast path a reference's newer revision may lack a transmitter
+      // an agent was associated with: that association is gone.
+      const auto user = node_of[ref].find(a.user_id);
+      if (user == node_of[ref].end()) continue;
+      (void)components.Join(user->second, node_of[p].at(a.prior_id));
     }
   }
   // Members per component, in node order (placement order, then map order).
@@ -382,32 +474,45 @@ void FleetMerger::Rebuild() {
   // 4. Visibility: the sum of the placed maps in the global frame.
   // Each agent's share (its map moved and renamed) is kept between rebuilds
   // and made again only when its revision, transform or renaming changed.
+  // Incrementally (same agents placed as before), the changed shares are
+  // taken out of the previous sum and put back in; otherwise every share is
+  // added in placement order, which makes the sum reproducible.
   std::vector<std::pair<std::string, std::uint64_t>> placement;
+  for (const Placement& p : placed) placement.emplace_back(p.id, p.map->revision);
+  bool same_agents = placement.size() == placement_.size();
+  for (std::size_t p = 0; same_agents && p < placement.size(); ++p) {
+    same_agents = placement[p].first == placement_[p].first;
+  }
+  const bool provisional = incremental;
+  incremental = incremental && same_agents;
+  if (incremental) merged.visibility = std::move(merged_.visibility);
   std::map<std::string, Contribution> contributions;
   for (std::size_t p = 0; p < placed.size(); ++p) {
     std::vector<std::pair<TransmitterId, TransmitterId>> renaming;
     for (const auto& [local, node] : node_of[p]) renaming.emplace_back(local, global_of_node[node]);
     std::sort(renaming.begin(), renaming.end());
     const auto cached = contributions_.find(placed[p].id);
-    Contribution share;
-    if (cached != contributions_.end() && cached->second.revision == placed[p].map->revision &&
+    const bool reuse =
+        cached != contributions_.end() && cached->second.revision == placed[p].map->revision &&
         SameTransform(cached->second.global_from_agent, placed[p].global_from_agent) &&
-        cached->second.renaming == renaming) {
+        cached->second.renaming == renaming;
+    Contribution share;
+    if (reuse) {
       share = std::move(cached->second);
     } else {
       const absl::flat_hash_map<TransmitterId, TransmitterId> rename(renaming.begin(),
                                                                      renaming.end());
       const VisibilityMap& source = placed[p].map->visibility;
-      share = Contribution{
-          placed[p].map->revision, placed[p].global_from_agent, renaming,
-          (p == 0 ? source : TransformVisibilityMap(source, placed[p].global_from_agent))
-              .RenameTransmitters(rename)};
+      share =
+          Contribution{placed[p].map->revision, placed[p].global_from_agent, renaming,
+                       p == 0 ? source.RenameTransmitters(rename)
+                              : TransformAndRename(source, placed[p].global_from_agent, rename)};
+      if (incremental) merged.visibility.SubtractMap(cached->second.visibility);
     }
-    merged.visibility.AddMap(share.visibility);
+    if (!incremental || !reuse) merged.visibility.AddMap(share.visibility);
     contributions.emplace(placed[p].id, std::move(share));
     merged.creation_time_unix_ns =
         std::max(merged.creation_time_unix_ns, placed[p].map->creation_time_unix_ns);
-    placement.emplace_back(placed[p].id, placed[p].map->revision);
   }
 
   // Reports.
@@ -425,7 +530,7 @@ void FleetMerger::Rebuild() {
       report.verdict = AgentVerdict::kAnchor;
       report.reason = "defines the global frame";
     } else {
-      const MatchResult& r = *placed[p].result;
+      const MatchResult& r = placed[p].match;
       report.verdict = AgentVerdict::kMerged;
       report.reference_agent_id = placed[p].reference;
       report.v_ratio = r.mismatch.v_ratio().value_or(-1.0);
@@ -435,31 +540,7 @@ void FleetMerger::Rebuild() {
     }
     reports[report.agent_id] = std::move(report);
   }
-  for (const std::string& id : unplaced) {
-    AlignmentReport report;
-    report.agent_id = id;
-    report.revision = agents_.at(id).revision;
-    if (placed.empty()) {
-      report.verdict = AgentVerdict::kWaitingForAnchor;
-      report.reason =
-          anchor_.empty()
-              ? fmt::format("no agent has {} reliable transmitters yet", options_.matching.nt)
-              : fmt::format("the anchor agent {} has not published yet", anchor_);
-    } else {
-      const auto& tried = failures[id];
-      const bool any_candidates = std::any_of(tried.begin(), tried.end(), [](const MatchResult* r) {
-        return r->verdict != MatchVerdict::kNotEnoughReliableTransmitters;
-      });
-      report.verdict =
-          any_candidates ? AgentVerdict::kRejected : AgentVerdict::kNotEnoughTransmitters;
-      for (const MatchResult* r : tried)
-        report.candidates_tried += static_cast<int>(r->tried.size());
-      report.reason =
-          fmt::format("matched none of the {} merged maps; against {}: {}", placed.size(),
-                      placed.front().id, tried.empty() ? "" : tried.front()->reason);
-    }
-    reports[id] = std::move(report);
-  }
+  for (auto& [id, report] : reports) report.provisional = provisional;
 
   bool changed = placement != placement_;
   for (const auto& [id, report] : reports) {
@@ -476,6 +557,7 @@ void FleetMerger::Rebuild() {
   merged_ = std::move(merged);
   contributions_ = std::move(contributions);
   placement_ = std::move(placement);
+  placed_ = std::move(placed);
   reports_ = std::move(reports);
 }
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -32,6 +33,9 @@ struct MergerOptions {
   // ambiguity_distance_m from where the accepted candidate puts it.
   bool reject_ambiguous = true;
   double ambiguity_distance_m = 2.0;
+  // Used by the service: fast updates while maps keep arriving, the canonical
+  // map once none has arrived for this long; 0: canonical only.
+  double settle_after_s = 0.5;
 
   Status Validate() const;
 };
@@ -51,6 +55,29 @@ enum class AgentVerdict {
 };
 std::string_view AgentVerdictName(AgentVerdict verdict);
 
+// How Submit derives the merged map.
+enum class SubmitMode {
+  // As a pure function of the latest maps (the class comment): every pair
+  // whose revisions changed is matched again with the full method.
+  kCanonical,
+  // While every submitted agent is already merged: each keeps its alignment
+  // when VerifyMatch re-verifies its earlier associations against its
+  // reference's latest map (one check-stage evaluation instead of a search
+  // with every candidate checked), the global transforms follow, and the sum
+  // is updated for the changed shares only (VisibilityMap::SubtractMap).
+  // Anything else (a new or unmerged agent, a failed verification) falls
+  // back to kCanonical. The result is provisional: Settle() recomputes the
+  // canonical map, which the fast path can differ from (a better candidate
+  // the search would find, an ambiguity, an agent that would now match, the
+  // last bits of a sum).
+  kFast,
+};
+// What Submit may assume of its maps.
+enum class SubmitInput {
+  kAny,      // validated and brought to canonical form (FromProto(ToProto(map)))
+  kDecoded,  // made by FromProto (as dds::FromIdl makes them): not done again
+};
+
 struct AlignmentReport {
   std::string agent_id;
   std::uint64_t revision = 0;  // the revision this report is about
@@ -65,6 +92,8 @@ struct AlignmentReport {
   double v_ratio = -1.0;  // of the accepted candidate; -1 when none
   int n_common = 0;
   int candidates_tried = 0;
+  // Made on the fast path (SubmitMode::kFast): Settle() may change it.
+  bool provisional = false;
 
   friend bool operator==(const AlignmentReport&, const AlignmentReport&);
 };
@@ -102,7 +131,15 @@ class FleetMerger {
   // agent id, revision 0), else stored. Then the merged map is rebuilt.
   // Returns one report per stored or rejected map, plus one for every other
   // agent whose alignment changed.
-  std::vector<AlignmentReport> Submit(std::vector<HybridMap> maps);
+  std::vector<AlignmentReport> Submit(std::vector<HybridMap> maps,
+                                      SubmitMode mode = SubmitMode::kCanonical,
+                                      SubmitInput input = SubmitInput::kAny);
+
+  // True after a kFast update until Settle().
+  bool provisional() const { return provisional_; }
+  // Recomputes the canonical merged map after kFast updates; returns the
+  // reports that changed (none when not provisional).
+  std::vector<AlignmentReport> Settle();
 
   // A sample that could not be decoded: a kInvalid report; nothing changes.
   AlignmentReport Invalid(const std::string& agent_id, std::uint64_t revision,
@@ -125,8 +162,29 @@ class FleetMerger {
  private:
   using PairKey = std::tuple<std::string, std::uint64_t, std::string, std::uint64_t>;
 
+  // A placed agent: how it is aligned.
+  struct Placement {
+    std::string id;
+    const HybridMap* map = nullptr;  // into agents_
+    std::string reference;           // empty for the anchor
+    Rigid2d reference_from_agent;
+    Rigid2d global_from_agent;
+    MatchResult match;  // against the reference; empty for the anchor
+  };
+
   std::optional<std::string> Check(const HybridMap& map) const;
+  // The canonical derivation, steps 1 and 2, then Fuse.
   void Rebuild();
+  // The kFast update of the stored agents; false (nothing changed) when it
+  // does not apply.
+  bool FastUpdate(const std::set<std::string>& stored);
+  // Steps 3 and 4 and the reports, from the placements and the reports of
+  // the unplaced agents. incremental: subtract and add the changed shares
+  // instead of summing all of them.
+  void Fuse(std::vector<Placement> placed, std::map<std::string, AlignmentReport> unplaced,
+            bool incremental);
+  std::vector<AlignmentReport> ChangedReports(const std::map<std::string, AlignmentReport>& before,
+                                              const std::set<std::string>& stored) const;
   const MatchResult& PairMatch(const HybridMap& agent, const HybridMap& reference);
 
   // A placed agent's share of the merged counters: its map moved into the
@@ -146,6 +204,8 @@ class FleetMerger {
   HybridMap merged_;
   std::uint64_t merged_revision_ = 0;
   std::vector<std::pair<std::string, std::uint64_t>> placement_;
+  std::vector<Placement> placed_;
+  bool provisional_ = false;
   std::map<std::string, AlignmentReport> reports_;
 };
 

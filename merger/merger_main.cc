@@ -67,12 +67,17 @@ class MergerService {
       if (Status s = Publish(reports, /*merged_changed=*/true); !s) return s;
     }
     auto last_snapshot = std::chrono::steady_clock::now();
+    auto last_map = last_snapshot;
+    // Woken at least this often to settle and snapshot.
+    const auto tick = std::chrono::milliseconds(
+        std::clamp(static_cast<int>(options_.settle_after_s * 1000.0 / 4.0), 10, 100));
     while (!StopRequested()) {
-      auto woke = waitset_.Wait(std::chrono::milliseconds(100));
+      auto woke = waitset_.Wait(tick);
       if (!woke) return std::unexpected(woke.error());
       if (Status s = TakeStatus(); !s) return s;
       std::vector<HybridMap> batch;
       std::vector<AlignmentReport> reports;
+      const auto woke_at = std::chrono::steady_clock::now();
       auto taken =
           maps_.Take([&](const fleetmap_dds_AgentMap& sample, const dds::SampleMeta& meta) {
             if (!meta.valid_data) return;
@@ -87,13 +92,27 @@ class MergerService {
             batch.push_back(std::move(*map));
           });
       if (!taken) return std::unexpected(taken.error());
-      if (batch.empty() && reports.empty()) {
-        if (Status s = MaybeSnapshot(last_snapshot, false); !s) return s;
-        continue;
-      }
+      const auto now = std::chrono::steady_clock::now();
+      const std::size_t batch_size = batch.size();
       const std::uint64_t before = merger_.merged_revision();
-      std::vector<AlignmentReport> decided = merger_.Submit(std::move(batch));
-      reports.insert(reports.end(), decided.begin(), decided.end());
+      if (batch.empty() && reports.empty()) {
+        // Quiet: the canonical merged map replaces a provisional one.
+        if (!merger_.provisional() ||
+            now - last_map < std::chrono::duration<double>(options_.settle_after_s)) {
+          if (Status s = MaybeSnapshot(last_snapshot, false); !s) return s;
+          continue;
+        }
+        reports = merger_.Settle();
+        spdlog::debug("settled: {} reports changed", reports.size());
+      } else {
+        last_map = now;
+        std::vector<AlignmentReport> decided = merger_.Submit(
+            std::move(batch),
+            options_.settle_after_s > 0.0 ? SubmitMode::kFast : SubmitMode::kCanonical,
+            SubmitInput::kDecoded);
+        dirty_ = dirty_ || !decided.empty();
+        reports.insert(reports.end(), decided.begin(), decided.end());
+      }
       for (const AlignmentReport& r : reports) {
         spdlog::info("agent {} revision {}: {} (merged revision {}){}", r.agent_id, r.revision,
                      AgentVerdictName(r.verdict), r.merged_revision,
@@ -102,8 +121,12 @@ class MergerService {
                          : ": " + r.reason);
       }
       const bool changed = merger_.merged_revision() != before;
-      dirty_ = dirty_ || !decided.empty();
+      const auto merged_at = std::chrono::steady_clock::now();
       if (Status s = Publish(reports, changed); !s) return s;
+      const auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
+      spdlog::debug("{} maps: decoded in {:.1f} ms, merged in {:.1f} ms, published in {:.1f} ms",
+                    batch_size, ms(now - woke_at), ms(merged_at - now),
+                    ms(std::chrono::steady_clock::now() - merged_at));
       if (Status s = MaybeSnapshot(last_snapshot, false); !s) return s;
     }
     spdlog::info("stopping on signal {}", StopSignal());

@@ -25,6 +25,7 @@ IdlMergedMap::IdlMergedMap(const FleetMerger& merger, const std::string& merger_
   sample_.agent_revisions._length = sample_.agent_revisions._maximum =
       static_cast<std::uint32_t>(revisions_.size());
   sample_.agent_revisions._release = false;
+  sample_.provisional = merger.provisional();
   sample_.hybrid_map = map_->sample();
 }
 
@@ -48,6 +49,7 @@ IdlAlignmentReport::IdlAlignmentReport(const AlignmentReport& report) : report_(
   sample_.v_ratio = report_.v_ratio;
   sample_.n_common = static_cast<std::uint32_t>(report_.n_common);
   sample_.candidates_tried = static_cast<std::uint32_t>(report_.candidates_tried);
+  sample_.provisional = report_.provisional;
 }
 
 AlignmentReport ReportFromIdl(const fleetmap_dds_AlignmentReport& s) {
@@ -68,6 +70,7 @@ AlignmentReport ReportFromIdl(const fleetmap_dds_AlignmentReport& s) {
   r.v_ratio = s.v_ratio;
   r.n_common = static_cast<int>(s.n_common);
   r.candidates_tried = static_cast<int>(s.candidates_tried);
+  r.provisional = s.provisional;
   return r;
 }
 
@@ -75,6 +78,7 @@ Result<MergedMapMessage> MergedMapFromIdl(const fleetmap_dds_MergedMap& s) {
   MergedMapMessage m;
   m.merger_id = dds::IdlString(s.merger_id);
   m.anchor_agent_id = dds::IdlString(s.anchor_agent_id);
+  m.provisional = s.provisional;
   if (s.agent_ids._length != s.agent_revisions._length) {
     return std::unexpected(fmt::format("agent_ids/agent_revisions: lengths {} and {} differ",
                                        s.agent_ids._length, s.agent_revisions._length));

@@ -46,6 +46,7 @@ struct MergedMapMessage {
   std::string merger_id;
   std::string anchor_agent_id;
   std::vector<std::pair<std::string, std::uint64_t>> agents;
+  bool provisional = false;  // see the IDL: a settled map follows
   HybridMap map;
 };
 Result<MergedMapMessage> MergedMapFromIdl(const fleetmap_dds_MergedMap& sample);

@@ -107,8 +107,9 @@ struct Observer {
 
   // Whether the merged map holds every merged agent at its reported revision.
   bool MergedMatchesReports() const {
-    if (!merged) return false;
+    if (!merged || merged->provisional) return false;
     for (const auto& [id, r] : reports) {
+      if (r.provisional) return false;
       const bool in = r.verdict == AgentVerdict::kMerged || r.verdict == AgentVerdict::kAnchor;
       const bool found =
           std::any_of(merged->agents.begin(), merged->agents.end(),
@@ -269,7 +270,8 @@ int RunFleet(const FleetArgs& args) {
     }
   }
   if (tty) std::cerr << "\n";
-  // The last merged map follows the last reports within a publication cycle.
+  // The merger settles on the canonical map once no map has arrived for its
+  // settle_after_s; the settled reports and merged map follow.
   const Clock::time_point settle = Clock::now();
   while (!(*observer)->MergedMatchesReports() && Clock::now() - settle < std::chrono::seconds(5)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));

@@ -1,7 +1,9 @@
 #include "core/matching/map_matcher.h"
 
+#include <algorithm>
 #include <sstream>
 
+#include "core/matching/point_association.h"
 #include "core/matching/rotation_matcher.h"
 #include "core/matching/standard_matcher.h"
 #include "core/visibility/mismatch_evaluator.h"
@@ -20,8 +22,12 @@ std::string_view MatchVerdictName(MatchVerdict verdict) {
   return "unknown";
 }
 
-Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
-                              const MatchingOptions& options) {
+namespace {
+
+// What MatchMaps and VerifyMatch share: the options, the hex sizes and the
+// reliable counts, before any candidate is made.
+Result<MatchResult> Prepare(const HybridMap& user, const HybridMap& prior,
+                            const MatchingOptions& options) {
   if (Status valid = options.Validate(); !valid) return Error(valid.error());
   if (user.visibility.hex_side_m() != prior.visibility.hex_side_m()) {
     std::ostringstream out;
@@ -29,7 +35,6 @@ Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
         << prior.visibility.hex_side_m() << " m";
     return Error(out.str());
   }
-
   MatchResult result;
   result.method = options.method;
   result.check_stage = options.check_stage;
@@ -39,22 +44,14 @@ Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
   for (const Transmitter& t : prior.transmitters) {
     result.num_reliable_prior += IsReliable(t, options.reliable_max_std_m);
   }
-  result.candidates = options.method == MatchingMethod::kStandard
-                          ? StandardMethodCandidates(user, prior, options)
-                          : RotationMethodCandidates(user, prior, options);
+  return result;
+}
 
+// Judges result.candidates (non-empty) with the check stage, or takes the
+// first with the check stage off, and fills the verdict.
+void Decide(const HybridMap& user, const HybridMap& prior, const MatchingOptions& options,
+            MatchResult& result) {
   std::ostringstream reason;
-  if (result.candidates.empty()) {
-    const int needed = options.method == MatchingMethod::kStandard ? options.nt : 2;
-    reason << "the " << MatchingMethodName(options.method) << " method needs " << needed
-           << " reliable transmitters per map (std <= " << options.reliable_max_std_m
-           << " m); the user map has " << result.num_reliable_user << ", the prior map "
-           << result.num_reliable_prior;
-    result.verdict = MatchVerdict::kNotEnoughReliableTransmitters;
-    result.reason = reason.str();
-    return result;
-  }
-
   if (options.check_stage) {
     CheckStageResult check = RunCheckStage(user, prior, result.candidates, options);
     result.tried = std::move(check.checks);
@@ -98,6 +95,77 @@ Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
     result.verdict = MatchVerdict::kRejected;
   }
   result.reason = reason.str();
+}
+
+int MinimumReliablePairs(const MatchingOptions& options) {
+  return options.method == MatchingMethod::kStandard ? options.nt : 2;
+}
+
+}  // namespace
+
+Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
+                              const MatchingOptions& options) {
+  Result<MatchResult> prepared = Prepare(user, prior, options);
+  if (!prepared) return prepared;
+  MatchResult& result = *prepared;
+  result.candidates = options.method == MatchingMethod::kStandard
+                          ? StandardMethodCandidates(user, prior, options)
+                          : RotationMethodCandidates(user, prior, options);
+  if (result.candidates.empty()) {
+    std::ostringstream reason;
+    reason << "the " << MatchingMethodName(options.method) << " method needs "
+           << MinimumReliablePairs(options)
+           << " reliable transmitters per map (std <= " << options.reliable_max_std_m
+           << " m); the user map has " << result.num_reliable_user << ", the prior map "
+           << result.num_reliable_prior;
+    result.verdict = MatchVerdict::kNotEnoughReliableTransmitters;
+    result.reason = reason.str();
+    return result;
+  }
+  Decide(user, prior, options, result);
+  return result;
+}
+
+Result<MatchResult> VerifyMatch(const HybridMap& user, const HybridMap& prior,
+                                std::span<const Association> earlier,
+                                const MatchingOptions& options) {
+  Result<MatchResult> prepared = Prepare(user, prior, options);
+  if (!prepared) return prepared;
+  MatchResult& result = *prepared;
+  const std::vector<MatchPoint> user_points = MatchPointsOf(user, options.reliable_max_std_m);
+  const std::vector<MatchPoint> prior_points = MatchPointsOf(prior, options.reliable_max_std_m);
+  const auto find = [](const std::vector<MatchPoint>& points, TransmitterId id) {
+    return std::find_if(points.begin(), points.end(),
+                        [id](const MatchPoint& p) { return p.id == id; });
+  };
+  std::vector<Association> seed;
+  int reliable_pairs = 0;
+  for (const Association& a : earlier) {
+    const auto u = find(user_points, a.user_id);
+    const auto p = find(prior_points, a.prior_id);
+    if (u == user_points.end() || p == prior_points.end()) continue;
+    seed.push_back(a);
+    reliable_pairs += u->reliable && p->reliable;
+  }
+  std::optional<MatchCandidate> candidate;
+  if (reliable_pairs >= MinimumReliablePairs(options)) {
+    candidate =
+        CompleteCandidate(user_points, prior_points, seed, 0.0, options.association_distance_m);
+  }
+  if (!candidate) {
+    std::ostringstream reason;
+    reason << reliable_pairs << " of the " << earlier.size()
+           << " earlier associations remain between reliable transmitters"
+           << (reliable_pairs >= MinimumReliablePairs(options)
+                   ? ", but they no longer fit within the association distance"
+                   : " (the method needs " + std::to_string(MinimumReliablePairs(options)) + ")");
+    result.verdict = MatchVerdict::kNotEnoughReliableTransmitters;
+    result.reason = reason.str();
+    return result;
+  }
+  result.candidates.push_back(std::move(*candidate));
+  Decide(user, prior, options, result);
+  result.reason = "re-verified the earlier associations: " + result.reason;
   return result;
 }
 

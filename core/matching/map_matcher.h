@@ -2,6 +2,7 @@
 #define FLEETMAP_CORE_MATCHING_MAP_MATCHER_H_
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -48,6 +49,21 @@ struct MatchResult {
 // for invalid options or maps of different hex sizes.
 Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
                               const MatchingOptions& options);
+
+// Re-checks an earlier match on newer revisions of the maps, at the cost of
+// one check-stage evaluation instead of a search (the merger's fast path,
+// docs/merger.md). The earlier associations whose transmitters are still in
+// both maps seed one candidate, completed as the methods complete theirs
+// (CompleteCandidate: fit, extension step 3.3.1.1.4, refit); the check stage
+// then judges it as the only entry of the list, so the verdict, transform and
+// mismatch mean what MatchMaps' do. kNotEnoughReliableTransmitters when fewer
+// than the method's minimum of reliable pairs (nt, or 2 for the rotation
+// method) remain or they no longer fit within association_distance_m. It
+// neither looks for a better candidate nor tests ambiguity: a full MatchMaps
+// does that.
+Result<MatchResult> VerifyMatch(const HybridMap& user, const HybridMap& prior,
+                                std::span<const Association> earlier,
+                                const MatchingOptions& options);
 
 }  // namespace fleetmap
 

@@ -128,16 +128,57 @@ void VisibilityMap::AddMap(const VisibilityMap& other) {
   for (const Cell& cell : other.cells_) AddCounters(cell.cell, cell.counters);
 }
 
-VisibilityMap VisibilityMap::RenameTransmitters(
-    const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old) const {
-  VisibilityMap renamed(hex_side_m());
-  renamed.Reserve(cells_.size());
-  Counters counters;
-  for (const Cell& cell : cells_) {
+void VisibilityMap::SubtractMap(const VisibilityMap& other) {
+  FLEETMAP_CHECK(other.hex_side_m() == hex_side_m(), "maps of different hex sizes");
+  for (const Cell& cell : other.cells_) {
+    const auto found = index_.find(CellKey(cell.cell));
+    FLEETMAP_CHECK(found != index_.end(), "SubtractMap: a cell that was never added");
+    Counters& counters = cells_[found->second].counters;
+    auto a = counters.begin();
+    for (const TxCounters& t : cell.counters) {
+      while (a != counters.end() && a->id < t.id) ++a;
+      FLEETMAP_CHECK(a != counters.end() && a->id == t.id,
+                     "SubtractMap: a counter that was never added");
+      // Rounding may leave -0.5 ulp where the exact difference is 0.
+      a->seen = std::max(0.0, a->seen - t.seen);
+      a->not_seen = std::max(0.0, a->not_seen - t.not_seen);
+    }
+    counters.erase(
+        std::remove_if(counters.begin(), counters.end(),
+                       [](const TxCounters& c) { return c.seen <= 0.0 && c.not_seen <= 0.0; }),
+        counters.end());
+    if (!counters.empty()) continue;
+    // Remove the cell: the last cell takes its slot.
+    const std::uint32_t slot = found->second;
+    index_.erase(found);
+    if (slot + 1 != cells_.size()) {
+      cells_[slot] = std::move(cells_.back());
+      index_[CellKey(cells_[slot].cell)] = slot;
+    }
+    cells_.pop_back();
+  }
+}
+
+namespace {
+
+// A new map holding every cell of source at move(cell), its counters renamed
+// through new_from_old (ids not in it dropped; null: kept as they are);
+// cells landing in one hexagon are accumulated. One pass, one map built.
+template <typename Move>
+VisibilityMap MovedCopy(const VisibilityMap& source, Move move,
+                        const absl::flat_hash_map<TransmitterId, TransmitterId>* new_from_old) {
+  VisibilityMap target(source.hex_side_m());
+  target.Reserve(source.num_cells());
+  VisibilityMap::Counters counters;
+  for (const VisibilityMap::Cell& cell : source.cells()) {
+    if (new_from_old == nullptr) {
+      target.AddCounters(move(cell.cell), cell.counters);
+      continue;
+    }
     counters.clear();
     for (const TxCounters& t : cell.counters) {
-      const auto it = new_from_old.find(t.id);
-      if (it != new_from_old.end()) counters.push_back({it->second, t.seen, t.not_seen});
+      const auto it = new_from_old->find(t.id);
+      if (it != new_from_old->end()) counters.push_back({it->second, t.seen, t.not_seen});
     }
     if (counters.empty()) continue;
     std::sort(counters.begin(), counters.end(),
@@ -145,9 +186,17 @@ VisibilityMap VisibilityMap::RenameTransmitters(
     for (std::size_t k = 1; k < counters.size(); ++k) {
       FLEETMAP_CHECK(counters[k - 1].id != counters[k].id, "transmitter renaming is not injective");
     }
-    renamed.AddCounters(cell.cell, counters);
+    target.AddCounters(move(cell.cell), counters);
   }
-  return renamed;
+  return target;
+}
+
+}  // namespace
+
+VisibilityMap VisibilityMap::RenameTransmitters(
+    const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old) const {
+  return MovedCopy(
+      *this, [](HexCell cell) { return cell; }, &new_from_old);
 }
 
 bool operator==(const VisibilityMap& a, const VisibilityMap& b) {
@@ -162,13 +211,20 @@ bool operator==(const VisibilityMap& a, const VisibilityMap& b) {
 VisibilityMap TransformVisibilityMap(const VisibilityMap& source,
                                      const Rigid2d& target_from_source) {
   const HexGrid& grid = source.grid();
-  VisibilityMap target(source.hex_side_m());
-  target.Reserve(source.num_cells());
-  for (const VisibilityMap::Cell& cell : source.cells()) {
-    const HexCell moved = grid.PointToCell(target_from_source * grid.CellCenter(cell.cell));
-    target.AddCounters(moved, cell.counters);
-  }
-  return target;
+  return MovedCopy(
+      source,
+      [&](HexCell cell) { return grid.PointToCell(target_from_source * grid.CellCenter(cell)); },
+      nullptr);
+}
+
+VisibilityMap TransformAndRename(
+    const VisibilityMap& source, const Rigid2d& target_from_source,
+    const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old) {
+  const HexGrid& grid = source.grid();
+  return MovedCopy(
+      source,
+      [&](HexCell cell) { return grid.PointToCell(target_from_source * grid.CellCenter(cell)); },
+      &new_from_old);
 }
 
 }  // namespace fleetmap

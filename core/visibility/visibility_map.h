@@ -77,6 +77,13 @@ class VisibilityMap {
   // Adds every counter of other (same hex size) to this map: eqs. 3.15 and
   // 3.16 for common cells, a plain copy for the others.
   void AddMap(const VisibilityMap& other);
+  // Takes back an earlier AddMap(other): subtracts every counter of other
+  // (each must be present), clamps what rounding leaves below zero to zero,
+  // and drops counters left at (0, 0) and cells left without counters.
+  // Floating-point sums are not associative, so ((a + b) - b) may differ from
+  // a in the last bits: for provisional sums (the merger's fast path); a sum
+  // that must be reproducible is made afresh with AddMap.
+  void SubtractMap(const VisibilityMap& other);
 
   // A copy with transmitter ids renamed through new_from_old (which must be
   // injective on the ids present); ids not in it are dropped.
@@ -100,6 +107,12 @@ class VisibilityMap {
 // Expected O(N_hex) (the thesis' nested loop is O(N_hex^2), 4.3.2).
 VisibilityMap TransformVisibilityMap(const VisibilityMap& source,
                                      const Rigid2d& target_from_source);
+
+// TransformVisibilityMap(source, target_from_source).RenameTransmitters(
+// new_from_old) in one pass, building one map instead of two.
+VisibilityMap TransformAndRename(
+    const VisibilityMap& source, const Rigid2d& target_from_source,
+    const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old);
 
 }  // namespace fleetmap
 

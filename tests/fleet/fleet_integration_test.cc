@@ -354,8 +354,9 @@ std::string FleetRun(std::uint32_t domain, const std::string& name, bool kill_me
            }
            return s + Slurp(dir.path() / (kill_merger ? "merger2.log" : "merger.log"));
          }();
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  bus.Poll();
+  // The merger settles on the canonical map once the agents are quiet.
+  EXPECT_TRUE(bus.WaitFor([&] { return bus.merged && !bus.merged->provisional; },
+                          std::chrono::seconds(30)));
   EXPECT_EQ(merger->Stop(), 0);
   if (!bus.merged) {
     ADD_FAILURE() << "no merged map";
@@ -418,7 +419,7 @@ TEST_F(PublishedMapsTest, DuplicatedAndReorderedRevisionsDoNotChangeTheResult) {
   }
   ASSERT_TRUE(bus.WaitFor(
       [&] {
-        return bus.ReportFor("agent02", 3) != nullptr && bus.merged &&
+        return bus.ReportFor("agent02", 3) != nullptr && bus.merged && !bus.merged->provisional &&
                bus.merged->agents == reference.placement();
       },
       std::chrono::seconds(10)))

@@ -238,6 +238,73 @@ TEST_F(FleetMergerTest, StateRoundTripRebuildsTheSameMergedMap) {
   EXPECT_FALSE(FleetMerger::FromState(state, other));
 }
 
+TEST_F(FleetMergerTest, FastUpdatesKeepVerifiedAlignmentsAndSettleOnTheCanonicalMap) {
+  FleetMerger merger(options_);
+  merger.Submit({View(0, 1, 0.5), View(1, 1, 0.5), View(2, 1, 0.5)});
+  ASSERT_EQ(merger.placement().size(), 3u);
+  EXPECT_FALSE(merger.provisional());
+  const std::uint64_t canonical_revision = merger.merged_revision();
+
+  // A merged agent's new revision: verified, not searched.
+  const auto reports = merger.Submit({View(1, 2, 0.8)}, SubmitMode::kFast);
+  EXPECT_TRUE(merger.provisional());
+  const AlignmentReport& a1 = merger.reports().at("a1");
+  ASSERT_EQ(a1.verdict, AgentVerdict::kMerged) << a1.reason;
+  EXPECT_EQ(a1.merged_revision, 2u);
+  EXPECT_TRUE(a1.provisional);
+  EXPECT_EQ(a1.candidates_tried, 1);
+  EXPECT_THAT(a1.reason, ::testing::HasSubstr("re-verified"));
+  EXPECT_THAT(a1.global_from_agent,
+              IsNearlyRigid(agent_from_world_[0] * agent_from_world_[1].inverse(), 1e-6, 1e-6));
+  EXPECT_TRUE(std::any_of(reports.begin(), reports.end(),
+                          [](const AlignmentReport& r) { return r.agent_id == "a1"; }));
+  EXPECT_GT(merger.merged_revision(), canonical_revision);
+  // The anchor's and another agent's new revisions, the same way.
+  merger.Submit({View(0, 2, 0.9)}, SubmitMode::kFast);
+  merger.Submit({View(2, 2, 1.0)}, SubmitMode::kFast);
+  EXPECT_TRUE(merger.provisional());
+  EXPECT_THAT(merger.placement(), ElementsAre(Pair("a0", 2u), Pair("a1", 2u), Pair("a2", 2u)));
+  // The provisional sum holds the latest revisions, not their history.
+  const std::map<std::string, HybridMap> latest = {
+      {"a0", View(0, 2, 0.9)}, {"a1", View(1, 2, 0.8)}, {"a2", View(2, 2, 1.0)}};
+  ExpectTotalsNear(merger.merged().visibility.Totals(), ExpectedTotals(merger, latest));
+
+  // Settling gives exactly the map of a merger that saw only the latest maps.
+  const std::uint64_t provisional_revision = merger.merged_revision();
+  const auto settled = merger.Settle();
+  EXPECT_FALSE(merger.provisional());
+  EXPECT_EQ(settled.size(), 3u);  // every report loses its provisional mark
+  for (const auto& [id, r] : merger.reports()) EXPECT_FALSE(r.provisional) << id;
+  EXPECT_GT(merger.merged_revision(), provisional_revision);
+  FleetMerger fresh(options_);
+  fresh.Submit({View(0, 2, 0.9), View(1, 2, 0.8), View(2, 2, 1.0)});
+  EXPECT_TRUE(Content(merger.merged()) == Content(fresh.merged()));
+  EXPECT_TRUE(merger.Settle().empty());  // nothing left to settle
+}
+
+TEST_F(FleetMergerTest, FastUpdatesFallBackToTheFullMatchWhenTheyDoNotApply) {
+  options_.matching.accept_first_without_overlap = false;
+  FleetMerger merger(options_);
+  merger.Submit({View(0, 1), View(1, 1)});
+  // A new agent is searched for with the full method: canonical at once.
+  merger.Submit({View(2, 1)}, SubmitMode::kFast);
+  EXPECT_FALSE(merger.provisional());
+  EXPECT_EQ(merger.reports().at("a2").verdict, AgentVerdict::kMerged);
+  // A revision that no longer agrees with the reference fails verification;
+  // the full match then rejects it, as a fresh merger would.
+  std::mt19937 rng(99);
+  HybridMap stranger = testing::RandomWorldMap(rng, 8, 20.0, 4.0, 15.0, 1.0);
+  stranger.agent_id = "a2";
+  stranger.revision = 2;
+  merger.Submit({stranger}, SubmitMode::kFast);
+  EXPECT_FALSE(merger.provisional());
+  EXPECT_NE(merger.reports().at("a2").verdict, AgentVerdict::kMerged);
+  EXPECT_THAT(merger.placement(), ElementsAre(Pair("a0", 1u), Pair("a1", 1u)));
+  FleetMerger fresh(options_);
+  fresh.Submit({View(0, 1), View(1, 1), stranger});
+  EXPECT_TRUE(Content(merger.merged()) == Content(fresh.merged()));
+}
+
 TEST(MergerOptionsTest, ValidatesEveryField) {
   proto::MergerConfig config;
   config.set_hex_side_m(-1.0);
@@ -253,10 +320,16 @@ TEST(MergerOptionsTest, ValidatesEveryField) {
   config.set_snapshot_period_s(0.0);
   EXPECT_FALSE(MergerOptionsFromProto(config, "m.txtpb"));
   config.set_snapshot_period_s(2.0);
+  config.set_settle_after_s(-0.1);
+  const auto r3 = MergerOptionsFromProto(config, "m.txtpb");
+  ASSERT_FALSE(r3);
+  EXPECT_EQ(r3.error(), "m.txtpb: settle_after_s: value -0.1 must be finite and >= 0");
+  config.set_settle_after_s(0.0);  // canonical only
   const auto ok = MergerOptionsFromProto(config, "m.txtpb");
   ASSERT_TRUE(ok) << ok.error();
   EXPECT_EQ(ok->hex_side_m, 0.5);
   EXPECT_EQ(ok->snapshot_period_s, 2.0);
+  EXPECT_EQ(ok->settle_after_s, 0.0);
 }
 
 }  // namespace

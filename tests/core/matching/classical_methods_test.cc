@@ -213,5 +213,80 @@ TEST(MapMatcherTest, RejectsDifferentHexSizesAndInvalidOptions) {
   EXPECT_THAT(MatchMaps(a, a, bad).error(), ::testing::HasSubstr("MatchingOptions.nt"));
 }
 
+// VerifyMatch re-checks an earlier match on newer revisions of the maps.
+class VerifyMatchTest : public ::testing::Test {
+ protected:
+  VerifyMatchTest() {
+    std::mt19937 rng(17);
+    world_ = testing::RandomWorldMap(rng, 8, 20.0, 4.0, 15.0, 1.0);
+    user_from_world_ = testing::RandomRigid(rng, 30.0);
+    prior_from_world_ = testing::RandomRigid(rng, 30.0);
+  }
+  HybridMap User(double fraction) const {
+    return testing::AgentView(world_, user_from_world_, "u", 1, fraction);
+  }
+  HybridMap Prior(double fraction) const {
+    return testing::AgentView(world_, prior_from_world_, "p", 1, fraction);
+  }
+  Rigid2d Truth() const { return user_from_world_ * prior_from_world_.inverse(); }
+
+  HybridMap world_;
+  Rigid2d user_from_world_, prior_from_world_;
+};
+
+TEST_F(VerifyMatchTest, TheEarlierAssociationsPassOnLargerMaps) {
+  MatchingOptions options;
+  options.accept_first_without_overlap = false;
+  const Result<MatchResult> first = MatchMaps(User(0.5), Prior(0.5), options);
+  ASSERT_TRUE(first && first->verdict == MatchVerdict::kMerged) << first->reason;
+  const Result<MatchResult> again =
+      VerifyMatch(User(1.0), Prior(1.0), first->associations, options);
+  ASSERT_TRUE(again);
+  ASSERT_EQ(again->verdict, MatchVerdict::kMerged) << again->reason;
+  EXPECT_EQ(again->tried.size(), 1u);
+  EXPECT_THAT(again->reason, ::testing::HasSubstr("re-verified"));
+  EXPECT_THAT(again->user_from_prior, IsNearlyRigid(Truth(), 1e-6, 1e-6));
+  EXPECT_LE(*again->mismatch.v_ratio(), options.v_threshold);
+  // The same associations and transform a full match of the larger maps gives.
+  const Result<MatchResult> full = MatchMaps(User(1.0), Prior(1.0), options);
+  ASSERT_TRUE(full && full->verdict == MatchVerdict::kMerged);
+  EXPECT_EQ(again->associations, full->associations);
+  EXPECT_THAT(again->user_from_prior, IsNearlyRigid(full->user_from_prior, 1e-9, 1e-9));
+}
+
+TEST_F(VerifyMatchTest, WrongAssociationsAreRejectedByTheCheckStage) {
+  MatchingOptions options;
+  options.accept_first_without_overlap = false;
+  const HybridMap user = User(1.0), prior = Prior(1.0);
+  const Result<MatchResult> right = MatchMaps(user, prior, options);
+  ASSERT_TRUE(right && right->verdict == MatchVerdict::kMerged);
+  options.association_distance_m = 100.0;  // let the wrong fit through to the check stage
+  // Every user transmitter paired with the next one's prior partner.
+  std::vector<Association> wrong = right->associations;
+  for (std::size_t i = 0; i < wrong.size(); ++i) {
+    wrong[i].prior_id = right->associations[(i + 1) % wrong.size()].prior_id;
+  }
+  const Result<MatchResult> r = VerifyMatch(user, prior, wrong, options);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->verdict, MatchVerdict::kRejected) << r->reason;
+  ASSERT_EQ(r->tried.size(), 1u);
+  EXPECT_EQ(r->tried[0].outcome, CheckOutcome::kRejectedMismatch);
+}
+
+TEST_F(VerifyMatchTest, TooFewRemainingAssociationsCannotBeVerified) {
+  MatchingOptions options;
+  const Result<MatchResult> first = MatchMaps(User(1.0), Prior(1.0), options);
+  ASSERT_TRUE(first && first->verdict == MatchVerdict::kMerged);
+  // Transmitters unknown to the maps are skipped; two pairs are below nt = 3.
+  std::vector<Association> few(first->associations.begin(), first->associations.begin() + 2);
+  few.push_back({999999, 999998});
+  const Result<MatchResult> r = VerifyMatch(User(1.0), Prior(1.0), few, options);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->verdict, MatchVerdict::kNotEnoughReliableTransmitters);
+  EXPECT_THAT(r->reason, ::testing::HasSubstr("2 of the 3 earlier associations"));
+  EXPECT_THAT(VerifyMatch(User(1.0), Prior(1.0), {}, options)->reason,
+              ::testing::HasSubstr("the method needs 3"));
+}
+
 }  // namespace
 }  // namespace fleetmap

@@ -38,6 +38,50 @@ TEST(VisibilityMapDeathTest, RejectsNegativeOrNonFiniteCounters) {
   EXPECT_DEATH(map.Add({0, 0}, 1, 0.0, std::nan("")), "counters must be finite");
 }
 
+TEST(VisibilityMapTest, SubtractMapTakesBackAnAddition) {
+  std::mt19937 rng(21);
+  const VisibilityMap a = testing::RandomWorldMap(rng, 6, 15.0, 3.0, 10.0, 1.0).visibility;
+  const VisibilityMap b = testing::AgentView(testing::RandomWorldMap(rng, 6, 15.0, 3.0, 10.0, 1.0),
+                                             testing::RandomRigid(rng, 5.0), "b", 1, 1.0)
+                              .visibility;
+  VisibilityMap sum(1.0);
+  sum.AddMap(a);
+  sum.AddMap(b);
+  ASSERT_GT(sum.num_cells(), a.num_cells());  // b adds cells a lacks
+  sum.SubtractMap(b);
+  // Whole counts sum and subtract exactly; cells only b had are gone.
+  EXPECT_TRUE(sum == a);
+  sum.SubtractMap(a);
+  EXPECT_TRUE(sum.empty());
+}
+
+TEST(VisibilityMapTest, SubtractMapClampsRoundingAndDropsEmptyCounters) {
+  VisibilityMap sum(1.0);
+  sum.Add({0, 0}, 1, 0.1, 0.0);
+  sum.Add({0, 0}, 2, 1.0, 1.0);
+  VisibilityMap part(1.0);
+  part.Add({0, 0}, 1, 0.1, 0.0);
+  part.Add({0, 0}, 2, 0.3, 0.0);
+  sum.Add({0, 0}, 1, 0.2, 0.0);  // 0.1 + 0.2 - 0.1 is not 0.2 in binary
+  sum.SubtractMap(part);
+  ASSERT_EQ(sum.num_cells(), 1u);
+  EXPECT_NEAR(sum.Counter({0, 0}, 1)->seen, 0.2, 1e-15);
+  EXPECT_NEAR(sum.Counter({0, 0}, 2)->seen, 0.7, 1e-15);
+  VisibilityMap rest(1.0);
+  rest.Add({0, 0}, 1, sum.Counter({0, 0}, 1)->seen, 0.0);
+  sum.SubtractMap(rest);
+  EXPECT_FALSE(sum.Counter({0, 0}, 1).has_value());
+  EXPECT_TRUE(sum.Counter({0, 0}, 2).has_value());
+}
+
+TEST(VisibilityMapDeathTest, SubtractMapRefusesWhatWasNeverAdded) {
+  VisibilityMap sum(1.0);
+  sum.Add({0, 0}, 1, 1.0, 0.0);
+  VisibilityMap other(1.0);
+  other.Add({3, 3}, 1, 1.0, 0.0);
+  EXPECT_DEATH(sum.SubtractMap(other), "never added");
+}
+
 TEST(VisibilityMapTest, TransformPreservesCounterTotals) {
   std::mt19937 rng(5);
   for (int trial = 0; trial < 20; ++trial) {
