@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <random>
 #include <set>
@@ -195,33 +196,41 @@ void BM_Latency(benchmark::State& state) {
   state.counters["agents"] = agents;
 }
 
-// Offered load of BM_Throughput: above the 200 updates/s the merger should
-// sustain. (Unpaced writers flood loopback and starve the merger of CPU on
-// deserialization alone, which measures the host, not the merger.)
-constexpr int kOfferedPerSecond = 250;
-
+// BM_Throughput/cells/agents/offered: offers `offered` updates per second,
+// paced (unpaced writers flood loopback and starve the merger of CPU on
+// deserialization alone, which measures the host, not the merger), for 3 s;
+// the rate is the number of those updates the merger reported on, over the
+// time from the first write to the last such report (so a merger that keeps
+// up shows the offered rate, one that falls behind its own).
 void BM_Throughput(benchmark::State& state) {
   const int agents = static_cast<int>(state.range(1));
+  const int offered_per_s = static_cast<int>(state.range(2));
   auto fleet = StartAlignedFleet(state);
   if (!fleet) return;
   std::set<std::pair<std::string, std::uint64_t>> processed;
+  std::uint64_t first = 0;
+  Clock::time_point last_new = Clock::now();
   const auto take_reports = [&] {
     (void)fleet->report_reader.Take(
         [&](const fleetmap_dds_AlignmentReport& s, const dds::SampleMeta& m) {
-          if (m.valid_data) processed.emplace(dds::IdlString(s.agent_id), s.revision);
+          if (m.valid_data && s.revision >= first &&
+              processed.emplace(dds::IdlString(s.agent_id), s.revision).second) {
+            last_new = Clock::now();
+          }
         });
   };
   double published = 0.0, window_s = 0.0, rate = 0.0;
   for (auto _ : state) {
+    first = std::numeric_limits<std::uint64_t>::max();
     take_reports();
     processed.clear();
-    const std::uint64_t first = fleet->revision + 1;
+    first = fleet->revision + 1;
     const auto t0 = Clock::now();
     int a = 0;
     auto next = t0;
     while (Clock::now() - t0 < std::chrono::seconds(3)) {
       std::this_thread::sleep_until(next);
-      next += std::chrono::microseconds(1'000'000 / kOfferedPerSecond);
+      next += std::chrono::microseconds(1'000'000 / offered_per_s);
       Publish(*fleet, a);
       a = (a + 1) % agents;
       published += 1.0;
@@ -234,11 +243,9 @@ void BM_Throughput(benchmark::State& state) {
       take_reports();
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    const double elapsed_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    const auto n = std::count_if(processed.begin(), processed.end(),
-                                 [first](const auto& p) { return p.second >= first; });
-    rate = static_cast<double>(n) / elapsed_s;
-    state.SetIterationTime(elapsed_s);
+    const double elapsed_s = std::chrono::duration<double>(last_new - t0).count();
+    rate = static_cast<double>(processed.size()) / std::max(elapsed_s, 1e-9);
+    state.SetIterationTime(std::chrono::duration<double>(Clock::now() - t0).count());
   }
   state.counters["updates_per_s"] = rate;
   state.counters["published_per_s"] = published / std::max(window_s, 1e-9);
@@ -259,8 +266,10 @@ BENCHMARK(BM_Latency)
     ->Iterations(30)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Throughput)
-    ->Args({1000, 20})
-    ->Args({10000, 20})
+    ->Args({1000, 20, 250})
+    ->Args({1000, 20, 500})
+    ->Args({10000, 20, 50})
+    ->Args({10000, 20, 100})
     ->UseManualTime()
     ->Iterations(1)
     ->Unit(benchmark::kSecond);

@@ -71,6 +71,10 @@ class MergerService {
     // Woken at least this often to settle and snapshot.
     const auto tick = std::chrono::milliseconds(
         std::clamp(static_cast<int>(options_.settle_after_s * 1000.0 / 4.0), 10, 100));
+    // At most this many maps per round: the reader holds at most one sample
+    // per agent (KEEP_LAST 1), so one round decodes no superseded revision,
+    // while taking until empty would keep decoding what arrives meanwhile.
+    constexpr int kMaxBatch = 64;
     while (!StopRequested()) {
       auto woke = waitset_.Wait(tick);
       if (!woke) return std::unexpected(woke.error());
@@ -90,7 +94,8 @@ class MergerService {
               return;
             }
             batch.push_back(std::move(*map));
-          });
+          },
+          kMaxBatch);
       if (!taken) return std::unexpected(taken.error());
       const auto now = std::chrono::steady_clock::now();
       const std::size_t batch_size = batch.size();

@@ -9,7 +9,7 @@ namespace fleetmap {
 IdlMergedMap::IdlMergedMap(const FleetMerger& merger, const std::string& merger_id)
     : merger_id_(merger_id),
       anchor_(merger.anchor()),
-      map_(std::make_unique<dds::IdlHybridMap>(ToProto(merger.merged()))) {
+      map_(std::make_unique<dds::IdlHybridMap>(merger.merged())) {
   for (const auto& [id, revision] : merger.placement()) {
     agent_ids_.push_back(id);
     revisions_.push_back(revision);

@@ -26,7 +26,8 @@ std::span<const std::remove_pointer_t<decltype(Seq::_buffer)>> View(const Seq& s
 
 }  // namespace
 
-IdlHybridMap::IdlHybridMap(const proto::HybridMap& map) : frame_id_(map.frame_id()) {
+IdlHybridMap::IdlHybridMap(const HybridMap& core) : frame_id_(core.frame_id) {
+  const proto::HybridMap map = ToProtoWithoutCells(core);
   transmitters_.resize(map.transmitters_size());
   particles_.resize(map.transmitters_size());
   for (int i = 0; i < map.transmitters_size(); ++i) {
@@ -51,23 +52,32 @@ IdlHybridMap::IdlHybridMap(const proto::HybridMap& map) : frame_id_(map.frame_id
     PointAt(out.particle_y, p.y);
     PointAt(out.particle_weight, p.w);
   }
-  const proto::VisibilityMap& vis = map.visibility();
-  q_.reserve(vis.cells_size());
-  r_.reserve(vis.cells_size());
-  num_counters_.reserve(vis.cells_size());
-  for (const proto::HexCell& cell : vis.cells()) {
-    q_.push_back(cell.q());
-    r_.push_back(cell.r());
-    num_counters_.push_back(static_cast<std::uint32_t>(cell.transmitter_ids_size()));
-    ids_.insert(ids_.end(), cell.transmitter_ids().begin(), cell.transmitter_ids().end());
-    seen_.insert(seen_.end(), cell.seen().begin(), cell.seen().end());
-    not_seen_.insert(not_seen_.end(), cell.not_seen().begin(), cell.not_seen().end());
+  // The cells in ToProto's order, so that a received map is in the same
+  // canonical form as one read from a file.
+  const std::vector<const VisibilityMap::Cell*> cells = CanonicalCells(core.visibility);
+  q_.reserve(cells.size());
+  r_.reserve(cells.size());
+  num_counters_.reserve(cells.size());
+  std::size_t total = 0;
+  for (const VisibilityMap::Cell* cell : cells) total += cell->counters.size();
+  ids_.reserve(total);
+  seen_.reserve(total);
+  not_seen_.reserve(total);
+  for (const VisibilityMap::Cell* cell : cells) {
+    q_.push_back(cell->cell.q);
+    r_.push_back(cell->cell.r);
+    num_counters_.push_back(static_cast<std::uint32_t>(cell->counters.size()));
+    for (const TxCounters& t : cell->counters) {
+      ids_.push_back(t.id);
+      seen_.push_back(t.seen);
+      not_seen_.push_back(t.not_seen);
+    }
   }
   sample_.frame_id = frame_id_.data();
   sample_.revision = map.revision();
   sample_.creation_time_unix_ns = map.creation_time_unix_ns();
   PointAt(sample_.transmitters, transmitters_);
-  sample_.visibility.hex_side_m = vis.hex_side_m();
+  sample_.visibility.hex_side_m = core.visibility.hex_side_m();
   PointAt(sample_.visibility.q, q_);
   PointAt(sample_.visibility.r, r_);
   PointAt(sample_.visibility.num_counters, num_counters_);
@@ -77,13 +87,14 @@ IdlHybridMap::IdlHybridMap(const proto::HybridMap& map) : frame_id_(map.frame_id
 }
 
 IdlAgentMap::IdlAgentMap(const HybridMap& map)
-    : agent_id_(map.agent_id), map_(std::make_unique<IdlHybridMap>(ToProto(map))) {
+    : agent_id_(map.agent_id), map_(std::make_unique<IdlHybridMap>(map)) {
   sample_.agent_id = agent_id_.data();
   sample_.hybrid_map = map_->sample();
 }
 
-Result<proto::HybridMap> ToProtoMap(const fleetmap_dds_HybridMap& sample) {
+Result<HybridMap> FromIdl(const fleetmap_dds_HybridMap& sample, const std::string& agent_id) {
   proto::HybridMap out;
+  out.set_agent_id(agent_id);
   out.set_frame_id(IdlString(sample.frame_id));
   out.set_revision(sample.revision);
   out.set_creation_time_unix_ns(sample.creation_time_unix_ns);
@@ -129,27 +140,20 @@ Result<proto::HybridMap> ToProtoMap(const fleetmap_dds_HybridMap& sample) {
         "to {}",
         ids.size(), seen.size(), not_seen.size(), total));
   }
-  proto::VisibilityMap& ov = *out.mutable_visibility();
-  ov.set_hex_side_m(vis.hex_side_m);
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < q.size(); ++i) {
-    proto::HexCell& cell = *ov.add_cells();
-    cell.set_q(q[i]);
-    cell.set_r(r[i]);
-    for (std::uint32_t c = 0; c < n[i]; ++c, ++k) {
-      cell.add_transmitter_ids(ids[k]);
-      cell.add_seen(seen[k]);
-      cell.add_not_seen(not_seen[k]);
-    }
-  }
-  return out;
-}
-
-Result<HybridMap> FromIdl(const fleetmap_dds_HybridMap& sample, const std::string& agent_id) {
-  auto message = ToProtoMap(sample);
-  if (!message) return std::unexpected(message.error());
-  message->set_agent_id(agent_id);
-  return FromProto(*message);
+  out.mutable_visibility()->set_hex_side_m(vis.hex_side_m);
+  Result<HybridMap> map = FromProto(out);
+  if (!map) return map;
+  std::vector<std::size_t> first(q.size() + 1, 0);  // first counter of each cell
+  for (std::size_t i = 0; i < q.size(); ++i) first[i + 1] = first[i] + n[i];
+  Status added = AddCellRecords(
+      q.size(),
+      [&](std::size_t i) {
+        return CellRecord{q[i], r[i], ids.subspan(first[i], n[i]), seen.subspan(first[i], n[i]),
+                          not_seen.subspan(first[i], n[i])};
+      },
+      *map);
+  if (!added) return std::unexpected(added.error());
+  return map;
 }
 
 }  // namespace fleetmap::dds

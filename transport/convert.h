@@ -12,9 +12,11 @@
 
 // Conversions between core maps and their DDS samples. The protobuf message
 // (idl/hybrid_map.proto) is the hub: core -> proto (canonical cell order) ->
-// IDL for writing, IDL -> proto -> core for reading, so that a DDS sample is
-// validated by exactly the rules of a map file (FromProto, map_file.h) plus
-// the structural rules of the IDL arrays.
+// Header and transmitters go through their protobuf form both ways, the
+// cells straight between the IDL arrays and the core map (a 10^4-cell map
+// would otherwise make 10^4 protobuf messages each way); either way a DDS
+// sample is validated by exactly the rules of a map file (FromProto,
+// AddCellRecords, map_file.h) plus the structural rules of the IDL arrays.
 namespace fleetmap::dds {
 
 // An IDL HybridMap together with the storage its sequences and strings point
@@ -22,7 +24,7 @@ namespace fleetmap::dds {
 // pointers into the members.
 class IdlHybridMap {
  public:
-  explicit IdlHybridMap(const proto::HybridMap& map);
+  explicit IdlHybridMap(const HybridMap& map);
   IdlHybridMap(const IdlHybridMap&) = delete;
   IdlHybridMap& operator=(const IdlHybridMap&) = delete;
 
@@ -55,11 +57,10 @@ class IdlAgentMap {
   fleetmap_dds_AgentMap sample_{};
 };
 
-// Structural checks of the IDL arrays, then the field copy. Errors name the
-// field: "visibility.num_counters: 3 cells but q has 4".
-Result<proto::HybridMap> ToProtoMap(const fleetmap_dds_HybridMap& sample);
-
-// ToProtoMap + FromProto: a validated core map, with agent_id set.
+// Structural checks of the IDL arrays, then FromProto of the header and
+// transmitters and AddCellRecords of the cells: a validated core map, with
+// agent_id set. Errors name the field: "visibility.q/r/num_counters: lengths
+// 4, 3 and 4 differ".
 Result<HybridMap> FromIdl(const fleetmap_dds_HybridMap& sample, const std::string& agent_id);
 
 // Null-safe view of an IDL string.

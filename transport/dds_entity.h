@@ -1,8 +1,10 @@
 #ifndef FLEETMAP_TRANSPORT_DDS_ENTITY_H_
 #define FLEETMAP_TRANSPORT_DDS_ENTITY_H_
 
+#include <algorithm>
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -134,8 +136,9 @@ struct SampleMeta {
 };
 
 // A reader of one topic type T, with a read condition (any sample state) to
-// attach to a WaitSet. Take() hands every available sample to a callback
-// while it is on loan and returns the loan, also if the callback throws.
+// attach to a WaitSet. Take() hands every available sample (at most
+// max_samples) to a callback while it is on loan and returns the loan, also
+// if the callback throws.
 template <typename T>
 class Reader {
  public:
@@ -144,13 +147,17 @@ class Reader {
       : reader_(std::move(reader)), condition_(std::move(condition)), topic_(std::move(topic)) {}
   dds_entity_t condition() const { return condition_.get(); }
 
-  Result<int> Take(const std::function<void(const T&, const SampleMeta&)>& on_sample) const {
+  Result<int> Take(const std::function<void(const T&, const SampleMeta&)>& on_sample,
+                   int max_samples = std::numeric_limits<int>::max()) const {
     constexpr int kBatch = 16;
     int total = 0;
-    for (;;) {
+    while (total < max_samples) {
       void* samples[kBatch] = {};
       dds_sample_info_t infos[kBatch];
-      const dds_return_t n = dds_take(reader_.get(), samples, infos, kBatch, kBatch);
+      const int want = std::min(kBatch, max_samples - total);
+      const dds_return_t n =
+          dds_take(reader_.get(), samples, infos, static_cast<std::size_t>(want),
+                   static_cast<std::uint32_t>(want));
       if (n < 0) return std::unexpected(DdsError("dds_take(" + topic_ + ")", n));
       if (n == 0) return total;
       struct Loan {
@@ -165,8 +172,9 @@ class Reader {
         on_sample(*static_cast<const T*>(samples[i]), meta);
       }
       total += n;
-      if (n < kBatch) return total;
+      if (n < want) return total;
     }
+    return total;
   }
   dds_entity_t get() const { return reader_.get(); }
 

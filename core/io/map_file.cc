@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <span>
 #include <sstream>
 
 #include <absl/container/flat_hash_map.h>
@@ -111,7 +113,7 @@ Result<Transmitter> TransmitterFromProto(const proto::Transmitter& m, const std:
 
 }  // namespace
 
-proto::HybridMap ToProto(const HybridMap& map) {
+proto::HybridMap ToProtoWithoutCells(const HybridMap& map) {
   proto::HybridMap m;
   m.set_frame_id(map.frame_id);
   m.set_agent_id(map.agent_id);
@@ -136,14 +138,23 @@ proto::HybridMap ToProto(const HybridMap& map) {
       pp->set_weight(p.weight);
     }
   }
-  proto::VisibilityMap* vis = m.mutable_visibility();
-  vis->set_hex_side_m(map.visibility.hex_side_m());
+  m.mutable_visibility()->set_hex_side_m(map.visibility.hex_side_m());
+  return m;
+}
+
+std::vector<const VisibilityMap::Cell*> CanonicalCells(const VisibilityMap& visibility) {
   std::vector<const VisibilityMap::Cell*> cells;
-  cells.reserve(map.visibility.num_cells());
-  for (const auto& cell : map.visibility.cells()) cells.push_back(&cell);
+  cells.reserve(visibility.num_cells());
+  for (const auto& cell : visibility.cells()) cells.push_back(&cell);
   std::sort(cells.begin(), cells.end(),
             [](const auto* a, const auto* b) { return a->cell < b->cell; });
-  for (const VisibilityMap::Cell* cell : cells) {
+  return cells;
+}
+
+proto::HybridMap ToProto(const HybridMap& map) {
+  proto::HybridMap m = ToProtoWithoutCells(map);
+  proto::VisibilityMap* vis = m.mutable_visibility();
+  for (const VisibilityMap::Cell* cell : CanonicalCells(map.visibility)) {
     proto::HexCell* pc = vis->add_cells();
     pc->set_q(cell->cell.q);
     pc->set_r(cell->cell.r);
@@ -154,6 +165,67 @@ proto::HybridMap ToProto(const HybridMap& map) {
     }
   }
   return m;
+}
+
+Status AddCellRecords(std::size_t num_cells, const std::function<CellRecord(std::size_t)>& cell_at,
+                      HybridMap& map) {
+  absl::flat_hash_set<TransmitterId> known;
+  for (const Transmitter& t : map.transmitters) known.insert(t.id);
+  map.visibility.Reserve(map.visibility.num_cells() + num_cells);
+  absl::flat_hash_map<std::uint64_t, std::size_t> index_of_cell;
+  VisibilityMap::Counters counters;
+  for (std::size_t c = 0; c < num_cells; ++c) {
+    const CellRecord cell = cell_at(c);
+    // Field names are built only for an error: a map holds 10^5 cells.
+    const auto field_of = [c] { return "visibility.cells[" + std::to_string(c) + "]"; };
+    const HexCell hex{cell.q, cell.r};
+    const auto [it, inserted] = index_of_cell.try_emplace(CellKey(hex), c);
+    if (!inserted) {
+      return Error(field_of() + ": cell (" + std::to_string(hex.q) + ", " + std::to_string(hex.r) +
+                   ") duplicates visibility.cells[" + std::to_string(it->second) + "]");
+    }
+    if (cell.seen.size() != cell.transmitter_ids.size() ||
+        cell.not_seen.size() != cell.transmitter_ids.size()) {
+      return Error(field_of() + ": " + std::to_string(cell.transmitter_ids.size()) +
+                   " transmitter_ids but " + std::to_string(cell.seen.size()) + " seen and " +
+                   std::to_string(cell.not_seen.size()) + " not_seen counters");
+    }
+    counters.clear();
+    for (std::size_t k = 0; k < cell.transmitter_ids.size(); ++k) {
+      const auto kf = [k] { return "[" + std::to_string(k) + "]"; };
+      const TransmitterId id = cell.transmitter_ids[k];
+      if (!known.contains(id)) {
+        return Error(field_of() + ".transmitter_ids" + kf() + ": value " + std::to_string(id) +
+                     " is not the id of any transmitter of the map");
+      }
+      for (const auto& [v, name] :
+           {std::pair{cell.seen[k], ".seen"}, std::pair{cell.not_seen[k], ".not_seen"}}) {
+        if (!std::isfinite(v)) {
+          return Error(field_of() + name + kf() + ": value " + Value(v) + " is not finite");
+        }
+        if (v < 0.0)
+          return Error(field_of() + name + kf() + ": value " + Value(v) + " is negative");
+      }
+      counters.push_back({id, cell.seen[k], cell.not_seen[k]});
+    }
+    std::sort(counters.begin(), counters.end(),
+              [](const TxCounters& x, const TxCounters& y) { return x.id < y.id; });
+    for (std::size_t k = 1; k < counters.size(); ++k) {
+      if (counters[k - 1].id == counters[k].id) {
+        // Report the second occurrence in file order, as the field says.
+        int second = -1, seen_once = 0;
+        for (std::size_t i2 = 0; i2 < cell.transmitter_ids.size(); ++i2) {
+          if (cell.transmitter_ids[i2] == counters[k].id && ++seen_once == 2) {
+            second = static_cast<int>(i2);
+          }
+        }
+        return Error(field_of() + ".transmitter_ids[" + std::to_string(second) + "]: value " +
+                     std::to_string(counters[k].id) + " appears twice in the cell");
+      }
+    }
+    map.visibility.AddCounters(hex, counters);
+  }
+  return {};
 }
 
 Result<HybridMap> FromProto(const proto::HybridMap& m) {
@@ -181,59 +253,19 @@ Result<HybridMap> FromProto(const proto::HybridMap& m) {
     map.transmitters.push_back(std::move(*t));
   }
 
-  const auto& vis = m.visibility();
-  map.visibility.Reserve(vis.cells_size());
-  absl::flat_hash_map<std::uint64_t, int> index_of_cell;
-  VisibilityMap::Counters counters;
-  for (int c = 0; c < vis.cells_size(); ++c) {
-    const proto::HexCell& cell = vis.cells(c);
-    // Field names are built only for an error: a map holds 10^5 cells.
-    const auto field_of = [c] { return "visibility.cells[" + std::to_string(c) + "]"; };
-    const HexCell hex{cell.q(), cell.r()};
-    const auto [it, inserted] = index_of_cell.try_emplace(CellKey(hex), c);
-    if (!inserted) {
-      return Error(field_of() + ": cell (" + std::to_string(hex.q) + ", " + std::to_string(hex.r) +
-                   ") duplicates visibility.cells[" + std::to_string(it->second) + "]");
-    }
-    if (cell.seen_size() != cell.transmitter_ids_size() ||
-        cell.not_seen_size() != cell.transmitter_ids_size()) {
-      return Error(field_of() + ": " + std::to_string(cell.transmitter_ids_size()) +
-                   " transmitter_ids but " + std::to_string(cell.seen_size()) + " seen and " +
-                   std::to_string(cell.not_seen_size()) + " not_seen counters");
-    }
-    counters.clear();
-    for (int k = 0; k < cell.transmitter_ids_size(); ++k) {
-      const auto kf = [k] { return "[" + std::to_string(k) + "]"; };
-      const TransmitterId id = cell.transmitter_ids(k);
-      if (!index_of_id.contains(id)) {
-        return Error(field_of() + ".transmitter_ids" + kf() + ": value " + std::to_string(id) +
-                     " is not the id of any transmitter of the map");
-      }
-      for (const auto& [v, name] :
-           {std::pair{cell.seen(k), ".seen"}, std::pair{cell.not_seen(k), ".not_seen"}}) {
-        if (!std::isfinite(v)) {
-          return Error(field_of() + name + kf() + ": value " + Value(v) + " is not finite");
-        }
-        if (v < 0.0)
-          return Error(field_of() + name + kf() + ": value " + Value(v) + " is negative");
-      }
-      counters.push_back({id, cell.seen(k), cell.not_seen(k)});
-    }
-    std::sort(counters.begin(), counters.end(),
-              [](const TxCounters& x, const TxCounters& y) { return x.id < y.id; });
-    for (std::size_t k = 1; k < counters.size(); ++k) {
-      if (counters[k - 1].id == counters[k].id) {
-        // Report the second occurrence in file order, as the field says.
-        int second = -1, seen_once = 0;
-        for (int i2 = 0; i2 < cell.transmitter_ids_size(); ++i2) {
-          if (cell.transmitter_ids(i2) == counters[k].id && ++seen_once == 2) second = i2;
-        }
-        return Error(field_of() + ".transmitter_ids[" + std::to_string(second) + "]: value " +
-                     std::to_string(counters[k].id) + " appears twice in the cell");
-      }
-    }
-    map.visibility.AddCounters(hex, counters);
-  }
+  const auto& cells = m.visibility().cells();
+  const auto span = [](const auto& repeated) {
+    return std::span(repeated.data(), static_cast<std::size_t>(repeated.size()));
+  };
+  Status added = AddCellRecords(
+      static_cast<std::size_t>(cells.size()),
+      [&](std::size_t c) {
+        const proto::HexCell& cell = cells[static_cast<int>(c)];
+        return CellRecord{cell.q(), cell.r(), span(cell.transmitter_ids()), span(cell.seen()),
+                          span(cell.not_seen())};
+      },
+      map);
+  if (!added) return Error(added.error());
   return map;
 }
 

@@ -1,8 +1,12 @@
 #ifndef FLEETMAP_CORE_IO_MAP_FILE_H_
 #define FLEETMAP_CORE_IO_MAP_FILE_H_
 
+#include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "core/common/result.h"
 #include "core/map/hybrid_map.h"
@@ -13,6 +17,28 @@ namespace fleetmap {
 // The protobuf form of a map (idl/hybrid_map.proto). Cells are written in
 // (q, r) order and counters in id order, so equal maps serialize equally.
 proto::HybridMap ToProto(const HybridMap& map);
+
+// What ToProto writes except the cells (visibility carries only its hex
+// side), for transports that carry the cells their own way (DDS arrays).
+proto::HybridMap ToProtoWithoutCells(const HybridMap& map);
+// The cells in the order ToProto writes them: (q, r).
+std::vector<const VisibilityMap::Cell*> CanonicalCells(const VisibilityMap& visibility);
+
+// One hexagon as a map file or a DDS sample carries it; the three spans are
+// the parallel counter arrays, in the order given.
+struct CellRecord {
+  std::int32_t q = 0;
+  std::int32_t r = 0;
+  std::span<const std::uint32_t> transmitter_ids;
+  std::span<const double> seen;
+  std::span<const double> not_seen;
+};
+// Validates cell_at(0 .. num_cells - 1) by the cell rules of FromProto (one
+// code for map files and DDS samples) and adds them, in that order, to
+// map.visibility; map.transmitters must be in place. Errors name
+// "visibility.cells[c]...". On error map.visibility is partly filled.
+Status AddCellRecords(std::size_t num_cells, const std::function<CellRecord(std::size_t)>& cell_at,
+                      HybridMap& map);
 
 // Validates and converts. The error names the field path and the value, e.g.
 // "transmitters[2].position.x: value nan is not finite". Rules: hex side
