@@ -14,6 +14,8 @@ endfunction()
 
 fleetmap_test(core_test
   core/evaluation/match_evaluation_test.cc
+  core/gnss/nmea_gpsd_test.cc
+  core/gnss/nmea_test.cc
   core/hexgrid/hex_grid_test.cc
   core/io/map_file_test.cc
   core/io/options_file_test.cc
@@ -31,6 +33,12 @@ fleetmap_test(core_test
   core/visibility/visibility_metric_test.cc
   core/visibility/visibility_recorder_test.cc
 )
+
+# Real receiver logs with gpsd's decoded output (../shared/gnss-data, FORMAT.md).
+set(FLEETMAP_GNSS_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/gnss-data" CACHE PATH
+    "gpsd logs and other GNSS data used by the tests")
+target_compile_definitions(core_test PRIVATE FLEETMAP_GNSS_DATA_DIR="${FLEETMAP_GNSS_DATA_DIR}")
+target_link_libraries(core_test PRIVATE nlohmann_json::nlohmann_json)
 
 fleetmap_test(fleetmap_cli_test tools/fleetmap_cli_test.cc)
 target_compile_definitions(fleetmap_cli_test PRIVATE FLEETMAP_CLI="$<TARGET_FILE:fleetmap>")

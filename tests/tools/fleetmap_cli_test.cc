@@ -34,11 +34,43 @@ TEST_F(FleetmapCliTest, EverySubcommandHasHelp) {
   for (const std::vector<std::string>& args : {std::vector<std::string>{kCli, "--help"},
                                                {kCli, "match", "--help"},
                                                {kCli, "inspect", "--help"},
-                                               {kCli, "scenario", "--help"}}) {
+                                               {kCli, "scenario", "--help"},
+                                               {kCli, "gnss", "decode", "--help"}}) {
     const auto r = RunCommand(args);
     EXPECT_EQ(r.exit_code, 0) << args.back();
     EXPECT_THAT(r.out, HasSubstr("Usage"));
   }
+}
+
+TEST_F(FleetmapCliTest, GnssDecodePrintsEpochsAsJsonLinesAndCountsBadLines) {
+  const std::filesystem::path log = dir_ / "walk.nmea";
+  std::ofstream(log) << "# Date: 2021-03-04\n"
+                        "$GPGGA,101500.00,5230.0000,N,01322.5000,E,1,05,1.2,40.0,M,45.0,M,,*59\n"
+                        "$GPGSV,1,1,02,07,45,123,41,09,12,300,*71\n"
+                        "$GPGGA,101501.00,5230.0000,N,01322.5000,E,1,05,1.2,40.0,M,45.0,M,,*00\n"
+                        "garbage\n";
+  const auto r = RunCommand({kCli, "gnss", "decode", log.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  ASSERT_TRUE(std::getline(lines, line));
+  const auto epoch = nlohmann::json::parse(line);
+  EXPECT_EQ(epoch["time"], "2021-03-04T10:15:00.000Z");
+  EXPECT_NEAR(epoch["fix"]["latitude_deg"].get<double>(), 52.5, 1e-12);
+  EXPECT_NEAR(epoch["fix"]["longitude_deg"].get<double>(), 13.375, 1e-12);
+  EXPECT_EQ(epoch["uncertainty"]["hdop"], 1.2);
+  ASSERT_EQ(epoch["satellites"].size(), 2u);
+  EXPECT_EQ(epoch["satellites"][0]["constellation"], "GPS");
+  EXPECT_EQ(epoch["satellites"][0]["svid"], 7);
+  EXPECT_EQ(epoch["satellites"][0]["elevation_deg"], 45.0);
+  EXPECT_EQ(epoch["satellites"][0]["azimuth_deg"], 123.0);
+  EXPECT_EQ(epoch["satellites"][0]["snr_dbhz"], 41.0);
+  EXPECT_FALSE(epoch["satellites"][1].contains("snr_dbhz"));
+  EXPECT_FALSE(std::getline(lines, line)) << "the second GGA has a bad checksum: " << line;
+  EXPECT_THAT(r.err, HasSubstr("1 epochs; skipped: 1 bad checksums, 0 malformed, 2 other lines"));
+  const auto missing = RunCommand({kCli, "gnss", "decode", (dir_ / "none.nmea").string()});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.err, HasSubstr("none.nmea: cannot open"));
 }
 
 TEST_F(FleetmapCliTest, MatchPrintsJsonAndWritesTheCombinedMap) {
