@@ -2,6 +2,7 @@
 add_library(fleetmap_core STATIC
   evaluation/match_evaluation.cc
   evaluation/thesis_evaluation.cc
+  gnss/gnss_logger.cc
   gnss/nmea.cc
   hexgrid/hex_grid.cc
   io/atomic_file.cc

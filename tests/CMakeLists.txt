@@ -14,6 +14,7 @@ endfunction()
 
 fleetmap_test(core_test
   core/evaluation/match_evaluation_test.cc
+  core/gnss/gnss_logger_test.cc
   core/gnss/nmea_gpsd_test.cc
   core/gnss/nmea_test.cc
   core/hexgrid/hex_grid_test.cc

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "core/gnss/gnss_logger.h"
 #include "core/gnss/nmea.h"
 #include "tools/commands.h"
 
@@ -31,6 +32,7 @@ nlohmann::json EpochJson(const GnssEpoch& e) {
     fix["longitude_deg"] = e.fix->longitude_deg;
     Put(fix, "altitude_msl_m", e.fix->altitude_msl_m);
     Put(fix, "geoid_separation_m", e.fix->geoid_separation_m);
+    Put(fix, "altitude_ellipsoid_m", e.fix->altitude_ellipsoid_m);
     fix["quality"] = e.fix->quality;
     Put(fix, "satellites_used", e.fix->satellites_used);
     Put(fix, "horizontal_accuracy_m", e.fix->horizontal_accuracy_m);
@@ -63,6 +65,7 @@ nlohmann::json EpochJson(const GnssEpoch& e) {
     Put(o, "elevation_deg", s.elevation_deg);
     Put(o, "azimuth_deg", s.azimuth_deg);
     Put(o, "snr_dbhz", s.snr_dbhz);
+    Put(o, "carrier_frequency_hz", s.carrier_frequency_hz);
     sats.push_back(o);
   }
   j["satellites"] = sats;
@@ -76,14 +79,21 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
   gnss->require_subcommand(1);
   struct Args {
     std::string path;
+    std::string format = "auto";
+    std::string provider = "GPS";
   };
   auto args = std::make_shared<Args>();
   CLI::App* decode = gnss->add_subcommand(
       "decode",
-      "Decode an NMEA 0183 log and print its epochs as JSON lines (time, fix and its "
-      "uncertainty, satellites with constellation, id, elevation, azimuth, SNR); a summary "
-      "with the number of bad checksums goes to stderr.");
-  decode->add_option("LOG", args->path, "NMEA 0183 log (one sentence per line)")->required();
+      "Decode an NMEA 0183 or Android GnssLogger log and print its epochs as JSON lines (time, "
+      "fix and its uncertainty, satellites with constellation, id, elevation, azimuth, SNR); a "
+      "summary with the lines skipped (bad checksums, malformed rows) goes to stderr.");
+  decode->add_option("LOG", args->path, "NMEA 0183 log or GnssLogger .txt")->required();
+  decode->add_option("--format", args->format, "auto (from the first lines), nmea, gnsslogger")
+      ->check(CLI::IsMember({"auto", "nmea", "gnsslogger"}))
+      ->capture_default_str();
+  decode->add_option("--provider", args->provider, "GnssLogger: the Fix rows used")
+      ->capture_default_str();
   decode->callback([args, &exit_code] {
     std::ifstream in(args->path, std::ios::binary);
     if (!in) {
@@ -91,17 +101,32 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
       exit_code = 1;
       return;
     }
-    gnss::NmeaDecoder decoder;
+    std::string format = args->format;
+    if (format == "auto") {
+      std::string head(4096, '\0');
+      in.read(head.data(), static_cast<std::streamsize>(head.size()));
+      head.resize(static_cast<std::size_t>(in.gcount()));
+      format = gnss::LooksLikeGnssLogger(head) ? "gnsslogger" : "nmea";
+      in.clear();
+      in.seekg(0);
+    }
+    gnss::NmeaDecoder nmea;
+    gnss::GnssLoggerDecoder logger(args->provider);
+    const bool is_nmea = format == "nmea";
     std::int64_t epochs = 0;
     const auto flush = [&] {
-      for (const GnssEpoch& e : decoder.TakeEpochs()) {
+      for (const GnssEpoch& e : is_nmea ? nmea.TakeEpochs() : logger.TakeEpochs()) {
         std::cout << EpochJson(e).dump() << "\n";
         ++epochs;
       }
     };
     std::string line;
     while (std::getline(in, line)) {
-      decoder.AddLine(line);
+      if (is_nmea) {
+        nmea.AddLine(line);
+      } else {
+        logger.AddLine(line);
+      }
       flush();
     }
     if (in.bad()) {
@@ -109,13 +134,26 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
       exit_code = 1;
       return;
     }
-    decoder.Finish();
+    if (is_nmea) {
+      nmea.Finish();
+    } else {
+      logger.Finish();
+    }
     flush();
-    const gnss::NmeaStats& s = decoder.stats();
-    std::cerr << fmt::format(
-        "{}: {} lines, {} sentences, {} epochs; skipped: {} bad checksums, {} malformed, {} "
-        "other lines\n",
-        args->path, s.lines, s.sentences, epochs, s.bad_checksum, s.malformed, s.ignored);
+    if (is_nmea) {
+      const gnss::NmeaStats& s = nmea.stats();
+      std::cerr << fmt::format(
+          "{}: NMEA, {} lines, {} sentences, {} epochs; skipped: {} bad checksums, {} "
+          "malformed, {} other lines\n",
+          args->path, s.lines, s.sentences, epochs, s.bad_checksum, s.malformed, s.ignored);
+    } else {
+      const gnss::GnssLoggerStats& s = logger.stats();
+      std::cerr << fmt::format(
+          "{}: GnssLogger, {} lines, {} {} fixes, {} status rows, {} epochs; skipped: {} "
+          "malformed rows, {} other rows, {} comments and empty lines\n",
+          args->path, s.lines, s.fix_rows, args->provider, s.status_rows, epochs, s.malformed,
+          s.other_rows, s.ignored);
+    }
     exit_code = 0;
   });
 }

@@ -1,6 +1,5 @@
 #include "core/gnss/nmea.h"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -9,22 +8,14 @@
 
 #include <fmt/format.h>
 
+#include "core/gnss/text_fields.h"
+
 namespace fleetmap::gnss {
 namespace {
 
-// Field parsing. A field that is present but not a number makes the sentence
-// malformed; an empty field is "not given".
-struct Malformed {};
-
-std::optional<double> Number(std::string_view field) {
-  if (field.empty()) return std::nullopt;
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
-  if (ec != std::errc() || end != field.data() + field.size() || !std::isfinite(v)) {
-    throw Malformed{};
-  }
-  return v;
-}
+using internal::Malformed;
+using internal::Number;
+using internal::SplitFields;
 
 // gpsd reads GSV numbers with atoi(): leading digits, anything after ignored.
 int Atoi(std::string_view field) {
@@ -185,11 +176,25 @@ std::optional<double> GnssEpoch::UnixTime() const {
   return days * 86400.0 + *time_of_day_s;
 }
 
+void GnssEpoch::SetUnixTime(double unix_time_s) {
+  const double days = std::floor(unix_time_s / 86400.0);
+  time_of_day_s = unix_time_s - days * 86400.0;
+  // Civil from days (H. Hinnant's algorithm).
+  const long z = static_cast<long>(days) + 719468;
+  const long era = (z >= 0 ? z : z - 146096) / 146097;
+  const long doe = z - era * 146097;
+  const long yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const long doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const long mp = (5 * doy + 2) / 153;
+  const long d = doy - (153 * mp + 2) / 5 + 1;
+  const long m = mp < 10 ? mp + 3 : mp - 9;
+  const long y = yoe + era * 400 + (m <= 2 ? 1 : 0);
+  date = fmt::format("{:04d}-{:02d}-{:02d}", y, m, d);
+}
+
 void NmeaDecoder::AddLine(std::string_view line) {
   ++stats_.lines;
-  while (!line.empty() && (line.back() == '\n' || line.back() == '\r' || line.back() == ' ')) {
-    line.remove_suffix(1);
-  }
+  line = internal::TrimLineEnd(line);
   if (line.empty()) {
     ++stats_.ignored;
     return;
@@ -226,14 +231,7 @@ void NmeaDecoder::AddLine(std::string_view line) {
     }
     body = body.substr(0, star);
   }
-  std::vector<std::string_view> fields;
-  for (std::size_t start = 0;;) {
-    const std::size_t comma = body.find(',', start);
-    fields.push_back(
-        body.substr(start, comma == std::string_view::npos ? body.npos : comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
+  const std::vector<std::string_view> fields = SplitFields(body);
   ++stats_.sentences;
   HandleSentence(fields);
 }
@@ -266,6 +264,7 @@ void NmeaDecoder::HandleSentence(const std::vector<std::string_view>& f) {
           fix.hdop = hdop;
           fix.altitude_msl_m = alt;
           fix.geoid_separation_m = sep;
+          if (alt && sep) fix.altitude_ellipsoid_m = *alt + *sep;
           current_.fix = fix;
         }
         if (hdop && !current_.hdop) current_.hdop = hdop;

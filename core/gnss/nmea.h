@@ -35,12 +35,13 @@ struct SatelliteInView {
   std::string talker;  // "GP", "GL", "GA", "GB", "BD", "GQ", "QZ", "GN", "PQ"
   int nmea_id = 0;     // the id field as sent
   Constellation constellation = Constellation::kUnknown;
-  int svid = 0;                         // within the constellation; 0 when unknown
-  int signal_id = 0;                    // NMEA 4.10 signal id; 0 when the sentence has none
-  int system_id = 0;                    // Quectel $PQGSV's system id; 0 when absent
-  std::optional<double> elevation_deg;  // [-90, 90]
-  std::optional<double> azimuth_deg;    // [0, 360), clockwise from north
-  std::optional<double> snr_dbhz;       // C/N0 as the receiver reports it
+  int svid = 0;                                // within the constellation; 0 when unknown
+  int signal_id = 0;                           // NMEA 4.10 signal id; 0 when the sentence has none
+  int system_id = 0;                           // Quectel $PQGSV's system id; 0 when absent
+  std::optional<double> elevation_deg;         // [-90, 90]
+  std::optional<double> azimuth_deg;           // [0, 360), clockwise from north
+  std::optional<double> snr_dbhz;              // C/N0 as the receiver reports it
+  std::optional<double> carrier_frequency_hz;  // GnssLogger Status rows only
 };
 
 // The identity of an NMEA satellite id sent by a talker (FORMAT.md 2.2):
@@ -55,6 +56,8 @@ struct GnssFix {
   double longitude_deg = 0.0;
   std::optional<double> altitude_msl_m;
   std::optional<double> geoid_separation_m;
+  // Above the WGS-84 ellipsoid: GGA's altitude + separation, or Android's.
+  std::optional<double> altitude_ellipsoid_m;
   int quality = 0;  // GGA field 6: 1 GPS, 2 DGPS, 4 RTK fixed, 5 RTK float, ...
   std::optional<int> satellites_used;
   std::optional<double> hdop;
@@ -86,6 +89,8 @@ struct GnssEpoch {
   std::string TimeString() const;
   // Seconds since 1970-01-01 UTC when both date and time are known.
   std::optional<double> UnixTime() const;
+  // Sets date and time_of_day_s from seconds since 1970-01-01 UTC.
+  void SetUnixTime(double unix_time_s);
 };
 
 struct NmeaStats {

@@ -67,7 +67,19 @@ TEST_F(FleetmapCliTest, GnssDecodePrintsEpochsAsJsonLinesAndCountsBadLines) {
   EXPECT_EQ(epoch["satellites"][0]["snr_dbhz"], 41.0);
   EXPECT_FALSE(epoch["satellites"][1].contains("snr_dbhz"));
   EXPECT_FALSE(std::getline(lines, line)) << "the second GGA has a bad checksum: " << line;
-  EXPECT_THAT(r.err, HasSubstr("1 epochs; skipped: 1 bad checksums, 0 malformed, 2 other lines"));
+  EXPECT_THAT(r.err, HasSubstr("NMEA, 5 lines, 2 sentences, 1 epochs; skipped: 1 bad checksums, 0 "
+                               "malformed, 2 other lines"));
+  // A GnssLogger log is recognised by its rows.
+  const std::filesystem::path android = dir_ / "gnss_log.txt";
+  std::ofstream(android) << "# Header Description:\n"
+                            "Fix,GPS,37.5,-122.25,10.5,0.0,4.2,,1699400582000\n"
+                            "Fix,NLP,37.6,-122.26,10.5,0.0,30,,1699400582100\n";
+  const auto a = RunCommand({kCli, "gnss", "decode", android.string()});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const auto fix = nlohmann::json::parse(a.out);
+  EXPECT_EQ(fix["time"], "2023-11-07T23:43:02.000Z");
+  EXPECT_EQ(fix["fix"]["horizontal_accuracy_m"], 4.2);
+  EXPECT_THAT(a.err, HasSubstr("GnssLogger, 3 lines, 1 GPS fixes"));
   const auto missing = RunCommand({kCli, "gnss", "decode", (dir_ / "none.nmea").string()});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_THAT(missing.err, HasSubstr("none.nmea: cannot open"));
