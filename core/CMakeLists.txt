@@ -18,6 +18,10 @@ add_library(fleetmap_core STATIC
   matching/point_association.cc
   matching/rotation_matcher.cc
   matching/standard_matcher.cc
+  occupancy/loopy_bp.cc
+  occupancy/particles.cc
+  occupancy/snr_model.cc
+  occupancy/voxel_grid.cc
   scenario/exact_predicates.cc
   scenario/scenario.cc
   scenario/scenario_geometry.cc

@@ -25,6 +25,10 @@ fleetmap_test(core_test
   core/matching/fig3_6_example_test.cc
   core/matching/map_combiner_test.cc
   core/matching/matching_options_test.cc
+  core/occupancy/loopy_bp_test.cc
+  core/occupancy/particles_test.cc
+  core/occupancy/snr_model_test.cc
+  core/occupancy/voxel_grid_test.cc
   core/scenario/scenario_test.cc
   core/simulation/measurement_simulator_test.cc
   core/slam/channel_slam_test.cc

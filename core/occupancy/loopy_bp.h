@@ -1,0 +1,70 @@
+#ifndef FLEETMAP_CORE_OCCUPANCY_LOOPY_BP_H_
+#define FLEETMAP_CORE_OCCUPANCY_LOOPY_BP_H_
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <absl/container/flat_hash_map.h>
+
+// Occupancy mapping and SLAM from GNSS SNR by loopy belief propagation: the
+// factor graph of paper 001, II.B, with the linear-complexity messages.
+//
+// Variables: the map cells m_i in {0, 1} and the receiver positions x_t in
+// {x_t^1 .. x_t^K} (particles). Factors: one f_{t,n} per SNR reading (eq. 2),
+// adjacent to x_t and to the cells M(t, n) = U_k M(t, n, k) its rays cross;
+// the position factors g_t send flat messages (Fig. 4) and are left out.
+namespace fleetmap::occupancy {
+
+// One SNR reading z_{t,n}: f_LOS(z) and f_NLOS(z), and for each particle k of
+// its epoch the cells M(t, n, k) of the ray towards the satellite.
+struct SnrFactor {
+  int epoch = 0;  // t: index into the particle sets
+  double f_los = 0.0;
+  double f_nlos = 0.0;
+  std::vector<std::vector<std::int64_t>> rays;  // [k] -> cell indices
+};
+
+struct LoopyBpOptions {
+  double damping = 0.5;              // rho in [0, 1): new = (1 - rho) computed + rho old
+  double residual_threshold = 1e-3;  // R_th on the mean L1 belief residual (II.B.3)
+  int max_iterations = 60;
+  // The prior P(m_i = 1) of cells not in prior_map (0.5: no information, as
+  // in the paper); prior_map gives a hot start (patent: a prior map).
+  double prior_occupied = 0.5;
+  absl::flat_hash_map<std::int64_t, double> prior_map;
+  // false: mapping only, the positions held fixed (messages to and from the
+  // particles not updated, each particle weighted 1/K).
+  bool update_positions = true;
+};
+
+struct LoopyBpResult {
+  std::vector<std::int64_t> cells;                    // every cell some ray crossed, ascending
+  std::vector<double> p_occupied;                     // b_i(m_i = 1), same order
+  std::vector<std::vector<double>> particle_weights;  // b_t(x_t^k)
+  int iterations = 0;
+  bool converged = false;
+  double residual = 0.0;           // mean belief residual of the last iteration
+  std::int64_t num_edges = 0;      // sum over factors of |M(t, n)|
+  std::int64_t num_ray_cells = 0;  // sum over factors and particles of |M(t, n, k)|
+
+  // P(m_i = 1) of a grid cell; -1 when no ray crossed it.
+  double Occupancy(std::int64_t cell) const;
+};
+
+// num_particles[t]: K_t, the size of epoch t's particle set; every factor of
+// epoch t has exactly K_t rays.
+LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
+                         const std::vector<SnrFactor>& factors, const LoopyBpOptions& options);
+
+// The belief-weighted mean and covariance of an epoch's particles.
+struct PositionEstimate {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+PositionEstimate EstimatePosition(const std::vector<Eigen::Vector3d>& particles,
+                                  const std::vector<double>& weights);
+
+}  // namespace fleetmap::occupancy
+
+#endif  // FLEETMAP_CORE_OCCUPANCY_LOOPY_BP_H_

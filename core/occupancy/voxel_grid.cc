@@ -1,0 +1,102 @@
+#include "core/occupancy/voxel_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "core/common/result.h"
+
+namespace fleetmap::occupancy {
+
+VoxelGrid::VoxelGrid(const Eigen::Vector3d& origin, double cell_m, int nx, int ny, int nz)
+    : origin_(origin), cell_m_(cell_m), nx_(nx), ny_(ny), nz_(nz) {
+  FLEETMAP_CHECK(std::isfinite(cell_m) && cell_m > 0.0, "VoxelGrid: cell size must be > 0");
+  FLEETMAP_CHECK(nx > 0 && ny > 0 && nz > 0, "VoxelGrid: every dimension must be >= 1");
+  FLEETMAP_CHECK(origin.allFinite(), "VoxelGrid: origin must be finite");
+}
+
+Eigen::Vector3i VoxelGrid::CellOf(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d u = (p - origin_) / cell_m_;
+  return {static_cast<int>(std::floor(u.x())), static_cast<int>(std::floor(u.y())),
+          static_cast<int>(std::floor(u.z()))};
+}
+
+Eigen::Vector3i VoxelGrid::Coordinates(std::int64_t index) const {
+  const auto x = static_cast<int>(index % nx_);
+  const auto y = static_cast<int>((index / nx_) % ny_);
+  const auto z = static_cast<int>(index / (static_cast<std::int64_t>(nx_) * ny_));
+  return {x, y, z};
+}
+
+Eigen::Vector3d VoxelGrid::Center(std::int64_t index) const {
+  return origin_ + (Coordinates(index).cast<double>().array() + 0.5).matrix() * cell_m_;
+}
+
+std::size_t VoxelGrid::TraceRay(const Eigen::Vector3d& from, const Eigen::Vector3d& direction,
+                                std::vector<std::int64_t>& cells) const {
+  FLEETMAP_CHECK(direction.allFinite() && direction.squaredNorm() > 0.0,
+                 "TraceRay: direction must be finite and non-zero");
+  const Eigen::Vector3d d = direction.normalized();
+  const Eigen::Vector3d size(nx_ * cell_m_, ny_ * cell_m_, nz_ * cell_m_);
+  // Clip the ray against the box (slab method): t in [t_enter, t_exit].
+  double t_enter = 0.0, t_exit = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    const double lo = origin_[a], hi = origin_[a] + size[a];
+    if (d[a] == 0.0) {
+      if (from[a] < lo || from[a] >= hi) return 0;
+      continue;
+    }
+    double t0 = (lo - from[a]) / d[a], t1 = (hi - from[a]) / d[a];
+    if (t0 > t1) std::swap(t0, t1);
+    t_enter = std::max(t_enter, t0);
+    t_exit = std::min(t_exit, t1);
+  }
+  if (t_enter >= t_exit) return 0;
+  const Eigen::Vector3d start = from + t_enter * d;
+  Eigen::Vector3i c = CellOf(start);
+  // On the far faces rounding can put the entry one cell outside.
+  for (int a = 0; a < 3; ++a) {
+    const int n = a == 0 ? nx_ : a == 1 ? ny_ : nz_;
+    c[a] = std::clamp(c[a], 0, n - 1);
+  }
+  // Amanatides-Woo: per axis the step, the t of the next boundary and the t
+  // between boundaries.
+  int step[3];
+  double t_max[3], t_delta[3];
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] > 0.0) {
+      step[a] = 1;
+      t_max[a] = t_enter + ((origin_[a] + (c[a] + 1) * cell_m_) - start[a]) / d[a];
+      t_delta[a] = cell_m_ / d[a];
+    } else if (d[a] < 0.0) {
+      step[a] = -1;
+      t_max[a] = t_enter + ((origin_[a] + c[a] * cell_m_) - start[a]) / d[a];
+      t_delta[a] = -cell_m_ / d[a];
+    } else {
+      step[a] = 0;
+      t_max[a] = std::numeric_limits<double>::infinity();
+      t_delta[a] = std::numeric_limits<double>::infinity();
+    }
+  }
+  const std::size_t before = cells.size();
+  for (;;) {
+    cells.push_back(Index(c.x(), c.y(), c.z()));
+    const int a =
+        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    if (t_max[a] >= t_exit) break;
+    c[a] += step[a];
+    if (!Contains(c)) break;
+    t_max[a] += t_delta[a];
+  }
+  return cells.size() - before;
+}
+
+Eigen::Vector3d SatelliteDirection(double elevation_deg, double azimuth_deg) {
+  const double el = elevation_deg * std::numbers::pi / 180.0;
+  const double az = azimuth_deg * std::numbers::pi / 180.0;
+  // Azimuth clockwise from north: east = sin, north = cos.
+  return {std::cos(el) * std::sin(az), std::cos(el) * std::cos(az), std::sin(el)};
+}
+
+}  // namespace fleetmap::occupancy

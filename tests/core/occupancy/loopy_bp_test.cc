@@ -1,0 +1,151 @@
+#include "core/occupancy/loopy_bp.h"
+
+#include <random>
+
+#include <absl/container/flat_hash_set.h>
+#include <gtest/gtest.h>
+
+#include "core/occupancy/particles.h"
+#include "core/occupancy/snr_model.h"
+#include "core/occupancy/voxel_grid.h"
+
+namespace fleetmap::occupancy {
+namespace {
+
+// A 4 x 4 x 5 m block in a 24 x 24 x 8 m grid of 1 m cells, receivers on the
+// ground around it, 32 satellites; SNR 44 dB where the true ray is clear,
+// 26 dB where the block is in the way (Omega_hat 45 dB).
+class BlockScene : public ::testing::Test {
+ protected:
+  BlockScene() : grid_(Eigen::Vector3d::Zero(), 1.0, 24, 24, 8) {
+    for (int z = 0; z < 5; ++z)
+      for (int y = 10; y < 14; ++y)
+        for (int x = 10; x < 14; ++x) occupied_.insert(grid_.Index(x, y, z));
+    for (double x = 1.5; x < 23.0; x += 2.0) {
+      for (double y = 1.5; y < 23.0; y += 2.0) {
+        if (x > 8.0 && x < 16.0 && y > 8.0 && y < 16.0) continue;
+        receivers_.emplace_back(x, y, 0.5);
+      }
+    }
+    for (const double el : {20.0, 35.0, 50.0, 65.0})
+      for (double az = 0.0; az < 360.0; az += 45.0) satellites_.emplace_back(el, az + el);
+  }
+  bool Clear(const Eigen::Vector3d& p, const Eigen::Vector3d& d) const {
+    std::vector<std::int64_t> cells;
+    grid_.TraceRay(p, d, cells);
+    for (const std::int64_t c : cells)
+      if (occupied_.contains(c)) return false;
+    return true;
+  }
+  // One factor per (epoch, satellite), rays from the given particles.
+  void AddFactors(int epoch, const Eigen::Vector3d& truth,
+                  const std::vector<Eigen::Vector3d>& particles,
+                  std::vector<SnrFactor>& out) const {
+    for (const auto& [el, az] : satellites_) {
+      const Eigen::Vector3d d = SatelliteDirection(el, az);
+      const double snr = Clear(truth, d) ? 44.0 : 26.0;
+      const SnrLikelihood lik = EvaluateSnr(snr, 45.0, SnrModelOptions{});
+      SnrFactor f;
+      f.epoch = epoch;
+      f.f_los = lik.los;
+      f.f_nlos = lik.nlos;
+      for (const Eigen::Vector3d& p : particles) {
+        f.rays.emplace_back();
+        grid_.TraceRay(p, d, f.rays.back());
+      }
+      out.push_back(std::move(f));
+    }
+  }
+
+  VoxelGrid grid_;
+  absl::flat_hash_set<std::int64_t> occupied_;
+  std::vector<Eigen::Vector3d> receivers_;
+  std::vector<std::pair<double, double>> satellites_;
+};
+
+TEST_F(BlockScene, MappingWithKnownPositionsRecoversTheBlock) {
+  std::vector<SnrFactor> factors;
+  std::vector<int> k;
+  for (const Eigen::Vector3d& p : receivers_) {
+    AddFactors(static_cast<int>(k.size()), p, {p}, factors);
+    k.push_back(1);
+  }
+  LoopyBpOptions options;
+  options.update_positions = false;
+  const LoopyBpResult r = RunLoopyBp(k, factors, options);
+  EXPECT_TRUE(r.converged) << r.iterations << " iterations, residual " << r.residual;
+  int open = 0, open_right = 0, occ = 0, occ_right = 0;
+  for (std::size_t i = 0; i < r.cells.size(); ++i) {
+    if (occupied_.contains(r.cells[i])) {
+      ++occ;
+      occ_right += r.p_occupied[i] > 0.5;
+    } else {
+      ++open;
+      open_right += r.p_occupied[i] < 0.5;
+    }
+  }
+  ASSERT_GT(occ, 20);
+  ASSERT_GT(open, 500);
+  // The targets: >= 95 % of observed open cells, >= 80 % of occupied.
+  EXPECT_GE(open_right, 0.95 * open) << open_right << " of " << open;
+  EXPECT_GE(occ_right, 0.80 * occ) << occ_right << " of " << occ;
+  RecordProperty("open_right", open_right);
+  RecordProperty("occupied_right", occ_right);
+}
+
+TEST_F(BlockScene, SlamPullsParticlesTowardsTheTruePositionsAgainstAPriorMap) {
+  // Hot start: the block known with confidence (patent: a prior map; with a
+  // weak prior, 0.95, the map absorbs part of the position error and the
+  // error falls by only ~25 %); positions from fixes with 3 m noise.
+  LoopyBpOptions options;
+  options.prior_occupied = 0.01;
+  for (const std::int64_t c : occupied_) options.prior_map[c] = 0.99;
+  std::mt19937 rng(8);
+  std::normal_distribution<double> noise(0.0, 3.0);
+  std::vector<SnrFactor> factors;
+  std::vector<int> k;
+  std::vector<std::vector<Eigen::Vector3d>> particles;
+  std::vector<Eigen::Vector3d> truth, fixes;
+  for (const Eigen::Vector3d& p : receivers_) {
+    // Receivers near the block see it: their SNR says where they are.
+    if ((p.head<2>() - Eigen::Vector2d(12.0, 12.0)).norm() > 8.0) continue;
+    const Eigen::Vector3d fix = p + Eigen::Vector3d(noise(rng), noise(rng), 0.0);
+    particles.push_back(SobolGaussianParticles(fix, Eigen::Matrix2d::Identity() * 9.0, 30));
+    AddFactors(static_cast<int>(k.size()), p, particles.back(), factors);
+    k.push_back(30);
+    truth.push_back(p);
+    fixes.push_back(fix);
+  }
+  ASSERT_GE(truth.size(), 8u);
+  const LoopyBpResult r = RunLoopyBp(k, factors, options);
+  double raw = 0.0, corrected = 0.0;
+  for (std::size_t t = 0; t < truth.size(); ++t) {
+    raw += (fixes[t] - truth[t]).head<2>().norm();
+    corrected +=
+        (EstimatePosition(particles[t], r.particle_weights[t]).mean - truth[t]).head<2>().norm();
+  }
+  raw /= static_cast<double>(truth.size());
+  corrected /= static_cast<double>(truth.size());
+  EXPECT_LT(corrected, 0.7 * raw) << "mean horizontal error: fixes " << raw << " m, corrected "
+                                  << corrected << " m";
+  RecordProperty("raw_error_m", std::to_string(raw));
+  RecordProperty("corrected_error_m", std::to_string(corrected));
+}
+
+TEST(LoopyBpTest, OneRayThroughTwoCellsSharesTheBlame) {
+  // A NLOS reading on a two-cell ray and a LOS reading through the first
+  // cell alone: the second cell must be the occupied one.
+  SnrFactor nlos{0, 0.001, 1.0, {{1, 2}}};
+  SnrFactor los{1, 1.0, 0.001, {{1}}};
+  LoopyBpOptions options;
+  options.update_positions = false;
+  const LoopyBpResult r = RunLoopyBp({1, 1}, {nlos, los}, options);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT(r.Occupancy(1), 0.1);
+  EXPECT_GT(r.Occupancy(2), 0.9);
+  EXPECT_EQ(r.Occupancy(3), -1.0);
+  EXPECT_EQ(r.num_edges, 3);
+}
+
+}  // namespace
+}  // namespace fleetmap::occupancy
