@@ -23,3 +23,15 @@ fleetmap_warnings(fleet_benchmark)
 add_executable(merger_benchmark merger_benchmark.cc)
 target_link_libraries(merger_benchmark PRIVATE fleetmap_merger benchmark::benchmark)
 fleetmap_warnings(merger_benchmark)
+
+# OctoMap (Debian's liboctomap-dev) only as the baseline of the ray tracing.
+find_package(octomap REQUIRED)
+add_executable(ray_tracing_benchmark ray_tracing_benchmark.cc)
+target_link_libraries(ray_tracing_benchmark PRIVATE fleetmap_core benchmark::benchmark
+                                                    ${OCTOMAP_LIBRARIES})
+target_include_directories(ray_tracing_benchmark SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+fleetmap_warnings(ray_tracing_benchmark)
+
+add_executable(loopy_bp_benchmark loopy_bp_benchmark.cc)
+target_link_libraries(loopy_bp_benchmark PRIVATE fleetmap_core benchmark::benchmark)
+fleetmap_warnings(loopy_bp_benchmark)

@@ -18,8 +18,8 @@ packages=(
   libcairo2-dev
   # Command line, logging, JSON output.
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
-  # Tests and benchmarks.
-  libgtest-dev libgmock-dev libbenchmark-dev
+  # Tests and benchmarks (OctoMap: the ray tracing baseline).
+  libgtest-dev libgmock-dev libbenchmark-dev liboctomap-dev
 )
 
 SUDO=""

@@ -79,15 +79,31 @@ std::size_t VoxelGrid::TraceRay(const Eigen::Vector3d& from, const Eigen::Vector
       t_delta[a] = std::numeric_limits<double>::infinity();
     }
   }
+  // The linear index moves by a stride per step; only the axis stepped can
+  // leave the box. Scalars per axis (not arrays indexed by the axis) keep the
+  // loop in registers: the tracer is the mapper's inner loop.
+  const std::int64_t sx = step[0], sy = static_cast<std::int64_t>(step[1]) * nx_,
+                     sz = static_cast<std::int64_t>(step[2]) * nx_ * ny_;
+  const int lx = step[0] > 0 ? nx_ : -1, ly = step[1] > 0 ? ny_ : -1, lz = step[2] > 0 ? nz_ : -1;
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  int cx = c.x(), cy = c.y(), cz = c.z();
+  std::int64_t index = Index(cx, cy, cz);
   const std::size_t before = cells.size();
   for (;;) {
-    cells.push_back(Index(c.x(), c.y(), c.z()));
-    const int a =
-        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-    if (t_max[a] >= t_exit) break;
-    c[a] += step[a];
-    if (!Contains(c)) break;
-    t_max[a] += t_delta[a];
+    cells.push_back(index);
+    if (tx < ty && tx < tz) {
+      if (tx >= t_exit || (cx += step[0]) == lx) break;
+      index += sx;
+      tx += t_delta[0];
+    } else if (ty < tz) {
+      if (ty >= t_exit || (cy += step[1]) == ly) break;
+      index += sy;
+      ty += t_delta[1];
+    } else {
+      if (tz >= t_exit || (cz += step[2]) == lz) break;
+      index += sz;
+      tz += t_delta[2];
+    }
   }
   return cells.size() - before;
 }
