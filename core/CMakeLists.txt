@@ -21,6 +21,7 @@ add_library(fleetmap_core STATIC
   occupancy/loopy_bp.cc
   occupancy/particles.cc
   occupancy/snr_model.cc
+  occupancy/snr_readings.cc
   occupancy/voxel_grid.cc
   scenario/exact_predicates.cc
   scenario/scenario.cc

@@ -28,6 +28,7 @@ fleetmap_test(core_test
   core/occupancy/loopy_bp_test.cc
   core/occupancy/particles_test.cc
   core/occupancy/snr_model_test.cc
+  core/occupancy/snr_readings_test.cc
   core/occupancy/voxel_grid_test.cc
   core/scenario/scenario_test.cc
   core/simulation/measurement_simulator_test.cc
