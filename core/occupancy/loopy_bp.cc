@@ -11,6 +11,8 @@ namespace {
 // Messages towards a cell that is certainly empty would make gamma / u(0)
 // divide by zero; beliefs never reach exactly 0 or 1 in floating point.
 constexpr double kMinMessage = 1e-12;
+// Below this a ray's gamma is recomputed in logs (doubles underflow at 1e-308).
+constexpr double kTinyGamma = 1e-200;
 
 }  // namespace
 
@@ -108,7 +110,7 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
                                       1.0 / std::max(1, num_particles[t]));
   }
   std::vector<std::vector<double>> log_bt(num_epochs);
-  std::vector<double> acc_v, acc_b0, acc_s, gamma, vun;
+  std::vector<double> acc_v, acc_b0, acc_s, gamma, log_gamma, vun;
 
   for (int iteration = 0;; ++iteration) {
     // Step 1: beliefs and variable-to-factor messages.
@@ -183,14 +185,26 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
       const double l = factors[f].f_los / scale, n = factors[f].f_nlos / scale;
       const std::size_t first = factor_ray[f], last = factor_ray[f + 1];
       gamma.assign(last - first, 1.0);
+      log_gamma.assign(last - first, 0.0);
       vun.assign(last - first, 0.0);
       double vsum = 0.0;
       for (std::size_t r = first; r < last; ++r) {
-        double log_gamma = 0.0;  // gamma^k = prod over the ray of u_{j->f}(0)
-        for (std::size_t j = ray_begin[r]; j < ray_begin[r + 1]; ++j) {
-          log_gamma += std::log(u0[ray_edges[j]]);
+        // gamma^k = prod over the ray of u_{j->f}(0): a product (a logarithm
+        // per cell would cost more than the rest of the iteration), in logs
+        // only when it comes near underflow, where gamma^k / u_i(0) must
+        // still be exact.
+        double g = 1.0;
+        for (std::size_t j = ray_begin[r]; j < ray_begin[r + 1]; ++j) g *= u0[ray_edges[j]];
+        if (g < kTinyGamma) {
+          double lg = 0.0;
+          for (std::size_t j = ray_begin[r]; j < ray_begin[r + 1]; ++j)
+            lg += std::log(u0[ray_edges[j]]);
+          log_gamma[r - first] = lg;
+          g = std::exp(lg);
+        } else {
+          log_gamma[r - first] = NAN;
         }
-        gamma[r - first] = std::exp(log_gamma);
+        gamma[r - first] = g;
         vun[r - first] = gamma[r - first] * l + (1.0 - gamma[r - first]) * n;
         vsum += vun[r - first];
       }
@@ -204,11 +218,13 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
       acc_s.assign(ne, 0.0);
       double s_all = 0.0;  // sum_k v^k V^k
       for (std::size_t r = first; r < last; ++r) {
-        const double vk = v[r], g = gamma[r - first];
+        const double vk = v[r], g = gamma[r - first], lg = log_gamma[r - first];
+        const bool tiny = !std::isnan(lg);
         s_all += vk * vun[r - first];
         for (std::size_t j = ray_begin[r]; j < ray_begin[r + 1]; ++j) {
           const std::uint32_t e = ray_edges[j];
-          const double g_without = std::min(1.0, g / u0[e]);  // gamma^k_{t,n,i}
+          // gamma^k_{t,n,i} = gamma^k / u_{i->f}(0)
+          const double g_without = std::min(1.0, tiny ? std::exp(lg - std::log(u0[e])) : g / u0[e]);
           acc_s[e - e0] += vk * vun[r - first];
           acc_b0[e - e0] += vk * (g_without * l + (1.0 - g_without) * n);
           acc_v[e - e0] += vk;

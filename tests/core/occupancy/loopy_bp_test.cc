@@ -1,5 +1,6 @@
 #include "core/occupancy/loopy_bp.h"
 
+#include <cmath>
 #include <random>
 
 #include <absl/container/flat_hash_set.h>
@@ -145,6 +146,26 @@ TEST(LoopyBpTest, OneRayThroughTwoCellsSharesTheBlame) {
   EXPECT_GT(r.Occupancy(2), 0.9);
   EXPECT_EQ(r.Occupancy(3), -1.0);
   EXPECT_EQ(r.num_edges, 3);
+}
+
+TEST(LoopyBpTest, LongRaysThroughLikelyOccupiedCellsDoNotUnderflow) {
+  // 120 cells each believed occupied with 0.999: gamma ~ 1e-360 would be 0
+  // as a product of doubles; gamma / u_i(0) must stay exact.
+  SnrFactor nlos{0, 0.01, 1.0, {{}}};
+  for (std::int64_t c = 0; c < 120; ++c) nlos.rays[0].push_back(c);
+  SnrFactor los{1, 1.0, 1e-5, {{0}}};  // strong enough to beat the prior odds of 999
+  LoopyBpOptions options;
+  options.update_positions = false;
+  options.prior_occupied = 0.999;
+  // The paper's stop is on the mean residual over all variables: with one
+  // cell of 120 moving, R_th 1e-3 stops it half way.
+  options.residual_threshold = 1e-9;
+  options.max_iterations = 200;
+  const LoopyBpResult r = RunLoopyBp({1, 1}, {nlos, los}, options);
+  EXPECT_TRUE(r.converged);
+  for (const double p : r.p_occupied) EXPECT_TRUE(std::isfinite(p));
+  EXPECT_LT(r.Occupancy(0), 0.5);  // the LOS reading clears it
+  EXPECT_GT(r.Occupancy(60), 0.99);
 }
 
 }  // namespace
