@@ -72,6 +72,27 @@ nlohmann::json EpochJson(const GnssEpoch& e) {
   return j;
 }
 
+// Feeds every line to the decoder (NmeaDecoder or GnssLoggerDecoder) and
+// prints the epochs as they complete; false on a read error.
+template <typename Decoder>
+bool DecodeLines(std::istream& in, Decoder& decoder, std::int64_t& epochs) {
+  const auto flush = [&] {
+    for (const GnssEpoch& e : decoder.TakeEpochs()) {
+      std::cout << EpochJson(e).dump() << "\n";
+      ++epochs;
+    }
+  };
+  std::string line;
+  while (std::getline(in, line)) {
+    decoder.AddLine(line);
+    flush();
+  }
+  if (in.bad()) return false;
+  decoder.Finish();
+  flush();
+  return true;
+}
+
 }  // namespace
 
 void RegisterGnssCommand(CLI::App& app, int& exit_code) {
@@ -110,50 +131,33 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
       in.clear();
       in.seekg(0);
     }
-    gnss::NmeaDecoder nmea;
-    gnss::GnssLoggerDecoder logger(args->provider);
-    const bool is_nmea = format == "nmea";
     std::int64_t epochs = 0;
-    const auto flush = [&] {
-      for (const GnssEpoch& e : is_nmea ? nmea.TakeEpochs() : logger.TakeEpochs()) {
-        std::cout << EpochJson(e).dump() << "\n";
-        ++epochs;
-      }
-    };
-    std::string line;
-    while (std::getline(in, line)) {
-      if (is_nmea) {
-        nmea.AddLine(line);
-      } else {
-        logger.AddLine(line);
-      }
-      flush();
-    }
-    if (in.bad()) {
-      std::cerr << "fleetmap gnss decode: " << args->path << ": read error\n";
-      exit_code = 1;
-      return;
-    }
-    if (is_nmea) {
-      nmea.Finish();
-    } else {
-      logger.Finish();
-    }
-    flush();
-    if (is_nmea) {
+    bool read = false;
+    std::string summary;
+    if (format == "nmea") {
+      gnss::NmeaDecoder nmea;
+      read = DecodeLines(in, nmea, epochs);
       const gnss::NmeaStats& s = nmea.stats();
-      std::cerr << fmt::format(
+      summary = fmt::format(
           "{}: NMEA, {} lines, {} sentences, {} epochs; skipped: {} bad checksums, {} "
           "malformed, {} other lines\n",
           args->path, s.lines, s.sentences, epochs, s.bad_checksum, s.malformed, s.ignored);
     } else {
+      gnss::GnssLoggerDecoder logger(args->provider);
+      read = DecodeLines(in, logger, epochs);
       const gnss::GnssLoggerStats& s = logger.stats();
-      std::cerr << fmt::format(
+      summary = fmt::format(
           "{}: GnssLogger, {} lines, {} {} fixes, {} status rows, {} epochs; skipped: {} "
           "malformed rows, {} other rows, {} comments and empty lines\n",
           args->path, s.lines, s.fix_rows, args->provider, s.status_rows, epochs, s.malformed,
           s.other_rows, s.ignored);
     }
+    if (!read) {
+      std::cerr << "fleetmap gnss decode: " << args->path << ": read error\n";
+      exit_code = 1;
+      return;
+    }
+    std::cerr << summary;
     exit_code = 0;
   });
 }

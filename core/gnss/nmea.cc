@@ -1,5 +1,6 @@
 #include "core/gnss/nmea.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -164,32 +165,21 @@ std::string GnssEpoch::TimeString() const {
 
 std::optional<double> GnssEpoch::UnixTime() const {
   if (!time_of_day_s || !date) return std::nullopt;
-  // Days from civil (H. Hinnant's algorithm), proleptic Gregorian.
-  const int y0 = std::stoi(date->substr(0, 4)), m = std::stoi(date->substr(5, 2)),
-            d = std::stoi(date->substr(8, 2));
-  const int y = m <= 2 ? y0 - 1 : y0;
-  const int era = (y >= 0 ? y : y - 399) / 400;
-  const int yoe = y - era * 400;
-  const int doy = (153 * (m > 2 ? m - 3 : m + 9) + 2) / 5 + d - 1;
-  const int doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  const double days = static_cast<double>(era) * 146097.0 + doe - 719468.0;
-  return days * 86400.0 + *time_of_day_s;
+  const std::chrono::year_month_day ymd{
+      std::chrono::year(std::stoi(date->substr(0, 4))),
+      std::chrono::month(static_cast<unsigned>(std::stoi(date->substr(5, 2)))),
+      std::chrono::day(static_cast<unsigned>(std::stoi(date->substr(8, 2))))};
+  const auto days = std::chrono::sys_days(ymd).time_since_epoch().count();
+  return static_cast<double>(days) * 86400.0 + *time_of_day_s;
 }
 
 void GnssEpoch::SetUnixTime(double unix_time_s) {
   const double days = std::floor(unix_time_s / 86400.0);
   time_of_day_s = unix_time_s - days * 86400.0;
-  // Civil from days (H. Hinnant's algorithm).
-  const long z = static_cast<long>(days) + 719468;
-  const long era = (z >= 0 ? z : z - 146096) / 146097;
-  const long doe = z - era * 146097;
-  const long yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-  const long doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-  const long mp = (5 * doy + 2) / 153;
-  const long d = doy - (153 * mp + 2) / 5 + 1;
-  const long m = mp < 10 ? mp + 3 : mp - 9;
-  const long y = yoe + era * 400 + (m <= 2 ? 1 : 0);
-  date = fmt::format("{:04d}-{:02d}-{:02d}", y, m, d);
+  const std::chrono::year_month_day ymd{
+      std::chrono::sys_days(std::chrono::days(static_cast<long>(days)))};
+  date = fmt::format("{:04d}-{:02d}-{:02d}", static_cast<int>(ymd.year()),
+                     static_cast<unsigned>(ymd.month()), static_cast<unsigned>(ymd.day()));
 }
 
 void NmeaDecoder::AddLine(std::string_view line) {

@@ -98,6 +98,7 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
   // V_{f->t}(x^k) and v_{t->f}(x^k) per (f, k). Flat to start.
   std::vector<double> U0(num_edges, 0.5), u0(num_edges, 0.5);
   std::vector<double> V(ray_begin.size() - 1), v(ray_begin.size() - 1);
+  std::vector<double> log_U0(num_edges), log_U1(num_edges), log_V(V.size());
   for (std::size_t f = 0; f < num_factors; ++f) {
     const double k = static_cast<double>(factors[f].rays.size());
     for (std::size_t r = factor_ray[f]; r < factor_ray[f + 1]; ++r) V[r] = v[r] = 1.0 / k;
@@ -116,9 +117,13 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
     // Step 1: beliefs and variable-to-factor messages.
     L0 = prior0;
     L1 = prior1;
+    // The logarithms of every message once: beliefs sum them, and the
+    // outgoing messages take their own back out.
     for (std::size_t e = 0; e < num_edges; ++e) {
-      L0[edge_cell[e]] += std::log(std::max(U0[e], kMinMessage));
-      L1[edge_cell[e]] += std::log(std::max(1.0 - U0[e], kMinMessage));
+      log_U0[e] = std::log(std::max(U0[e], kMinMessage));
+      log_U1[e] = std::log(std::max(1.0 - U0[e], kMinMessage));
+      L0[edge_cell[e]] += log_U0[e];
+      L1[edge_cell[e]] += log_U1[e];
     }
     double residual_sum = 0.0;
     for (std::size_t c = 0; c < num_cells; ++c) {
@@ -127,16 +132,16 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
     }
     for (std::size_t e = 0; e < num_edges; ++e) {
       const std::uint32_t c = edge_cell[e];
-      const double m0 = L0[c] - std::log(std::max(U0[e], kMinMessage));
-      const double m1 = L1[c] - std::log(std::max(1.0 - U0[e], kMinMessage));
-      u0[e] = std::max(1.0 / (1.0 + std::exp(m1 - m0)), kMinMessage);
+      u0[e] =
+          std::max(1.0 / (1.0 + std::exp((L1[c] - log_U1[e]) - (L0[c] - log_U0[e]))), kMinMessage);
     }
     if (options.update_positions) {
       for (std::size_t t = 0; t < num_epochs; ++t) log_bt[t].assign(num_particles[t], 0.0);
       for (std::size_t f = 0; f < num_factors; ++f) {
         auto& lb = log_bt[factors[f].epoch];
         for (std::size_t r = factor_ray[f], k = 0; r < factor_ray[f + 1]; ++r, ++k) {
-          lb[k] += std::log(std::max(V[r], kMinMessage));
+          log_V[r] = std::log(std::max(V[r], kMinMessage));
+          lb[k] += log_V[r];
         }
       }
       for (std::size_t t = 0; t < num_epochs; ++t) {
@@ -144,23 +149,23 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
         if (lb.empty()) continue;
         const double top = *std::max_element(lb.begin(), lb.end());
         double sum = 0.0;
-        std::vector<double> b(lb.size());
-        for (std::size_t k = 0; k < lb.size(); ++k) sum += b[k] = std::exp(lb[k] - top);
+        for (const double x : lb) sum += std::exp(x - top);
+        std::vector<double>& b = result.particle_weights[t];
         for (std::size_t k = 0; k < lb.size(); ++k) {
-          b[k] /= sum;
-          residual_sum += std::abs(b[k] - result.particle_weights[t][k]);
+          const double fresh = std::exp(lb[k] - top) / sum;
+          residual_sum += std::abs(fresh - b[k]);
+          b[k] = fresh;
         }
-        result.particle_weights[t] = std::move(b);
       }
       for (std::size_t f = 0; f < num_factors; ++f) {
         const auto& lb = log_bt[factors[f].epoch];
         double top = -INFINITY;
         for (std::size_t r = factor_ray[f], k = 0; r < factor_ray[f + 1]; ++r, ++k) {
-          top = std::max(top, lb[k] - std::log(std::max(V[r], kMinMessage)));
+          top = std::max(top, lb[k] - log_V[r]);
         }
         double sum = 0.0;
         for (std::size_t r = factor_ray[f], k = 0; r < factor_ray[f + 1]; ++r, ++k) {
-          sum += v[r] = std::exp(lb[k] - std::log(std::max(V[r], kMinMessage)) - top);
+          sum += v[r] = std::exp(lb[k] - log_V[r] - top);
         }
         for (std::size_t r = factor_ray[f]; r < factor_ray[f + 1]; ++r) v[r] /= sum;
       }
