@@ -8,8 +8,8 @@ packages=(
   clang-format
   # DDS: Cyclone DDS C API and its IDL compiler (idlc).
   cyclonedds-dev cyclonedds-tools
-  # Algorithms.
-  libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  # Algorithms (GeographicLib: geodetic <-> local ENU for the GNSS mapper).
+  libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev libgeographiclib-dev
   # Files and wire schemas.
   libprotobuf-dev protobuf-compiler zlib1g-dev
   # Flat hash maps for the visibility maps.
