@@ -59,13 +59,14 @@ ListHexMap ThesisTransform(const ListHexMap& prior, const HexGrid& grid,
 VisibilityMismatch ThesisCompare(const ListHexMap& user, const ListHexMap& prior_in_user,
                                  std::span<const Association> associations, double h_threshold) {
   VisibilityMismatch result;
+  const FixedThreshold threshold(h_threshold);
   for (const ListHexagon& u : user) {
     for (const ListHexagon& p : prior_in_user) {  // N_hex,u * N_hex,p
       if (!(u.cell == p.cell)) continue;
       HexagonComparison hexagon;
       for (const Association& a : associations) {
         hexagon.AddPair(FindCounter(u.counters, a.user_id), FindCounter(p.counters, a.prior_id),
-                        h_threshold);
+                        threshold);
       }
       hexagon.CountInto(result);
     }

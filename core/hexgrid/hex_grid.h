@@ -55,17 +55,23 @@ class HexGrid {
     const double sf = -qf - rf;
     // Cube rounding, half up (translation invariant), then restore
     // q + r + s = 0 by recomputing the coordinate that rounding moved most.
-    double rq = Floor(qf + 0.5);
-    double rr = Floor(rf + 0.5);
+    // Without branches (bitwise & and selects): the check stage runs this
+    // for every hexagon of every candidate, and which coordinate to fix is
+    // unpredictable.
+    const double rq = Floor(qf + 0.5);
+    const double rr = Floor(rf + 0.5);
     const double rs = Floor(sf + 0.5);
     const double dq = std::abs(rq - qf);
     const double dr = std::abs(rr - rf);
     const double ds = std::abs(rs - sf);
-    const bool fix_q = dq > dr && dq > ds;
-    const bool fix_r = !fix_q && dr > ds;
-    rq = fix_q ? -rr - rs : rq;
-    rr = fix_r ? -rq - rs : rr;
-    return {static_cast<std::int32_t>(rq), static_cast<std::int32_t>(rr)};
+    const bool fix_q = (dq > dr) & (dq > ds);
+    const bool fix_r = !fix_q & (dr > ds);
+    const auto iq = static_cast<std::int32_t>(rq);
+    const auto ir = static_cast<std::int32_t>(rr);
+    const auto is = static_cast<std::int32_t>(rs);
+    const std::int32_t q = fix_q ? -ir - is : iq;
+    const std::int32_t r = fix_r ? -iq - is : ir;
+    return {q, r};
   }
   Eigen::Vector2d CellCenter(HexCell cell) const;
   // The six neighbours, counter-clockwise starting with (q + 1, r).
@@ -82,7 +88,7 @@ class HexGrid {
   // std::floor for |v| < 2^62, without a libm call on baseline x86-64.
   static double Floor(double v) {
     const double t = static_cast<double>(static_cast<std::int64_t>(v));
-    return t > v ? t - 1.0 : t;
+    return t - static_cast<double>(t > v);
   }
 
   double side_m_;

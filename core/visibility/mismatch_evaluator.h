@@ -19,15 +19,16 @@ namespace fleetmap {
 // Evaluate(user_from_prior, associations) returns exactly
 //   ComputeVisibilityMismatch(user,
 //       TransformVisibilityMap(prior, user_from_prior), associations, h)
-// without building the transformed map: each prior hexagon centre is moved
-// and looked up among the user hexagons (a dense index over the user map's
-// bounding box, or a hash for sparse maps); landing cells outside the user
-// map cannot be common and are skipped. A user hexagon hit by one prior
-// hexagon is compared with that hexagon's precomputed H ratios; only the rare
-// hexagons hit by several have their counters accumulated (in source order,
-// as the transform does) and their ratios computed. Both maps are compiled
-// once, in the constructor, into dense per-cell arrays of H ratios and
-// counters by transmitter column.
+// without building the transformed map, in one pass over the prior
+// hexagons: each centre is moved and looked up among the user hexagons (a
+// dense index over the user map's bounding box, or a hash for sparse maps);
+// landing cells outside the user map cannot be common and are skipped. A
+// hexagon landing alone in a user hexagon is compared at once, on
+// fixed-point H ratios precomputed for both maps (FixedRatio, 2 bytes per
+// cell and transmitter, so both tables stay in cache). When a second prior
+// hexagon lands in the same user hexagon that comparison is taken back and
+// the counters are accumulated instead (in source order, as the transform
+// does), to be compared after the pass.
 //
 // Holds references to both maps, which must outlive it. Not thread safe
 // (Evaluate reuses scratch buffers).
@@ -52,32 +53,36 @@ class VisibilityMismatchEvaluator {
   }
 
   const VisibilityMap& user_;
-  const VisibilityMap& prior_;
-  double h_threshold_;
+  FixedThreshold threshold_;
 
-  // User side: H ratio per (cell, transmitter column); NaN = no evidence.
+  // User side: fixed-point H ratio per (cell, transmitter column); each row
+  // ends with one kNoEvidence column, for the padding pairs.
   absl::flat_hash_map<TransmitterId, int> user_column_;
-  int num_user_columns_ = 0;
-  std::vector<double> user_h_;
+  int num_user_columns_ = 0;  // with the padding column
+  std::vector<FixedRatio> user_h_;
   // Dense index over the user map's axial bounding box, when compact.
   bool dense_ = false;
   std::int64_t q0_ = 0, r0_ = 0, width_q_ = 0, width_r_ = 0;
   std::vector<std::int32_t> dense_index_;
 
-  // Prior side: cells, (W_Y, W_N) and H ratio (NaN = no evidence) per
-  // (cell, transmitter column).
+  // Prior side: cell centres, (W_Y, W_N) and fixed-point H ratio per (cell,
+  // transmitter column), H rows also with a kNoEvidence column at the end.
   absl::flat_hash_map<TransmitterId, int> prior_column_;
-  int num_prior_columns_ = 0;
-  std::vector<HexCell> prior_cells_;
+  int num_prior_columns_ = 0;  // with the padding column
+  std::vector<double> prior_x_, prior_y_;
   std::vector<double> prior_counts_;
-  std::vector<double> prior_h_;
+  std::vector<FixedRatio> prior_h_;
 
-  // Scratch reused across candidates, indexed by user row.
-  std::vector<std::uint32_t> stamp_;
+  // Scratch reused across candidates, per user row: the candidate (epoch)
+  // that last wrote the slot and either the single prior cell that landed
+  // there (>= 0) or -1 - the offset of its accumulated counters.
+  struct Slot {
+    std::uint32_t epoch = 0;
+    std::int32_t source = 0;
+  };
+  std::vector<Slot> slots_;
   std::uint32_t epoch_ = 0;
-  std::vector<std::uint32_t> source_;    // the single prior cell that landed
-  std::vector<std::int32_t> collision_;  // offset into accumulated_, or -1
-  std::vector<std::uint32_t> touched_;
+  std::vector<std::uint32_t> collided_;  // user rows with accumulated counters
   std::vector<double> accumulated_;
 };
 

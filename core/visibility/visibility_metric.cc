@@ -12,32 +12,19 @@ double HexRatio(double seen, double not_seen) {
   return (seen + alpha / 2.0) / (total + alpha);  // eq. 3.12
 }
 
-void HexagonComparison::AddPair(const TxCounters* user, const TxCounters* prior,
-                                double h_threshold) {
-  if (user == nullptr || prior == nullptr || user->seen + user->not_seen <= 0.0 ||
-      prior->seen + prior->not_seen <= 0.0) {
-    return;  // no evidence on one side: the pair takes no part
-  }
-  compared = true;
-  const double hu = HexRatio(user->seen, user->not_seen);
-  const double hp = HexRatio(prior->seen, prior->not_seen);
-  // Eq. 3.14: the hexagon stays unmarked only if every pair agrees.
-  if (!(std::abs(hu - hp) < h_threshold)) marked = true;
-  if (std::min(hu, hp) < 1.0 - h_threshold) informative = true;
-}
-
 VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
                                              const VisibilityMap& prior_in_user,
                                              std::span<const Association> associations,
                                              double h_threshold) {
   VisibilityMismatch result;
+  const FixedThreshold threshold(h_threshold);
   for (const VisibilityMap::Cell& cell : prior_in_user.cells()) {
     if (user.Find(cell.cell) == nullptr) continue;
     HexagonComparison hexagon;
     for (const Association& a : associations) {
       const auto u = user.Counter(cell.cell, a.user_id);
       const auto p = prior_in_user.Counter(cell.cell, a.prior_id);
-      hexagon.AddPair(u ? &*u : nullptr, p ? &*p : nullptr, h_threshold);
+      hexagon.AddPair(u ? &*u : nullptr, p ? &*p : nullptr, threshold);
     }
     hexagon.CountInto(result);
   }

@@ -1,6 +1,8 @@
 #ifndef FLEETMAP_CORE_VISIBILITY_VISIBILITY_METRIC_H_
 #define FLEETMAP_CORE_VISIBILITY_VISIBILITY_METRIC_H_
 
+#include <algorithm>
+#include <cstdint>
 #include <optional>
 #include <span>
 
@@ -38,6 +40,38 @@ struct VisibilityMismatch {
   friend bool operator==(const VisibilityMismatch&, const VisibilityMismatch&) = default;
 };
 
+// H ratios as eq. 3.14 compares them: 16-bit fixed point, H -> round(H *
+// kFixedRatioOne), with kNoEvidence for a pair without counters (W_Y + W_N
+// <= 0). Decision (docs/method.md): the comparison is made in integers so
+// that it is exact and the same on every platform and in every
+// implementation (the direct one, the fused evaluator, the thesis baseline);
+// a tie |H_u - H_p| = H_threshold is then decided by integers, not by the
+// rounding of a double subtraction. The resolution, 1/65534 = 1.5e-5 in H,
+// is far below any difference of visibility the metric can mean.
+using FixedRatio = std::uint16_t;
+inline constexpr FixedRatio kFixedRatioOne = 65534;
+inline constexpr FixedRatio kNoEvidence = 65535;
+
+// h in [0, 1].
+inline FixedRatio ToFixedRatio(double h) {
+  return static_cast<FixedRatio>(h * kFixedRatioOne + 0.5);
+}
+// HexRatio(seen, not_seen) in fixed point, or kNoEvidence if seen +
+// not_seen <= 0.
+inline FixedRatio FixedHexRatio(double seen, double not_seen) {
+  return seen + not_seen > 0.0 ? ToFixedRatio(HexRatio(seen, not_seen)) : kNoEvidence;
+}
+
+// H_threshold in fixed point: a pair is marked when |H_u - H_p| >=
+// H_threshold (eq. 3.14), and informative when min(H_u, H_p) < 1 -
+// H_threshold.
+struct FixedThreshold {
+  explicit FixedThreshold(double h_threshold)
+      : marked_from(ToFixedRatio(h_threshold)), informative_below(kFixedRatioOne - marked_from) {}
+  int marked_from;
+  int informative_below;
+};
+
 // The comparison of one common hexagon (3.2, eq. 3.14), fed one associated
 // transmitter pair at a time: a pair takes part only if both maps hold
 // counters for it with W_Y + W_N > 0; the hexagon is compared if any pair
@@ -50,7 +84,21 @@ struct HexagonComparison {
   bool informative = false;
 
   // user or prior may be nullptr (no counters for the transmitter).
-  void AddPair(const TxCounters* user, const TxCounters* prior, double h_threshold);
+  void AddPair(const TxCounters* user, const TxCounters* prior, const FixedThreshold& threshold) {
+    AddPair(user == nullptr ? kNoEvidence : FixedHexRatio(user->seen, user->not_seen),
+            prior == nullptr ? kNoEvidence : FixedHexRatio(prior->seen, prior->not_seen),
+            threshold);
+  }
+  // The rule itself, on fixed-point ratios (kNoEvidence takes no part).
+  void AddPair(FixedRatio user, FixedRatio prior, const FixedThreshold& threshold) {
+    // Bitwise, without branches: this runs for every pair of every common
+    // hexagon of every candidate.
+    const bool takes_part = (user != kNoEvidence) & (prior != kNoEvidence);
+    const int difference = user > prior ? user - prior : prior - user;
+    compared |= takes_part;
+    marked |= takes_part & (difference >= threshold.marked_from);
+    informative |= takes_part & (std::min(user, prior) < threshold.informative_below);
+  }
   // Adds this hexagon to N_common and N_marked.
   void CountInto(VisibilityMismatch& mismatch) const {
     if (!compared) return;
@@ -69,7 +117,8 @@ struct HexagonComparison {
 // (W_Y + W_N > 0 in each); with no evidence on one side the pair can neither
 // agree nor disagree. A hexagon present in both maps counts as common only if
 // at least one pair takes part in it, and it is marked if
-// |H_u - H_p| >= h_threshold for any pair taking part (eq. 3.14).
+// |H_u - H_p| >= h_threshold for any pair taking part (eq. 3.14), compared
+// in fixed point (FixedRatio).
 VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
                                              const VisibilityMap& prior_in_user,
                                              std::span<const Association> associations,

@@ -33,6 +33,33 @@ TEST(VisibilityMismatchEvaluatorTest, EqualsReferenceTransformThenCompare) {
   }
 }
 
+// More pairs than one vector of lanes holds (8), a user transmitter in two
+// pairs, and a pair whose user transmitter has no counters.
+TEST(VisibilityMismatchEvaluatorTest, EqualsReferenceForManyAndRepeatedPairs) {
+  std::mt19937 rng(45);
+  std::vector<TransmitterId> user_ids, prior_ids;
+  for (TransmitterId id = 0; id < 12; ++id) {
+    user_ids.push_back(id);
+    prior_ids.push_back(100 + id);
+  }
+  for (int trial = 0; trial < 10; ++trial) {
+    const VisibilityMap user = testing::RandomVisibilityMap(rng, 1.0, 400, user_ids, true);
+    const VisibilityMap prior = testing::RandomVisibilityMap(rng, 1.0, 400, prior_ids, true);
+    VisibilityMismatchEvaluator evaluator(user, prior, 0.35);
+    std::vector<Association> pairs;
+    for (TransmitterId id = 0; id < 11; ++id) pairs.push_back({id, 100 + (id + trial) % 12});
+    pairs.push_back({3, 111});   // user 3 in a second pair
+    pairs.push_back({50, 105});  // no user counters
+    const Rigid2d user_from_prior = testing::RandomRigid(rng, 2.0);
+    const VisibilityMismatch fast = evaluator.Evaluate(user_from_prior, pairs);
+    const VisibilityMismatch reference = ComputeVisibilityMismatch(
+        user, TransformVisibilityMap(prior, user_from_prior), pairs, 0.35);
+    EXPECT_EQ(fast, reference) << "trial " << trial;
+    EXPECT_GT(reference.n_common, 0);
+    EXPECT_GT(reference.n_marked, 0);
+  }
+}
+
 TEST(VisibilityMismatchEvaluatorTest, RecoversZeroForTheTrueTransformOfAMovedMap) {
   std::mt19937 rng(43);
   const VisibilityMap user = testing::RandomVisibilityMap(rng, 1.0, 300, {0, 1}, false);

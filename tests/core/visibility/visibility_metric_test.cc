@@ -57,7 +57,38 @@ TEST_F(VisibilityMismatchTest, ThresholdIsStrictAsInEquation314) {
   user_.Add({0, 0}, 1, 1, 0);    // H = 0.75
   prior_.Add({0, 0}, 11, 0, 1);  // H = 0.25, difference exactly 0.5
   EXPECT_EQ(ComputeVisibilityMismatch(user_, prior_, pairs_, 0.5).n_marked, 1);
-  EXPECT_EQ(ComputeVisibilityMismatch(user_, prior_, pairs_, 0.5000001).n_marked, 0);
+  // The comparison is in fixed point (FixedRatio, resolution 1/65534).
+  EXPECT_EQ(ComputeVisibilityMismatch(user_, prior_, pairs_, 0.50002).n_marked, 0);
+}
+
+TEST(FixedRatioTest, RoundsToTheNearestStepAndKeepsTheEnds) {
+  EXPECT_EQ(ToFixedRatio(0.0), 0);
+  EXPECT_EQ(ToFixedRatio(1.0), kFixedRatioOne);
+  EXPECT_EQ(ToFixedRatio(0.5), kFixedRatioOne / 2);
+  EXPECT_EQ(ToFixedRatio(0.5 + 0.4 / kFixedRatioOne), kFixedRatioOne / 2);
+  EXPECT_EQ(ToFixedRatio(0.5 + 0.6 / kFixedRatioOne), kFixedRatioOne / 2 + 1);
+  EXPECT_EQ(FixedHexRatio(0.0, 0.0), kNoEvidence);
+  EXPECT_EQ(FixedHexRatio(1.0, 0.0), ToFixedRatio(0.75));
+}
+
+// Differences of H that are exactly H_threshold in real numbers are decided
+// alike, as ties (marked), also where doubles would not: 0.7 - 0.3 is
+// 0.39999999999999997 in doubles, while 0.9 - 0.5 is 0.4.
+TEST(FixedRatioTest, TiesAreDecidedByIntegersNotByDoubleRounding) {
+  const FixedThreshold threshold(0.4);
+  HexagonComparison a;
+  a.AddPair(ToFixedRatio(0.9), ToFixedRatio(0.5), threshold);
+  HexagonComparison b;
+  b.AddPair(ToFixedRatio(0.7), ToFixedRatio(0.3), threshold);
+  EXPECT_TRUE(a.marked);
+  EXPECT_TRUE(b.marked);
+  HexagonComparison c;
+  c.AddPair(ToFixedRatio(0.75), ToFixedRatio(0.3501), threshold);
+  EXPECT_FALSE(c.marked);
+  EXPECT_TRUE(c.compared);
+  HexagonComparison none;
+  none.AddPair(kNoEvidence, ToFixedRatio(0.5), threshold);
+  EXPECT_FALSE(none.compared);
 }
 
 TEST_F(VisibilityMismatchTest, PairsWithoutEvidenceOnOneSideDoNotTakePart) {
