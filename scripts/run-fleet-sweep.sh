@@ -13,17 +13,19 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 settings=(
   "shipped config/merger.txtpb|shipped"
+  "shipped config/merger.txtpb, anchor agent12|shipped agent12"
   "thesis check stage (matching.txtpb defaults)|matching { }"
   "strict matching, no informative minimum|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 }"
   "strict, min_informative_cells 1|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 min_informative_cells: 1 }"
   "strict, min_informative_cells 2|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 min_informative_cells: 2 }"
+  "strict, min_informative_cells 3 (shipped until 2026-12-13)|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 min_informative_cells: 3 }"
   "strict, 0.5 m hexagons, min_informative_cells 3|hex_side_m: 0.5 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 min_informative_cells: 3 }"
 )
 {
   echo "# The simulated fleet under several merger settings"
   echo
   echo "Regenerate with \`scripts/run-fleet-sweep.sh\` ($(date -u +%F), seed 1, symmetric room,"
-  echo "14 agents at 20x real time, anchor agent01). A merge is *wrong* when the agent's"
+  echo "14 agents at 20x real time, anchor agent01 unless named). A merge is *wrong* when the agent's"
   echo "map is placed more than 2 m from the truth on average over its track (the bound"
   echo "of the success criterion of thesis 4.2). See [../fleet.md](../fleet.md)."
   echo
@@ -35,8 +37,10 @@ for s in "${settings[@]}"; do
   name=${s%%|*}
   body=${s#*|}
   config="$tmp/merger$i.txtpb"
-  if [ "$body" = shipped ]; then
-    { cat config/merger.txtpb; echo 'anchor_agent_id: "agent01"'; } > "$config"
+  if [ "${body%% *}" = shipped ]; then
+    anchor=${body#shipped}
+    anchor=${anchor# }
+    { cat config/merger.txtpb; echo "anchor_agent_id: \"${anchor:-agent01}\""; } > "$config"
   else
     echo "anchor_agent_id: \"agent01\" reject_ambiguous: true $body" > "$config"
   fi
@@ -51,7 +55,7 @@ PY
   # Pictures of the shipped setting and of the strict one without the
   # informative minimum, whose wrong merges show outside the room.
   [ "$i" = 0 ] && cp "$tmp/fleet$i/merged.png" docs/images/fleet_merged.png
-  [ "$i" = 2 ] && cp "$tmp/fleet$i/merged.png" docs/images/fleet_merged_loose.png
+  [ "$i" = 3 ] && cp "$tmp/fleet$i/merged.png" docs/images/fleet_merged_loose.png
   i=$((i + 1))
 done
 mkdir -p docs/evaluation
