@@ -18,6 +18,8 @@ add_library(fleetmap_core STATIC
   matching/point_association.cc
   matching/rotation_matcher.cc
   matching/standard_matcher.cc
+  occupancy/gnss_mapper.cc
+  occupancy/gnss_scene.cc
   occupancy/loopy_bp.cc
   occupancy/particles.cc
   occupancy/snr_model.cc
@@ -39,5 +41,5 @@ target_include_directories(fleetmap_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(fleetmap_core
   PUBLIC fleetmap_idl Eigen3::Eigen absl::flat_hash_map absl::flat_hash_set
          absl::inlined_vector
-  PRIVATE ZLIB::ZLIB CGAL::CGAL fmt::fmt)
+  PRIVATE ZLIB::ZLIB CGAL::CGAL fmt::fmt PkgConfig::GEOGRAPHICLIB)
 fleetmap_warnings(fleetmap_core)

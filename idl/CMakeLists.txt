@@ -1,7 +1,7 @@
 # Wire and file schemas. Protobuf messages are generated into the build tree
 # and included from the repository root, e.g. "idl/hybrid_map.pb.h".
 add_library(fleetmap_idl STATIC hybrid_map.proto matching_options.proto scenario.proto
-                         map_truth.proto
+                         map_truth.proto gnss_scene.proto
                          fleet.proto)
 protobuf_generate(TARGET fleetmap_idl LANGUAGE cpp
                   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}

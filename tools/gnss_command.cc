@@ -1,5 +1,8 @@
 // fleetmap gnss decode LOG: the epochs of an NMEA 0183 log as JSON lines
-// (docs/gnss.md), so that users can check what was read.
+// (docs/gnss.md), so that users can check what was read. fleetmap gnss eval
+// SCENE: the mapper on a simulated scene, its accuracy against the truth.
+#include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -10,6 +13,9 @@
 
 #include "core/gnss/gnss_logger.h"
 #include "core/gnss/nmea.h"
+#include "core/io/atomic_file.h"
+#include "core/occupancy/gnss_mapper.h"
+#include "core/occupancy/gnss_scene.h"
 #include "tools/commands.h"
 
 namespace fleetmap::tools {
@@ -93,6 +99,126 @@ bool DecodeLines(std::istream& in, Decoder& decoder, std::int64_t& epochs) {
   return true;
 }
 
+struct EvalArgs {
+  std::string scene;
+  std::string out;
+  int particles = 30;
+  int iterations = 60;
+  double prior = 0.5;
+  double residual_threshold = 1e-3;
+};
+
+// The accuracy tables of one scene (docs/gnss.md).
+int RunGnssEval(const EvalArgs& args) {
+  using namespace occupancy;
+  const auto started = std::chrono::steady_clock::now();
+  const auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  };
+  Result<GnssScene> scene = ReadGnssSceneFile(args.scene);
+  if (!scene) {
+    std::cerr << "fleetmap gnss eval: " << scene.error() << "\n";
+    return 1;
+  }
+  const std::vector<SimulatedLog> simulated = SimulateGnss(*scene);
+  const VoxelGrid grid = SceneGrid(*scene);
+  const absl::flat_hash_set<std::int64_t> occupied = TrueOccupiedCells(*scene, grid);
+  std::vector<ReceiverLog> logs;
+  std::vector<Eigen::Vector3d> truth;
+  for (const SimulatedLog& s : simulated) {
+    logs.push_back({s.epochs});
+    truth.insert(truth.end(), s.truth.begin(), s.truth.end());
+  }
+  std::cerr << fmt::format(
+      "{}: {} receivers, {} epochs; grid {} x {} x {} cells of {} m, {} occupied ({:.1f} s)\n",
+      args.scene, simulated.size(), truth.size(), grid.nx(), grid.ny(), grid.nz(), grid.cell_m(),
+      occupied.size(), seconds());
+  const EnuOrigin origin{scene->origin_latitude_deg, scene->origin_longitude_deg,
+                         scene->origin_height_m};
+
+  struct Run {
+    std::string name;
+    GnssMapperResult result;
+    std::vector<LayerAccuracy> accuracy;
+  };
+  std::vector<Run> runs;
+  for (const bool slam : {false, true}) {
+    GnssMapperOptions options;
+    options.particles_per_fix = slam ? args.particles : 1;
+    options.bp.max_iterations = args.iterations;
+    options.bp.prior_occupied = args.prior;
+    options.bp.residual_threshold = args.residual_threshold;
+    options.bp.update_positions = slam;
+    Run run;
+    run.name = slam ? fmt::format("SLAM, K = {}", args.particles) : "mapping only (raw fixes)";
+    options.bp.on_iteration = [&](int iteration, double residual) {
+      std::cerr << fmt::format("\r{}: loopy BP iteration {:>3}, residual {:.2e} ({:.1f} s)   ",
+                               run.name, iteration, residual, seconds())
+                << std::flush;
+    };
+    run.result = RunGnssMapper(logs, origin, grid, options);
+    std::cerr << "\n";
+    // K = 1 places the one particle at the fix itself (Sobol point 1 is the
+    // centre), so "mapping only" maps from the raw fixes.
+    run.accuracy = EvaluateOccupancy(grid, run.result.bp, occupied);
+    runs.push_back(std::move(run));
+  }
+
+  std::string md = fmt::format(
+      "Scene `{}` ({}), seed {}: {} receivers, {} epochs, {} SNR readings; grid {} x {} x {} "
+      "cells of {} m up to {} m. Made by `fleetmap gnss eval {}`.\n\n",
+      scene->name, args.scene, scene->seed, simulated.size(), truth.size(),
+      runs.back().result.num_readings, grid.nx(), grid.ny(), grid.nz(), grid.cell_m(),
+      scene->map_height_m, args.scene);
+  std::string csv =
+      "run,layer,height_from_m,open_observed,open_right,occupied_observed,"
+      "occupied_right,auc\n";
+  for (const Run& run : runs) {
+    md += fmt::format(
+        "### {}\n\n{} iterations{}, final residual {:.2e}\n\n| layer | height (m) | observed "
+        "open | open right (P < 0.5) | observed occupied | occupied right (P >= 0.5) | AUC "
+        "|\n|---:|---:|---:|---:|---:|---:|---:|\n",
+        run.name, run.result.bp.iterations, run.result.bp.converged ? " (converged)" : "",
+        run.result.bp.residual);
+    for (const LayerAccuracy& a : run.accuracy) {
+      const std::string layer = a.layer < 0 ? "all" : std::to_string(a.layer);
+      const std::string height = a.layer < 0 ? ""
+                                             : fmt::format("{:g}–{:g}", a.layer * grid.cell_m(),
+                                                           (a.layer + 1) * grid.cell_m());
+      md += fmt::format("| {} | {} | {} | {:.1f}% | {} | {:.1f}% | {:.3f} |\n", layer, height,
+                        a.open_observed, 100.0 * a.OpenRate(), a.occupied_observed,
+                        100.0 * a.OccupiedRate(), a.auc);
+      csv += fmt::format("{},{},{},{},{},{},{},{:.4f}\n", run.name, layer,
+                         a.layer < 0 ? -1.0 : a.layer * grid.cell_m(), a.open_observed,
+                         a.open_right, a.occupied_observed, a.occupied_right, a.auc);
+    }
+    md += "\n";
+  }
+  std::vector<Eigen::Vector3d> corrected;
+  for (const PositionEstimate& e : runs.back().result.corrected) corrected.push_back(e.mean);
+  const double raw_error = MeanHorizontalError(runs.back().result.raw, truth);
+  const double corrected_error = MeanHorizontalError(corrected, truth);
+  md += fmt::format(
+      "### Positions\n\n| | mean horizontal error (m) |\n|---|---:|\n| raw fixes | {:.2f} |\n| "
+      "corrected ({}) | {:.2f} |\n| reduction | {:.1f}% |\n\nComputed in {:.1f} s.\n",
+      raw_error, runs.back().name, corrected_error, 100.0 * (1.0 - corrected_error / raw_error),
+      seconds());
+  std::cout << md;
+  if (!args.out.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(args.out, ec);
+    for (const auto& [name, text] :
+         {std::pair{"accuracy.md", md}, std::pair{"accuracy.csv", csv}}) {
+      const std::filesystem::path path = std::filesystem::path(args.out) / name;
+      if (Status w = WriteFileAtomically(path, text); !w) {
+        std::cerr << "fleetmap gnss eval: " << w.error() << "\n";
+        return 1;
+      }
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 void RegisterGnssCommand(CLI::App& app, int& exit_code) {
@@ -160,6 +286,29 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
     std::cerr << summary;
     exit_code = 0;
   });
+
+  auto eval_args = std::make_shared<EvalArgs>();
+  CLI::App* eval = gnss->add_subcommand(
+      "eval",
+      "Simulate a GNSS scene (config/gnss/*.txtpb), map it from the simulated logs by loopy BP "
+      "(mapping only from the raw fixes, and SLAM), and print the map's accuracy against the "
+      "truth per height layer and the position errors (docs/gnss.md).");
+  eval->add_option("SCENE", eval_args->scene, "scene file")->required();
+  eval->add_option("-o,--out", eval_args->out, "directory for accuracy.md and accuracy.csv");
+  eval->add_option("--particles", eval_args->particles, "K, particles per fix (SLAM)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  eval->add_option("--iterations", eval_args->iterations, "loopy BP iterations at most")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  eval->add_option("--prior", eval_args->prior, "P(m = 1) of every cell before the readings")
+      ->check(CLI::Range(1e-6, 1.0 - 1e-6))
+      ->capture_default_str();
+  eval->add_option("--residual-threshold", eval_args->residual_threshold,
+                   "R_th: stop when the mean belief residual falls below it (0: never)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  eval->callback([eval_args, &exit_code] { exit_code = RunGnssEval(*eval_args); });
 }
 
 }  // namespace fleetmap::tools

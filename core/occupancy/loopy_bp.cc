@@ -177,6 +177,7 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
             ? INFINITY
             : residual_sum / static_cast<double>(std::max<std::size_t>(1, num_variables));
     result.iterations = iteration;
+    if (options.on_iteration) options.on_iteration(iteration, result.residual);
     if (iteration > 0 && result.residual < options.residual_threshold) {
       result.converged = true;
       break;

@@ -2,6 +2,7 @@
 #define FLEETMAP_CORE_OCCUPANCY_LOOPY_BP_H_
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -36,6 +37,9 @@ struct LoopyBpOptions {
   // false: mapping only, the positions held fixed (messages to and from the
   // particles not updated, each particle weighted 1/K).
   bool update_positions = true;
+  // Called after the beliefs of every iteration (0 = the initial ones) with
+  // the mean belief residual (infinite at 0): progress for long runs.
+  std::function<void(int iteration, double residual)> on_iteration;
 };
 
 struct LoopyBpResult {

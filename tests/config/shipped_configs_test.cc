@@ -10,6 +10,7 @@
 #include "agent/agent_options.h"
 #include "core/io/options_file.h"
 #include "core/io/text_proto.h"
+#include "core/occupancy/gnss_scene.h"
 #include "core/scenario/scenario.h"
 #include "merger/fleet_merger.h"
 #include "transport/dds_entity.h"
@@ -46,6 +47,9 @@ TEST(ShippedConfigsTest, EveryConfigFileLoads) {
     if (relative.starts_with("scenarios/") && path.extension() == ".txtpb") {
       const auto scenario = ReadScenarioFile(path);
       EXPECT_TRUE(scenario) << scenario.error();
+    } else if (relative.starts_with("gnss/") && path.extension() == ".txtpb") {
+      const auto scene = occupancy::ReadGnssSceneFile(path);
+      EXPECT_TRUE(scene) << scene.error();
     } else if (relative.starts_with("matching") && path.extension() == ".txtpb") {
       const auto options = ReadMatchingOptionsFile(path);
       EXPECT_TRUE(options) << options.error();
@@ -85,7 +89,7 @@ TEST(ShippedConfigsTest, EveryConfigFileLoads) {
     }
     ++loaded;
   }
-  EXPECT_GE(loaded, 8);
+  EXPECT_GE(loaded, 9);
 }
 
 TEST(ShippedConfigsTest, CycloneRejectsAnUnknownElement) {

@@ -42,6 +42,29 @@ TEST_F(FleetmapCliTest, EverySubcommandHasHelp) {
   }
 }
 
+// The shipped city block end to end, briefly (3 iterations): the tables are
+// written, and a bad scene is an error naming the field.
+TEST_F(FleetmapCliTest, GnssEvalWritesAccuracyTablesAndRejectsBadScenes) {
+  const std::string scene = FLEETMAP_SOURCE_DIR "/config/gnss/city_block.txtpb";
+  const auto r = RunCommand({kCli, "gnss", "eval", scene, "--iterations", "3", "--particles", "4",
+                             "-o", (dir_ / "eval").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("| all |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("raw fixes"), std::string::npos);
+  EXPECT_NE(r.err.find("loopy BP iteration"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir_ / "eval" / "accuracy.md"));
+  std::ifstream csv(dir_ / "eval" / "accuracy.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("run,layer,", 0), 0u) << header;
+
+  const std::filesystem::path bad = dir_ / "bad.txtpb";
+  std::ofstream(bad) << "name: \"x\" cell_m: -2\n";
+  const auto b = RunCommand({kCli, "gnss", "eval", bad.string()});
+  EXPECT_EQ(b.exit_code, 1);
+  EXPECT_NE(b.err.find("bad.txtpb"), std::string::npos) << b.err;
+}
+
 TEST_F(FleetmapCliTest, GnssDecodePrintsEpochsAsJsonLinesAndCountsBadLines) {
   const std::filesystem::path log = dir_ / "walk.nmea";
   std::ofstream(log) << "# Date: 2021-03-04\n"

@@ -1,0 +1,156 @@
+#include "core/occupancy/gnss_mapper.h"
+
+#include <GeographicLib/LocalCartesian.hpp>
+#include <algorithm>
+#include <numeric>
+
+#include "core/common/result.h"
+
+namespace fleetmap::occupancy {
+
+std::vector<std::optional<Eigen::Vector3d>> FixesInEnu(const std::vector<gnss::GnssEpoch>& epochs,
+                                                       const EnuOrigin& origin) {
+  const GeographicLib::LocalCartesian enu(origin.latitude_deg, origin.longitude_deg,
+                                          origin.height_m);
+  std::vector<std::optional<Eigen::Vector3d>> out;
+  out.reserve(epochs.size());
+  for (const gnss::GnssEpoch& e : epochs) {
+    if (!e.fix) {
+      out.emplace_back();
+      continue;
+    }
+    double h = origin.height_m;
+    if (e.fix->altitude_ellipsoid_m) {
+      h = *e.fix->altitude_ellipsoid_m;
+    } else if (e.fix->altitude_msl_m) {
+      h = *e.fix->altitude_msl_m + e.fix->geoid_separation_m.value_or(0.0);
+    }
+    double x = 0.0, y = 0.0, z = 0.0;
+    enu.Forward(e.fix->latitude_deg, e.fix->longitude_deg, h, x, y, z);
+    out.emplace_back(Eigen::Vector3d(x, y, z));
+  }
+  return out;
+}
+
+GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOrigin& origin,
+                               const VoxelGrid& grid, const GnssMapperOptions& options) {
+  FLEETMAP_CHECK(options.particles_per_fix >= 1, "K must be >= 1");
+  GnssMapperResult result;
+  std::vector<int> num_particles;
+  std::vector<std::vector<Eigen::Vector3d>> particles;
+  std::vector<SnrFactor> factors;
+  for (std::size_t l = 0; l < logs.size(); ++l) {
+    // Only epochs with a fix and its covariance take part.
+    std::vector<gnss::GnssEpoch> usable;
+    std::vector<std::size_t> index;
+    const auto fixes = FixesInEnu(logs[l].epochs, origin);
+    for (std::size_t t = 0; t < logs[l].epochs.size(); ++t) {
+      if (!fixes[t] || !FixCovariance(logs[l].epochs[t], options.covariance)) continue;
+      usable.push_back(logs[l].epochs[t]);
+      index.push_back(t);
+    }
+    const std::vector<SnrReading> readings = BuildSnrReadings(usable, options.readings);
+    result.num_readings += readings.size();
+    const int first = static_cast<int>(num_particles.size());
+    for (std::size_t u = 0; u < usable.size(); ++u) {
+      const Eigen::Vector3d fix = *fixes[index[u]];
+      result.raw.push_back(fix);
+      result.log_of.push_back(l);
+      result.epoch_of.push_back(index[u]);
+      particles.push_back(SobolGaussianParticles(fix, *FixCovariance(usable[u], options.covariance),
+                                                 options.particles_per_fix));
+      num_particles.push_back(options.particles_per_fix);
+    }
+    for (const SnrReading& r : readings) {
+      SnrFactor f;
+      f.epoch = first + static_cast<int>(r.epoch);
+      f.f_los = r.f_los;
+      f.f_nlos = r.f_nlos;
+      const Eigen::Vector3d direction = SatelliteDirection(r.elevation_deg, r.azimuth_deg);
+      f.rays.resize(particles[f.epoch].size());
+      for (std::size_t k = 0; k < f.rays.size(); ++k) {
+        grid.TraceRay(particles[f.epoch][k], direction, f.rays[k]);
+      }
+      factors.push_back(std::move(f));
+    }
+  }
+  result.bp = RunLoopyBp(num_particles, factors, options.bp);
+  for (std::size_t t = 0; t < particles.size(); ++t) {
+    result.corrected.push_back(EstimatePosition(particles[t], result.bp.particle_weights[t]));
+  }
+  return result;
+}
+
+namespace {
+
+// Area under the ROC curve (Mann-Whitney U with ties counted half).
+double Auc(std::vector<std::pair<double, bool>> scored) {
+  std::sort(scored.begin(), scored.end());
+  double positives = 0, negatives = 0, rank_sum = 0;
+  for (std::size_t i = 0; i < scored.size();) {
+    std::size_t j = i;
+    while (j < scored.size() && scored[j].first == scored[i].first) ++j;
+    const double mid_rank = (static_cast<double>(i) + static_cast<double>(j) + 1.0) / 2.0;
+    for (std::size_t k = i; k < j; ++k) {
+      if (scored[k].second) {
+        positives += 1;
+        rank_sum += mid_rank;
+      } else {
+        negatives += 1;
+      }
+    }
+    i = j;
+  }
+  if (positives == 0 || negatives == 0) return 0.5;
+  return (rank_sum - positives * (positives + 1) / 2.0) / (positives * negatives);
+}
+
+}  // namespace
+
+std::vector<LayerAccuracy> EvaluateOccupancy(const VoxelGrid& grid, const LoopyBpResult& bp,
+                                             const absl::flat_hash_set<std::int64_t>& occupied) {
+  std::vector<LayerAccuracy> layers(static_cast<std::size_t>(grid.nz()));
+  std::vector<std::vector<std::pair<double, bool>>> scored(layers.size());
+  LayerAccuracy total;
+  total.layer = -1;
+  std::vector<std::pair<double, bool>> all;
+  for (std::size_t i = 0; i < bp.cells.size(); ++i) {
+    const int z = grid.Coordinates(bp.cells[i]).z();
+    const bool truth = occupied.contains(bp.cells[i]);
+    const double p = bp.p_occupied[i];
+    for (LayerAccuracy* a : {&layers[static_cast<std::size_t>(z)], &total}) {
+      if (truth) {
+        ++a->occupied_observed;
+        a->occupied_right += p >= 0.5;
+      } else {
+        ++a->open_observed;
+        a->open_right += p < 0.5;
+      }
+    }
+    scored[static_cast<std::size_t>(z)].emplace_back(p, truth);
+    all.emplace_back(p, truth);
+  }
+  std::vector<LayerAccuracy> out;
+  for (std::size_t z = 0; z < layers.size(); ++z) {
+    if (layers[z].open_observed + layers[z].occupied_observed == 0) continue;
+    layers[z].layer = static_cast<int>(z);
+    layers[z].auc = Auc(std::move(scored[z]));
+    out.push_back(layers[z]);
+  }
+  total.auc = Auc(std::move(all));
+  out.push_back(total);
+  return out;
+}
+
+double MeanHorizontalError(const std::vector<Eigen::Vector3d>& estimates,
+                           const std::vector<Eigen::Vector3d>& truth) {
+  FLEETMAP_CHECK(estimates.size() == truth.size(), "estimates and truth differ in length");
+  if (estimates.empty()) return 0.0;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < estimates.size(); ++i) {
+    sum += (estimates[i] - truth[i]).head<2>().norm();
+  }
+  return sum / static_cast<double>(estimates.size());
+}
+
+}  // namespace fleetmap::occupancy

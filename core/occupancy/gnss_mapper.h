@@ -1,0 +1,92 @@
+#ifndef FLEETMAP_CORE_OCCUPANCY_GNSS_MAPPER_H_
+#define FLEETMAP_CORE_OCCUPANCY_GNSS_MAPPER_H_
+
+// The GNSS SNR mapper end to end (paper 001, II; issue 5): decoded epochs of
+// one or more receivers -> fixes in a local ENU frame (GeographicLib) ->
+// SNR readings with their likelihoods -> K Sobol particles per fix -> rays
+// through the voxel grid -> loopy BP -> occupancy probabilities and
+// corrected positions. And the accuracy measures of the issue: map quality
+// over observed cells against a ground truth, per height layer, and the
+// horizontal error of the raw and the corrected positions.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+#include <absl/container/flat_hash_set.h>
+
+#include "core/gnss/nmea.h"
+#include "core/occupancy/loopy_bp.h"
+#include "core/occupancy/particles.h"
+#include "core/occupancy/snr_readings.h"
+#include "core/occupancy/voxel_grid.h"
+
+namespace fleetmap::occupancy {
+
+// The local frame: ENU about a geodetic origin.
+struct EnuOrigin {
+  double latitude_deg = 0.0, longitude_deg = 0.0, height_m = 0.0;
+};
+
+struct GnssMapperOptions {
+  int particles_per_fix = 30;  // K
+  SnrReadingOptions readings;
+  FixCovarianceOptions covariance;
+  LoopyBpOptions bp;
+  // Fixes are heights of the antenna; the ground is this far below.
+  double antenna_height_m = 1.5;
+};
+
+// One receiver's epochs; epochs without a fix are skipped.
+struct ReceiverLog {
+  std::vector<gnss::GnssEpoch> epochs;
+};
+
+struct GnssMapperResult {
+  LoopyBpResult bp;
+  // Per epoch that had a fix, over all logs in order: the raw fix and the
+  // corrected position (belief-weighted particle mean), ENU; which log and
+  // which of its epochs it came from.
+  std::vector<Eigen::Vector3d> raw;
+  std::vector<PositionEstimate> corrected;
+  std::vector<std::size_t> log_of, epoch_of;
+  std::size_t num_readings = 0;
+};
+
+// The fixes of the epochs in ENU about origin (nullopt for an epoch without
+// a fix). Ellipsoidal height where the log gives it, else MSL + separation,
+// else the origin's height.
+std::vector<std::optional<Eigen::Vector3d>> FixesInEnu(const std::vector<gnss::GnssEpoch>& epochs,
+                                                       const EnuOrigin& origin);
+
+// Runs the mapper over the logs on the given grid (options.bp.on_iteration
+// reports progress).
+GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOrigin& origin,
+                               const VoxelGrid& grid, const GnssMapperOptions& options);
+
+// Map quality against the truth over the cells some ray crossed.
+struct LayerAccuracy {
+  int layer = 0;                                           // z index; -1 for all layers together
+  std::int64_t open_observed = 0, open_right = 0;          // truth open, P < 0.5
+  std::int64_t occupied_observed = 0, occupied_right = 0;  // truth occupied, P >= 0.5
+  double auc = 0.5;  // area under the ROC curve of P against the truth (0.5 if one class is empty)
+  double OpenRate() const {
+    return open_observed ? double(open_right) / double(open_observed) : 0.0;
+  }
+  double OccupiedRate() const {
+    return occupied_observed ? double(occupied_right) / double(occupied_observed) : 0.0;
+  }
+};
+// One entry per layer with observed cells (ascending z), then the total.
+std::vector<LayerAccuracy> EvaluateOccupancy(const VoxelGrid& grid, const LoopyBpResult& bp,
+                                             const absl::flat_hash_set<std::int64_t>& occupied);
+
+// Mean horizontal distance between estimates and the truth.
+double MeanHorizontalError(const std::vector<Eigen::Vector3d>& estimates,
+                           const std::vector<Eigen::Vector3d>& truth);
+
+}  // namespace fleetmap::occupancy
+
+#endif  // FLEETMAP_CORE_OCCUPANCY_GNSS_MAPPER_H_
