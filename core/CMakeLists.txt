@@ -20,6 +20,7 @@ add_library(fleetmap_core STATIC
   matching/standard_matcher.cc
   occupancy/gnss_mapper.cc
   occupancy/gnss_scene.cc
+  occupancy/log_odds_map.cc
   occupancy/loopy_bp.cc
   occupancy/particles.cc
   occupancy/snr_model.cc

@@ -26,6 +26,7 @@ fleetmap_test(core_test
   core/matching/map_combiner_test.cc
   core/matching/matching_options_test.cc
   core/occupancy/gnss_scene_test.cc
+  core/occupancy/log_odds_map_test.cc
   core/occupancy/loopy_bp_test.cc
   core/occupancy/particles_test.cc
   core/occupancy/snr_model_test.cc

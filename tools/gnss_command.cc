@@ -106,6 +106,7 @@ struct EvalArgs {
   int iterations = 60;
   double prior = 0.5;
   double residual_threshold = 1e-3;
+  double log_odds_prior = 0.2;
 };
 
 // The accuracy tables of one scene (docs/gnss.md).
@@ -140,17 +141,43 @@ int RunGnssEval(const EvalArgs& args) {
     std::string name;
     GnssMapperResult result;
     std::vector<LayerAccuracy> accuracy;
+    bool positions = false;  // SLAM: corrected positions to report
+    bool iterative = true;   // loopy BP (the log-odds map is one pass)
   };
   std::vector<Run> runs;
-  for (const bool slam : {false, true}) {
-    GnssMapperOptions options;
-    options.particles_per_fix = slam ? args.particles : 1;
-    options.bp.max_iterations = args.iterations;
-    options.bp.prior_occupied = args.prior;
-    options.bp.residual_threshold = args.residual_threshold;
-    options.bp.update_positions = slam;
+  GnssMapperOptions base;
+  base.bp.max_iterations = args.iterations;
+  base.bp.prior_occupied = args.prior;
+  base.bp.residual_threshold = args.residual_threshold;
+  base.log_odds.prior_occupied = args.log_odds_prior;
+  {
     Run run;
-    run.name = slam ? fmt::format("SLAM, K = {}", args.particles) : "mapping only (raw fixes)";
+    run.name = fmt::format("log-odds, inverse sensor model (claim 8), p0 = {:g}, raw fixes",
+                           args.log_odds_prior);
+    const LogOddsMap map = RunLogOddsMapper(logs, origin, grid, base);
+    run.result.bp = AsBpResult(map);
+    run.result.num_readings = static_cast<std::size_t>(map.num_readings());
+    run.iterative = false;
+    run.accuracy = EvaluateOccupancy(grid, run.result.bp, occupied);
+    std::cerr << fmt::format("{}: {} readings ({:.1f} s)\n", run.name, map.num_readings(),
+                             seconds());
+    runs.push_back(std::move(run));
+  }
+  for (int mode = 0; mode < 3; ++mode) {
+    GnssMapperOptions options = base;
+    const bool slam = mode > 0;
+    // K = 1 places the one particle at the fix itself (Sobol point 1 is the
+    // centre), so "mapping only" maps from the raw fixes.
+    options.particles_per_fix = slam ? args.particles : 1;
+    options.bp.update_positions = slam;
+    options.hot_start_from_log_odds = mode == 2;
+    Run run;
+    run.name =
+        mode == 0 ? fmt::format("loopy BP, mapping only (raw fixes), prior {:g}", args.prior)
+        : mode == 1
+            ? fmt::format("loopy BP SLAM, K = {}, prior {:g}", args.particles, args.prior)
+            : fmt::format("loopy BP SLAM, K = {}, hot start from the log-odds map", args.particles);
+    run.positions = slam;
     options.bp.on_iteration = [&](int iteration, double residual) {
       std::cerr << fmt::format("\r{}: loopy BP iteration {:>3}, residual {:.2e} ({:.1f} s)   ",
                                run.name, iteration, residual, seconds())
@@ -158,8 +185,6 @@ int RunGnssEval(const EvalArgs& args) {
     };
     run.result = RunGnssMapper(logs, origin, grid, options);
     std::cerr << "\n";
-    // K = 1 places the one particle at the fix itself (Sobol point 1 is the
-    // centre), so "mapping only" maps from the raw fixes.
     run.accuracy = EvaluateOccupancy(grid, run.result.bp, occupied);
     runs.push_back(std::move(run));
   }
@@ -174,12 +199,15 @@ int RunGnssEval(const EvalArgs& args) {
       "run,layer,height_from_m,open_observed,open_right,occupied_observed,"
       "occupied_right,auc\n";
   for (const Run& run : runs) {
+    const std::string how =
+        run.iterative
+            ? fmt::format("{} iterations{}, final residual {:.2e}", run.result.bp.iterations,
+                          run.result.bp.converged ? " (converged)" : "", run.result.bp.residual)
+            : fmt::format("one pass over {} readings", run.result.num_readings);
     md += fmt::format(
-        "### {}\n\n{} iterations{}, final residual {:.2e}\n\n| layer | height (m) | observed "
-        "open | open right (P < 0.5) | observed occupied | occupied right (P >= 0.5) | AUC "
-        "|\n|---:|---:|---:|---:|---:|---:|---:|\n",
-        run.name, run.result.bp.iterations, run.result.bp.converged ? " (converged)" : "",
-        run.result.bp.residual);
+        "### {}\n\n{}\n\n| layer | height (m) | observed open | open right (P < 0.5) | observed "
+        "occupied | occupied right (P >= 0.5) | AUC |\n|---:|---:|---:|---:|---:|---:|---:|\n",
+        run.name, how);
     for (const LayerAccuracy& a : run.accuracy) {
       const std::string layer = a.layer < 0 ? "all" : std::to_string(a.layer);
       const std::string height = a.layer < 0 ? ""
@@ -194,15 +222,18 @@ int RunGnssEval(const EvalArgs& args) {
     }
     md += "\n";
   }
-  std::vector<Eigen::Vector3d> corrected;
-  for (const PositionEstimate& e : runs.back().result.corrected) corrected.push_back(e.mean);
+  md += "### Positions\n\n| | mean horizontal error (m) | reduction |\n|---|---:|---:|\n";
   const double raw_error = MeanHorizontalError(runs.back().result.raw, truth);
-  const double corrected_error = MeanHorizontalError(corrected, truth);
-  md += fmt::format(
-      "### Positions\n\n| | mean horizontal error (m) |\n|---|---:|\n| raw fixes | {:.2f} |\n| "
-      "corrected ({}) | {:.2f} |\n| reduction | {:.1f}% |\n\nComputed in {:.1f} s.\n",
-      raw_error, runs.back().name, corrected_error, 100.0 * (1.0 - corrected_error / raw_error),
-      seconds());
+  md += fmt::format("| raw fixes | {:.2f} | |\n", raw_error);
+  for (const Run& run : runs) {
+    if (!run.positions) continue;
+    std::vector<Eigen::Vector3d> corrected;
+    for (const PositionEstimate& e : run.result.corrected) corrected.push_back(e.mean);
+    const double error = MeanHorizontalError(corrected, truth);
+    md += fmt::format("| corrected: {} | {:.2f} | {:.1f}% |\n", run.name, error,
+                      100.0 * (1.0 - error / raw_error));
+  }
+  md += fmt::format("\nComputed in {:.1f} s.\n", seconds());
   std::cout << md;
   if (!args.out.empty()) {
     std::error_code ec;
@@ -307,6 +338,10 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
   eval->add_option("--residual-threshold", eval_args->residual_threshold,
                    "R_th: stop when the mean belief residual falls below it (0: never)")
       ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  eval->add_option("--log-odds-prior", eval_args->log_odds_prior,
+                   "p0 of the log-odds map's inverse sensor model")
+      ->check(CLI::Range(1e-6, 1.0 - 1e-6))
       ->capture_default_str();
   eval->callback([eval_args, &exit_code] { exit_code = RunGnssEval(*eval_args); });
 }

@@ -32,6 +32,53 @@ std::vector<std::optional<Eigen::Vector3d>> FixesInEnu(const std::vector<gnss::G
   return out;
 }
 
+namespace {
+
+// A log's epochs with a fix and its covariance, their fixes in ENU and
+// their SNR readings.
+struct PreparedLog {
+  std::vector<gnss::GnssEpoch> usable;
+  std::vector<std::size_t> index;  // into the log's epochs
+  std::vector<Eigen::Vector3d> fixes;
+  std::vector<SnrReading> readings;
+};
+
+PreparedLog Prepare(const ReceiverLog& log, const EnuOrigin& origin,
+                    const GnssMapperOptions& options) {
+  PreparedLog p;
+  const auto fixes = FixesInEnu(log.epochs, origin);
+  for (std::size_t t = 0; t < log.epochs.size(); ++t) {
+    if (!fixes[t] || !FixCovariance(log.epochs[t], options.covariance)) continue;
+    p.usable.push_back(log.epochs[t]);
+    p.index.push_back(t);
+    p.fixes.push_back(*fixes[t]);
+  }
+  p.readings = BuildSnrReadings(p.usable, options.readings);
+  return p;
+}
+
+}  // namespace
+
+LogOddsMap RunLogOddsMapper(const std::vector<ReceiverLog>& logs, const EnuOrigin& origin,
+                            const VoxelGrid& grid, const GnssMapperOptions& options) {
+  LogOddsMap map(grid, options.log_odds);
+  for (const ReceiverLog& log : logs) {
+    const PreparedLog p = Prepare(log, origin, options);
+    for (const SnrReading& r : p.readings) {
+      map.AddReading(p.fixes[r.epoch], r.elevation_deg, r.azimuth_deg, r.f_los, r.f_nlos);
+    }
+  }
+  return map;
+}
+
+LoopyBpResult AsBpResult(const LogOddsMap& map) {
+  LoopyBpResult r;
+  r.cells = map.ObservedCells();
+  for (const std::int64_t c : r.cells) r.p_occupied.push_back(map.Probability(c));
+  r.converged = true;
+  return r;
+}
+
 GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOrigin& origin,
                                const VoxelGrid& grid, const GnssMapperOptions& options) {
   FLEETMAP_CHECK(options.particles_per_fix >= 1, "K must be >= 1");
@@ -40,28 +87,18 @@ GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOr
   std::vector<std::vector<Eigen::Vector3d>> particles;
   std::vector<SnrFactor> factors;
   for (std::size_t l = 0; l < logs.size(); ++l) {
-    // Only epochs with a fix and its covariance take part.
-    std::vector<gnss::GnssEpoch> usable;
-    std::vector<std::size_t> index;
-    const auto fixes = FixesInEnu(logs[l].epochs, origin);
-    for (std::size_t t = 0; t < logs[l].epochs.size(); ++t) {
-      if (!fixes[t] || !FixCovariance(logs[l].epochs[t], options.covariance)) continue;
-      usable.push_back(logs[l].epochs[t]);
-      index.push_back(t);
-    }
-    const std::vector<SnrReading> readings = BuildSnrReadings(usable, options.readings);
-    result.num_readings += readings.size();
+    const PreparedLog p = Prepare(logs[l], origin, options);
+    result.num_readings += p.readings.size();
     const int first = static_cast<int>(num_particles.size());
-    for (std::size_t u = 0; u < usable.size(); ++u) {
-      const Eigen::Vector3d fix = *fixes[index[u]];
-      result.raw.push_back(fix);
+    for (std::size_t u = 0; u < p.usable.size(); ++u) {
+      result.raw.push_back(p.fixes[u]);
       result.log_of.push_back(l);
-      result.epoch_of.push_back(index[u]);
-      particles.push_back(SobolGaussianParticles(fix, *FixCovariance(usable[u], options.covariance),
-                                                 options.particles_per_fix));
+      result.epoch_of.push_back(p.index[u]);
+      particles.push_back(SobolGaussianParticles(
+          p.fixes[u], *FixCovariance(p.usable[u], options.covariance), options.particles_per_fix));
       num_particles.push_back(options.particles_per_fix);
     }
-    for (const SnrReading& r : readings) {
+    for (const SnrReading& r : p.readings) {
       SnrFactor f;
       f.epoch = first + static_cast<int>(r.epoch);
       f.f_los = r.f_los;
@@ -74,7 +111,15 @@ GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOr
       factors.push_back(std::move(f));
     }
   }
-  result.bp = RunLoopyBp(num_particles, factors, options.bp);
+  LoopyBpOptions bp = options.bp;
+  if (options.hot_start_from_log_odds) {
+    const LogOddsMap prior = RunLogOddsMapper(logs, origin, grid, options);
+    for (const std::int64_t c : prior.ObservedCells()) {
+      bp.prior_map[c] =
+          std::clamp(prior.Probability(c), options.hot_start_min, 1.0 - options.hot_start_min);
+    }
+  }
+  result.bp = RunLoopyBp(num_particles, factors, bp);
   for (std::size_t t = 0; t < particles.size(); ++t) {
     result.corrected.push_back(EstimatePosition(particles[t], result.bp.particle_weights[t]));
   }

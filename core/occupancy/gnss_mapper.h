@@ -18,6 +18,7 @@
 #include <absl/container/flat_hash_set.h>
 
 #include "core/gnss/nmea.h"
+#include "core/occupancy/log_odds_map.h"
 #include "core/occupancy/loopy_bp.h"
 #include "core/occupancy/particles.h"
 #include "core/occupancy/snr_readings.h"
@@ -35,8 +36,12 @@ struct GnssMapperOptions {
   SnrReadingOptions readings;
   FixCovarianceOptions covariance;
   LoopyBpOptions bp;
-  // Fixes are heights of the antenna; the ground is this far below.
-  double antenna_height_m = 1.5;
+  // The incremental log-odds map (claim 8) of the raw fixes, and whether it
+  // is loopy BP's prior (the patent's "prior map as hot start"), its
+  // probabilities kept within [hot_start_min, 1 - hot_start_min].
+  LogOddsOptions log_odds;
+  bool hot_start_from_log_odds = false;
+  double hot_start_min = 0.02;
 };
 
 // One receiver's epochs; epochs without a fix are skipped.
@@ -60,6 +65,14 @@ struct GnssMapperResult {
 // else the origin's height.
 std::vector<std::optional<Eigen::Vector3d>> FixesInEnu(const std::vector<gnss::GnssEpoch>& epochs,
                                                        const EnuOrigin& origin);
+
+// The incremental log-odds map of the logs' readings from the raw fixes.
+LogOddsMap RunLogOddsMapper(const std::vector<ReceiverLog>& logs, const EnuOrigin& origin,
+                            const VoxelGrid& grid, const GnssMapperOptions& options);
+
+// The log-odds map as a LoopyBpResult (cells and P(m = 1); no particles),
+// for EvaluateOccupancy.
+LoopyBpResult AsBpResult(const LogOddsMap& map);
 
 // Runs the mapper over the logs on the given grid (options.bp.on_iteration
 // reports progress).

@@ -51,6 +51,8 @@ TEST_F(FleetmapCliTest, GnssEvalWritesAccuracyTablesAndRejectsBadScenes) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("| all |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("raw fixes"), std::string::npos);
+  EXPECT_NE(r.out.find("log-odds, inverse sensor model"), std::string::npos);
+  EXPECT_NE(r.out.find("hot start from the log-odds map"), std::string::npos);
   EXPECT_NE(r.err.find("loopy BP iteration"), std::string::npos) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir_ / "eval" / "accuracy.md"));
   std::ifstream csv(dir_ / "eval" / "accuracy.csv");
