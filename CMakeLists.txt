@@ -35,6 +35,9 @@ find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
+# OctoMap (liboctomap-dev): .bt export of occupancy maps, and the ray-tracing
+# baseline of bench/.
+find_package(octomap REQUIRED)
 if(FLEETMAP_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -24,8 +24,8 @@ add_executable(merger_benchmark merger_benchmark.cc)
 target_link_libraries(merger_benchmark PRIVATE fleetmap_merger benchmark::benchmark)
 fleetmap_warnings(merger_benchmark)
 
-# OctoMap (Debian's liboctomap-dev) only as the baseline of the ray tracing.
-find_package(octomap REQUIRED)
+# OctoMap (Debian's liboctomap-dev, found at the top level) as the baseline
+# of the ray tracing.
 add_executable(ray_tracing_benchmark ray_tracing_benchmark.cc)
 target_link_libraries(ray_tracing_benchmark PRIVATE fleetmap_core benchmark::benchmark
                                                     ${OCTOMAP_LIBRARIES})

@@ -50,13 +50,17 @@ target_link_libraries(core_test PRIVATE nlohmann_json::nlohmann_json)
 
 fleetmap_test(fleetmap_cli_test tools/fleetmap_cli_test.cc)
 target_compile_definitions(fleetmap_cli_test PRIVATE FLEETMAP_CLI="$<TARGET_FILE:fleetmap>")
-target_link_libraries(fleetmap_cli_test PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(fleetmap_cli_test PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 add_dependencies(fleetmap_cli_test fleetmap)
 
 if(FLEETMAP_BUILD_BENCHMARKS)
   fleetmap_test(bench_baseline_test bench/thesis_check_stage_test.cc)
   target_link_libraries(bench_baseline_test PRIVATE fleetmap_bench_baselines)
 endif()
+
+fleetmap_test(export_test tools/octomap_export_test.cc)
+target_link_libraries(export_test PRIVATE fleetmap_tools ${OCTOMAP_LIBRARIES})
+target_include_directories(export_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
 fleetmap_test(merger_test merger/fleet_merger_test.cc)
 target_link_libraries(merger_test PRIVATE fleetmap_merger)

@@ -1,6 +1,6 @@
 # The `fleetmap` command-line tool.
 # Pictures (cairo): scenarios, hybrid maps, matches.
-add_library(fleetmap_render STATIC render/map_renderer.cc)
+add_library(fleetmap_render STATIC render/map_renderer.cc render/occupancy_renderer.cc)
 target_link_libraries(fleetmap_render PUBLIC fleetmap_core PRIVATE PkgConfig::CAIRO fmt::fmt)
 fleetmap_warnings(fleetmap_render)
 
@@ -11,10 +11,13 @@ fleetmap_warnings(fleetmap_process)
 
 add_library(fleetmap_tools STATIC report.cc matching_flags.cc match_command.cc inspect_command.cc
                                   scenario_command.cc render_command.cc simulate_command.cc eval_command.cc
-                                  slam_command.cc fleet_command.cc gnss_command.cc)
+                                  slam_command.cc fleet_command.cc gnss_command.cc
+                                  export/octomap_export.cc)
 target_link_libraries(fleetmap_tools PUBLIC fleetmap_core fleetmap_render fleetmap_merger_dds
                                            fleetmap_process CLI11::CLI11
-                                           nlohmann_json::nlohmann_json fmt::fmt)
+                                           nlohmann_json::nlohmann_json fmt::fmt
+                                    PRIVATE ${OCTOMAP_LIBRARIES})
+target_include_directories(fleetmap_tools SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 fleetmap_warnings(fleetmap_tools)
 # Default scenario of `fleetmap eval`, relative to the working directory (the
 # repository root, as in the README).

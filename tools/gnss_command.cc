@@ -5,8 +5,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -17,6 +19,8 @@
 #include "core/occupancy/gnss_mapper.h"
 #include "core/occupancy/gnss_scene.h"
 #include "tools/commands.h"
+#include "tools/export/octomap_export.h"
+#include "tools/render/occupancy_renderer.h"
 
 namespace fleetmap::tools {
 namespace {
@@ -79,14 +83,11 @@ nlohmann::json EpochJson(const GnssEpoch& e) {
 }
 
 // Feeds every line to the decoder (NmeaDecoder or GnssLoggerDecoder) and
-// prints the epochs as they complete; false on a read error.
-template <typename Decoder>
-bool DecodeLines(std::istream& in, Decoder& decoder, std::int64_t& epochs) {
+// hands the epochs to sink as they complete; false on a read error.
+template <typename Decoder, typename Sink>
+bool DecodeLines(std::istream& in, Decoder& decoder, Sink&& sink) {
   const auto flush = [&] {
-    for (const GnssEpoch& e : decoder.TakeEpochs()) {
-      std::cout << EpochJson(e).dump() << "\n";
-      ++epochs;
-    }
+    for (GnssEpoch& e : decoder.TakeEpochs()) sink(std::move(e));
   };
   std::string line;
   while (std::getline(in, line)) {
@@ -97,6 +98,50 @@ bool DecodeLines(std::istream& in, Decoder& decoder, std::int64_t& epochs) {
   decoder.Finish();
   flush();
   return true;
+}
+
+// Decodes a log (NMEA 0183 or GnssLogger, "auto" from its first 4 KiB),
+// handing its epochs to sink; the summary line of what was read and skipped
+// goes to summary. Errors name the file.
+template <typename Sink>
+Status ReadGnssLog(const std::string& path, std::string format, const std::string& provider,
+                   Sink&& sink, std::string& summary) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error(path + ": cannot open");
+  if (format == "auto") {
+    std::string head(4096, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    format = gnss::LooksLikeGnssLogger(head) ? "gnsslogger" : "nmea";
+    in.clear();
+    in.seekg(0);
+  }
+  std::int64_t epochs = 0;
+  const auto counted = [&](GnssEpoch&& e) {
+    ++epochs;
+    sink(std::move(e));
+  };
+  bool read = false;
+  if (format == "nmea") {
+    gnss::NmeaDecoder nmea;
+    read = DecodeLines(in, nmea, counted);
+    const gnss::NmeaStats& s = nmea.stats();
+    summary = fmt::format(
+        "{}: NMEA, {} lines, {} sentences, {} epochs; skipped: {} bad checksums, {} "
+        "malformed, {} other lines",
+        path, s.lines, s.sentences, epochs, s.bad_checksum, s.malformed, s.ignored);
+  } else {
+    gnss::GnssLoggerDecoder logger(provider);
+    read = DecodeLines(in, logger, counted);
+    const gnss::GnssLoggerStats& s = logger.stats();
+    summary = fmt::format(
+        "{}: GnssLogger, {} lines, {} {} fixes, {} status rows, {} epochs; skipped: {} "
+        "malformed rows, {} other rows, {} comments and empty lines",
+        path, s.lines, s.fix_rows, provider, s.status_rows, epochs, s.malformed, s.other_rows,
+        s.ignored);
+  }
+  if (!read) return Error(path + ": read error");
+  return {};
 }
 
 struct EvalArgs {
@@ -238,6 +283,19 @@ int RunGnssEval(const EvalArgs& args) {
   if (!args.out.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(args.out, ec);
+    // Pictures: the truth over the cells the last mapper observed, and its map.
+    const LoopyBpResult& last = runs.back().result.bp;
+    std::vector<double> truth_p;
+    for (const std::int64_t c : last.cells) truth_p.push_back(occupied.contains(c) ? 1.0 : 0.0);
+    for (const auto& [name, p] : {std::pair{"truth.png", &std::as_const(truth_p)},
+                                  std::pair{"map.png", &last.p_occupied}}) {
+      if (Status w = render::RenderOccupancySlices(grid, last.cells, *p, truth,
+                                                   std::filesystem::path(args.out) / name);
+          !w) {
+        std::cerr << "fleetmap gnss eval: " << w.error() << "\n";
+        return 1;
+      }
+    }
     for (const auto& [name, text] :
          {std::pair{"accuracy.md", md}, std::pair{"accuracy.csv", csv}}) {
       const std::filesystem::path path = std::filesystem::path(args.out) / name;
@@ -246,6 +304,173 @@ int RunGnssEval(const EvalArgs& args) {
         return 1;
       }
     }
+  }
+  return 0;
+}
+
+struct MapArgs {
+  std::string log;
+  std::string format = "auto";
+  std::string provider = "GPS";
+  std::string reference;
+  std::string out;
+  double cell_m = 5.0;
+  double map_height_m = 30.0;
+  int particles = 30;
+  int iterations = 60;
+  double prior = 0.5;
+  double uere_m = 5.0;
+  bool hot_start = true;
+};
+
+// The mapper on a real log (docs/gnss.md): SLAM by loopy BP, hot-started
+// from the log-odds map unless told otherwise; positions against a
+// reference trajectory when one is given; the map as OctoMap and slices.
+int RunGnssMap(const MapArgs& args) {
+  using namespace occupancy;
+  const auto started = std::chrono::steady_clock::now();
+  const auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  };
+  std::vector<GnssEpoch> epochs;
+  std::string summary;
+  if (Status s = ReadGnssLog(
+          args.log, args.format, args.provider,
+          [&](GnssEpoch&& e) { epochs.push_back(std::move(e)); }, summary);
+      !s) {
+    std::cerr << "fleetmap gnss map: " << s.error() << "\n";
+    return 1;
+  }
+  std::cerr << summary << "\n";
+  const auto first_fix = std::find_if(epochs.begin(), epochs.end(),
+                                      [](const GnssEpoch& e) { return e.fix.has_value(); });
+  if (first_fix == epochs.end()) {
+    std::cerr << "fleetmap gnss map: " << args.log << ": no epoch has a fix\n";
+    return 1;
+  }
+  // The ENU origin: the first fix, on the ground below the antenna.
+  GnssMapperOptions options;
+  const EnuOrigin origin{
+      first_fix->fix->latitude_deg, first_fix->fix->longitude_deg,
+      first_fix->fix->altitude_ellipsoid_m.value_or(0.0) - options.antenna_height_m};
+  const auto fixes = FixesInEnu(epochs, origin);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (const auto& f : fixes) {
+    if (!f) continue;
+    lo = lo.cwiseMin(*f);
+    hi = hi.cwiseMax(*f);
+  }
+  const double margin = args.map_height_m;
+  const Eigen::Vector3d corner(lo.x() - margin, lo.y() - margin, lo.z() - options.antenna_height_m);
+  const auto count = [&](double extent) {
+    return static_cast<int>(std::ceil((extent + 2 * margin) / args.cell_m));
+  };
+  const VoxelGrid grid(corner, args.cell_m, count(hi.x() - lo.x()), count(hi.y() - lo.y()),
+                       static_cast<int>(std::ceil(args.map_height_m / args.cell_m)));
+  std::cerr << fmt::format("grid {} x {} x {} cells of {} m ({:.1f} s)\n", grid.nx(), grid.ny(),
+                           grid.nz(), grid.cell_m(), seconds());
+
+  options.particles_per_fix = args.particles;
+  options.bp.max_iterations = args.iterations;
+  options.bp.prior_occupied = args.prior;
+  options.covariance.uere_m = args.uere_m;
+  options.hot_start_from_log_odds = args.hot_start;
+  options.bp.on_iteration = [&](int iteration, double residual) {
+    std::cerr << fmt::format("\rloopy BP iteration {:>3}, residual {:.2e} ({:.1f} s)   ", iteration,
+                             residual, seconds())
+              << std::flush;
+  };
+  const std::vector<ReceiverLog> logs{{epochs}};
+  const GnssMapperResult result = RunGnssMapper(logs, origin, grid, options);
+  std::cerr << "\n";
+
+  // Positions against the reference, matched by UTC time of day (to 10 ms):
+  // a reference may carry no date (the SPAN file's RMC sentences fail their
+  // checksums), and a drive lasts less than a day.
+  std::map<std::int64_t, Eigen::Vector3d> reference;
+  if (!args.reference.empty()) {
+    std::vector<GnssEpoch> ref_epochs;
+    std::string ref_summary;
+    if (Status s = ReadGnssLog(
+            args.reference, "nmea", args.provider,
+            [&](GnssEpoch&& e) { ref_epochs.push_back(std::move(e)); }, ref_summary);
+        !s) {
+      std::cerr << "fleetmap gnss map: " << s.error() << "\n";
+      return 1;
+    }
+    std::cerr << ref_summary << "\n";
+    const auto ref_fixes = FixesInEnu(ref_epochs, origin);
+    for (std::size_t i = 0; i < ref_epochs.size(); ++i) {
+      const auto t = ref_epochs[i].time_of_day_s;
+      if (t && ref_fixes[i]) reference[std::llround(*t * 100.0)] = *ref_fixes[i];
+    }
+  }
+  std::vector<Eigen::Vector3d> raw, corrected, truth;
+  std::string csv =
+      "unix_time_s,raw_e_m,raw_n_m,corrected_e_m,corrected_n_m,reference_e_m,"
+      "reference_n_m\n";
+  for (std::size_t i = 0; i < result.raw.size(); ++i) {
+    const GnssEpoch& e = epochs[result.epoch_of[i]];
+    const auto t = e.UnixTime();
+    const Eigen::Vector3d& c = result.corrected[i].mean;
+    std::string ref_cols = ",";
+    if (e.time_of_day_s) {
+      const auto it = reference.find(std::llround(*e.time_of_day_s * 100.0));
+      if (it != reference.end()) {
+        raw.push_back(result.raw[i]);
+        corrected.push_back(c);
+        truth.push_back(it->second);
+        ref_cols = fmt::format("{:.3f},{:.3f}", it->second.x(), it->second.y());
+      }
+    }
+    csv += fmt::format("{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{}\n", t.value_or(0.0),
+                       result.raw[i].x(), result.raw[i].y(), c.x(), c.y(), ref_cols);
+  }
+  std::string md = fmt::format(
+      "Log `{}`: {} epochs with a fix, {} SNR readings; grid {} x {} x {} cells of {} m; K = {}, "
+      "UERE {} m, prior {}{}; loopy BP {} iterations{}.\n\n",
+      args.log, result.raw.size(), result.num_readings, grid.nx(), grid.ny(), grid.nz(),
+      grid.cell_m(), args.particles, args.uere_m, args.prior,
+      args.hot_start ? ", hot start from the log-odds map" : "", result.bp.iterations,
+      result.bp.converged ? " (converged)" : "");
+  std::int64_t occupied = 0;
+  for (const double p : result.bp.p_occupied) occupied += p >= 0.5;
+  md += fmt::format("Observed cells: {}, of them {} with P(occupied) >= 0.5.\n\n",
+                    result.bp.cells.size(), occupied);
+  if (!args.reference.empty()) {
+    const double raw_error = MeanHorizontalError(raw, truth);
+    const double corrected_error = MeanHorizontalError(corrected, truth);
+    md += fmt::format(
+        "Against the reference `{}` ({} epochs matched by time of day):\n\n| | mean horizontal "
+        "error "
+        "(m) |\n|---|---:|\n| raw fixes | {:.2f} |\n| corrected | {:.2f} |\n\n",
+        args.reference, truth.size(), raw_error, corrected_error);
+  }
+  md += fmt::format("Computed in {:.1f} s.\n", seconds());
+  std::cout << md;
+  if (args.out.empty()) return 0;
+  std::error_code ec;
+  std::filesystem::create_directories(args.out, ec);
+  const std::filesystem::path dir(args.out);
+  for (const auto& [name, text] : {std::pair{"summary.md", md}, std::pair{"positions.csv", csv}}) {
+    if (Status w = WriteFileAtomically(dir / name, text); !w) {
+      std::cerr << "fleetmap gnss map: " << w.error() << "\n";
+      return 1;
+    }
+  }
+  if (Status w =
+          exporting::WriteOctomap(grid, result.bp.cells, result.bp.p_occupied, dir / "map.bt");
+      !w) {
+    std::cerr << "fleetmap gnss map: " << w.error() << "\n";
+    return 1;
+  }
+  std::vector<Eigen::Vector3d> track;
+  for (const PositionEstimate& p : result.corrected) track.push_back(p.mean);
+  if (Status w = render::RenderOccupancySlices(grid, result.bp.cells, result.bp.p_occupied, track,
+                                               dir / "slices.png");
+      !w) {
+    std::cerr << "fleetmap gnss map: " << w.error() << "\n";
+    return 1;
   }
   return 0;
 }
@@ -273,48 +498,16 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
   decode->add_option("--provider", args->provider, "GnssLogger: the Fix rows used")
       ->capture_default_str();
   decode->callback([args, &exit_code] {
-    std::ifstream in(args->path, std::ios::binary);
-    if (!in) {
-      std::cerr << "fleetmap gnss decode: " << args->path << ": cannot open\n";
-      exit_code = 1;
-      return;
-    }
-    std::string format = args->format;
-    if (format == "auto") {
-      std::string head(4096, '\0');
-      in.read(head.data(), static_cast<std::streamsize>(head.size()));
-      head.resize(static_cast<std::size_t>(in.gcount()));
-      format = gnss::LooksLikeGnssLogger(head) ? "gnsslogger" : "nmea";
-      in.clear();
-      in.seekg(0);
-    }
-    std::int64_t epochs = 0;
-    bool read = false;
     std::string summary;
-    if (format == "nmea") {
-      gnss::NmeaDecoder nmea;
-      read = DecodeLines(in, nmea, epochs);
-      const gnss::NmeaStats& s = nmea.stats();
-      summary = fmt::format(
-          "{}: NMEA, {} lines, {} sentences, {} epochs; skipped: {} bad checksums, {} "
-          "malformed, {} other lines\n",
-          args->path, s.lines, s.sentences, epochs, s.bad_checksum, s.malformed, s.ignored);
-    } else {
-      gnss::GnssLoggerDecoder logger(args->provider);
-      read = DecodeLines(in, logger, epochs);
-      const gnss::GnssLoggerStats& s = logger.stats();
-      summary = fmt::format(
-          "{}: GnssLogger, {} lines, {} {} fixes, {} status rows, {} epochs; skipped: {} "
-          "malformed rows, {} other rows, {} comments and empty lines\n",
-          args->path, s.lines, s.fix_rows, args->provider, s.status_rows, epochs, s.malformed,
-          s.other_rows, s.ignored);
-    }
+    const Status read = ReadGnssLog(
+        args->path, args->format, args->provider,
+        [](GnssEpoch&& e) { std::cout << EpochJson(e).dump() << "\n"; }, summary);
     if (!read) {
-      std::cerr << "fleetmap gnss decode: " << args->path << ": read error\n";
+      std::cerr << "fleetmap gnss decode: " << read.error() << "\n";
       exit_code = 1;
       return;
     }
-    std::cerr << summary;
+    std::cerr << summary << "\n";
     exit_code = 0;
   });
 
@@ -344,6 +537,43 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1e-6, 1.0 - 1e-6))
       ->capture_default_str();
   eval->callback([eval_args, &exit_code] { exit_code = RunGnssEval(*eval_args); });
+
+  auto map_args = std::make_shared<MapArgs>();
+  CLI::App* map = gnss->add_subcommand(
+      "map",
+      "Map a real log (NMEA 0183 or GnssLogger with satellites): loopy BP SLAM hot-started from "
+      "the incremental log-odds map; positions against a reference trajectory (--reference); "
+      "with -o DIR: summary.md, positions.csv, map.bt (OctoMap) and slices.png (docs/gnss.md).");
+  map->add_option("LOG", map_args->log, "the receiver's log")->required();
+  map->add_option("--format", map_args->format, "auto, nmea, gnsslogger")
+      ->check(CLI::IsMember({"auto", "nmea", "gnsslogger"}))
+      ->capture_default_str();
+  map->add_option("--provider", map_args->provider, "GnssLogger: the Fix rows used")
+      ->capture_default_str();
+  map->add_option("--reference", map_args->reference,
+                  "NMEA log of a reference trajectory (GGA and RMC), matched by time");
+  map->add_option("-o,--out", map_args->out, "output directory");
+  map->add_option("--cell-m", map_args->cell_m, "cell size")
+      ->check(CLI::Range(0.1, 100.0))
+      ->capture_default_str();
+  map->add_option("--map-height-m", map_args->map_height_m, "height of the map above the ground")
+      ->check(CLI::Range(1.0, 1000.0))
+      ->capture_default_str();
+  map->add_option("--particles", map_args->particles, "K, particles per fix")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  map->add_option("--iterations", map_args->iterations, "loopy BP iterations at most")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  map->add_option("--prior", map_args->prior, "P(m = 1) where the log-odds map says nothing")
+      ->check(CLI::Range(1e-6, 1.0 - 1e-6))
+      ->capture_default_str();
+  map->add_option("--uere", map_args->uere_m,
+                  "user-equivalent range error, m: C_t = (HDOP x UERE)^2 where the log has no GST")
+      ->check(CLI::Range(0.001, 100.0))
+      ->capture_default_str();
+  map->add_flag("!--no-hot-start", map_args->hot_start, "start loopy BP from the flat prior");
+  map->callback([map_args, &exit_code] { exit_code = RunGnssMap(*map_args); });
 }
 
 }  // namespace fleetmap::tools

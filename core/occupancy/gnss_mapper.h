@@ -42,6 +42,9 @@ struct GnssMapperOptions {
   LogOddsOptions log_odds;
   bool hot_start_from_log_odds = false;
   double hot_start_min = 0.02;
+  // Fixes are positions of the antenna; the ground is this far below (where
+  // a grid is laid out from the fixes).
+  double antenna_height_m = 1.5;
 };
 
 // One receiver's epochs; epochs without a fix are skipped.

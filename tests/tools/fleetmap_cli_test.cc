@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -65,6 +66,53 @@ TEST_F(FleetmapCliTest, GnssEvalWritesAccuracyTablesAndRejectsBadScenes) {
   const auto b = RunCommand({kCli, "gnss", "eval", bad.string()});
   EXPECT_EQ(b.exit_code, 1);
   EXPECT_NE(b.err.find("bad.txtpb"), std::string::npos) << b.err;
+}
+
+// An NMEA sentence with its checksum.
+std::string Sentence(const std::string& body) {
+  unsigned char sum = 0;
+  for (const char c : body) sum ^= static_cast<unsigned char>(c);
+  return fmt::format("${}*{:02X}\n", body, sum);
+}
+
+// A short walk east (GGA, RMC, GSV) mapped with its own fixes as the
+// reference: every epoch matches, the raw error is 0, and the map, its
+// OctoMap file, the positions and the slices are written.
+TEST_F(FleetmapCliTest, GnssMapWritesTheMapAndComparesWithTheReference) {
+  const std::filesystem::path log = dir_ / "walk.nmea";
+  {
+    std::ofstream out(log);
+    for (int t = 0; t < 20; ++t) {
+      const std::string time = fmt::format("1015{:02d}.00", t);
+      // 0.0001' of longitude is ~0.12 m here: about 1.2 m/s.
+      const std::string lon = fmt::format("01322.{:04d}", 5000 + 10 * t);
+      out << Sentence(fmt::format("GPRMC,{},A,5230.0000,N,{},E,2.3,90.0,040321,,,A", time, lon));
+      out << Sentence(fmt::format("GPGGA,{},5230.0000,N,{},E,1,06,1.0,40.0,M,45.0,M,,", time, lon));
+      out << Sentence(
+          fmt::format("GPGSV,2,1,05,03,60,045,{},07,40,120,{},12,25,200,{},15,70,300,{}", 44,
+                      t % 2 ? 30 : 43, 41, 45));
+      out << Sentence("GPGSV,2,2,05,21,15,010,28");
+    }
+  }
+  const auto r = RunCommand({kCli, "gnss", "map", log.string(), "--reference", log.string(),
+                             "--particles", "5", "--iterations", "5", "--cell-m", "2",
+                             "--map-height-m", "10", "-o", (dir_ / "map").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("20 epochs matched by time of day"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| raw fixes | 0.00 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("loopy BP iteration"), std::string::npos) << r.err;
+  for (const char* name : {"summary.md", "positions.csv", "map.bt", "slices.png"}) {
+    EXPECT_GT(std::filesystem::file_size(dir_ / "map" / name), 0u) << name;
+  }
+  std::ifstream positions(dir_ / "map" / "positions.csv");
+  std::string line;
+  int rows = -1;  // the header
+  while (std::getline(positions, line)) ++rows;
+  EXPECT_EQ(rows, 20);
+
+  const auto missing = RunCommand({kCli, "gnss", "map", (dir_ / "none.nmea").string()});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("none.nmea: cannot open"), std::string::npos) << missing.err;
 }
 
 TEST_F(FleetmapCliTest, GnssDecodePrintsEpochsAsJsonLinesAndCountsBadLines) {

@@ -13,6 +13,7 @@
 
 #include "core/io/atomic_file.h"
 #include "core/visibility/visibility_metric.h"
+#include "tools/render/picture.h"
 
 namespace fleetmap::render {
 namespace {
@@ -30,6 +31,37 @@ cairo_status_t AppendToString(void* closure, const unsigned char* data, unsigned
   static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
   return CAIRO_STATUS_SUCCESS;
 }
+
+}  // namespace
+
+Status WritePicture(const std::filesystem::path& path, int width_px, int height_px,
+                    const std::function<void(cairo_t*)>& draw) {
+  const bool svg = path.extension() == ".svg";
+  std::string bytes;
+  Surface surface(
+      svg ? cairo_svg_surface_create_for_stream(AppendToString, &bytes, width_px, height_px)
+          : cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_px, height_px));
+  if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) {
+    return Error(path.string() + ": cannot create the picture: " +
+                 cairo_status_to_string(cairo_surface_status(surface.get())));
+  }
+  {
+    Context cr(cairo_create(surface.get()));
+    draw(cr.get());
+    if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) {
+      return Error(path.string() +
+                   ": drawing failed: " + cairo_status_to_string(cairo_status(cr.get())));
+    }
+  }
+  if (!svg && cairo_surface_write_to_png_stream(surface.get(), AppendToString, &bytes) !=
+                  CAIRO_STATUS_SUCCESS) {
+    return Error(path.string() + ": PNG encoding failed");
+  }
+  cairo_surface_finish(surface.get());  // flushes the SVG stream
+  return WriteFileAtomically(path, bytes);
+}
+
+namespace {
 
 struct Rgb {
   double r, g, b;
@@ -249,33 +281,11 @@ class PanelPainter {
 
 Status RenderPanels(std::span<const Panel> panels, const std::filesystem::path& path,
                     int panel_px) {
-  const double width = static_cast<double>(panel_px) * static_cast<double>(panels.size());
-  const double height = panel_px;
-  const bool svg = path.extension() == ".svg";
-  std::string bytes;
-  Surface surface(
-      svg ? cairo_svg_surface_create_for_stream(AppendToString, &bytes, width, height)
-          : cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(width), panel_px));
-  if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) {
-    return Error(path.string() + ": cannot create the picture: " +
-                 cairo_status_to_string(cairo_surface_status(surface.get())));
-  }
-  {
-    Context cr(cairo_create(surface.get()));
+  return WritePicture(path, panel_px * static_cast<int>(panels.size()), panel_px, [&](cairo_t* cr) {
     for (std::size_t i = 0; i < panels.size(); ++i) {
-      PanelPainter(cr.get(), panels[i], static_cast<double>(i) * panel_px, panel_px).Paint();
+      PanelPainter(cr, panels[i], static_cast<double>(i) * panel_px, panel_px).Paint();
     }
-    if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) {
-      return Error(path.string() +
-                   ": drawing failed: " + cairo_status_to_string(cairo_status(cr.get())));
-    }
-  }
-  if (!svg && cairo_surface_write_to_png_stream(surface.get(), AppendToString, &bytes) !=
-                  CAIRO_STATUS_SUCCESS) {
-    return Error(path.string() + ": PNG encoding failed");
-  }
-  cairo_surface_finish(surface.get());  // flushes the SVG stream
-  return WriteFileAtomically(path, bytes);
+  });
 }
 
 }  // namespace fleetmap::render
