@@ -4,6 +4,8 @@
 // revision; listens to the merged map and reports how well its own map
 // agrees with it (docs/agent.md).
 #include <chrono>
+#include <fstream>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -16,8 +18,12 @@
 
 #include "agent/agent_options.h"
 #include "core/evaluation/thesis_evaluation.h"
+#include "core/gnss/nmea.h"
 #include "core/io/text_proto.h"
 #include "core/matching/matching_options.h"
+#include "core/occupancy/gnss_mapper.h"
+#include "core/occupancy/gnss_scene.h"
+#include "core/occupancy/sparse_occupancy.h"
 #include "core/scenario/scenario.h"
 #include "core/scenario/scenario_geometry.h"
 #include "core/slam/channel_slam.h"
@@ -45,15 +51,17 @@ class Agent {
     auto node = dds::Node::Open(options_.dds.domain_id, options_.dds.partition);
     if (!node) return std::unexpected(node.error());
     node_ = std::move(*node);
-    for (Status s :
-         {node_->endpoints.Open(map_writer_), node_->endpoints.Open(status_writer_),
-          node_->endpoints.Open(merged_reader_), node_->endpoints.Open(report_reader_)}) {
+    for (Status s : {node_->endpoints.Open(map_writer_), node_->endpoints.Open(status_writer_),
+                     node_->endpoints.Open(merged_reader_), node_->endpoints.Open(report_reader_),
+                     node_->endpoints.Open(occupancy_writer_),
+                     node_->endpoints.Open(merged_occupancy_reader_)}) {
       if (!s) return s;
     }
     return {};
   }
 
   Status Run() {
+    if (options_.gnss) return RunGnss();
     Result<Scenario> scenario = ReadScenarioFile(options_.scenario);
     if (!scenario) return std::unexpected(scenario.error());
     const ScenarioTrack* track = scenario->FindTrack(options_.track);
@@ -78,29 +86,14 @@ class Agent {
     // wall-clock time in milliseconds (times 1000), so that a merger that
     // holds an earlier run's revisions takes the new ones (docs/agent.md).
     revision_ = static_cast<std::uint64_t>(NowUnixNs() / 1'000'000) * 1000;
-    const Clock::time_point start = Clock::now();
-    double next_publish_s = options_.publish_period_s;
-    for (std::size_t i = 0; i < run.measurements.size() && !StopRequested(); ++i) {
-      const MeasurementEpoch& epoch = run.measurements[i];
-      if (options_.rate > 0.0) {
-        std::this_thread::sleep_until(
-            start + std::chrono::duration_cast<Clock::duration>(
-                        std::chrono::duration<double>(epoch.time_s / options_.rate)));
-      }
-      slam.Process(epoch);
-      progress_ = duration_s > 0.0 ? epoch.time_s / duration_s : 1.0;
-      if (epoch.time_s >= next_publish_s && i + 1 < run.measurements.size()) {
-        if (Status s = Publish(slam); !s) return s;
-        next_publish_s += options_.publish_period_s;
-      }
-      if (Status s = Service(); !s) return s;
+    bool stopped = false;
+    if (Status s = Replay(
+            run.measurements.size(), [&](std::size_t i) { return run.measurements[i].time_s; },
+            duration_s, [&](std::size_t i) { slam.Process(run.measurements[i]); },
+            [&] { return Publish(slam); }, [&] { return Service(); }, stopped);
+        !s || stopped) {
+      return s;
     }
-    if (StopRequested()) {
-      spdlog::info("{}: stopping on signal {}", options_.agent_id, StopSignal());
-      return SendStatus(fleetmap_dds_kAgentFinished);
-    }
-    progress_ = 1.0;
-    if (Status s = Publish(slam); !s) return s;
     // Wait for the merger's settled verdict on the last revision (a
     // provisional one, from its fast path, if that is all there is by then).
     const Clock::time_point deadline =
@@ -127,6 +120,173 @@ class Agent {
   }
 
  private:
+  // GNSS mode (docs/gnss.md): the incremental log-odds map (claim 8) of one
+  // receiver's log, simulated or real, paced by the epochs' times, published
+  // every publish_period_s and at the end on fleetmap/occupancy_map; then the
+  // merged occupancy is awaited until it holds the last revision.
+  Status RunGnss() {
+    const GnssAgentOptions& g = *options_.gnss;
+    std::vector<gnss::GnssEpoch> epochs;
+    std::optional<occupancy::EnuOrigin> origin;
+    if (g.origin) origin = occupancy::EnuOrigin{(*g.origin)[0], (*g.origin)[1], (*g.origin)[2]};
+    double ground_m = 0.0;  // ENU height of the ground
+    if (!g.scene.empty()) {
+      Result<occupancy::GnssScene> scene = occupancy::ReadGnssSceneFile(g.scene);
+      if (!scene) return std::unexpected(scene.error());
+      for (occupancy::SimulatedLog& log : occupancy::SimulateGnss(*scene)) {
+        if (log.receiver_id == g.receiver) epochs = std::move(log.epochs);
+      }
+      if (epochs.empty()) {
+        return std::unexpected(
+            fmt::format("{}: gnss.receiver: no receiver with id \"{}\"", g.scene, g.receiver));
+      }
+      if (!origin) {
+        origin = occupancy::EnuOrigin{scene->origin_latitude_deg, scene->origin_longitude_deg,
+                                      scene->origin_height_m};
+      }
+    } else {
+      std::ifstream in(g.log);
+      if (!in) return std::unexpected(g.log + ": cannot open");
+      gnss::NmeaDecoder decoder;
+      std::string line;
+      while (std::getline(in, line)) decoder.AddLine(line);
+      decoder.Finish();
+      epochs = decoder.TakeEpochs();
+    }
+    occupancy::GnssMapperOptions mapper;
+    std::vector<gnss::GnssEpoch> usable;
+    for (const gnss::GnssEpoch& e : epochs) {
+      if (e.fix && e.UnixTime() && FixCovariance(e, mapper.covariance)) usable.push_back(e);
+    }
+    if (usable.empty()) return std::unexpected("gnss: no epoch with a fix and a time");
+    if (!origin) {
+      origin =
+          occupancy::EnuOrigin{usable.front().fix->latitude_deg, usable.front().fix->longitude_deg,
+                               usable.front().fix->altitude_ellipsoid_m.value_or(0.0)};
+      ground_m = -mapper.antenna_height_m;
+    }
+    const auto fixes = occupancy::FixesInEnu(usable, *origin);
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    for (const auto& f : fixes) {
+      lo = lo.cwiseMin(*f);
+      hi = hi.cwiseMax(*f);
+    }
+    const double margin = g.map_height_m;
+    const occupancy::VoxelGrid grid = occupancy::LatticeGrid(
+        Eigen::Vector3d(lo.x() - margin, lo.y() - margin, ground_m),
+        Eigen::Vector3d(hi.x() + margin, hi.y() + margin, ground_m + g.map_height_m), g.cell_m);
+    const std::vector<occupancy::SnrReading> readings =
+        occupancy::BuildSnrReadings(usable, mapper.readings);
+    occupancy::LogOddsMap map(grid, {g.prior_occupied, mapper.log_odds.clamp_log_odds});
+    const std::string frame =
+        occupancy::EnuFrameId(origin->latitude_deg, origin->longitude_deg, origin->height_m);
+    const double t0 = *usable.front().UnixTime();
+    const double duration_s = *usable.back().UnixTime() - t0;
+    spdlog::info(
+        "{}: GNSS, {} epochs over {:.0f} s, {} readings, frame {}, grid {} x {} x {} of "
+        "{} m, rate {}",
+        options_.agent_id, usable.size(), duration_s, readings.size(), frame, grid.nx(), grid.ny(),
+        grid.nz(), grid.cell_m(), options_.rate);
+    revision_ = static_cast<std::uint64_t>(NowUnixNs() / 1'000'000) * 1000;
+    const auto publish = [&]() -> Status {
+      occupancy::SparseOccupancyMap sparse = occupancy::ToSparse(map, grid, g.prior_occupied);
+      sparse.agent_id = options_.agent_id;
+      sparse.frame_id = frame;
+      sparse.revision = ++revision_;
+      const dds::IdlOccupancyMap sample(sparse);
+      if (Status s = occupancy_writer_.Write(sample.sample()); !s) return s;
+      spdlog::info("{}: published occupancy revision {} ({} voxels) at {:.0f}%", options_.agent_id,
+                   revision_, sparse.keys.size(), 100.0 * progress_);
+      return SendStatus(fleetmap_dds_kAgentRunning);
+    };
+    std::size_t r = 0;
+    bool stopped = false;
+    if (Status s = Replay(
+            usable.size(), [&](std::size_t t) { return *usable[t].UnixTime() - t0; }, duration_s,
+            [&](std::size_t t) {
+              for (; r < readings.size() && readings[r].epoch == t; ++r) {
+                map.AddReading(*fixes[t], readings[r].elevation_deg, readings[r].azimuth_deg,
+                               readings[r].f_los, readings[r].f_nlos);
+              }
+            },
+            publish, [&] { return ServiceStatus(); }, stopped);
+        !s || stopped) {
+      return s;
+    }
+    const Clock::time_point deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(options_.wait_for_merge_s));
+    bool fused = false;
+    while (!fused && !StopRequested() && Clock::now() < deadline) {
+      auto taken = merged_occupancy_reader_.Take(
+          [&](const fleetmap_dds_MergedOccupancy& m, const dds::SampleMeta& meta) {
+            if (!meta.valid_data) return;
+            for (std::uint32_t i = 0; i < m.agent_ids._length; ++i) {
+              fused = fused || (dds::IdlString(m.agent_ids._buffer[i]) == options_.agent_id &&
+                                m.agent_revisions._buffer[i] == revision_);
+              if (fused && dds::IdlString(m.agent_ids._buffer[i]) == options_.agent_id) {
+                spdlog::info(
+                    "{}: revision {} fused into merged occupancy revision {} ({} agents, "
+                    "{} voxels)",
+                    options_.agent_id, revision_, m.occupancy.revision, m.agent_ids._length,
+                    m.occupancy.ix._length);
+              }
+            }
+          });
+      if (!taken) return std::unexpected(taken.error());
+      if (!fused) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (Status s = ServiceStatus(); !s) return s;
+    }
+    if (!fused) {
+      spdlog::warn("{}: revision {} not in a merged occupancy map within {} s", options_.agent_id,
+                   revision_, options_.wait_for_merge_s);
+    }
+    if (Status s = SendStatus(fleetmap_dds_kAgentFinished); !s) return s;
+    (void)occupancy_writer_.WaitForAcks(std::chrono::seconds(2));
+    (void)status_writer_.WaitForAcks(std::chrono::seconds(1));
+    return {};
+  }
+
+  // Replays n steps at options_.rate times their pace (0: unthrottled):
+  // process(i) at time_of(i) seconds of the run (of end_s), publish() every
+  // publish_period_s and after the last step, service() after every step.
+  // On a signal it reports the agent finished and sets stopped.
+  Status Replay(std::size_t n, const std::function<double(std::size_t)>& time_of, double end_s,
+                const std::function<void(std::size_t)>& process,
+                const std::function<Status()>& publish, const std::function<Status()>& service,
+                bool& stopped) {
+    const Clock::time_point start = Clock::now();
+    double next_publish_s = options_.publish_period_s;
+    for (std::size_t i = 0; i < n && !StopRequested(); ++i) {
+      const double time_s = time_of(i);
+      if (options_.rate > 0.0) {
+        std::this_thread::sleep_until(start +
+                                      std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(time_s / options_.rate)));
+      }
+      process(i);
+      progress_ = end_s > 0.0 ? time_s / end_s : 1.0;
+      if (time_s >= next_publish_s && i + 1 < n) {
+        if (Status s = publish(); !s) return s;
+        next_publish_s += options_.publish_period_s;
+      }
+      if (Status s = service(); !s) return s;
+    }
+    if (StopRequested()) {
+      stopped = true;
+      spdlog::info("{}: stopping on signal {}", options_.agent_id, StopSignal());
+      return SendStatus(fleetmap_dds_kAgentFinished);
+    }
+    progress_ = 1.0;
+    return publish();
+  }
+
+  Status ServiceStatus() {
+    if (Clock::now() - last_status_ >= dds::kStatusPeriod)
+      return SendStatus(fleetmap_dds_kAgentRunning);
+    return {};
+  }
+
   Status Publish(const ChannelSlam& slam) {
     std::vector<HybridMap> maps = slam.Maps(options_.agent_id, particle_grid_m_);
     HybridMap map = TransformHybridMap(maps.front(), stored_from_filter_);
@@ -219,6 +379,8 @@ class Agent {
   dds::Writer<fleetmap_dds_AgentStatus> status_writer_;
   dds::Reader<fleetmap_dds_MergedMap> merged_reader_;
   dds::Reader<fleetmap_dds_AlignmentReport> report_reader_;
+  dds::Writer<fleetmap_dds_OccupancyMap> occupancy_writer_;
+  dds::Reader<fleetmap_dds_MergedOccupancy> merged_occupancy_reader_;
 };
 
 int Main(int argc, char** argv) {
@@ -227,6 +389,7 @@ int Main(int argc, char** argv) {
   std::optional<std::uint32_t> track, domain;
   std::optional<double> rate, period, hex, wait;
   std::optional<std::uint64_t> seed;
+  std::optional<std::string> gnss_scene, gnss_receiver, gnss_log;
   std::string log_level = "info";
   CLI::App app(
       "fleetmap-agent: Channel-SLAM of one scenario track, its map published on DDS "
@@ -241,6 +404,9 @@ int Main(int argc, char** argv) {
   app.add_option("--hex-side", hex, "hexagon side of the published map, metres");
   app.add_option("--seed", seed, "simulation and filter seed");
   app.add_option("--wait-for-merge", wait, "seconds to wait for the last revision's report");
+  app.add_option("--gnss-scene", gnss_scene, "GNSS mode: a simulated scene (config/gnss/)");
+  app.add_option("--gnss-receiver", gnss_receiver, "GNSS mode: the scene's receiver id");
+  app.add_option("--gnss-log", gnss_log, "GNSS mode: a real NMEA 0183 log");
   app.add_option("--domain", domain, "DDS domain id");
   app.add_option("--partition", partition, "DDS partition");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
@@ -266,6 +432,9 @@ int Main(int argc, char** argv) {
   if (hex) config.set_hex_side_m(*hex);
   if (seed) config.set_seed(*seed);
   if (wait) config.set_wait_for_merge_s(*wait);
+  if (gnss_scene) config.mutable_gnss()->set_scene(*gnss_scene);
+  if (gnss_receiver) config.mutable_gnss()->set_receiver(*gnss_receiver);
+  if (gnss_log) config.mutable_gnss()->set_log(*gnss_log);
   if (domain) config.mutable_dds()->set_domain_id(*domain);
   if (partition) config.mutable_dds()->set_partition(*partition);
   Result<AgentOptions> options = AgentOptionsFromProto(config, config_path);

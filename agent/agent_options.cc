@@ -17,7 +17,36 @@ Status NonNegativeFinite(const char* field, double value) {
 }  // namespace
 
 Status AgentOptions::Validate() const {
-  if (scenario.empty()) return std::unexpected(std::string("scenario: must be set"));
+  if (gnss) {
+    const bool simulated = !gnss->scene.empty() || !gnss->receiver.empty();
+    if (simulated == !gnss->log.empty()) {
+      return std::unexpected(
+          std::string("gnss: give either scene and receiver (simulated) or log (a real NMEA log)"));
+    }
+    if (simulated && (gnss->scene.empty() || gnss->receiver.empty())) {
+      return std::unexpected(std::string("gnss: scene and receiver go together"));
+    }
+    if (!(std::isfinite(gnss->cell_m) && gnss->cell_m > 0.0)) {
+      return std::unexpected(fmt::format("gnss.cell_m: value {} must be > 0", gnss->cell_m));
+    }
+    if (!(std::isfinite(gnss->map_height_m) && gnss->map_height_m > 0.0)) {
+      return std::unexpected(
+          fmt::format("gnss.map_height_m: value {} must be > 0", gnss->map_height_m));
+    }
+    if (!(gnss->prior_occupied > 0.0 && gnss->prior_occupied < 1.0)) {
+      return std::unexpected(
+          fmt::format("gnss.prior_occupied: value {} must be in (0, 1)", gnss->prior_occupied));
+    }
+    if (gnss->origin &&
+        !(std::abs((*gnss->origin)[0]) <= 90.0 && std::abs((*gnss->origin)[1]) <= 180.0 &&
+          std::isfinite((*gnss->origin)[2]))) {
+      return std::unexpected(fmt::format("gnss.origin: ({}, {}, {}) is not a geodetic position",
+                                         (*gnss->origin)[0], (*gnss->origin)[1],
+                                         (*gnss->origin)[2]));
+    }
+  } else if (scenario.empty()) {
+    return std::unexpected(std::string("scenario: must be set"));
+  }
   if (agent_id.empty()) return std::unexpected(std::string("agent_id: must not be empty"));
   if (Status s = NonNegativeFinite("rate", rate); !s) return s;
   if (Status s = NonNegativeFinite("publish_period_s", publish_period_s); !s) return s;
@@ -41,6 +70,21 @@ Result<AgentOptions> AgentOptionsFromProto(const proto::AgentConfig& config,
   if (config.has_hex_side_m()) o.hex_side_m = config.hex_side_m();
   if (config.has_seed()) o.seed = config.seed();
   if (config.has_wait_for_merge_s()) o.wait_for_merge_s = config.wait_for_merge_s();
+  if (config.has_gnss()) {
+    const proto::GnssAgentConfig& g = config.gnss();
+    GnssAgentOptions gnss;
+    gnss.scene = g.scene();
+    gnss.receiver = g.receiver();
+    gnss.log = g.log();
+    if (g.has_origin()) {
+      gnss.origin = {g.origin().latitude_deg(), g.origin().longitude_deg(), g.origin().height_m()};
+    }
+    if (g.has_cell_m()) gnss.cell_m = g.cell_m();
+    if (g.has_map_height_m()) gnss.map_height_m = g.map_height_m();
+    if (g.has_prior_occupied()) gnss.prior_occupied = g.prior_occupied();
+    o.gnss = gnss;
+    if (!config.has_agent_id()) o.agent_id = gnss.receiver.empty() ? "gnss" : gnss.receiver;
+  }
   Result<dds::DdsOptions> dds_options = dds::DdsOptionsFromProto(config.dds(), source);
   if (!dds_options) return std::unexpected(dds_options.error());
   o.dds = *dds_options;

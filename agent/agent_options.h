@@ -1,7 +1,9 @@
 #ifndef FLEETMAP_AGENT_AGENT_OPTIONS_H_
 #define FLEETMAP_AGENT_AGENT_OPTIONS_H_
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "core/common/result.h"
@@ -9,6 +11,16 @@
 #include "transport/dds_options.h"
 
 namespace fleetmap {
+
+// GNSS mode: a simulated receiver of a scene, or a real NMEA log.
+struct GnssAgentOptions {
+  std::string scene, receiver;
+  std::string log;
+  std::optional<std::array<double, 3>> origin;  // latitude, longitude, height
+  double cell_m = 5.0;
+  double map_height_m = 30.0;
+  double prior_occupied = 0.2;
+};
 
 // Options of fleetmap-agent (proto AgentConfig, config/agent.txtpb).
 struct AgentOptions {
@@ -21,6 +33,7 @@ struct AgentOptions {
   std::uint64_t seed = 1;
   double wait_for_merge_s = 10.0;
   dds::DdsOptions dds;
+  std::optional<GnssAgentOptions> gnss;  // set: GNSS mode
 
   Status Validate() const;
 };

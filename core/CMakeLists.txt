@@ -24,6 +24,7 @@ add_library(fleetmap_core STATIC
   occupancy/loopy_bp.cc
   occupancy/particles.cc
   occupancy/snr_model.cc
+  occupancy/sparse_occupancy.cc
   occupancy/snr_readings.cc
   occupancy/voxel_grid.cc
   scenario/exact_predicates.cc

@@ -17,6 +17,7 @@
 #include "core/io/text_proto.h"
 #include "merger/fleet_merger.h"
 #include "merger/merger_messages.h"
+#include "merger/occupancy_fusion.h"
 #include "transport/dds_options.h"
 #include "transport/shutdown.h"
 #include "transport/topics.h"
@@ -48,7 +49,8 @@ class MergerService {
     node_ = std::move(*node);
     for (Status s :
          {node_->endpoints.Open(maps_), node_->endpoints.Open(status_),
-          node_->endpoints.Open(merged_writer_), node_->endpoints.Open(report_writer_)}) {
+          node_->endpoints.Open(merged_writer_), node_->endpoints.Open(report_writer_),
+          node_->endpoints.Open(occupancy_), node_->endpoints.Open(merged_occupancy_writer_)}) {
       if (!s) return s;
     }
     auto waitset = dds::WaitSet::Create(node_->participant);
@@ -56,6 +58,7 @@ class MergerService {
     waitset_ = std::move(*waitset);
     if (Status s = waitset_.Attach(maps_.condition()); !s) return s;
     if (Status s = waitset_.Attach(status_.condition()); !s) return s;
+    if (Status s = waitset_.Attach(occupancy_.condition()); !s) return s;
     return {};
   }
 
@@ -79,11 +82,12 @@ class MergerService {
       auto woke = waitset_.Wait(tick);
       if (!woke) return std::unexpected(woke.error());
       if (Status s = TakeStatus(); !s) return s;
+      if (Status s = TakeOccupancy(); !s) return s;
       std::vector<HybridMap> batch;
       std::vector<AlignmentReport> reports;
       const auto woke_at = std::chrono::steady_clock::now();
-      auto taken =
-          maps_.Take([&](const fleetmap_dds_AgentMap& sample, const dds::SampleMeta& meta) {
+      auto taken = maps_.Take(
+          [&](const fleetmap_dds_AgentMap& sample, const dds::SampleMeta& meta) {
             if (!meta.valid_data) return;
             const std::string agent = dds::IdlString(sample.agent_id);
             Result<HybridMap> map = dds::FromIdl(sample.hybrid_map, agent);
@@ -154,6 +158,35 @@ class MergerService {
     return {};
   }
 
+  // Occupancy maps (GNSS agents, docs/gnss.md): fused and published as they
+  // change; a bad sample is logged and changes nothing.
+  Status TakeOccupancy() {
+    bool changed = false;
+    auto taken = occupancy_.Take(
+        [&](const fleetmap_dds_OccupancyMap& sample, const dds::SampleMeta& meta) {
+          if (!meta.valid_data) return;
+          Result<occupancy::SparseOccupancyMap> map = dds::FromIdl(sample);
+          Result<bool> submitted =
+              map ? occupancy_fusion_.Submit(std::move(*map)) : Result<bool>(Error(map.error()));
+          if (!submitted) {
+            spdlog::warn("occupancy map rejected: {}", submitted.error());
+            return;
+          }
+          changed = changed || *submitted;
+        },
+        kMaxOccupancyBatch);
+    if (!taken) return std::unexpected(taken.error());
+    if (!changed) return {};
+    const std::vector<occupancy::SparseOccupancyMap> agents = occupancy_fusion_.agents();
+    const dds::IdlMergedOccupancy sample(occupancy_fusion_.fused(), agents);
+    if (Status s = merged_occupancy_writer_.Write(sample.sample()); !s) return s;
+    spdlog::info("merged occupancy revision {}: {} agents, {} voxels",
+                 occupancy_fusion_.fused().revision, agents.size(),
+                 occupancy_fusion_.fused().keys.size());
+    return {};
+  }
+  static constexpr int kMaxOccupancyBatch = 64;
+
   Status TakeStatus() {
     auto taken =
         status_.Take([this](const fleetmap_dds_AgentStatus& s, const dds::SampleMeta& meta) {
@@ -188,7 +221,10 @@ class MergerService {
   bool dirty_ = false;
   std::set<std::string> alive_;
   std::unique_ptr<dds::Node> node_;
+  OccupancyFusion occupancy_fusion_{options_.merger_id};
   dds::Reader<fleetmap_dds_AgentMap> maps_;
+  dds::Reader<fleetmap_dds_OccupancyMap> occupancy_;
+  dds::Writer<fleetmap_dds_MergedOccupancy> merged_occupancy_writer_;
   dds::Reader<fleetmap_dds_AgentStatus> status_;
   dds::Writer<fleetmap_dds_MergedMap> merged_writer_;
   dds::Writer<fleetmap_dds_AlignmentReport> report_writer_;

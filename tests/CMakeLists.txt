@@ -62,7 +62,7 @@ fleetmap_test(export_test tools/octomap_export_test.cc)
 target_link_libraries(export_test PRIVATE fleetmap_tools ${OCTOMAP_LIBRARIES})
 target_include_directories(export_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
-fleetmap_test(merger_test merger/fleet_merger_test.cc)
+fleetmap_test(merger_test merger/fleet_merger_test.cc core/occupancy/sparse_occupancy_test.cc)
 target_link_libraries(merger_test PRIVATE fleetmap_merger)
 
 fleetmap_test(transport_test transport/convert_test.cc)

@@ -156,4 +156,58 @@ Result<HybridMap> FromIdl(const fleetmap_dds_HybridMap& sample, const std::strin
   return map;
 }
 
+IdlOccupancyMap::IdlOccupancyMap(const occupancy::SparseOccupancyMap& map)
+    : agent_id_(map.agent_id), frame_id_(map.frame_id), log_odds_(map.log_odds) {
+  for (const occupancy::VoxelKey& k : map.keys) {
+    ix_.push_back(k.ix);
+    iy_.push_back(k.iy);
+    iz_.push_back(k.iz);
+  }
+  sample_.agent_id = agent_id_.data();
+  sample_.frame_id = frame_id_.data();
+  sample_.revision = map.revision;
+  sample_.resolution_m = map.resolution_m;
+  sample_.prior_log_odds = map.prior_log_odds;
+  PointAt(sample_.ix, ix_);
+  PointAt(sample_.iy, iy_);
+  PointAt(sample_.iz, iz_);
+  PointAt(sample_.log_odds, log_odds_);
+}
+
+IdlMergedOccupancy::IdlMergedOccupancy(const occupancy::SparseOccupancyMap& fused,
+                                       std::span<const occupancy::SparseOccupancyMap> agents)
+    : map_(std::make_unique<IdlOccupancyMap>(fused)) {
+  for (const occupancy::SparseOccupancyMap& a : agents) {
+    agent_ids_.push_back(a.agent_id);
+    revisions_.push_back(a.revision);
+  }
+  for (std::string& id : agent_ids_) agent_id_ptrs_.push_back(id.data());
+  sample_.merger_id = const_cast<char*>(map_->sample().agent_id);
+  PointAt(sample_.agent_ids, agent_id_ptrs_);
+  PointAt(sample_.agent_revisions, revisions_);
+  sample_.occupancy = map_->sample();
+}
+
+Result<occupancy::SparseOccupancyMap> FromIdl(const fleetmap_dds_OccupancyMap& sample) {
+  occupancy::SparseOccupancyMap map;
+  map.agent_id = IdlString(sample.agent_id);
+  map.frame_id = IdlString(sample.frame_id);
+  map.revision = sample.revision;
+  map.resolution_m = sample.resolution_m;
+  map.prior_log_odds = sample.prior_log_odds;
+  const auto ix = View(sample.ix), iy = View(sample.iy), iz = View(sample.iz);
+  const auto l = View(sample.log_odds);
+  if (ix.size() != iy.size() || ix.size() != iz.size() || ix.size() != l.size()) {
+    return Error(fmt::format(
+        "occupancy map of {} revision {}: ix/iy/iz/log_odds: lengths {}, {}, {} and {} differ",
+        map.agent_id, map.revision, ix.size(), iy.size(), iz.size(), l.size()));
+  }
+  for (std::size_t i = 0; i < ix.size(); ++i) {
+    map.keys.push_back({ix[i], iy[i], iz[i]});
+    map.log_odds.push_back(l[i]);
+  }
+  if (Status s = map.Validate(); !s) return Error(s.error());
+  return map;
+}
+
 }  // namespace fleetmap::dds

@@ -7,6 +7,7 @@
 
 #include "core/common/result.h"
 #include "core/map/hybrid_map.h"
+#include "core/occupancy/sparse_occupancy.h"
 #include "idl/fleetmap.h"
 #include "idl/hybrid_map.pb.h"
 
@@ -62,6 +63,42 @@ class IdlAgentMap {
 // agent_id set. Errors name the field: "visibility.q/r/num_counters: lengths
 // 4, 3 and 4 differ".
 Result<HybridMap> FromIdl(const fleetmap_dds_HybridMap& sample, const std::string& agent_id);
+
+// An OccupancyMap sample of a sparse occupancy map, with its storage.
+class IdlOccupancyMap {
+ public:
+  explicit IdlOccupancyMap(const occupancy::SparseOccupancyMap& map);
+  IdlOccupancyMap(const IdlOccupancyMap&) = delete;
+  IdlOccupancyMap& operator=(const IdlOccupancyMap&) = delete;
+  const fleetmap_dds_OccupancyMap& sample() const { return sample_; }
+
+ private:
+  fleetmap_dds_OccupancyMap sample_{};
+  std::string agent_id_, frame_id_;
+  std::vector<std::int32_t> ix_, iy_, iz_;
+  std::vector<float> log_odds_;
+};
+
+// A MergedOccupancy sample: the fused map and which agent revisions it holds.
+class IdlMergedOccupancy {
+ public:
+  IdlMergedOccupancy(const occupancy::SparseOccupancyMap& fused,
+                     std::span<const occupancy::SparseOccupancyMap> agents);
+  IdlMergedOccupancy(const IdlMergedOccupancy&) = delete;
+  IdlMergedOccupancy& operator=(const IdlMergedOccupancy&) = delete;
+  const fleetmap_dds_MergedOccupancy& sample() const { return sample_; }
+
+ private:
+  fleetmap_dds_MergedOccupancy sample_{};
+  std::unique_ptr<IdlOccupancyMap> map_;
+  std::vector<std::string> agent_ids_;
+  std::vector<char*> agent_id_ptrs_;
+  std::vector<std::uint64_t> revisions_;
+};
+
+// The sample as a validated sparse map (SparseOccupancyMap::Validate, plus
+// equal lengths of ix, iy, iz and log_odds); errors name the agent and field.
+Result<occupancy::SparseOccupancyMap> FromIdl(const fleetmap_dds_OccupancyMap& sample);
 
 // Null-safe view of an IDL string.
 inline std::string IdlString(const char* s) { return s == nullptr ? std::string() : s; }

@@ -11,7 +11,14 @@
 // The fleet's topics and their QoS: the one table of docs/dds.md.
 namespace fleetmap::dds {
 
-enum class TopicKind { kAgentMap, kOccupancyMap, kMergedMap, kAlignmentReport, kAgentStatus };
+enum class TopicKind {
+  kAgentMap,
+  kOccupancyMap,
+  kMergedMap,
+  kMergedOccupancy,
+  kAlignmentReport,
+  kAgentStatus
+};
 
 template <typename T>
 struct TopicTraits;
@@ -32,6 +39,12 @@ struct TopicTraits<fleetmap_dds_MergedMap> {
   static constexpr TopicKind kKind = TopicKind::kMergedMap;
   static constexpr const char* kName = "fleetmap/merged_map";
   static const dds_topic_descriptor_t* Descriptor() { return &fleetmap_dds_MergedMap_desc; }
+};
+template <>
+struct TopicTraits<fleetmap_dds_MergedOccupancy> {
+  static constexpr TopicKind kKind = TopicKind::kMergedOccupancy;
+  static constexpr const char* kName = "fleetmap/merged_occupancy";
+  static const dds_topic_descriptor_t* Descriptor() { return &fleetmap_dds_MergedOccupancy_desc; }
 };
 template <>
 struct TopicTraits<fleetmap_dds_AlignmentReport> {

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "agent/agent_options.h"
@@ -59,6 +60,16 @@ TEST(ShippedConfigsTest, EveryConfigFileLoads) {
       ASSERT_TRUE(s) << s.error();
       const auto options = MergerOptionsFromProto(config, path.string());
       EXPECT_TRUE(options) << options.error();
+    } else if (relative == "agent-gnss.txtpb") {
+      proto::AgentConfig config;
+      const Status s = ReadTextProtoFile(path, config);
+      ASSERT_TRUE(s) << s.error();
+      const auto options = AgentOptionsFromProto(config, path.string());
+      ASSERT_TRUE(options) << options.error();
+      ASSERT_TRUE(options->gnss);
+      EXPECT_EQ(options->agent_id, "walker1");
+      EXPECT_TRUE(occupancy::ReadGnssSceneFile(std::filesystem::path(FLEETMAP_SOURCE_DIR) /
+                                               options->gnss->scene));
     } else if (relative == "agent.txtpb") {
       proto::AgentConfig config;
       const Status s = ReadTextProtoFile(path, config);
@@ -89,7 +100,7 @@ TEST(ShippedConfigsTest, EveryConfigFileLoads) {
     }
     ++loaded;
   }
-  EXPECT_GE(loaded, 9);
+  EXPECT_GE(loaded, 10);
 }
 
 TEST(ShippedConfigsTest, CycloneRejectsAnUnknownElement) {
@@ -99,6 +110,30 @@ TEST(ShippedConfigsTest, CycloneRejectsAnUnknownElement) {
   const Status s = dds::CheckDdsConfig(bad, 199, "bad.xml");
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().find("bad.xml"), std::string::npos);
+}
+
+// Every rule of the agent's GNSS options names its field.
+TEST(AgentOptionsTest, GnssRulesNameTheField) {
+  const auto error = [](const std::string& text) {
+    proto::AgentConfig config;
+    const Status parsed = ParseTextProto(text, "agent.txtpb", config);
+    EXPECT_TRUE(parsed) << parsed.error();
+    const auto options = AgentOptionsFromProto(config, "agent.txtpb");
+    return options ? std::string() : options.error();
+  };
+  EXPECT_EQ(error("gnss { scene: \"s\" receiver: \"r\" }"), "");
+  EXPECT_EQ(error("gnss { log: \"x.nmea\" origin { latitude_deg: 1 longitude_deg: 2 } }"), "");
+  EXPECT_THAT(error("gnss { }"), ::testing::HasSubstr("agent.txtpb: gnss: give either"));
+  EXPECT_THAT(error("gnss { scene: \"s\" receiver: \"r\" log: \"x\" }"),
+              ::testing::HasSubstr("gnss: give either"));
+  EXPECT_THAT(error("gnss { scene: \"s\" }"), ::testing::HasSubstr("scene and receiver"));
+  EXPECT_THAT(error("gnss { log: \"x\" cell_m: 0 }"), ::testing::HasSubstr("gnss.cell_m"));
+  EXPECT_THAT(error("gnss { log: \"x\" map_height_m: -3 }"),
+              ::testing::HasSubstr("gnss.map_height_m"));
+  EXPECT_THAT(error("gnss { log: \"x\" prior_occupied: 1 }"),
+              ::testing::HasSubstr("gnss.prior_occupied"));
+  EXPECT_THAT(error("gnss { log: \"x\" origin { latitude_deg: 100 } }"),
+              ::testing::HasSubstr("gnss.origin"));
 }
 
 }  // namespace

@@ -20,11 +20,13 @@
 
 #include "core/io/map_file.h"
 #include "core/io/text_proto.h"
+#include "core/occupancy/sparse_occupancy.h"
 #include "merger/merger_messages.h"
 #include "tests/testing/subprocess.h"
 #include "tests/testing/temp_dir.h"
 #include "tests/testing/test_maps.h"
 #include "tools/process/child_process.h"
+#include "transport/convert.h"
 #include "transport/topics.h"
 
 namespace fleetmap {
@@ -199,6 +201,77 @@ std::vector<pid_t> AnnouncedPids(const std::string& log) {
   std::istringstream in(log.substr(agents + 6, log.find(')', agents) - agents - 6));
   for (pid_t p; in >> p;) pids.push_back(p);
   return pids;
+}
+
+// GNSS mode end to end (issue 5): two agents map two walkers of the city
+// block by log-odds and publish occupancy maps; the merger fuses them. The
+// merged occupancy names both agents' last revisions and equals the fusion
+// of the maps the agents published (read off the topic here).
+TEST(FleetIntegrationTest, GnssAgentsOccupancyMapsAreFusedByTheMerger) {
+  testing::ScopedTempDir dir;
+  const std::string partition = UniquePartition("gnss");
+  constexpr std::uint32_t kDomain = 77;
+  auto node = dds::Node::Open(kDomain, partition);
+  ASSERT_TRUE(node) << node.error();
+  dds::Reader<fleetmap_dds_OccupancyMap> maps;
+  dds::Reader<fleetmap_dds_MergedOccupancy> merged;
+  ASSERT_TRUE((*node)->endpoints.Open(maps));
+  ASSERT_TRUE((*node)->endpoints.Open(merged));
+  ChildProcess merger = StartMerger(kDomain, partition, dir.path(), "merger.log");
+  const std::string scene = FLEETMAP_SOURCE_DIR "/config/gnss/city_block.txtpb";
+  std::vector<ChildProcess> agents;
+  for (const std::string walker : {"walker1", "walker2"}) {
+    agents.push_back(Start({kAgent, "--gnss-scene", scene, "--gnss-receiver", walker, "--rate", "0",
+                            "--publish-period", "60", "--wait-for-merge", "30", "--domain",
+                            std::to_string(kDomain), "--partition", partition},
+                           dir.path() / (walker + ".log")));
+  }
+  std::map<std::string, occupancy::SparseOccupancyMap> latest;
+  std::optional<occupancy::SparseOccupancyMap> fused;
+  std::map<std::string, std::uint64_t> fused_revisions;
+  const auto poll = [&] {
+    (void)maps.Take([&](const fleetmap_dds_OccupancyMap& s, const dds::SampleMeta& meta) {
+      if (!meta.valid_data) return;
+      auto m = dds::FromIdl(s);
+      ASSERT_TRUE(m) << m.error();
+      auto& slot = latest[m->agent_id];
+      if (m->revision > slot.revision) slot = std::move(*m);
+    });
+    (void)merged.Take([&](const fleetmap_dds_MergedOccupancy& s, const dds::SampleMeta& meta) {
+      if (!meta.valid_data) return;
+      auto m = dds::FromIdl(s.occupancy);
+      ASSERT_TRUE(m) << m.error();
+      fused = std::move(*m);
+      fused_revisions.clear();
+      for (std::uint32_t i = 0; i < s.agent_ids._length; ++i) {
+        fused_revisions[dds::IdlString(s.agent_ids._buffer[i])] = s.agent_revisions._buffer[i];
+      }
+    });
+  };
+  const auto done = [&] {
+    poll();
+    for (ChildProcess& a : agents) {
+      if (!a.Poll()) return false;
+    }
+    if (latest.size() != 2 || fused_revisions.size() != 2) return false;
+    for (const auto& [agent, map] : latest) {
+      if (fused_revisions[agent] != map.revision) return false;
+    }
+    return true;
+  };
+  ASSERT_TRUE(WaitFor(done, std::chrono::seconds(120)))
+      << Slurp(dir.path() / "walker1.log") << Slurp(dir.path() / "merger.log");
+  for (ChildProcess& a : agents) EXPECT_EQ(*a.Poll(), 0);
+  EXPECT_THAT(Slurp(dir.path() / "walker1.log"), HasSubstr("fused into merged occupancy"));
+  std::vector<occupancy::SparseOccupancyMap> last;
+  for (const auto& [agent, map] : latest) last.push_back(map);
+  const auto expected = occupancy::FuseOccupancy(last, "merger");
+  ASSERT_TRUE(expected) << expected.error();
+  ASSERT_TRUE(fused);
+  EXPECT_EQ(fused->frame_id, expected->frame_id);
+  EXPECT_EQ(fused->keys, expected->keys);
+  EXPECT_EQ(fused->log_odds, expected->log_odds);
+  EXPECT_GT(fused->keys.size(), std::max(last[0].keys.size(), last[1].keys.size()));
 }
 
 TEST(FleetIntegrationTest, FleetCommandRunsMergesAndStopsEveryProcess) {

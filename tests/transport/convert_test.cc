@@ -115,5 +115,41 @@ TEST(ConvertTest, MalformedSamplesNameTheField) {
   }
 }
 
+TEST(ConvertTest, OccupancyMapsRoundTripAndMalformedOnesAreRefused) {
+  occupancy::SparseOccupancyMap map;
+  map.agent_id = "walker1";
+  map.frame_id = occupancy::EnuFrameId(48.137, 11.575, 560.0);
+  map.revision = 9;
+  map.resolution_m = 5.0;
+  map.prior_log_odds = -1.386f;
+  map.keys = {{-3, 4, 0}, {-3, 4, 1}, {7, -2, 5}};
+  map.log_odds = {0.5f, -2.0f, 3.25f};
+  const IdlOccupancyMap sample(map);
+  const auto back = FromIdl(sample.sample());
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(back->agent_id, "walker1");
+  EXPECT_EQ(back->frame_id, map.frame_id);
+  EXPECT_EQ(back->revision, 9u);
+  EXPECT_EQ(back->keys, map.keys);
+  EXPECT_EQ(back->log_odds, map.log_odds);
+  EXPECT_EQ(back->prior_log_odds, map.prior_log_odds);
+
+  fleetmap_dds_OccupancyMap broken = sample.sample();
+  broken.iz._length = 2;
+  const auto lengths = FromIdl(broken);
+  ASSERT_FALSE(lengths);
+  EXPECT_THAT(lengths.error(), HasSubstr("lengths 3, 3, 2 and 3 differ"));
+  broken = sample.sample();
+  broken.resolution_m = -1.0;
+  EXPECT_THAT(FromIdl(broken).error(), HasSubstr("resolution_m"));
+
+  const std::vector<occupancy::SparseOccupancyMap> agents{map};
+  const IdlMergedOccupancy merged(map, agents);
+  EXPECT_EQ(merged.sample().agent_ids._length, 1u);
+  EXPECT_EQ(IdlString(merged.sample().agent_ids._buffer[0]), "walker1");
+  EXPECT_EQ(merged.sample().agent_revisions._buffer[0], 9u);
+  EXPECT_TRUE(FromIdl(merged.sample().occupancy));
+}
+
 }  // namespace
 }  // namespace fleetmap::dds
