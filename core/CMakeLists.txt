@@ -23,6 +23,7 @@ add_library(fleetmap_core STATIC
   occupancy/log_odds_map.cc
   occupancy/loopy_bp.cc
   occupancy/particles.cc
+  occupancy/shadow_matching.cc
   occupancy/snr_model.cc
   occupancy/sparse_occupancy.cc
   occupancy/snr_readings.cc

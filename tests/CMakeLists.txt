@@ -29,6 +29,7 @@ fleetmap_test(core_test
   core/occupancy/log_odds_map_test.cc
   core/occupancy/loopy_bp_test.cc
   core/occupancy/particles_test.cc
+  core/occupancy/shadow_matching_test.cc
   core/occupancy/snr_model_test.cc
   core/occupancy/snr_readings_test.cc
   core/occupancy/voxel_grid_test.cc

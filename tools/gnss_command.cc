@@ -18,6 +18,7 @@
 #include "core/io/atomic_file.h"
 #include "core/occupancy/gnss_mapper.h"
 #include "core/occupancy/gnss_scene.h"
+#include "core/occupancy/shadow_matching.h"
 #include "tools/commands.h"
 #include "tools/export/octomap_export.h"
 #include "tools/render/occupancy_renderer.h"
@@ -277,6 +278,34 @@ int RunGnssEval(const EvalArgs& args) {
     const double error = MeanHorizontalError(corrected, truth);
     md += fmt::format("| corrected: {} | {:.2f} | {:.1f}% |\n", run.name, error,
                       100.0 * (1.0 - error / raw_error));
+  }
+  // Bayesian shadow matching of every receiver against a frozen map: no map
+  // at all (every cell free: the readings weigh every particle alike, so
+  // this is the constant-velocity filter of the fixes alone, the baseline),
+  // the truth (P 0.98 / 0.02; a crisp 0.999 / 0.001 made the filter lose
+  // track, docs/gnss.md), the log-odds map and the last SLAM map.
+  const auto lookup_of = [](const LoopyBpResult& bp) {
+    return [&bp](std::int64_t cell) {
+      const double p = bp.Occupancy(cell);
+      return p < 0.0 ? 0.5 : p;
+    };
+  };
+  const std::vector<std::pair<std::string, OccupancyLookup>> frozen{
+      {"no map (the motion model alone)", [](std::int64_t) { return 0.0; }},
+      {"the true map", [&](std::int64_t c) { return occupied.contains(c) ? 0.98 : 0.02; }},
+      {"the log-odds map", lookup_of(runs.front().result.bp)},
+      {"the map of " + runs.back().name, lookup_of(runs.back().result.bp)}};
+  for (const auto& [map_name, lookup] : frozen) {
+    std::vector<Eigen::Vector3d> positions;
+    for (const SimulatedLog& s : simulated) {
+      const ShadowMatchingResult sm = ShadowMatch(s.epochs, origin, grid, lookup, {});
+      for (const PositionEstimate& e : sm.positions) positions.push_back(e.mean);
+    }
+    const double error = MeanHorizontalError(positions, truth);
+    md += fmt::format("| Bayesian shadow matching against {} | {:.2f} | {:.1f}% |\n", map_name,
+                      error, 100.0 * (1.0 - error / raw_error));
+    std::cerr << fmt::format("shadow matching against {}: {:.2f} m ({:.1f} s)\n", map_name, error,
+                             seconds());
   }
   md += fmt::format("\nComputed in {:.1f} s.\n", seconds());
   std::cout << md;

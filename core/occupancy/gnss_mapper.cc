@@ -8,6 +8,14 @@
 
 namespace fleetmap::occupancy {
 
+Eigen::Vector3d EnuToGeodetic(const EnuOrigin& origin, const Eigen::Vector3d& enu) {
+  const GeographicLib::LocalCartesian frame(origin.latitude_deg, origin.longitude_deg,
+                                            origin.height_m);
+  Eigen::Vector3d out;
+  frame.Reverse(enu.x(), enu.y(), enu.z(), out.x(), out.y(), out.z());
+  return out;
+}
+
 std::vector<std::optional<Eigen::Vector3d>> FixesInEnu(const std::vector<gnss::GnssEpoch>& epochs,
                                                        const EnuOrigin& origin) {
   const GeographicLib::LocalCartesian enu(origin.latitude_deg, origin.longitude_deg,

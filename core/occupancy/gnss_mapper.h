@@ -63,6 +63,10 @@ struct GnssMapperResult {
   std::size_t num_readings = 0;
 };
 
+// A point of the ENU frame as WGS-84 latitude, longitude (degrees) and
+// ellipsoidal height (m); GeographicLib's LocalCartesian, as FixesInEnu.
+Eigen::Vector3d EnuToGeodetic(const EnuOrigin& origin, const Eigen::Vector3d& enu);
+
 // The fixes of the epochs in ENU about origin (nullopt for an epoch without
 // a fix). Ellipsoidal height where the log gives it, else MSL + separation,
 // else the origin's height.

@@ -1,6 +1,5 @@
 #include "core/occupancy/gnss_scene.h"
 
-#include <GeographicLib/LocalCartesian.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "core/io/text_proto.h"
+#include "core/occupancy/gnss_mapper.h"
 #include "core/scenario/exact_predicates.h"
 #include "idl/gnss_scene.pb.h"
 
@@ -300,8 +300,8 @@ absl::flat_hash_set<std::int64_t> TrueOccupiedCells(const GnssScene& scene, cons
 std::vector<SimulatedLog> SimulateGnss(const GnssScene& scene) {
   const VoxelGrid grid = SceneGrid(scene);
   const absl::flat_hash_set<std::int64_t> occupied = TrueOccupiedCells(scene, grid);
-  const GeographicLib::LocalCartesian enu(scene.origin_latitude_deg, scene.origin_longitude_deg,
-                                          scene.origin_height_m);
+  const EnuOrigin origin{scene.origin_latitude_deg, scene.origin_longitude_deg,
+                         scene.origin_height_m};
   std::mt19937_64 rng(scene.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   const double omega = std::pow(10.0, scene.los_mean_db / 10.0);
@@ -346,9 +346,10 @@ std::vector<SimulatedLog> SimulateGnss(const GnssScene& scene) {
       gnss::GnssFix fix;
       const Eigen::Vector3d measured =
           truth + Eigen::Vector3d(fix_sigma * normal(rng), fix_sigma * normal(rng), 0.0);
-      double h = 0.0;
-      enu.Reverse(measured.x(), measured.y(), measured.z(), fix.latitude_deg, fix.longitude_deg, h);
-      fix.altitude_ellipsoid_m = h;
+      const Eigen::Vector3d geodetic = EnuToGeodetic(origin, measured);
+      fix.latitude_deg = geodetic.x();
+      fix.longitude_deg = geodetic.y();
+      fix.altitude_ellipsoid_m = geodetic.z();
       fix.quality = 1;
       fix.satellites_used = static_cast<int>(epoch.satellites.size());
       fix.hdop = scene.hdop;
