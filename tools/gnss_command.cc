@@ -349,6 +349,7 @@ struct MapArgs {
   int iterations = 60;
   double prior = 0.5;
   double uere_m = 5.0;
+  std::optional<double> uere_all_m;
   bool hot_start = true;
 };
 
@@ -403,6 +404,10 @@ int RunGnssMap(const MapArgs& args) {
   options.bp.max_iterations = args.iterations;
   options.bp.prior_occupied = args.prior;
   options.covariance.uere_m = args.uere_m;
+  if (args.uere_all_m) {
+    options.covariance.uere_m = options.covariance.dgps_uere_m = *args.uere_all_m;
+    options.covariance.rtk_float_uere_m = options.covariance.rtk_fixed_uere_m = *args.uere_all_m;
+  }
   options.hot_start_from_log_odds = args.hot_start;
   options.bp.on_iteration = [&](int iteration, double residual) {
     std::cerr << fmt::format("\rloopy BP iteration {:>3}, residual {:.2e} ({:.1f} s)   ", iteration,
@@ -457,10 +462,13 @@ int RunGnssMap(const MapArgs& args) {
   }
   std::string md = fmt::format(
       "Log `{}`: {} epochs with a fix, {} SNR readings; grid {} x {} x {} cells of {} m; K = {}, "
-      "UERE {} m, prior {}{}; loopy BP {} iterations{}.\n\n",
+      "UERE {}, prior {}{}; loopy BP {} iterations{}.\n\n",
       args.log, result.raw.size(), result.num_readings, grid.nx(), grid.ny(), grid.nz(),
-      grid.cell_m(), args.particles, args.uere_m, args.prior,
-      args.hot_start ? ", hot start from the log-odds map" : "", result.bp.iterations,
+      grid.cell_m(), args.particles,
+      args.uere_all_m
+          ? fmt::format("{} m for every fix", *args.uere_all_m)
+          : fmt::format("{} m for plain fixes, by quality for RTK and DGPS", args.uere_m),
+      args.prior, args.hot_start ? ", hot start from the log-odds map" : "", result.bp.iterations,
       result.bp.converged ? " (converged)" : "");
   std::int64_t occupied = 0;
   for (const double p : result.bp.p_occupied) occupied += p >= 0.5;
@@ -597,10 +605,15 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
   map->add_option("--prior", map_args->prior, "P(m = 1) where the log-odds map says nothing")
       ->check(CLI::Range(1e-6, 1.0 - 1e-6))
       ->capture_default_str();
-  map->add_option("--uere", map_args->uere_m,
-                  "user-equivalent range error, m: C_t = (HDOP x UERE)^2 where the log has no GST")
+  map->add_option(
+         "--uere", map_args->uere_m,
+         "user-equivalent range error of plain (quality 1) fixes, m: C_t = (HDOP x "
+         "UERE)^2 / 2 per axis where the log has no GST; RTK and DGPS fixes have their own")
       ->check(CLI::Range(0.001, 100.0))
       ->capture_default_str();
+  map->add_option("--uere-all", map_args->uere_all_m,
+                  "one UERE for fixes of every quality (RTK and DGPS too)")
+      ->check(CLI::Range(0.001, 100.0));
   map->add_flag("!--no-hot-start", map_args->hot_start, "start loopy BP from the flat prior");
   map->callback([map_args, &exit_code] { exit_code = RunGnssMap(*map_args); });
 }

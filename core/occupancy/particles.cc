@@ -74,7 +74,11 @@ std::optional<Eigen::Matrix2d> FixCovariance(const gnss::GnssEpoch& epoch,
   } else {
     const std::optional<double> hdop = epoch.fix->hdop ? epoch.fix->hdop : epoch.hdop;
     if (!hdop || *hdop <= 0.0) return std::nullopt;
-    sigma = *hdop * options.uere_m / std::sqrt(2.0);
+    const double uere = epoch.fix->quality == 4   ? options.rtk_fixed_uere_m
+                        : epoch.fix->quality == 5 ? options.rtk_float_uere_m
+                        : epoch.fix->quality == 2 ? options.dgps_uere_m
+                                                  : options.uere_m;
+    sigma = *hdop * uere / std::sqrt(2.0);
   }
   return Eigen::Matrix2d::Identity() * sigma * sigma;
 }

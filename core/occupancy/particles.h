@@ -25,16 +25,21 @@ std::vector<Eigen::Vector3d> SobolGaussianParticles(const Eigen::Vector3d& mean,
 
 struct FixCovarianceOptions {
   // The receiver's user-equivalent range error, 1 sigma, metres: C_t's scale
-  // where the log reports no accuracy of its own.
-  double uere_m = 5.0;
+  // where the log reports no accuracy of its own, by the fix's GGA quality.
+  // Decision (docs/gnss.md): RTK and DGPS fixes are far better than a plain
+  // fix of the same HDOP, so they get their own UERE.
+  double uere_m = 5.0;             // quality 1 (GPS) and any other
+  double dgps_uere_m = 1.0;        // quality 2
+  double rtk_float_uere_m = 0.5;   // quality 5
+  double rtk_fixed_uere_m = 0.05;  // quality 4
 };
 
 // C_t of a fix, east-north, m^2: from GST's error ellipse (semi-major and
 // minor axes and orientation) or its latitude and longitude sigmas where the
 // receiver sends GST; else from Android's 68 % accuracy radius (sigma per
 // axis = radius / 1.51, the 68 % point of a 2-D Gaussian); else HDOP x UERE
-// as the horizontal DRMS (sigma per axis = HDOP x UERE / sqrt 2). Nullopt
-// without any of these.
+// (the UERE of the fix's quality) as the horizontal DRMS (sigma per axis =
+// HDOP x UERE / sqrt 2). Nullopt without any of these.
 std::optional<Eigen::Matrix2d> FixCovariance(const gnss::GnssEpoch& epoch,
                                              const FixCovarianceOptions& options);
 

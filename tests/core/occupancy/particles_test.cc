@@ -39,6 +39,12 @@ TEST(ParticlesTest, FixCovarianceFromGstAccuracyOrHdop) {
   e.fix = gnss::GnssFix{};
   e.fix->hdop = 2.0;
   EXPECT_NEAR((*FixCovariance(e, {5.0}))(0, 0), 50.0, 1e-12);  // (2 * 5 / sqrt 2)^2
+  // RTK fixed, RTK float and DGPS fixes have their own UERE.
+  for (const auto& [quality, uere] : {std::pair{4, 0.05}, std::pair{5, 0.5}, std::pair{2, 1.0}}) {
+    e.fix->quality = quality;
+    EXPECT_NEAR((*FixCovariance(e, {}))(0, 0), 2.0 * uere * uere, 1e-12) << quality;
+  }
+  e.fix->quality = 1;
   e.fix->horizontal_accuracy_m = 4.0;
   EXPECT_NEAR((*FixCovariance(e, {}))(1, 1), std::pow(4.0 / 1.5096, 2), 1e-3);
   e.gst = gnss::NmeaGst{};
