@@ -3,6 +3,7 @@
 // publish_period_s simulated seconds and at the end, each with a higher
 // revision; listens to the merged map and reports how well its own map
 // agrees with it (docs/agent.md).
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <functional>
@@ -154,29 +155,29 @@ class Agent {
       epochs = decoder.TakeEpochs();
     }
     occupancy::GnssMapperOptions mapper;
-    std::vector<gnss::GnssEpoch> usable;
-    for (const gnss::GnssEpoch& e : epochs) {
-      if (e.fix && e.UnixTime() && FixCovariance(e, mapper.covariance)) usable.push_back(e);
-    }
-    if (usable.empty()) return std::unexpected("gnss: no epoch with a fix and a time");
+    const auto first = std::find_if(epochs.begin(), epochs.end(), [&](const gnss::GnssEpoch& e) {
+      return e.fix && e.UnixTime() && FixCovariance(e, mapper.covariance);
+    });
+    if (first == epochs.end()) return std::unexpected("gnss: no epoch with a fix and a time");
     if (!origin) {
-      origin =
-          occupancy::EnuOrigin{usable.front().fix->latitude_deg, usable.front().fix->longitude_deg,
-                               usable.front().fix->altitude_ellipsoid_m.value_or(0.0)};
+      origin = occupancy::EnuOrigin{first->fix->latitude_deg, first->fix->longitude_deg,
+                                    first->fix->altitude_ellipsoid_m.value_or(0.0)};
       ground_m = -mapper.antenna_height_m;
     }
-    const auto fixes = occupancy::FixesInEnu(usable, *origin);
+    const occupancy::PreparedLog prepared = occupancy::PrepareLog(
+        epochs, *origin, mapper.readings, mapper.covariance, /*require_time=*/true);
+    const std::vector<gnss::GnssEpoch>& usable = prepared.usable;
+    const std::vector<Eigen::Vector3d>& fixes = prepared.fixes;
+    const std::vector<occupancy::SnrReading>& readings = prepared.readings;
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-    for (const auto& f : fixes) {
-      lo = lo.cwiseMin(*f);
-      hi = hi.cwiseMax(*f);
+    for (const Eigen::Vector3d& f : fixes) {
+      lo = lo.cwiseMin(f);
+      hi = hi.cwiseMax(f);
     }
     const double margin = g.map_height_m;
     const occupancy::VoxelGrid grid = occupancy::LatticeGrid(
         Eigen::Vector3d(lo.x() - margin, lo.y() - margin, ground_m),
         Eigen::Vector3d(hi.x() + margin, hi.y() + margin, ground_m + g.map_height_m), g.cell_m);
-    const std::vector<occupancy::SnrReading> readings =
-        occupancy::BuildSnrReadings(usable, mapper.readings);
     occupancy::LogOddsMap map(grid, {g.prior_occupied, mapper.log_odds.clamp_log_odds});
     const std::string frame =
         occupancy::EnuFrameId(origin->latitude_deg, origin->longitude_deg, origin->height_m);
@@ -205,7 +206,7 @@ class Agent {
             usable.size(), [&](std::size_t t) { return *usable[t].UnixTime() - t0; }, duration_s,
             [&](std::size_t t) {
               for (; r < readings.size() && readings[r].epoch == t; ++r) {
-                map.AddReading(*fixes[t], readings[r].elevation_deg, readings[r].azimuth_deg,
+                map.AddReading(fixes[t], readings[r].elevation_deg, readings[r].azimuth_deg,
                                readings[r].f_los, readings[r].f_nlos);
               }
             },

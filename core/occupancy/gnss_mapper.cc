@@ -40,29 +40,34 @@ std::vector<std::optional<Eigen::Vector3d>> FixesInEnu(const std::vector<gnss::G
   return out;
 }
 
-namespace {
-
-// A log's epochs with a fix and its covariance, their fixes in ENU and
-// their SNR readings.
-struct PreparedLog {
-  std::vector<gnss::GnssEpoch> usable;
-  std::vector<std::size_t> index;  // into the log's epochs
-  std::vector<Eigen::Vector3d> fixes;
-  std::vector<SnrReading> readings;
-};
-
-PreparedLog Prepare(const ReceiverLog& log, const EnuOrigin& origin,
-                    const GnssMapperOptions& options) {
+PreparedLog PrepareLog(const std::vector<gnss::GnssEpoch>& epochs, const EnuOrigin& origin,
+                       const SnrReadingOptions& readings, const FixCovarianceOptions& covariance,
+                       bool require_time) {
   PreparedLog p;
-  const auto fixes = FixesInEnu(log.epochs, origin);
-  for (std::size_t t = 0; t < log.epochs.size(); ++t) {
-    if (!fixes[t] || !FixCovariance(log.epochs[t], options.covariance)) continue;
-    p.usable.push_back(log.epochs[t]);
+  const auto fixes = FixesInEnu(epochs, origin);
+  for (std::size_t t = 0; t < epochs.size(); ++t) {
+    if (!fixes[t] || !FixCovariance(epochs[t], covariance)) continue;
+    if (require_time && !epochs[t].UnixTime()) continue;
+    p.usable.push_back(epochs[t]);
     p.index.push_back(t);
     p.fixes.push_back(*fixes[t]);
   }
-  p.readings = BuildSnrReadings(p.usable, options.readings);
+  p.readings = BuildSnrReadings(p.usable, readings);
   return p;
+}
+
+namespace {
+
+PreparedLog Prepare(const ReceiverLog& log, const EnuOrigin& origin,
+                    const GnssMapperOptions& options) {
+  return PrepareLog(log.epochs, origin, options.readings, options.covariance,
+                    /*require_time=*/false);
+}
+
+void AddReadings(const PreparedLog& p, LogOddsMap& map) {
+  for (const SnrReading& r : p.readings) {
+    map.AddReading(p.fixes[r.epoch], r.elevation_deg, r.azimuth_deg, r.f_los, r.f_nlos);
+  }
 }
 
 }  // namespace
@@ -70,12 +75,7 @@ PreparedLog Prepare(const ReceiverLog& log, const EnuOrigin& origin,
 LogOddsMap RunLogOddsMapper(const std::vector<ReceiverLog>& logs, const EnuOrigin& origin,
                             const VoxelGrid& grid, const GnssMapperOptions& options) {
   LogOddsMap map(grid, options.log_odds);
-  for (const ReceiverLog& log : logs) {
-    const PreparedLog p = Prepare(log, origin, options);
-    for (const SnrReading& r : p.readings) {
-      map.AddReading(p.fixes[r.epoch], r.elevation_deg, r.azimuth_deg, r.f_los, r.f_nlos);
-    }
-  }
+  for (const ReceiverLog& log : logs) AddReadings(Prepare(log, origin, options), map);
   return map;
 }
 
@@ -94,8 +94,12 @@ GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOr
   std::vector<int> num_particles;
   std::vector<std::vector<Eigen::Vector3d>> particles;
   std::vector<SnrFactor> factors;
+  // The hot start's log-odds map, from the same prepared logs.
+  std::optional<LogOddsMap> prior;
+  if (options.hot_start_from_log_odds) prior.emplace(grid, options.log_odds);
   for (std::size_t l = 0; l < logs.size(); ++l) {
     const PreparedLog p = Prepare(logs[l], origin, options);
+    if (prior) AddReadings(p, *prior);
     result.num_readings += p.readings.size();
     const int first = static_cast<int>(num_particles.size());
     for (std::size_t u = 0; u < p.usable.size(); ++u) {
@@ -120,11 +124,10 @@ GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOr
     }
   }
   LoopyBpOptions bp = options.bp;
-  if (options.hot_start_from_log_odds) {
-    const LogOddsMap prior = RunLogOddsMapper(logs, origin, grid, options);
-    for (const std::int64_t c : prior.ObservedCells()) {
+  if (prior) {
+    for (const std::int64_t c : prior->ObservedCells()) {
       bp.prior_map[c] =
-          std::clamp(prior.Probability(c), options.hot_start_min, 1.0 - options.hot_start_min);
+          std::clamp(prior->Probability(c), options.hot_start_min, 1.0 - options.hot_start_min);
     }
   }
   result.bp = RunLoopyBp(num_particles, factors, bp);

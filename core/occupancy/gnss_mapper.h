@@ -73,6 +73,20 @@ Eigen::Vector3d EnuToGeodetic(const EnuOrigin& origin, const Eigen::Vector3d& en
 std::vector<std::optional<Eigen::Vector3d>> FixesInEnu(const std::vector<gnss::GnssEpoch>& epochs,
                                                        const EnuOrigin& origin);
 
+// A log's epochs that can take part (a fix with its covariance C_t, and a
+// time where require_time), their fixes in ENU and their SNR readings (whose
+// epoch indices refer to usable). The one preparation of every consumer:
+// the mappers, shadow matching, the GNSS agent.
+struct PreparedLog {
+  std::vector<gnss::GnssEpoch> usable;
+  std::vector<std::size_t> index;  // into the log's epochs
+  std::vector<Eigen::Vector3d> fixes;
+  std::vector<SnrReading> readings;
+};
+PreparedLog PrepareLog(const std::vector<gnss::GnssEpoch>& epochs, const EnuOrigin& origin,
+                       const SnrReadingOptions& readings, const FixCovarianceOptions& covariance,
+                       bool require_time);
+
 // The incremental log-odds map of the logs' readings from the raw fixes.
 LogOddsMap RunLogOddsMapper(const std::vector<ReceiverLog>& logs, const EnuOrigin& origin,
                             const VoxelGrid& grid, const GnssMapperOptions& options);

@@ -17,17 +17,13 @@ ShadowMatchingResult ShadowMatch(const std::vector<gnss::GnssEpoch>& epochs,
                                  const ShadowMatchingOptions& options) {
   FLEETMAP_CHECK(options.particles >= 1, "at least one particle");
   ShadowMatchingResult result;
-  std::vector<gnss::GnssEpoch> usable;
-  std::vector<std::size_t> index;
-  for (std::size_t t = 0; t < epochs.size(); ++t) {
-    if (epochs[t].fix && epochs[t].UnixTime() && FixCovariance(epochs[t], options.covariance)) {
-      usable.push_back(epochs[t]);
-      index.push_back(t);
-    }
-  }
+  const PreparedLog prepared =
+      PrepareLog(epochs, origin, options.readings, options.covariance, /*require_time=*/true);
+  const std::vector<gnss::GnssEpoch>& usable = prepared.usable;
+  const std::vector<std::size_t>& index = prepared.index;
+  const std::vector<Eigen::Vector3d>& fixes = prepared.fixes;
+  const std::vector<SnrReading>& readings = prepared.readings;
   if (usable.empty()) return result;
-  const auto fixes = FixesInEnu(usable, origin);
-  const std::vector<SnrReading> readings = BuildSnrReadings(usable, options.readings);
 
   const int n = options.particles;
   std::mt19937_64 rng(options.seed);
@@ -38,7 +34,7 @@ ShadowMatchingResult ShadowMatch(const std::vector<gnss::GnssEpoch>& epochs,
   std::size_t r = 0;
   double previous_time = 0.0;
   for (std::size_t t = 0; t < usable.size(); ++t) {
-    const Eigen::Vector3d& y = *fixes[t];
+    const Eigen::Vector3d& y = fixes[t];
     const Eigen::Matrix2d c = *FixCovariance(usable[t], options.covariance);
     const double time = *usable[t].UnixTime();
     if (t == 0) {
