@@ -14,7 +14,11 @@ ctest --test-dir build -j "$jobs" --output-on-failure --timeout 300
 if [ "${1:-}" != "--no-asan" ]; then
   echo "== build and test (ASan + UBSan, build-asan/) $(date +%T)"
   # Benchmarks are not built here: their baseline's test runs in build/.
-  scripts/build.sh build-asan -DFLEETMAP_SANITIZE=ON -DFLEETMAP_BUILD_BENCHMARKS=OFF
+  # -O1 -g1 (line tables, enough for the sanitizers' stack traces) instead of
+  # RelWithDebInfo's -O2 -g halves the compile time of this build, which is
+  # most of CI's time on a 2-core machine.
+  scripts/build.sh build-asan -DFLEETMAP_SANITIZE=ON -DFLEETMAP_BUILD_BENCHMARKS=OFF \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0" \
     ctest --test-dir build-asan -j "$jobs" --output-on-failure --timeout 600
