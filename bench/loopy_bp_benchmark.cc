@@ -1,18 +1,28 @@
-// Loopy BP of the GNSS SNR mapper (issue 5) at the paper's problem size:
-// about 6.5e4 SNR readings, 4.2e4 cells of 5 m up to 30 m, K = 30 particles
-// per fix, 60 iterations (13 minutes in MATLAB, paper 001, III). Until the
-// simulated city exists (docs/gnss.md) the scene is the benchmark's own:
-// random blocks on a 5 m grid over 350 x 200 m, receivers on the open cells,
-// 32 satellites per epoch with SNR 44 dB on clear and 26 dB on blocked true
-// rays. BM_Build: ray tracing and factors; BM_Solve: RunLoopyBp with a fixed
-// 60 iterations (R_th 0). Counter edges_per_s: ray-cell incidences handled
-// per second over all iterations, on one core.
+// Loopy BP of the GNSS SNR mapper (issue 5) at the paper's and the patent's
+// problem sizes, with the benchmark's own block city: blocks of 3 x 3 cells
+// of 5 m with 2-cell streets, 1-6 cells tall, receivers on the open cells,
+// 33 satellites per epoch with SNR 44 dB on clear and 26 dB on blocked true
+// rays. The scene, the particles and the readings are made before timing;
+// timed are what the mapper does with them (RunGnssMapper): the rays of every
+// particle (TraceFactorRays) and RunLoopyBp (graph construction and a fixed
+// 60 iterations, R_th 0).
+//  - BM_PaperSize/threads: 2,000 fixes x 33 = 66,000 readings, K = 30,
+//    a 500 x 350 x 30 m grid (42,000 cells): the paper's 6.5e4 readings,
+//    4.2e4 cells, K = 30, 60 iterations (13 minutes in MATLAB). SLAM.
+//  - BM_PatentMappingOnly/threads: 3,730 fixes x 33 = 123,000 rays, one per
+//    reading (positions held), a 1,000 x 800 x 30 m grid (192,000 cells):
+//    the patent's 1.23e5 rays and 1.93e5 cells (320 s in MATLAB).
+// Counters: trace_s, graph_s (from RunLoopyBp's call to its first beliefs),
+// and edges_per_s_per_core: ray-cell incidences handled per second over all
+// iterations, divided by the threads.
+#include <chrono>
 #include <random>
 #include <vector>
 
 #include <absl/container/flat_hash_set.h>
 #include <benchmark/benchmark.h>
 
+#include "core/occupancy/gnss_mapper.h"
 #include "core/occupancy/loopy_bp.h"
 #include "core/occupancy/particles.h"
 #include "core/occupancy/snr_model.h"
@@ -22,20 +32,22 @@ namespace fleetmap::occupancy {
 namespace {
 
 struct Problem {
+  VoxelGrid grid;
   std::vector<int> k;
-  std::vector<SnrFactor> factors;
-  std::size_t cells = 0;
+  std::vector<std::vector<Eigen::Vector3d>> particles;
+  std::vector<Eigen::Vector3d> directions;
+  std::vector<SnrFactor> factors;  // rays not traced yet
 };
 
-Problem Build(int epochs, int satellites, int particles) {
-  const VoxelGrid grid(Eigen::Vector3d::Zero(), 5.0, 70, 40, 6);  // 42,000 cells
+Problem Make(int nx, int ny, int epochs, int satellites, int particles) {
+  Problem p{VoxelGrid(Eigen::Vector3d::Zero(), 5.0, nx, ny, 6), {}, {}, {}, {}};
+  const VoxelGrid& grid = p.grid;
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   absl::flat_hash_set<std::int64_t> occupied;
   std::vector<Eigen::Vector2i> open;
   for (int y = 0; y < grid.ny(); ++y) {
     for (int x = 0; x < grid.nx(); ++x) {
-      // Blocks of 3 x 3 cells with 2-cell streets between them.
       const bool building = x % 5 < 3 && y % 5 < 3;
       if (!building) {
         open.emplace_back(x, y);
@@ -47,14 +59,16 @@ Problem Build(int epochs, int satellites, int particles) {
   }
   std::vector<std::pair<double, double>> sats;
   for (int s = 0; s < satellites; ++s) sats.emplace_back(10.0 + 70.0 * u(rng), 360.0 * u(rng));
-  Problem p;
   std::vector<std::int64_t> cells;
   for (int t = 0; t < epochs; ++t) {
     const Eigen::Vector2i c =
         open[static_cast<std::size_t>(u(rng) * static_cast<double>(open.size()))];
     const Eigen::Vector3d truth((c.x() + u(rng)) * 5.0, (c.y() + u(rng)) * 5.0, 1.5);
-    const std::vector<Eigen::Vector3d> xs =
-        SobolGaussianParticles(truth, Eigen::Matrix2d::Identity() * 9.0, particles);
+    p.particles.push_back(
+        particles == 1
+            ? std::vector<Eigen::Vector3d>{truth}
+            : SobolGaussianParticles(truth, Eigen::Matrix2d::Identity() * 9.0, particles));
+    p.k.push_back(particles);
     for (const auto& [el, az] : sats) {
       const Eigen::Vector3d d = SatelliteDirection(el, az);
       cells.clear();
@@ -62,48 +76,73 @@ Problem Build(int epochs, int satellites, int particles) {
       bool clear = true;
       for (const std::int64_t i : cells) clear = clear && !occupied.contains(i);
       const SnrLikelihood lik = EvaluateSnr(clear ? 44.0 : 26.0, 45.0, SnrModelOptions{});
-      SnrFactor f{t, lik.los, lik.nlos, {}};
-      f.rays.resize(xs.size());
-      for (std::size_t k = 0; k < xs.size(); ++k) grid.TraceRay(xs[k], d, f.rays[k]);
-      p.factors.push_back(std::move(f));
+      p.factors.push_back({t, lik.los, lik.nlos, {}, {}});
+      p.directions.push_back(d);
     }
-    p.k.push_back(particles);
   }
-  p.cells = static_cast<std::size_t>(grid.num_cells());
   return p;
 }
 
-// The paper's size: 2,000 epochs x 32.5 satellites = 6.5e4 readings.
-constexpr int kEpochs = 2000, kSatellites = 33, kParticles = 30;
-
-void BM_Build(benchmark::State& state) {
-  for (auto _ : state) {
-    Problem p = Build(kEpochs, kSatellites, kParticles);
-    benchmark::DoNotOptimize(p.factors.data());
-    state.counters["readings"] = static_cast<double>(p.factors.size());
-  }
-}
-
-void BM_Solve(benchmark::State& state) {
-  const Problem p = Build(kEpochs, kSatellites, kParticles);
+void Run(benchmark::State& state, Problem& p, bool update_positions) {
+  const int threads = static_cast<int>(state.range(0));
   LoopyBpOptions options;
   options.max_iterations = 60;
   options.residual_threshold = 0.0;
+  options.update_positions = update_positions;
+  options.num_threads = threads;
+  std::chrono::steady_clock::time_point start;
+  double trace_s = 0.0, graph_s = 0.0;
+  options.on_iteration = [&](int iteration, double) {
+    if (iteration == 0) {
+      graph_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+  };
   LoopyBpResult r;
   for (auto _ : state) {
+    state.PauseTiming();
+    for (SnrFactor& f : p.factors) {
+      std::vector<std::int64_t>().swap(f.cells);
+      std::vector<std::uint32_t>().swap(f.ray_end);
+    }
+    state.ResumeTiming();
+    const auto t0 = std::chrono::steady_clock::now();
+    TraceFactorRays(p.grid, p.particles, p.directions, p.factors, threads);
+    start = std::chrono::steady_clock::now();
+    trace_s = std::chrono::duration<double>(start - t0).count();
     r = RunLoopyBp(p.k, p.factors, options);
     benchmark::DoNotOptimize(r.p_occupied.data());
   }
+  state.counters["threads"] = threads;
   state.counters["readings"] = static_cast<double>(p.factors.size());
+  state.counters["grid_cells"] = static_cast<double>(p.grid.num_cells());
   state.counters["observed_cells"] = static_cast<double>(r.cells.size());
   state.counters["ray_cells"] = static_cast<double>(r.num_ray_cells);
-  state.counters["edges_per_s"] = benchmark::Counter(
-      static_cast<double>(r.num_ray_cells) * r.iterations * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate);
+  state.counters["edges"] = static_cast<double>(r.num_edges);
+  state.counters["trace_s"] = trace_s;
+  state.counters["graph_s"] = graph_s;
+  state.counters["edges_per_s_per_core"] =
+      benchmark::Counter(static_cast<double>(r.num_ray_cells) * r.iterations *
+                             static_cast<double>(state.iterations()) / threads,
+                         benchmark::Counter::kIsRate);
 }
 
-BENCHMARK(BM_Build)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_Solve)->Unit(benchmark::kSecond)->Iterations(1);
+void BM_PaperSize(benchmark::State& state) {
+  static Problem p = Make(100, 70, 2000, 33, 30);
+  Run(state, p, /*update_positions=*/true);
+}
+
+void BM_PatentMappingOnly(benchmark::State& state) {
+  static Problem p = Make(200, 160, 3730, 33, 1);
+  Run(state, p, /*update_positions=*/false);
+}
+
+BENCHMARK(BM_PaperSize)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_PatentMappingOnly)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace fleetmap::occupancy

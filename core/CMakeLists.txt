@@ -44,5 +44,5 @@ target_include_directories(fleetmap_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(fleetmap_core
   PUBLIC fleetmap_idl Eigen3::Eigen absl::flat_hash_map absl::flat_hash_set
          absl::inlined_vector
-  PRIVATE ZLIB::ZLIB CGAL::CGAL fmt::fmt PkgConfig::GEOGRAPHICLIB)
+  PRIVATE ZLIB::ZLIB CGAL::CGAL fmt::fmt PkgConfig::GEOGRAPHICLIB OpenMP::OpenMP_CXX)
 fleetmap_warnings(fleetmap_core)

@@ -11,6 +11,9 @@ echo "running bench/ray_tracing_benchmark ..." >&2
 ./build-release/bench/ray_tracing_benchmark --benchmark_repetitions=3 \
   --benchmark_report_aggregates_only=true \
   --benchmark_out=docs/benchmarks/ray_tracing.json --benchmark_out_format=json
-echo "running bench/loopy_bp_benchmark (about 30 s) ..." >&2
-./build-release/bench/loopy_bp_benchmark \
+# Loopy BP at the paper's and the patent's sizes, on 1 and 2 threads; medians
+# of 3 repetitions (this VM's timings vary by up to 1.5x between runs).
+echo "running bench/loopy_bp_benchmark (about 1 minute) ..." >&2
+./build-release/bench/loopy_bp_benchmark --benchmark_repetitions=3 \
+  --benchmark_report_aggregates_only=true \
   --benchmark_out=docs/benchmarks/loopy_bp.json --benchmark_out_format=json

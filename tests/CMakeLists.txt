@@ -13,6 +13,7 @@ function(fleetmap_test name)
 endfunction()
 
 fleetmap_test(core_test
+  core/common/huge_page_allocator_test.cc
   core/evaluation/match_evaluation_test.cc
   core/gnss/gnss_logger_test.cc
   core/gnss/nmea_gpsd_test.cc

@@ -1,5 +1,7 @@
 #include "core/occupancy/gnss_mapper.h"
 
+#include <omp.h>
+
 #include <GeographicLib/LocalCartesian.hpp>
 #include <algorithm>
 #include <numeric>
@@ -87,6 +89,35 @@ LoopyBpResult AsBpResult(const LogOddsMap& map) {
   return r;
 }
 
+void TraceFactorRays(const VoxelGrid& grid,
+                     const std::vector<std::vector<Eigen::Vector3d>>& particles,
+                     const std::vector<Eigen::Vector3d>& directions,
+                     std::vector<SnrFactor>& factors, int num_threads) {
+  FLEETMAP_CHECK(directions.size() == factors.size(), "TraceFactorRays: one direction per factor");
+  FLEETMAP_CHECK(num_threads >= 0, "num_threads must be >= 0");
+  for (const SnrFactor& f : factors) {
+    FLEETMAP_CHECK(f.epoch >= 0 && static_cast<std::size_t>(f.epoch) < particles.size(),
+                   "TraceFactorRays: factor epoch out of range");
+  }
+  const int threads = num_threads > 0 ? num_threads : omp_get_max_threads();
+#pragma omp parallel num_threads(threads)
+  {
+    SnrFactor traced;  // traced here, then copied: one allocation per array
+#pragma omp for schedule(dynamic, 64)
+    for (std::size_t i = 0; i < factors.size(); ++i) {
+      const auto& xs = particles[static_cast<std::size_t>(factors[i].epoch)];
+      traced.cells.clear();
+      traced.ray_end.clear();
+      for (const Eigen::Vector3d& x : xs) {
+        grid.TraceRay(x, directions[i], traced.cells);
+        traced.ray_end.push_back(static_cast<std::uint32_t>(traced.cells.size()));
+      }
+      factors[i].cells.assign(traced.cells.begin(), traced.cells.end());
+      factors[i].ray_end.assign(traced.ray_end.begin(), traced.ray_end.end());
+    }
+  }
+}
+
 GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOrigin& origin,
                                const VoxelGrid& grid, const GnssMapperOptions& options) {
   FLEETMAP_CHECK(options.particles_per_fix >= 1, "K must be >= 1");
@@ -94,6 +125,7 @@ GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOr
   std::vector<int> num_particles;
   std::vector<std::vector<Eigen::Vector3d>> particles;
   std::vector<SnrFactor> factors;
+  std::vector<Eigen::Vector3d> directions;  // per factor, towards its satellite
   // The hot start's log-odds map, from the same prepared logs.
   std::optional<LogOddsMap> prior;
   if (options.hot_start_from_log_odds) prior.emplace(grid, options.log_odds);
@@ -111,18 +143,11 @@ GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOr
       num_particles.push_back(options.particles_per_fix);
     }
     for (const SnrReading& r : p.readings) {
-      SnrFactor f;
-      f.epoch = first + static_cast<int>(r.epoch);
-      f.f_los = r.f_los;
-      f.f_nlos = r.f_nlos;
-      const Eigen::Vector3d direction = SatelliteDirection(r.elevation_deg, r.azimuth_deg);
-      f.rays.resize(particles[f.epoch].size());
-      for (std::size_t k = 0; k < f.rays.size(); ++k) {
-        grid.TraceRay(particles[f.epoch][k], direction, f.rays[k]);
-      }
-      factors.push_back(std::move(f));
+      factors.push_back({first + static_cast<int>(r.epoch), r.f_los, r.f_nlos, {}, {}});
+      directions.push_back(SatelliteDirection(r.elevation_deg, r.azimuth_deg));
     }
   }
+  TraceFactorRays(grid, particles, directions, factors, options.bp.num_threads);
   LoopyBpOptions bp = options.bp;
   if (prior) {
     for (const std::int64_t c : prior->ObservedCells()) {

@@ -47,6 +47,14 @@ struct GnssMapperOptions {
   double antenna_height_m = 1.5;
 };
 
+// Traces every factor's rays (replacing any): its ray k becomes the ray from
+// particles[factors[i].epoch][k] towards directions[i], for all factors in
+// parallel (num_threads: as LoopyBpOptions::num_threads).
+void TraceFactorRays(const VoxelGrid& grid,
+                     const std::vector<std::vector<Eigen::Vector3d>>& particles,
+                     const std::vector<Eigen::Vector3d>& directions,
+                     std::vector<SnrFactor>& factors, int num_threads = 0);
+
 // One receiver's epochs; epochs without a fix are skipped.
 struct ReceiverLog {
   std::vector<gnss::GnssEpoch> epochs;

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -23,7 +24,21 @@ struct SnrFactor {
   int epoch = 0;  // t: index into the particle sets
   double f_los = 0.0;
   double f_nlos = 0.0;
-  std::vector<std::vector<std::int64_t>> rays;  // [k] -> cell indices
+  // The rays, one per particle k, one after the other: ray k is
+  // cells[ray_end[k - 1] .. ray_end[k]) (from 0 for k = 0). Two arrays per
+  // reading, not one per ray: the paper's size has 2e6 rays.
+  std::vector<std::int64_t> cells;
+  std::vector<std::uint32_t> ray_end;
+
+  std::size_t num_rays() const { return ray_end.size(); }
+  std::span<const std::int64_t> ray(std::size_t k) const {
+    const std::size_t begin = k == 0 ? 0 : ray_end[k - 1];
+    return {cells.data() + begin, ray_end[k] - begin};
+  }
+  void AddRay(std::span<const std::int64_t> ray_cells) {
+    cells.insert(cells.end(), ray_cells.begin(), ray_cells.end());
+    ray_end.push_back(static_cast<std::uint32_t>(cells.size()));
+  }
 };
 
 struct LoopyBpOptions {
@@ -40,6 +55,10 @@ struct LoopyBpOptions {
   // Called after the beliefs of every iteration (0 = the initial ones) with
   // the mean belief residual (infinite at 0): progress for long runs.
   std::function<void(int iteration, double residual)> on_iteration;
+  // Threads for the messages (0: one per core). The result does not depend
+  // on it: every thread writes only its own factors', cells' or epochs'
+  // messages, and sums are taken in a fixed order.
+  int num_threads = 0;
 };
 
 struct LoopyBpResult {

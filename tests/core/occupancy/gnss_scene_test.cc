@@ -179,5 +179,35 @@ TEST(GnssMapperTest, EvaluatesLayersAndAuc) {
   EXPECT_DOUBLE_EQ(a[2].auc, 0.75);  // 3 of the 4 (occupied, open) pairs in order
 }
 
+TEST(GnssMapperTest, TracesEveryFactorsRaysAsTheGridDoes) {
+  const VoxelGrid grid(Eigen::Vector3d::Zero(), 2.0, 20, 20, 5);
+  const std::vector<std::vector<Eigen::Vector3d>> particles = {
+      SobolGaussianParticles({20.0, 20.0, 1.5}, Eigen::Matrix2d::Identity() * 4.0, 7),
+      {{5.0, 30.0, 1.5}}};
+  std::vector<SnrFactor> factors;
+  std::vector<Eigen::Vector3d> directions;
+  for (int s = 0; s < 40; ++s) {
+    factors.push_back({s % 2, 1.0, 1.0, {99}, {1}});  // rays already there are replaced
+    directions.push_back(SatelliteDirection(10.0 + 2.0 * s, 9.0 * s));
+  }
+  for (const int threads : {1, 2}) {
+    TraceFactorRays(grid, particles, directions, factors, threads);
+    for (std::size_t i = 0; i < factors.size(); ++i) {
+      const auto& xs = particles[static_cast<std::size_t>(factors[i].epoch)];
+      ASSERT_EQ(factors[i].num_rays(), xs.size());
+      for (std::size_t k = 0; k < xs.size(); ++k) {
+        std::vector<std::int64_t> expected;
+        grid.TraceRay(xs[k], directions[i], expected);
+        ASSERT_FALSE(expected.empty());
+        const auto ray = factors[i].ray(k);
+        EXPECT_EQ(std::vector<std::int64_t>(ray.begin(), ray.end()), expected)
+            << "factor " << i << " ray " << k << ", " << threads << " threads";
+      }
+    }
+  }
+  directions.pop_back();
+  EXPECT_DEATH(TraceFactorRays(grid, particles, directions, factors), "one direction per factor");
+}
+
 }  // namespace
 }  // namespace fleetmap::occupancy

@@ -1,6 +1,7 @@
 #include "core/occupancy/loopy_bp.h"
 
 #include <cmath>
+#include <numeric>
 #include <random>
 
 #include <absl/container/flat_hash_set.h>
@@ -50,9 +51,11 @@ class BlockScene : public ::testing::Test {
       f.epoch = epoch;
       f.f_los = lik.los;
       f.f_nlos = lik.nlos;
+      std::vector<std::int64_t> ray;
       for (const Eigen::Vector3d& p : particles) {
-        f.rays.emplace_back();
-        grid_.TraceRay(p, d, f.rays.back());
+        ray.clear();
+        grid_.TraceRay(p, d, ray);
+        f.AddRay(ray);
       }
       out.push_back(std::move(f));
     }
@@ -133,11 +136,52 @@ TEST_F(BlockScene, SlamPullsParticlesTowardsTheTruePositionsAgainstAPriorMap) {
   RecordProperty("corrected_error_m", std::to_string(corrected));
 }
 
+TEST_F(BlockScene, TheResultDoesNotDependOnTheThreadsOrTheCellIds) {
+  // SLAM with 30 particles per fix: every parallel loop in play. The same
+  // problem with its cell ids spread far apart (numbered through the hash
+  // map instead of the dense array) must give the same beliefs too.
+  std::vector<SnrFactor> factors;
+  std::vector<int> k;
+  for (std::size_t t = 0; t < receivers_.size(); t += 3) {
+    AddFactors(static_cast<int>(k.size()), receivers_[t],
+               SobolGaussianParticles(receivers_[t], Eigen::Matrix2d::Identity() * 4.0, 30),
+               factors);
+    k.push_back(30);
+  }
+  std::vector<SnrFactor> spread = factors;
+  constexpr std::int64_t kStride = 1'000'003;  // monotonic: the same cell order
+  for (SnrFactor& f : spread)
+    for (std::int64_t& c : f.cells) c = c * kStride - 5;
+  LoopyBpOptions options;
+  options.max_iterations = 20;
+  options.residual_threshold = 0.0;
+  options.num_threads = 1;
+  const LoopyBpResult one = RunLoopyBp(k, factors, options);
+  ASSERT_EQ(one.iterations, 20);
+  for (const int threads : {2, 3}) {
+    options.num_threads = threads;
+    const LoopyBpResult many = RunLoopyBp(k, factors, options);
+    EXPECT_EQ(many.cells, one.cells) << threads << " threads";
+    EXPECT_EQ(many.p_occupied, one.p_occupied) << threads << " threads";
+    EXPECT_EQ(many.particle_weights, one.particle_weights) << threads << " threads";
+    EXPECT_EQ(many.residual, one.residual) << threads << " threads";
+  }
+  const LoopyBpResult far = RunLoopyBp(k, spread, options);
+  ASSERT_EQ(far.cells.size(), one.cells.size());
+  for (std::size_t i = 0; i < one.cells.size(); ++i) {
+    ASSERT_EQ(far.cells[i], one.cells[i] * kStride - 5);
+  }
+  EXPECT_EQ(far.p_occupied, one.p_occupied);
+  EXPECT_EQ(far.particle_weights, one.particle_weights);
+}
+
 TEST(LoopyBpTest, OneRayThroughTwoCellsSharesTheBlame) {
   // A NLOS reading on a two-cell ray and a LOS reading through the first
   // cell alone: the second cell must be the occupied one.
-  SnrFactor nlos{0, 0.001, 1.0, {{1, 2}}};
-  SnrFactor los{1, 1.0, 0.001, {{1}}};
+  SnrFactor nlos{0, 0.001, 1.0, {}, {}};
+  nlos.AddRay(std::vector<std::int64_t>{1, 2});
+  SnrFactor los{1, 1.0, 0.001, {}, {}};
+  los.AddRay(std::vector<std::int64_t>{1});
   LoopyBpOptions options;
   options.update_positions = false;
   const LoopyBpResult r = RunLoopyBp({1, 1}, {nlos, los}, options);
@@ -151,9 +195,12 @@ TEST(LoopyBpTest, OneRayThroughTwoCellsSharesTheBlame) {
 TEST(LoopyBpTest, LongRaysThroughLikelyOccupiedCellsDoNotUnderflow) {
   // 120 cells each believed occupied with 0.999: gamma ~ 1e-360 would be 0
   // as a product of doubles; gamma / u_i(0) must stay exact.
-  SnrFactor nlos{0, 0.01, 1.0, {{}}};
-  for (std::int64_t c = 0; c < 120; ++c) nlos.rays[0].push_back(c);
-  SnrFactor los{1, 1.0, 1e-5, {{0}}};  // strong enough to beat the prior odds of 999
+  SnrFactor nlos{0, 0.01, 1.0, {}, {}};
+  std::vector<std::int64_t> ray(120);
+  std::iota(ray.begin(), ray.end(), 0);
+  nlos.AddRay(ray);
+  SnrFactor los{1, 1.0, 1e-5, {}, {}};
+  los.AddRay(std::vector<std::int64_t>{0});  // strong enough to beat the prior odds of 999
   LoopyBpOptions options;
   options.update_positions = false;
   options.prior_occupied = 0.999;
@@ -166,6 +213,48 @@ TEST(LoopyBpTest, LongRaysThroughLikelyOccupiedCellsDoNotUnderflow) {
   for (const double p : r.p_occupied) EXPECT_TRUE(std::isfinite(p));
   EXPECT_LT(r.Occupancy(0), 0.5);  // the LOS reading clears it
   EXPECT_GT(r.Occupancy(60), 0.99);
+}
+
+TEST(LoopyBpTest, AReadingWithMoreThan65535CellsIsHandled) {
+  // Edge numbers of a factor fit 16 bits in a city; one reading whose ray
+  // crosses 70,000 cells takes the 32-bit path. LOS readings clear every
+  // cell but one: the NLOS reading's blame must land there.
+  constexpr std::int64_t kCells = 70'000, kBlocked = 12'345;
+  std::vector<SnrFactor> factors;
+  std::vector<int> k;
+  std::vector<std::int64_t> ray(kCells);
+  std::iota(ray.begin(), ray.end(), 0);
+  factors.push_back({0, 1e-3, 1.0, {}, {}});
+  factors.back().AddRay(ray);
+  k.push_back(1);
+  for (std::int64_t c = 0; c < kCells; ++c) {
+    if (c == kBlocked) continue;
+    // Certain enough that 69,999 cleared cells together do not explain the
+    // NLOS reading (at 1e-3 each they would: 1 - 0.999^69999 ~ 1).
+    factors.push_back({static_cast<int>(k.size()), 1.0, 1e-9, {}, {}});
+    factors.back().AddRay(std::vector<std::int64_t>{c});
+    k.push_back(1);
+  }
+  LoopyBpOptions options;
+  options.update_positions = false;
+  // Run to convergence: with damping 0.5 a cleared cell is still at ~2^-t
+  // after t iterations, and 69,999 of them share the blame until late.
+  options.residual_threshold = 1e-12;
+  options.max_iterations = 100;
+  const LoopyBpResult r = RunLoopyBp(k, factors, options);
+  EXPECT_EQ(r.num_edges, 2 * kCells - 1);
+  EXPECT_GT(r.Occupancy(kBlocked), 0.9);
+  EXPECT_LT(r.Occupancy(kBlocked - 1), 0.1);
+  EXPECT_LT(r.Occupancy(kCells - 1), 0.1);
+}
+
+TEST(LoopyBpTest, RaysMustMatchTheirCells) {
+  SnrFactor f{0, 1.0, 1.0, {1, 2, 3}, {2}};  // the ray ends before the last cell
+  EXPECT_DEATH(RunLoopyBp({1}, {f}, LoopyBpOptions{}), "ray ends must ascend");
+  f.ray_end = {2, 3};  // two rays for one particle
+  EXPECT_DEATH(RunLoopyBp({1}, {f}, LoopyBpOptions{}), "one ray per particle");
+  f.ray_end = {3};
+  EXPECT_EQ(RunLoopyBp({1}, {f}, LoopyBpOptions{}).cells, (std::vector<std::int64_t>{1, 2, 3}));
 }
 
 }  // namespace
