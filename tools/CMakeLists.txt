@@ -1,6 +1,6 @@
 # The `fleetmap` command-line tool.
 # Pictures (cairo): scenarios, hybrid maps, matches.
-add_library(fleetmap_render STATIC render/map_renderer.cc render/occupancy_renderer.cc)
+add_library(fleetmap_render STATIC render/chart.cc render/map_renderer.cc render/occupancy_renderer.cc)
 target_link_libraries(fleetmap_render PUBLIC fleetmap_core PRIVATE PkgConfig::CAIRO fmt::fmt)
 fleetmap_warnings(fleetmap_render)
 

@@ -1,17 +1,22 @@
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "core/evaluation/thesis_evaluation.h"
 #include "core/io/atomic_file.h"
 #include "core/scenario/scenario.h"
+#include "core/visibility/mismatch_evaluator.h"
 #include "tools/commands.h"
 #include "tools/matching_flags.h"
+#include "tools/render/chart.h"
 
 namespace fleetmap::tools {
 namespace {
@@ -103,6 +108,102 @@ std::string Csv(const std::vector<TableRow>& rows) {
   return out;
 }
 
+// One point of the list-size sweep (Fig. 4.7).
+struct SweepPoint {
+  int nt;
+  int n_list;
+  double success_rate;
+  double combined_rate;  // successful combined maps / total
+};
+
+// One point of Fig. 4.8.
+struct CheckStageTiming {
+  std::string map;
+  double hex_side_m;
+  std::size_t n_hex;
+  std::size_t transmitters;
+  double us_per_candidate;
+};
+
+// Each map against itself turned by 30 degrees about its hexagons' centre:
+// a candidate where hexagons re-bin on the fixed grid and collide, as real
+// ones do; every transmitter associated with itself.
+std::vector<CheckStageTiming> TimeCheckStage(const std::vector<EvaluationMap>& maps,
+                                             double h_threshold) {
+  std::vector<CheckStageTiming> out;
+  for (const EvaluationMap& m : maps) {
+    for (const HybridMap& map : m.per_hex) {
+      const VisibilityMap& v = map.visibility;
+      if (v.empty()) continue;
+      Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+      for (const VisibilityMap::Cell& c : v.cells()) centre += v.grid().CellCenter(c.cell);
+      centre /= static_cast<double>(v.num_cells());
+      const double angle = 30.0 * std::numbers::pi / 180.0;
+      const Rigid2d turn = Rigid2d(angle, centre) * Rigid2d(0.0, -centre);
+      std::vector<Association> associations;
+      for (const Transmitter& t : map.transmitters) associations.push_back({t.id, t.id});
+      VisibilityMismatchEvaluator evaluator(v, v, h_threshold);
+      std::vector<double> us;
+      for (int i = 0; i < 25; ++i) {
+        const auto start = std::chrono::steady_clock::now();
+        // Evaluate is not inline here (another library): the call stays.
+        (void)evaluator.Evaluate(turn, associations);
+        us.push_back(
+            std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+                .count());
+      }
+      std::nth_element(us.begin(), us.begin() + 12, us.end());
+      out.push_back({m.name, v.hex_side_m(), v.num_cells(), map.transmitters.size(), us[12]});
+    }
+  }
+  return out;
+}
+
+// fig_4_7.png: success rate and successful combined maps against N_list;
+// fig_4_8.png: check-stage time against N_hex, one series per hexagon side.
+Status DrawFigures(const std::filesystem::path& dir, const std::vector<SweepPoint>& sweep,
+                   const std::vector<CheckStageTiming>& timings) {
+  render::LineChart fig47{"Fig. 4.7: standard method + check stage, hexagon side 1 m",
+                          "N_list (list size)",
+                          "fraction of the pairs",
+                          /*log_x=*/true,
+                          /*log_y=*/false,
+                          {}};
+  for (const int nt : {3, 4}) {
+    render::ChartSeries success{fmt::format("success rate, NT = {}", nt), {}, {}, true};
+    render::ChartSeries combined{
+        fmt::format("successful combined maps, NT = {}", nt), {}, {}, true};
+    for (const SweepPoint& p : sweep) {
+      if (p.nt != nt) continue;
+      success.x.push_back(p.n_list);
+      success.y.push_back(p.success_rate);
+      combined.x.push_back(p.n_list);
+      combined.y.push_back(p.combined_rate);
+    }
+    fig47.series.push_back(std::move(success));
+    fig47.series.push_back(std::move(combined));
+  }
+  fig47.legend_bottom_right = true;
+  render::LineChart fig48{"Fig. 4.8: check-stage time per candidate",
+                          "N_hex (hexagons)",
+                          "microseconds per candidate",
+                          /*log_x=*/true,
+                          /*log_y=*/true,
+                          {}};
+  std::map<double, render::ChartSeries> by_side;
+  for (const CheckStageTiming& t : timings) {
+    render::ChartSeries& series = by_side[t.hex_side_m];
+    series.name = fmt::format("hexagon side {:g} m", t.hex_side_m);
+    series.lines = false;
+    series.x.push_back(static_cast<double>(t.n_hex));
+    series.y.push_back(std::max(t.us_per_candidate, 0.01));
+  }
+  for (auto& [side, series] : by_side) fig48.series.push_back(std::move(series));
+  if (Status s = render::WriteLineChart(dir / "fig_4_7.png", fig47); !s) return s;
+  if (Status s = render::WriteLineChart(dir / "fig_4_8.png", fig48); !s) return s;
+  return {};
+}
+
 }  // namespace
 
 void RegisterEvalCommand(CLI::App& app, int& exit_code) {
@@ -121,7 +222,9 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--scenario", args->scenario_path, "scenario file")->capture_default_str();
   cmd->add_option("--seed", args->options.seed, "seed of the whole run")->capture_default_str();
   cmd->add_option("-o,--out", args->out_dir,
-                  "write table_4_1.{md,csv} and table_4_2.{md,csv} into this directory");
+                  "write the tables (table_4_1, table_4_2, failure_reasons, fig_4_7, fig_4_8 "
+                  "as .md and .csv) and the pictures fig_4_7.png and fig_4_8.png into this "
+                  "directory");
   AddMatchingFlags(*cmd, args->matching);
   cmd->callback([args, cmd, &exit_code] {
     exit_code = 1;
@@ -180,6 +283,7 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
         "|---:|---:|---:|---:|---:|\n";
     std::string sweep_csv =
         "nt,n_list,successful,total,success_rate,combined_successful,wrong_merges\n";
+    std::vector<SweepPoint> sweep_csv_rows;
     for (const int nt : {3, 4}) {
       for (const int n_list : {1, 2, 3, 5, 10, 20, 30, 50, 100, 150, 200, 250}) {
         ThesisEvaluationOptions swept = args->options;
@@ -193,9 +297,29 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
             row.total() == 0 ? 0.0 : 100.0 * combined_ok / row.total(), row.wrong_merges);
         sweep_csv += fmt::format("{},{},{},{},{:.4f},{},{}\n", nt, n_list, row.successful,
                                  row.total(), row.success_rate(), combined_ok, row.wrong_merges);
+        sweep_csv_rows.push_back({nt, n_list, row.success_rate(),
+                                  row.total() == 0 ? 0.0 : double(combined_ok) / row.total()});
       }
     }
     std::cerr << fmt::format("[{:6.1f} s] list-size sweep done\n", elapsed());
+    // Fig. 4.8: check-stage time per candidate against N_hex, on every map
+    // of the protocol at every hexagon size.
+    const std::vector<CheckStageTiming> timings =
+        TimeCheckStage(maps, args->options.matching.h_threshold);
+    std::string fig48 =
+        "Check-stage time per candidate (VisibilityMismatchEvaluator::Evaluate) against the "
+        "number of hexagons: each map against itself turned by 30 degrees about its centre, "
+        "every transmitter associated with itself; median of 25 evaluations, one core.\n\n"
+        "| map | hexagon side (m) | N_hex | transmitters | microseconds per candidate |\n"
+        "|---|---:|---:|---:|---:|\n";
+    std::string fig48_csv = "map,hex_side_m,n_hex,transmitters,us_per_candidate\n";
+    for (const CheckStageTiming& t : timings) {
+      fig48 += fmt::format("| {} | {:g} | {} | {} | {:.1f} |\n", t.map, t.hex_side_m, t.n_hex,
+                           t.transmitters, t.us_per_candidate);
+      fig48_csv += fmt::format("\"{}\",{:g},{},{},{:.2f}\n", t.map, t.hex_side_m, t.n_hex,
+                               t.transmitters, t.us_per_candidate);
+    }
+    std::cerr << fmt::format("[{:6.1f} s] check-stage timing done\n", elapsed());
     const std::string header = fmt::format(
         "Scenario {}, seed {}, {} maps ({} tracks and the true map), {} pairs; "
         "V_threshold {}, H_threshold {}, N_list {}.\n\n",
@@ -212,7 +336,8 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
               << "with the check stage)\n\n"
               << t42 << "\nFailure reasons (a pair can fail for several)\n\n"
               << reasons << "\nFig. 4.7 (standard method + check stage, hexagon side 1 m)\n\n"
-              << sweep;
+              << sweep << "\nFig. 4.8\n\n"
+              << fig48;
     if (!args->out_dir.empty()) {
       std::filesystem::create_directories(args->out_dir);
       const std::filesystem::path dir = args->out_dir;
@@ -221,6 +346,8 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
                                        {"failure_reasons.md", header + reasons},
                                        {"fig_4_7.md", header + sweep},
                                        {"fig_4_7.csv", sweep_csv},
+                                       {"fig_4_8.md", header + fig48},
+                                       {"fig_4_8.csv", fig48_csv},
                                        {"table_4_1.csv", Csv(table_41)},
                                        {"table_4_2.csv", Csv(table_42)}}) {
         if (Status s = WriteFileAtomically(dir / name, text); !s) {
@@ -228,7 +355,11 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
           return;
         }
       }
-      std::cerr << "wrote the tables to " << args->out_dir << "\n";
+      if (Status st = DrawFigures(dir, sweep_csv_rows, timings); !st) {
+        std::cerr << "fleetmap eval: " << st.error() << "\n";
+        return;
+      }
+      std::cerr << "wrote the tables and figures to " << args->out_dir << "\n";
     }
     std::cerr << fmt::format("done in {:.1f} s\n", elapsed());
     exit_code = 0;

@@ -358,6 +358,14 @@ TEST_F(FleetmapCliTest, SlamWritesMapsPerHexSizeAndTheTruthBeside) {
   EXPECT_LT((world_from_map * tx0->position - Eigen::Vector2d(8, 8)).norm(), 2.0);
 }
 
+// The comma-separated fields of a CSV line after its leading quoted name.
+std::vector<std::string> FieldsAfterQuotedName(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream ss(line.substr(line.rfind('"') + 2));
+  for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+  return fields;
+}
+
 // The whole protocol on a small scenario: the room with two of its tracks,
 // so three maps (two SLAM maps and the truth) and three pairs.
 TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
@@ -380,18 +388,34 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("map  3/3: truth"));
   EXPECT_THAT(r.out, HasSubstr("3 maps (2 tracks and the true map), 3 pairs"));
-  for (const char* name : {"table_4_1.md", "table_4_2.md", "table_4_1.csv", "table_4_2.csv",
-                           "failure_reasons.md", "fig_4_7.md", "fig_4_7.csv"}) {
+  for (const char* name :
+       {"table_4_1.md", "table_4_2.md", "table_4_1.csv", "table_4_2.csv", "failure_reasons.md",
+        "fig_4_7.md", "fig_4_7.csv", "fig_4_8.md", "fig_4_8.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(out / name)) << name;
   }
+  for (const char* name : {"fig_4_7.png", "fig_4_8.png"}) {
+    EXPECT_EQ(Head(out / name, 8), "\x89PNG\r\n\x1a\n") << name;
+  }
+  EXPECT_THAT(r.out, HasSubstr("microseconds per candidate"));
+  // Fig. 4.8: one timing per map and hexagon size, each map's hexagons counted.
+  std::ifstream fig48(out / "fig_4_8.csv");
+  std::getline(fig48, line);
+  EXPECT_EQ(line, "map,hex_side_m,n_hex,transmitters,us_per_candidate");
+  int timings = 0;
+  while (std::getline(fig48, line)) {
+    const std::vector<std::string> fields = FieldsAfterQuotedName(line);
+    ASSERT_EQ(fields.size(), 4u) << line;
+    EXPECT_GT(std::stoi(fields[1]), 0) << line;
+    EXPECT_GT(std::stod(fields[3]), 0.0) << line;
+    ++timings;
+  }
+  EXPECT_EQ(timings, 9);  // 3 maps x 3 hexagon sides
   // Every row of Table 4.1 accounts for the three pairs.
   std::ifstream csv(out / "table_4_1.csv");
   std::getline(csv, line);  // header
   int rows = 0;
   while (std::getline(csv, line)) {
-    std::vector<std::string> fields;
-    std::stringstream ss(line.substr(line.rfind('"') + 2));
-    for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+    const std::vector<std::string> fields = FieldsAfterQuotedName(line);
     ASSERT_EQ(fields.size(), 8u) << line;
     EXPECT_EQ(std::stoi(fields[4]) + std::stoi(fields[7]), 3) << line;  // total + excluded
     ++rows;
