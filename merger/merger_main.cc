@@ -39,9 +39,12 @@ struct Args {
 
 class MergerService {
  public:
-  MergerService(FleetMerger merger, MergerOptions options,
+  MergerService(FleetMerger merger, OccupancyFusion occupancy, MergerOptions options,
                 std::optional<std::filesystem::path> state)
-      : merger_(std::move(merger)), options_(std::move(options)), state_path_(std::move(state)) {}
+      : merger_(std::move(merger)),
+        options_(std::move(options)),
+        state_path_(std::move(state)),
+        occupancy_fusion_(std::move(occupancy)) {}
 
   Status Open(const dds::DdsOptions& dds_options) {
     auto node = dds::Node::Open(dds_options.domain_id, dds_options.partition);
@@ -68,6 +71,9 @@ class MergerService {
       std::vector<AlignmentReport> reports;
       for (const auto& [id, report] : merger_.reports()) reports.push_back(report);
       if (Status s = Publish(reports, /*merged_changed=*/true); !s) return s;
+    }
+    if (!occupancy_fusion_.agents().empty()) {
+      if (Status s = PublishOccupancy(); !s) return s;
     }
     auto last_snapshot = std::chrono::steady_clock::now();
     auto last_map = last_snapshot;
@@ -177,6 +183,12 @@ class MergerService {
         kMaxOccupancyBatch);
     if (!taken) return std::unexpected(taken.error());
     if (!changed) return {};
+    dirty_ = true;  // the state file keeps the agents' occupancy maps too
+    return PublishOccupancy();
+  }
+  static constexpr int kMaxOccupancyBatch = 64;
+
+  Status PublishOccupancy() {
     const std::vector<occupancy::SparseOccupancyMap> agents = occupancy_fusion_.agents();
     const dds::IdlMergedOccupancy sample(occupancy_fusion_.fused(), agents);
     if (Status s = merged_occupancy_writer_.Write(sample.sample()); !s) return s;
@@ -185,7 +197,6 @@ class MergerService {
                  occupancy_fusion_.fused().keys.size());
     return {};
   }
-  static constexpr int kMaxOccupancyBatch = 64;
 
   Status TakeStatus() {
     auto taken =
@@ -207,9 +218,9 @@ class MergerService {
     if (!state_path_ || !dirty_) return {};
     const auto now = std::chrono::steady_clock::now();
     if (!force && now - last < std::chrono::duration<double>(options_.snapshot_period_s)) return {};
-    if (Status s = WriteFileAtomically(*state_path_, merger_.ToState().SerializeAsString()); !s) {
-      return s;
-    }
+    proto::MergerState state = merger_.ToState();
+    occupancy_fusion_.AddToState(state);
+    if (Status s = WriteFileAtomically(*state_path_, state.SerializeAsString()); !s) return s;
     last = now;
     dirty_ = false;
     return {};
@@ -221,7 +232,7 @@ class MergerService {
   bool dirty_ = false;
   std::set<std::string> alive_;
   std::unique_ptr<dds::Node> node_;
-  OccupancyFusion occupancy_fusion_{options_.merger_id};
+  OccupancyFusion occupancy_fusion_;
   dds::Reader<fleetmap_dds_AgentMap> maps_;
   dds::Reader<fleetmap_dds_OccupancyMap> occupancy_;
   dds::Writer<fleetmap_dds_MergedOccupancy> merged_occupancy_writer_;
@@ -273,6 +284,7 @@ int Main(int argc, char** argv) {
 
   std::optional<std::filesystem::path> state_path;
   std::optional<FleetMerger> merger;
+  OccupancyFusion occupancy(options->merger_id);
   if (args.state_dir) {
     std::error_code ec;
     std::filesystem::create_directories(*args.state_dir, ec);
@@ -296,15 +308,26 @@ int Main(int argc, char** argv) {
                   << " (left as it is)\n";
         return 2;
       }
+      Result<OccupancyFusion> restored_occupancy =
+          OccupancyFusion::FromState(state, options->merger_id);
+      if (!restored_occupancy) {
+        std::cerr << "fleetmap-merger: " << state_path->string() << ": "
+                  << restored_occupancy.error() << " (left as it is)\n";
+        return 2;
+      }
       merger.emplace(std::move(*restored));
-      spdlog::info("restored {} agents and merged map revision {} from {}",
-                   merger->reports().size(), merger->merged_revision(), state_path->string());
+      occupancy = std::move(*restored_occupancy);
+      spdlog::info(
+          "restored {} agents and merged map revision {}, {} occupancy maps and merged occupancy "
+          "revision {} from {}",
+          merger->reports().size(), merger->merged_revision(), occupancy.agents().size(),
+          occupancy.fused().revision, state_path->string());
     }
   }
   if (!merger) merger.emplace(*options);
 
   InstallStopHandlers();
-  MergerService service(std::move(*merger), *options, state_path);
+  MergerService service(std::move(*merger), std::move(occupancy), *options, state_path);
   if (Status s = service.Open(*dds_options); !s) {
     std::cerr << "fleetmap-merger: " << s.error() << "\n";
     return 1;

@@ -14,6 +14,7 @@
 
 #include "core/common/result.h"
 #include "core/occupancy/sparse_occupancy.h"
+#include "idl/fleet.pb.h"
 
 namespace fleetmap {
 
@@ -29,6 +30,12 @@ class OccupancyFusion {
   // in id order.
   const occupancy::SparseOccupancyMap& fused() const { return fused_; }
   std::vector<occupancy::SparseOccupancyMap> agents() const;
+
+  // Persistence in the merger's state file (--state-dir): the agents' latest
+  // maps and the fused revision. FromState checks every map as Submit does
+  // and the revision against them; an error names the agent and the field.
+  void AddToState(proto::MergerState& state) const;
+  static Result<OccupancyFusion> FromState(const proto::MergerState& state, std::string merger_id);
 
  private:
   std::string merger_id_;

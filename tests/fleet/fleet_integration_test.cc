@@ -217,7 +217,9 @@ TEST(FleetIntegrationTest, GnssAgentsOccupancyMapsAreFusedByTheMerger) {
   dds::Reader<fleetmap_dds_MergedOccupancy> merged;
   ASSERT_TRUE((*node)->endpoints.Open(maps));
   ASSERT_TRUE((*node)->endpoints.Open(merged));
-  ChildProcess merger = StartMerger(kDomain, partition, dir.path(), "merger.log");
+  const auto state = dir.path() / "state";
+  std::optional<ChildProcess> merger;
+  merger.emplace(StartMerger(kDomain, partition, dir.path(), "merger.log", state));
   const std::string scene = FLEETMAP_SOURCE_DIR "/config/gnss/city_block.txtpb";
   std::vector<ChildProcess> agents;
   for (const std::string walker : {"walker1", "walker2"}) {
@@ -272,6 +274,27 @@ TEST(FleetIntegrationTest, GnssAgentsOccupancyMapsAreFusedByTheMerger) {
   EXPECT_EQ(fused->keys, expected->keys);
   EXPECT_EQ(fused->log_odds, expected->log_odds);
   EXPECT_GT(fused->keys.size(), std::max(last[0].keys.size(), last[1].keys.size()));
+
+  // A merger restarted from its state directory, the agents gone, publishes
+  // the same fused map at once, with the same revision.
+  EXPECT_EQ(merger->Stop(), 0) << Slurp(dir.path() / "merger.log");
+  const occupancy::SparseOccupancyMap before = *fused;
+  fused.reset();
+  fused_revisions.clear();
+  merger.emplace(StartMerger(kDomain, partition, dir.path(), "merger2.log", state));
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        poll();
+        return fused.has_value();
+      },
+      std::chrono::seconds(60)))
+      << Slurp(dir.path() / "merger2.log");
+  EXPECT_EQ(fused->revision, before.revision);
+  EXPECT_EQ(fused->keys, before.keys);
+  EXPECT_EQ(fused->log_odds, before.log_odds);
+  EXPECT_EQ(fused_revisions.size(), 2u);
+  EXPECT_THAT(Slurp(dir.path() / "merger2.log"), HasSubstr("2 occupancy maps"));
+  EXPECT_EQ(merger->Stop(), 0);
 }
 
 TEST(FleetIntegrationTest, FleetCommandRunsMergesAndStopsEveryProcess) {

@@ -114,5 +114,51 @@ TEST(OccupancyFusionTest, KeepsEachAgentsLatestAndRefusesWhatDoesNotFit) {
   EXPECT_EQ(fusion.agents()[0].revision, 2u);
 }
 
+TEST(OccupancyFusionTest, ItsStateRestoresTheSameFusionAndBadStatesAreRefused) {
+  OccupancyFusion fusion("merger");
+  for (const SparseOccupancyMap& m :
+       {Map("a", 2, -1.0f, {{{-3, 4, 1}, -2.5f}, {{0, 0, 0}, 1.0f}}),
+        Map("b", 5, -1.0f, {{{0, 0, 0}, 2.0f}}), Map("a", 3, -1.0f, {{{0, 0, 0}, 1.5f}})}) {
+    const Result<bool> changed = fusion.Submit(m);
+    ASSERT_TRUE(changed && *changed) << (changed ? "unchanged" : changed.error());
+  }
+  proto::MergerState state;
+  fusion.AddToState(state);
+  ASSERT_EQ(state.occupancy_agents_size(), 2);
+  EXPECT_EQ(state.occupancy_revision(), 3u);
+  const auto restored = OccupancyFusion::FromState(state, "merger");
+  ASSERT_TRUE(restored) << restored.error();
+  EXPECT_EQ(restored->fused().revision, 3u);
+  EXPECT_EQ(restored->fused().keys, fusion.fused().keys);
+  EXPECT_EQ(restored->fused().log_odds, fusion.fused().log_odds);
+  ASSERT_EQ(restored->agents().size(), 2u);
+  EXPECT_EQ(restored->agents()[0].revision, 3u);
+  EXPECT_EQ(restored->agents()[1].keys, fusion.agents()[1].keys);
+  EXPECT_TRUE(OccupancyFusion::FromState(proto::MergerState{}, "m"));  // nothing yet
+
+  const auto error = [](const proto::MergerState& s) {
+    const auto r = OccupancyFusion::FromState(s, "merger");
+    return r ? std::string() : r.error();
+  };
+  proto::MergerState bad = state;
+  bad.mutable_occupancy_agents(1)->add_keys(7);
+  EXPECT_NE(error(bad).find("occupancy_agents[1] (agent b): keys holds 4 values"),
+            std::string::npos)
+      << error(bad);
+  bad = state;
+  bad.mutable_occupancy_agents(0)->set_log_odds(0, NAN);
+  EXPECT_NE(error(bad).find("occupancy_agents[0] (agent a)"), std::string::npos) << error(bad);
+  EXPECT_NE(error(bad).find("log_odds[0]"), std::string::npos) << error(bad);
+  bad = state;
+  *bad.add_occupancy_agents() = state.occupancy_agents(0);
+  EXPECT_NE(error(bad).find("there twice"), std::string::npos) << error(bad);
+  bad = state;
+  bad.mutable_occupancy_agents(1)->set_resolution_m(2.0);
+  EXPECT_NE(error(bad).find("agent b"), std::string::npos) << error(bad);
+  bad = state;
+  bad.set_occupancy_revision(1);
+  EXPECT_NE(error(bad).find("occupancy_revision 1"), std::string::npos) << error(bad);
+}
+
 }  // namespace
 }  // namespace fleetmap::occupancy
