@@ -19,6 +19,7 @@ add_library(fleetmap_core STATIC
   matching/rotation_matcher.cc
   matching/standard_matcher.cc
   occupancy/gnss_mapper.cc
+  occupancy/joint_occupancy.cc
   occupancy/gnss_scene.cc
   occupancy/log_odds_map.cc
   occupancy/loopy_bp.cc

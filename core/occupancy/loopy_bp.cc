@@ -275,6 +275,20 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
     for (std::size_t r = factor_ray[f]; r < factor_ray[f + 1]; ++r) V[r] = v[r] = 1.0 / k;
   }
 
+  if (!options.initial_beliefs.empty()) {
+    std::vector<std::uint32_t> degree(num_cells, 0);
+    for (const std::uint32_t c : edge_cell) ++degree[c];
+    std::vector<double> start(num_cells, 0.5);  // U_{f->i}(0) of the cell's edges
+    for (std::size_t c = 0; c < num_cells; ++c) {
+      const auto it = options.initial_beliefs.find(result.cells[c]);
+      if (it == options.initial_beliefs.end()) continue;
+      const double p = std::clamp(it->second, kMinMessage, 1.0 - kMinMessage);
+      const double share = (std::log(p) - std::log1p(-p) - prior_log_odds[c]) / degree[c];
+      start[c] = 1.0 / (1.0 + std::exp(share));
+    }
+    for (std::size_t e = 0; e < num_edges; ++e) U0[e] = start[edge_cell[e]];
+  }
+
   std::vector<double> odds(num_cells), belief(num_cells), previous(num_cells, -1.0);
   std::vector<double> change(std::max(num_cells, num_epochs));
   result.particle_weights.resize(num_epochs);

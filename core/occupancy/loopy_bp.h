@@ -49,6 +49,11 @@ struct LoopyBpOptions {
   // in the paper); prior_map gives a hot start (patent: a prior map).
   double prior_occupied = 0.5;
   absl::flat_hash_map<std::int64_t, double> prior_map;
+  // A warm start: cells found here start with this belief instead of their
+  // prior (their factor-to-cell messages all start at the same share of the
+  // evidence, (odds / prior odds)^(1 / degree)); the prior is unchanged, so
+  // the fixed points are the same, only the way there is shorter.
+  absl::flat_hash_map<std::int64_t, double> initial_beliefs;
   // false: mapping only, the positions held fixed (messages to and from the
   // particles not updated, each particle weighted 1/K).
   bool update_positions = true;

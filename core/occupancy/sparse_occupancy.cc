@@ -55,15 +55,18 @@ VoxelGrid LatticeGrid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, doub
                    static_cast<int>(n.z()));
 }
 
-SparseOccupancyMap ToSparse(const LogOddsMap& map, const VoxelGrid& grid, double prior_occupied) {
+SparseOccupancyMap ToSparse(const VoxelGrid& grid, std::span<const std::int64_t> cells,
+                            std::span<const double> p_occupied, double prior_occupied) {
+  FLEETMAP_CHECK(cells.size() == p_occupied.size(), "ToSparse: one probability per cell");
   SparseOccupancyMap out;
   out.resolution_m = grid.cell_m();
   out.prior_log_odds = static_cast<float>(std::log(prior_occupied / (1.0 - prior_occupied)));
   const VoxelKey offset = LatticeOffset(grid);
   std::vector<std::pair<VoxelKey, float>> voxels;
-  for (const std::int64_t cell : map.ObservedCells()) {
-    const Eigen::Vector3i c = grid.Coordinates(cell);
-    const double p = map.Probability(cell);
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const Eigen::Vector3i c = grid.Coordinates(cells[i]);
+    // Finite log-odds: beliefs of 1 - 1e-17 round to 1.
+    const double p = std::clamp(p_occupied[i], kMinSparseProbability, 1.0 - kMinSparseProbability);
     voxels.push_back({{offset.ix + c.x(), offset.iy + c.y(), offset.iz + c.z()},
                       static_cast<float>(std::log(p / (1.0 - p)))});
   }
@@ -74,6 +77,14 @@ SparseOccupancyMap ToSparse(const LogOddsMap& map, const VoxelGrid& grid, double
     out.log_odds.push_back(l);
   }
   return out;
+}
+
+SparseOccupancyMap ToSparse(const LogOddsMap& map, const VoxelGrid& grid, double prior_occupied) {
+  const std::vector<std::int64_t> cells = map.ObservedCells();
+  std::vector<double> p;
+  p.reserve(cells.size());
+  for (const std::int64_t cell : cells) p.push_back(map.Probability(cell));
+  return ToSparse(grid, cells, p, prior_occupied);
 }
 
 Result<SparseOccupancyMap> FuseOccupancy(std::span<const SparseOccupancyMap> maps,

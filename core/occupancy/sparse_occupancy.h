@@ -51,6 +51,13 @@ VoxelKey LatticeOffset(const VoxelGrid& grid);
 // resolution coincide.
 VoxelGrid LatticeGrid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double cell_m);
 
+// Probabilities of grid cells (a lattice grid) as a sparse map; they are
+// kept within [kMinSparseProbability, 1 - kMinSparseProbability] so that
+// every log-odds is finite.
+constexpr double kMinSparseProbability = 1e-9;
+SparseOccupancyMap ToSparse(const VoxelGrid& grid, std::span<const std::int64_t> cells,
+                            std::span<const double> p_occupied, double prior_occupied);
+
 // The observed voxels of a log-odds map on a lattice grid.
 SparseOccupancyMap ToSparse(const LogOddsMap& map, const VoxelGrid& grid, double prior_occupied);
 
