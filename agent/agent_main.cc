@@ -24,6 +24,7 @@
 #include "core/matching/matching_options.h"
 #include "core/occupancy/gnss_mapper.h"
 #include "core/occupancy/gnss_scene.h"
+#include "core/occupancy/joint_occupancy.h"
 #include "core/occupancy/sparse_occupancy.h"
 #include "core/scenario/scenario.h"
 #include "core/scenario/scenario_geometry.h"
@@ -52,10 +53,11 @@ class Agent {
     auto node = dds::Node::Open(options_.dds.domain_id, options_.dds.partition);
     if (!node) return std::unexpected(node.error());
     node_ = std::move(*node);
-    for (Status s : {node_->endpoints.Open(map_writer_), node_->endpoints.Open(status_writer_),
-                     node_->endpoints.Open(merged_reader_), node_->endpoints.Open(report_reader_),
-                     node_->endpoints.Open(occupancy_writer_),
-                     node_->endpoints.Open(merged_occupancy_reader_)}) {
+    for (Status s :
+         {node_->endpoints.Open(map_writer_), node_->endpoints.Open(status_writer_),
+          node_->endpoints.Open(merged_reader_), node_->endpoints.Open(report_reader_),
+          node_->endpoints.Open(occupancy_writer_), node_->endpoints.Open(readings_writer_),
+          node_->endpoints.Open(merged_occupancy_reader_)}) {
       if (!s) return s;
     }
     return {};
@@ -189,11 +191,22 @@ class Agent {
         options_.agent_id, usable.size(), duration_s, readings.size(), frame, grid.nx(), grid.ny(),
         grid.nz(), grid.cell_m(), options_.rate);
     revision_ = static_cast<std::uint64_t>(NowUnixNs() / 1'000'000) * 1000;
+    std::size_t epochs_done = 0;  // usable epochs replayed
     const auto publish = [&]() -> Status {
       occupancy::SparseOccupancyMap sparse = occupancy::ToSparse(map, grid, g.prior_occupied);
       sparse.agent_id = options_.agent_id;
       sparse.frame_id = frame;
       sparse.revision = ++revision_;
+      if (g.publish_readings) {
+        // The readings of the epochs replayed so far, with the map's revision.
+        occupancy::GnssReadingsBatch batch =
+            occupancy::ReadingsBatch(prepared, epochs_done, mapper.covariance);
+        batch.agent_id = options_.agent_id;
+        batch.frame_id = frame;
+        batch.revision = sparse.revision;
+        const dds::IdlGnssReadings readings_sample(batch);
+        if (Status s = readings_writer_.Write(readings_sample.sample()); !s) return s;
+      }
       const dds::IdlOccupancyMap sample(sparse);
       if (Status s = occupancy_writer_.Write(sample.sample()); !s) return s;
       spdlog::info("{}: published occupancy revision {} ({} voxels) at {:.0f}%", options_.agent_id,
@@ -205,6 +218,7 @@ class Agent {
     if (Status s = Replay(
             usable.size(), [&](std::size_t t) { return *usable[t].UnixTime() - t0; }, duration_s,
             [&](std::size_t t) {
+              epochs_done = t + 1;
               for (; r < readings.size() && readings[r].epoch == t; ++r) {
                 map.AddReading(fixes[t], readings[r].elevation_deg, readings[r].azimuth_deg,
                                readings[r].f_los, readings[r].f_nlos);
@@ -244,6 +258,7 @@ class Agent {
     }
     if (Status s = SendStatus(fleetmap_dds_kAgentFinished); !s) return s;
     (void)occupancy_writer_.WaitForAcks(std::chrono::seconds(2));
+    if (g.publish_readings) (void)readings_writer_.WaitForAcks(std::chrono::seconds(2));
     (void)status_writer_.WaitForAcks(std::chrono::seconds(1));
     return {};
   }
@@ -381,6 +396,7 @@ class Agent {
   dds::Reader<fleetmap_dds_MergedMap> merged_reader_;
   dds::Reader<fleetmap_dds_AlignmentReport> report_reader_;
   dds::Writer<fleetmap_dds_OccupancyMap> occupancy_writer_;
+  dds::Writer<fleetmap_dds_GnssReadings> readings_writer_;
   dds::Reader<fleetmap_dds_MergedOccupancy> merged_occupancy_reader_;
 };
 
@@ -391,6 +407,7 @@ int Main(int argc, char** argv) {
   std::optional<double> rate, period, hex, wait;
   std::optional<std::uint64_t> seed;
   std::optional<std::string> gnss_scene, gnss_receiver, gnss_log;
+  bool gnss_publish_readings = false;
   std::string log_level = "info";
   CLI::App app(
       "fleetmap-agent: Channel-SLAM of one scenario track, its map published on DDS "
@@ -408,6 +425,9 @@ int Main(int argc, char** argv) {
   app.add_option("--gnss-scene", gnss_scene, "GNSS mode: a simulated scene (config/gnss/)");
   app.add_option("--gnss-receiver", gnss_receiver, "GNSS mode: the scene's receiver id");
   app.add_option("--gnss-log", gnss_log, "GNSS mode: a real NMEA 0183 log");
+  app.add_flag("--gnss-publish-readings", gnss_publish_readings,
+               "GNSS mode: also publish the fixes and SNR readings (fleetmap/gnss_readings), for a "
+               "merger in joint loopy BP mode");
   app.add_option("--domain", domain, "DDS domain id");
   app.add_option("--partition", partition, "DDS partition");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
@@ -436,6 +456,7 @@ int Main(int argc, char** argv) {
   if (gnss_scene) config.mutable_gnss()->set_scene(*gnss_scene);
   if (gnss_receiver) config.mutable_gnss()->set_receiver(*gnss_receiver);
   if (gnss_log) config.mutable_gnss()->set_log(*gnss_log);
+  if (gnss_publish_readings) config.mutable_gnss()->set_publish_readings(true);
   if (domain) config.mutable_dds()->set_domain_id(*domain);
   if (partition) config.mutable_dds()->set_partition(*partition);
   Result<AgentOptions> options = AgentOptionsFromProto(config, config_path);

@@ -82,6 +82,7 @@ Result<AgentOptions> AgentOptionsFromProto(const proto::AgentConfig& config,
     if (g.has_cell_m()) gnss.cell_m = g.cell_m();
     if (g.has_map_height_m()) gnss.map_height_m = g.map_height_m();
     if (g.has_prior_occupied()) gnss.prior_occupied = g.prior_occupied();
+    if (g.has_publish_readings()) gnss.publish_readings = g.publish_readings();
     o.gnss = gnss;
     if (!config.has_agent_id()) o.agent_id = gnss.receiver.empty() ? "gnss" : gnss.receiver;
   }

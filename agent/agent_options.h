@@ -20,6 +20,7 @@ struct GnssAgentOptions {
   double cell_m = 5.0;
   double map_height_m = 30.0;
   double prior_occupied = 0.2;
+  bool publish_readings = false;  // fleetmap/gnss_readings beside every map
 };
 
 // Options of fleetmap-agent (proto AgentConfig, config/agent.txtpb).

@@ -126,6 +126,27 @@ Status MergerOptions::Validate() const {
         "reject_ambiguous: needs every candidate checked (matching.selection best visibility)"));
   }
   if (Status s = matching.Validate(); !s) return std::unexpected("matching." + s.error());
+  const occupancy::JointOccupancyOptions& j = joint_occupancy;
+  if (j.particles_per_fix < 1 || j.particles_per_fix > 1000) {
+    return std::unexpected(fmt::format(
+        "joint_occupancy.particles_per_fix: value {} must be in [1, 1000]", j.particles_per_fix));
+  }
+  for (const auto& [name, value] :
+       {std::pair{"cell_m", j.cell_m}, {"map_height_m", j.map_height_m}}) {
+    if (!std::isfinite(value) || value <= 0.0) {
+      return std::unexpected(
+          fmt::format("joint_occupancy.{}: value {} must be finite and > 0", name, value));
+    }
+  }
+  if (!std::isfinite(j.bp.residual_threshold) || j.bp.residual_threshold < 0.0) {
+    return std::unexpected(
+        fmt::format("joint_occupancy.residual_threshold: value {} must be finite and >= 0",
+                    j.bp.residual_threshold));
+  }
+  if (j.bp.max_iterations < 1) {
+    return std::unexpected(
+        fmt::format("joint_occupancy.max_iterations: value {} must be >= 1", j.bp.max_iterations));
+  }
   return {};
 }
 
@@ -143,6 +164,27 @@ Result<MergerOptions> MergerOptionsFromProto(const proto::MergerConfig& config,
   if (config.has_reject_ambiguous()) o.reject_ambiguous = config.reject_ambiguous();
   if (config.has_ambiguity_distance_m()) o.ambiguity_distance_m = config.ambiguity_distance_m();
   if (config.has_settle_after_s()) o.settle_after_s = config.settle_after_s();
+  if (config.has_occupancy_mode()) {
+    if (config.occupancy_mode() == "sum_log_odds") {
+      o.occupancy_mode = MergerOptions::OccupancyMode::kSumLogOdds;
+    } else if (config.occupancy_mode() == "joint_loopy_bp") {
+      o.occupancy_mode = MergerOptions::OccupancyMode::kJointLoopyBp;
+    } else {
+      return std::unexpected(fmt::format(
+          "{}: occupancy_mode: value \"{}\" is not \"sum_log_odds\" or \"joint_loopy_bp\"", source,
+          config.occupancy_mode()));
+    }
+  }
+  if (config.has_joint_occupancy()) {
+    const proto::JointOccupancyConfig& j = config.joint_occupancy();
+    occupancy::JointOccupancyOptions& to = o.joint_occupancy;
+    if (j.has_particles_per_fix()) to.particles_per_fix = j.particles_per_fix();
+    if (j.has_cell_m()) to.cell_m = j.cell_m();
+    if (j.has_map_height_m()) to.map_height_m = j.map_height_m();
+    if (j.has_residual_threshold()) to.bp.residual_threshold = j.residual_threshold();
+    if (j.has_max_iterations()) to.bp.max_iterations = j.max_iterations();
+    if (j.has_warm_start()) to.warm_start = j.warm_start();
+  }
   if (o.reject_ambiguous) o.matching.selection = MatchingOptions::Selection::kBestVisibility;
   if (Status s = o.Validate(); !s) return std::unexpected(source + ": " + s.error());
   return o;

@@ -13,6 +13,7 @@
 #include "core/map/hybrid_map.h"
 #include "core/matching/map_matcher.h"
 #include "core/matching/matching_options.h"
+#include "core/occupancy/joint_occupancy.h"
 #include "idl/fleet.pb.h"
 
 // The merger's algorithm, free of DDS (docs/merger.md): it keeps every agent's
@@ -36,6 +37,11 @@ struct MergerOptions {
   // Used by the service: fast updates while maps keep arriving, the canonical
   // map once none has arrived for this long; 0: canonical only.
   double settle_after_s = 0.5;
+  // GNSS agents' occupancy: summed log-odds maps, or one joint loopy BP
+  // over their readings (core/occupancy/joint_occupancy.h).
+  enum class OccupancyMode { kSumLogOdds, kJointLoopyBp };
+  OccupancyMode occupancy_mode = OccupancyMode::kSumLogOdds;
+  occupancy::JointOccupancyOptions joint_occupancy;
 
   Status Validate() const;
 };

@@ -50,10 +50,10 @@ class MergerService {
     auto node = dds::Node::Open(dds_options.domain_id, dds_options.partition);
     if (!node) return std::unexpected(node.error());
     node_ = std::move(*node);
-    for (Status s :
-         {node_->endpoints.Open(maps_), node_->endpoints.Open(status_),
-          node_->endpoints.Open(merged_writer_), node_->endpoints.Open(report_writer_),
-          node_->endpoints.Open(occupancy_), node_->endpoints.Open(merged_occupancy_writer_)}) {
+    for (Status s : {node_->endpoints.Open(maps_), node_->endpoints.Open(status_),
+                     node_->endpoints.Open(merged_writer_), node_->endpoints.Open(report_writer_),
+                     node_->endpoints.Open(occupancy_), node_->endpoints.Open(readings_),
+                     node_->endpoints.Open(merged_occupancy_writer_)}) {
       if (!s) return s;
     }
     auto waitset = dds::WaitSet::Create(node_->participant);
@@ -62,6 +62,7 @@ class MergerService {
     if (Status s = waitset_.Attach(maps_.condition()); !s) return s;
     if (Status s = waitset_.Attach(status_.condition()); !s) return s;
     if (Status s = waitset_.Attach(occupancy_.condition()); !s) return s;
+    if (Status s = waitset_.Attach(readings_.condition()); !s) return s;
     return {};
   }
 
@@ -72,7 +73,7 @@ class MergerService {
       for (const auto& [id, report] : merger_.reports()) reports.push_back(report);
       if (Status s = Publish(reports, /*merged_changed=*/true); !s) return s;
     }
-    if (!occupancy_fusion_.agents().empty()) {
+    if (!joint_mode() && !occupancy_fusion_.agents().empty()) {
       if (Status s = PublishOccupancy(); !s) return s;
     }
     auto last_snapshot = std::chrono::steady_clock::now();
@@ -89,6 +90,7 @@ class MergerService {
       if (!woke) return std::unexpected(woke.error());
       if (Status s = TakeStatus(); !s) return s;
       if (Status s = TakeOccupancy(); !s) return s;
+      if (Status s = TakeReadings(); !s) return s;
       std::vector<HybridMap> batch;
       std::vector<AlignmentReport> reports;
       const auto woke_at = std::chrono::steady_clock::now();
@@ -164,29 +166,75 @@ class MergerService {
     return {};
   }
 
-  // Occupancy maps (GNSS agents, docs/gnss.md): fused and published as they
-  // change; a bad sample is logged and changes nothing.
-  Status TakeOccupancy() {
+  bool joint_mode() const {
+    return options_.occupancy_mode == MergerOptions::OccupancyMode::kJointLoopyBp;
+  }
+
+  // Takes up to kMaxOccupancyBatch samples, each converted (FromIdl) and
+  // submitted; a bad one is logged and changes nothing. true: a submission
+  // changed something.
+  template <typename Sample, typename Submit>
+  Result<bool> TakeAndSubmit(dds::Reader<Sample>& reader, const char* what, Submit submit) {
     bool changed = false;
-    auto taken = occupancy_.Take(
-        [&](const fleetmap_dds_OccupancyMap& sample, const dds::SampleMeta& meta) {
+    auto taken = reader.Take(
+        [&](const Sample& sample, const dds::SampleMeta& meta) {
           if (!meta.valid_data) return;
-          Result<occupancy::SparseOccupancyMap> map = dds::FromIdl(sample);
+          auto core = dds::FromIdl(sample);
           Result<bool> submitted =
-              map ? occupancy_fusion_.Submit(std::move(*map)) : Result<bool>(Error(map.error()));
+              core ? submit(std::move(*core)) : Result<bool>(Error(core.error()));
           if (!submitted) {
-            spdlog::warn("occupancy map rejected: {}", submitted.error());
+            spdlog::warn("{} rejected: {}", what, submitted.error());
             return;
           }
           changed = changed || *submitted;
         },
         kMaxOccupancyBatch);
     if (!taken) return std::unexpected(taken.error());
-    if (!changed) return {};
+    return changed;
+  }
+  static constexpr int kMaxOccupancyBatch = 64;
+
+  // Occupancy maps (GNSS agents, docs/gnss.md): fused and published as they
+  // change. In the joint loopy BP mode they are taken and left aside: the
+  // readings make the map.
+  Status TakeOccupancy() {
+    Result<bool> changed =
+        TakeAndSubmit(occupancy_, "occupancy map", [&](occupancy::SparseOccupancyMap m) {
+          return joint_mode() ? Result<bool>(false) : occupancy_fusion_.Submit(std::move(m));
+        });
+    if (!changed) return std::unexpected(changed.error());
+    if (!*changed) return {};
     dirty_ = true;  // the state file keeps the agents' occupancy maps too
     return PublishOccupancy();
   }
-  static constexpr int kMaxOccupancyBatch = 64;
+
+  // GNSS readings (joint loopy BP mode): each agent's latest batch kept, one
+  // loopy BP over all of them after every round that brought a new one, its
+  // map published on fleetmap/merged_occupancy. Ignored in the sum mode.
+  Status TakeReadings() {
+    Result<bool> changed =
+        TakeAndSubmit(readings_, "GNSS readings", [&](occupancy::GnssReadingsBatch b) {
+          return joint_mode() ? joint_.Submit(std::move(b)) : Result<bool>(false);
+        });
+    if (!changed) return std::unexpected(changed.error());
+    if (!*changed) return {};
+    const auto start = std::chrono::steady_clock::now();
+    Result<occupancy::JointOccupancyRun> run = joint_.Run();
+    if (!run) {
+      spdlog::warn("joint occupancy: {}", run.error());
+      return {};
+    }
+    const auto agents = joint_.agents();
+    const dds::IdlMergedOccupancy sample(run->map, agents);
+    if (Status s = merged_occupancy_writer_.Write(sample.sample()); !s) return s;
+    spdlog::info(
+        "merged occupancy revision {} (joint loopy BP{}): {} agents, {} fixes, {} readings, {} "
+        "voxels, {} iterations{}, {:.2f} s",
+        run->map.revision, run->warm_started ? ", warm start" : "", agents.size(), run->fixes,
+        run->readings, run->map.keys.size(), run->iterations, run->converged ? " (converged)" : "",
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    return {};
+  }
 
   Status PublishOccupancy() {
     const std::vector<occupancy::SparseOccupancyMap> agents = occupancy_fusion_.agents();
@@ -233,8 +281,10 @@ class MergerService {
   std::set<std::string> alive_;
   std::unique_ptr<dds::Node> node_;
   OccupancyFusion occupancy_fusion_;
+  occupancy::JointOccupancyMapper joint_{options_.merger_id, options_.joint_occupancy};
   dds::Reader<fleetmap_dds_AgentMap> maps_;
   dds::Reader<fleetmap_dds_OccupancyMap> occupancy_;
+  dds::Reader<fleetmap_dds_GnssReadings> readings_;
   dds::Writer<fleetmap_dds_MergedOccupancy> merged_occupancy_writer_;
   dds::Reader<fleetmap_dds_AgentStatus> status_;
   dds::Writer<fleetmap_dds_MergedMap> merged_writer_;

@@ -174,12 +174,28 @@ IdlOccupancyMap::IdlOccupancyMap(const occupancy::SparseOccupancyMap& map)
   PointAt(sample_.log_odds, log_odds_);
 }
 
+namespace {
+
+std::vector<std::pair<std::string, std::uint64_t>> IdsAndRevisions(
+    std::span<const occupancy::SparseOccupancyMap> agents) {
+  std::vector<std::pair<std::string, std::uint64_t>> out;
+  for (const occupancy::SparseOccupancyMap& a : agents) out.emplace_back(a.agent_id, a.revision);
+  return out;
+}
+
+}  // namespace
+
 IdlMergedOccupancy::IdlMergedOccupancy(const occupancy::SparseOccupancyMap& fused,
                                        std::span<const occupancy::SparseOccupancyMap> agents)
+    : IdlMergedOccupancy(fused, IdsAndRevisions(agents)) {}
+
+IdlMergedOccupancy::IdlMergedOccupancy(
+    const occupancy::SparseOccupancyMap& fused,
+    std::span<const std::pair<std::string, std::uint64_t>> agents)
     : map_(std::make_unique<IdlOccupancyMap>(fused)) {
-  for (const occupancy::SparseOccupancyMap& a : agents) {
-    agent_ids_.push_back(a.agent_id);
-    revisions_.push_back(a.revision);
+  for (const auto& [id, revision] : agents) {
+    agent_ids_.push_back(id);
+    revisions_.push_back(revision);
   }
   for (std::string& id : agent_ids_) agent_id_ptrs_.push_back(id.data());
   sample_.merger_id = const_cast<char*>(map_->sample().agent_id);
@@ -208,6 +224,40 @@ Result<occupancy::SparseOccupancyMap> FromIdl(const fleetmap_dds_OccupancyMap& s
   }
   if (Status s = map.Validate(); !s) return Error(s.error());
   return map;
+}
+
+IdlGnssReadings::IdlGnssReadings(const occupancy::GnssReadingsBatch& batch)
+    : agent_id_(batch.agent_id), frame_id_(batch.frame_id) {
+  for (const occupancy::GnssReadingsBatch::Fix& f : batch.fixes) {
+    fixes_.push_back({f.position.x(), f.position.y(), f.position.z(), f.covariance(0, 0),
+                      f.covariance(0, 1), f.covariance(1, 1)});
+  }
+  for (const occupancy::GnssReadingsBatch::Reading& r : batch.readings) {
+    readings_.push_back({r.fix, r.elevation_deg, r.azimuth_deg, r.f_los, r.f_nlos});
+  }
+  sample_.agent_id = agent_id_.data();
+  sample_.frame_id = frame_id_.data();
+  sample_.revision = batch.revision;
+  PointAt(sample_.fixes, fixes_);
+  PointAt(sample_.readings, readings_);
+}
+
+Result<occupancy::GnssReadingsBatch> FromIdl(const fleetmap_dds_GnssReadings& sample) {
+  occupancy::GnssReadingsBatch batch;
+  batch.agent_id = IdlString(sample.agent_id);
+  batch.frame_id = IdlString(sample.frame_id);
+  batch.revision = sample.revision;
+  for (const fleetmap_dds_GnssFix& f : View(sample.fixes)) {
+    occupancy::GnssReadingsBatch::Fix fix;
+    fix.position = Eigen::Vector3d(f.x, f.y, f.z);
+    fix.covariance << f.cov_xx, f.cov_xy, f.cov_xy, f.cov_yy;
+    batch.fixes.push_back(fix);
+  }
+  for (const fleetmap_dds_GnssReading& r : View(sample.readings)) {
+    batch.readings.push_back({r.fix, r.elevation_deg, r.azimuth_deg, r.f_los, r.f_nlos});
+  }
+  if (Status s = batch.Validate(); !s) return Error(s.error());
+  return batch;
 }
 
 }  // namespace fleetmap::dds

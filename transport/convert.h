@@ -7,6 +7,7 @@
 
 #include "core/common/result.h"
 #include "core/map/hybrid_map.h"
+#include "core/occupancy/joint_occupancy.h"
 #include "core/occupancy/sparse_occupancy.h"
 #include "idl/fleetmap.h"
 #include "idl/hybrid_map.pb.h"
@@ -84,6 +85,9 @@ class IdlMergedOccupancy {
  public:
   IdlMergedOccupancy(const occupancy::SparseOccupancyMap& fused,
                      std::span<const occupancy::SparseOccupancyMap> agents);
+  // The agents as (id, revision): the joint mode's readings.
+  IdlMergedOccupancy(const occupancy::SparseOccupancyMap& fused,
+                     std::span<const std::pair<std::string, std::uint64_t>> agents);
   IdlMergedOccupancy(const IdlMergedOccupancy&) = delete;
   IdlMergedOccupancy& operator=(const IdlMergedOccupancy&) = delete;
   const fleetmap_dds_MergedOccupancy& sample() const { return sample_; }
@@ -99,6 +103,25 @@ class IdlMergedOccupancy {
 // The sample as a validated sparse map (SparseOccupancyMap::Validate, plus
 // equal lengths of ix, iy, iz and log_odds); errors name the agent and field.
 Result<occupancy::SparseOccupancyMap> FromIdl(const fleetmap_dds_OccupancyMap& sample);
+
+// A GnssReadings sample of a batch, with its storage.
+class IdlGnssReadings {
+ public:
+  explicit IdlGnssReadings(const occupancy::GnssReadingsBatch& batch);
+  IdlGnssReadings(const IdlGnssReadings&) = delete;
+  IdlGnssReadings& operator=(const IdlGnssReadings&) = delete;
+  const fleetmap_dds_GnssReadings& sample() const { return sample_; }
+
+ private:
+  fleetmap_dds_GnssReadings sample_{};
+  std::string agent_id_, frame_id_;
+  std::vector<fleetmap_dds_GnssFix> fixes_;
+  std::vector<fleetmap_dds_GnssReading> readings_;
+};
+
+// The sample as a validated batch (GnssReadingsBatch::Validate: errors name
+// the agent, the field and the index).
+Result<occupancy::GnssReadingsBatch> FromIdl(const fleetmap_dds_GnssReadings& sample);
 
 // Null-safe view of an IDL string.
 inline std::string IdlString(const char* s) { return s == nullptr ? std::string() : s; }

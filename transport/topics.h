@@ -14,6 +14,7 @@ namespace fleetmap::dds {
 enum class TopicKind {
   kAgentMap,
   kOccupancyMap,
+  kGnssReadings,
   kMergedMap,
   kMergedOccupancy,
   kAlignmentReport,
@@ -33,6 +34,12 @@ struct TopicTraits<fleetmap_dds_OccupancyMap> {
   static constexpr TopicKind kKind = TopicKind::kOccupancyMap;
   static constexpr const char* kName = "fleetmap/occupancy_map";
   static const dds_topic_descriptor_t* Descriptor() { return &fleetmap_dds_OccupancyMap_desc; }
+};
+template <>
+struct TopicTraits<fleetmap_dds_GnssReadings> {
+  static constexpr TopicKind kKind = TopicKind::kGnssReadings;
+  static constexpr const char* kName = "fleetmap/gnss_readings";
+  static const dds_topic_descriptor_t* Descriptor() { return &fleetmap_dds_GnssReadings_desc; }
 };
 template <>
 struct TopicTraits<fleetmap_dds_MergedMap> {
@@ -65,7 +72,7 @@ inline constexpr std::chrono::milliseconds kStatusPeriod{500};
 inline constexpr std::chrono::milliseconds kStatusLease{3000};
 
 // QoS of a topic (topic, writer and reader alike):
-//   maps and reports: RELIABLE (writes block up to 30 s), TRANSIENT_LOCAL,
+//   maps, readings and reports: RELIABLE (writes block up to 30 s), TRANSIENT_LOCAL,
 //     KEEP_LAST 1 per key, so that a late reader gets every key's latest;
 //   status: RELIABLE, VOLATILE, KEEP_LAST 1, liveliness AUTOMATIC and
 //     deadline of kStatusLease.

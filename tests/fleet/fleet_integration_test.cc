@@ -20,6 +20,7 @@
 
 #include "core/io/map_file.h"
 #include "core/io/text_proto.h"
+#include "core/occupancy/joint_occupancy.h"
 #include "core/occupancy/sparse_occupancy.h"
 #include "merger/merger_messages.h"
 #include "tests/testing/subprocess.h"
@@ -203,6 +204,84 @@ std::vector<pid_t> AnnouncedPids(const std::string& log) {
   return pids;
 }
 
+// What a GNSS fleet test reads off the topics: every agent's latest sample
+// of Sample (occupancy maps or readings, as FromIdl gives them) and the
+// latest merged occupancy with the agent revisions it names.
+template <typename Sample>
+struct GnssWatch {
+  using Core = std::remove_cvref_t<decltype(*dds::FromIdl(std::declval<const Sample&>()))>;
+  std::unique_ptr<dds::Node> node;  // before the readers: destroyed after them
+  dds::Reader<Sample> agents_reader;
+  dds::Reader<fleetmap_dds_MergedOccupancy> merged_reader;
+  std::map<std::string, Core> latest;
+  std::optional<occupancy::SparseOccupancyMap> fused;
+  std::map<std::string, std::uint64_t> fused_revisions;
+
+  // A node on the domain and partition, with both readers.
+  static std::unique_ptr<GnssWatch> Open(std::uint32_t domain, const std::string& partition) {
+    auto watch = std::make_unique<GnssWatch>();
+    auto node = dds::Node::Open(domain, partition);
+    EXPECT_TRUE(node) << node.error();
+    if (!node) return nullptr;
+    watch->node = std::move(*node);
+    EXPECT_TRUE(watch->node->endpoints.Open(watch->agents_reader));
+    EXPECT_TRUE(watch->node->endpoints.Open(watch->merged_reader));
+    return watch;
+  }
+
+  void Poll() {
+    (void)agents_reader.Take([&](const Sample& s, const dds::SampleMeta& meta) {
+      if (!meta.valid_data) return;
+      auto m = dds::FromIdl(s);
+      ASSERT_TRUE(m) << m.error();
+      auto& slot = latest[m->agent_id];
+      if (m->revision > slot.revision) slot = std::move(*m);
+    });
+    (void)merged_reader.Take(
+        [&](const fleetmap_dds_MergedOccupancy& s, const dds::SampleMeta& meta) {
+          if (!meta.valid_data) return;
+          auto m = dds::FromIdl(s.occupancy);
+          ASSERT_TRUE(m) << m.error();
+          fused = std::move(*m);
+          fused_revisions.clear();
+          for (std::uint32_t i = 0; i < s.agent_ids._length; ++i) {
+            fused_revisions[dds::IdlString(s.agent_ids._buffer[i])] = s.agent_revisions._buffer[i];
+          }
+        });
+  }
+  // The merged occupancy names the latest revision of each of n agents.
+  bool FusedLatest(std::size_t n) {
+    if (latest.size() != n || fused_revisions.size() != n) return false;
+    for (const auto& [agent, m] : latest) {
+      if (fused_revisions[agent] != m.revision) return false;
+    }
+    return true;
+  }
+};
+
+// The city block's walker1 and walker2 as GNSS agents, unthrottled.
+std::vector<ChildProcess> StartGnssAgents(std::uint32_t domain, const std::string& partition,
+                                          const std::filesystem::path& dir,
+                                          const std::vector<std::string>& extra) {
+  std::vector<ChildProcess> agents;
+  for (const std::string walker : {"walker1", "walker2"}) {
+    std::vector<std::string> argv = {kAgent,
+                                     "--gnss-scene",
+                                     FLEETMAP_SOURCE_DIR "/config/gnss/city_block.txtpb",
+                                     "--gnss-receiver",
+                                     walker,
+                                     "--rate",
+                                     "0",
+                                     "--domain",
+                                     std::to_string(domain),
+                                     "--partition",
+                                     partition};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    agents.push_back(Start(argv, dir / (walker + ".log")));
+  }
+  return agents;
+}
+
 // GNSS mode end to end (issue 5): two agents map two walkers of the city
 // block by log-odds and publish occupancy maps; the merger fuses them. The
 // merged occupancy names both agents' last revisions and equals the fusion
@@ -211,58 +290,27 @@ TEST(FleetIntegrationTest, GnssAgentsOccupancyMapsAreFusedByTheMerger) {
   testing::ScopedTempDir dir;
   const std::string partition = UniquePartition("gnss");
   constexpr std::uint32_t kDomain = 77;
-  auto node = dds::Node::Open(kDomain, partition);
-  ASSERT_TRUE(node) << node.error();
-  dds::Reader<fleetmap_dds_OccupancyMap> maps;
-  dds::Reader<fleetmap_dds_MergedOccupancy> merged;
-  ASSERT_TRUE((*node)->endpoints.Open(maps));
-  ASSERT_TRUE((*node)->endpoints.Open(merged));
+  auto watch_ptr = GnssWatch<fleetmap_dds_OccupancyMap>::Open(kDomain, partition);
+  ASSERT_TRUE(watch_ptr);
+  auto& watch = *watch_ptr;
   const auto state = dir.path() / "state";
   std::optional<ChildProcess> merger;
   merger.emplace(StartMerger(kDomain, partition, dir.path(), "merger.log", state));
-  const std::string scene = FLEETMAP_SOURCE_DIR "/config/gnss/city_block.txtpb";
-  std::vector<ChildProcess> agents;
-  for (const std::string walker : {"walker1", "walker2"}) {
-    agents.push_back(Start({kAgent, "--gnss-scene", scene, "--gnss-receiver", walker, "--rate", "0",
-                            "--publish-period", "60", "--wait-for-merge", "30", "--domain",
-                            std::to_string(kDomain), "--partition", partition},
-                           dir.path() / (walker + ".log")));
-  }
-  std::map<std::string, occupancy::SparseOccupancyMap> latest;
-  std::optional<occupancy::SparseOccupancyMap> fused;
-  std::map<std::string, std::uint64_t> fused_revisions;
-  const auto poll = [&] {
-    (void)maps.Take([&](const fleetmap_dds_OccupancyMap& s, const dds::SampleMeta& meta) {
-      if (!meta.valid_data) return;
-      auto m = dds::FromIdl(s);
-      ASSERT_TRUE(m) << m.error();
-      auto& slot = latest[m->agent_id];
-      if (m->revision > slot.revision) slot = std::move(*m);
-    });
-    (void)merged.Take([&](const fleetmap_dds_MergedOccupancy& s, const dds::SampleMeta& meta) {
-      if (!meta.valid_data) return;
-      auto m = dds::FromIdl(s.occupancy);
-      ASSERT_TRUE(m) << m.error();
-      fused = std::move(*m);
-      fused_revisions.clear();
-      for (std::uint32_t i = 0; i < s.agent_ids._length; ++i) {
-        fused_revisions[dds::IdlString(s.agent_ids._buffer[i])] = s.agent_revisions._buffer[i];
-      }
-    });
-  };
+  std::vector<ChildProcess> agents = StartGnssAgents(
+      kDomain, partition, dir.path(), {"--publish-period", "60", "--wait-for-merge", "30"});
   const auto done = [&] {
-    poll();
+    watch.Poll();
     for (ChildProcess& a : agents) {
       if (!a.Poll()) return false;
     }
-    if (latest.size() != 2 || fused_revisions.size() != 2) return false;
-    for (const auto& [agent, map] : latest) {
-      if (fused_revisions[agent] != map.revision) return false;
-    }
-    return true;
+    return watch.FusedLatest(2);
   };
   ASSERT_TRUE(WaitFor(done, std::chrono::seconds(120)))
       << Slurp(dir.path() / "walker1.log") << Slurp(dir.path() / "merger.log");
+  auto& latest = watch.latest;
+  auto& fused = watch.fused;
+  auto& fused_revisions = watch.fused_revisions;
+  const auto poll = [&] { watch.Poll(); };
   for (ChildProcess& a : agents) EXPECT_EQ(*a.Poll(), 0);
   EXPECT_THAT(Slurp(dir.path() / "walker1.log"), HasSubstr("fused into merged occupancy"));
   std::vector<occupancy::SparseOccupancyMap> last;
@@ -295,6 +343,61 @@ TEST(FleetIntegrationTest, GnssAgentsOccupancyMapsAreFusedByTheMerger) {
   EXPECT_EQ(fused_revisions.size(), 2u);
   EXPECT_THAT(Slurp(dir.path() / "merger2.log"), HasSubstr("2 occupancy maps"));
   EXPECT_EQ(merger->Stop(), 0);
+}
+
+TEST(FleetIntegrationTest, AJointLoopyBpMergerMapsEveryGnssAgentsReadingsTogether) {
+  testing::ScopedTempDir dir;
+  const std::string partition = UniquePartition("joint");
+  constexpr std::uint32_t kDomain = 78;
+  auto watch_ptr = GnssWatch<fleetmap_dds_GnssReadings>::Open(kDomain, partition);
+  ASSERT_TRUE(watch_ptr);
+  auto& watch = *watch_ptr;
+  // The shipped merger config in the joint mode, without the warm start so
+  // that its last map is a function of the last readings alone; K = 10.
+  std::string config = Slurp(kMergerConfig);
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"occupancy_mode: \"sum_log_odds\"",
+                                            "occupancy_mode: \"joint_loopy_bp\""},
+        {"warm_start: true", "warm_start: false"},
+        {"particles_per_fix: 30", "particles_per_fix: 10"}}) {
+    ASSERT_NE(config.find(from), std::string::npos) << from;
+    config.replace(config.find(from), from.size(), to);
+  }
+  const auto config_path = dir.path() / "merger-joint.txtpb";
+  std::ofstream(config_path) << config;
+  ChildProcess merger =
+      StartMerger(kDomain, partition, dir.path(), "merger.log", std::nullopt, config_path.string());
+  std::vector<ChildProcess> agents = StartGnssAgents(
+      kDomain, partition, dir.path(),
+      {"--publish-period", "120", "--gnss-publish-readings", "--wait-for-merge", "60"});
+  const auto done = [&] {
+    watch.Poll();
+    for (ChildProcess& a : agents) {
+      if (!a.Poll()) return false;
+    }
+    return watch.FusedLatest(2);
+  };
+  const auto& latest = watch.latest;
+  const auto& fused = watch.fused;
+  ASSERT_TRUE(WaitFor(done, std::chrono::seconds(180)))
+      << Slurp(dir.path() / "walker1.log") << Slurp(dir.path() / "merger.log");
+  for (ChildProcess& a : agents) EXPECT_EQ(*a.Poll(), 0);
+  EXPECT_THAT(Slurp(dir.path() / "walker2.log"), HasSubstr("fused into merged occupancy"));
+  EXPECT_THAT(Slurp(dir.path() / "merger.log"), HasSubstr("(joint loopy BP)"));
+  // The merger's map is the joint loopy BP of the agents' last readings.
+  occupancy::JointOccupancyOptions options;
+  options.particles_per_fix = 10;
+  options.warm_start = false;
+  occupancy::JointOccupancyMapper offline("merger", options);
+  for (const auto& [agent, batch] : latest) ASSERT_TRUE(offline.Submit(batch));
+  const auto expected = offline.Run();
+  ASSERT_TRUE(expected) << expected.error();
+  ASSERT_TRUE(fused);
+  EXPECT_EQ(fused->frame_id, latest.begin()->second.frame_id);
+  EXPECT_FALSE(fused->keys.empty());
+  EXPECT_EQ(fused->keys, expected->map.keys);
+  EXPECT_EQ(fused->log_odds, expected->map.log_odds);
+  EXPECT_EQ(merger.Stop(), 0);
 }
 
 TEST(FleetIntegrationTest, FleetCommandRunsMergesAndStopsEveryProcess) {

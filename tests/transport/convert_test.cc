@@ -151,5 +151,55 @@ TEST(ConvertTest, OccupancyMapsRoundTripAndMalformedOnesAreRefused) {
   EXPECT_TRUE(FromIdl(merged.sample().occupancy));
 }
 
+TEST(ConvertTest, GnssReadingsRoundTripAndMalformedOnesAreRefused) {
+  occupancy::GnssReadingsBatch batch;
+  batch.agent_id = "walker2";
+  batch.frame_id = occupancy::EnuFrameId(48.137, 11.575, 560.0);
+  batch.revision = 12;
+  batch.fixes.push_back({{1.0, -2.0, 1.5}, Eigen::Matrix2d::Identity() * 25.0});
+  Eigen::Matrix2d c;
+  c << 4.0, 0.5, 0.5, 9.0;
+  batch.fixes.push_back({{3.0, 4.0, 1.4}, c});
+  batch.readings = {{0, 35.0, 120.0, 0.02, 0.001}, {1, 62.5, 300.0, 0.0001, 0.03}};
+  const IdlGnssReadings sample(batch);
+  const auto back = FromIdl(sample.sample());
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(back->agent_id, "walker2");
+  EXPECT_EQ(back->frame_id, batch.frame_id);
+  EXPECT_EQ(back->revision, 12u);
+  ASSERT_EQ(back->fixes.size(), 2u);
+  EXPECT_EQ(back->fixes[1].position, batch.fixes[1].position);
+  EXPECT_EQ(back->fixes[1].covariance, c);
+  ASSERT_EQ(back->readings.size(), 2u);
+  EXPECT_EQ(back->readings[1].fix, 1u);
+  EXPECT_EQ(back->readings[1].azimuth_deg, 300.0);
+  EXPECT_EQ(back->readings[1].f_nlos, 0.03);
+
+  fleetmap_dds_GnssReadings broken = sample.sample();
+  std::vector<fleetmap_dds_GnssReading> bad(broken.readings._buffer,
+                                            broken.readings._buffer + broken.readings._length);
+  bad[1].fix = 2;
+  broken.readings._buffer = bad.data();
+  const auto unknown = FromIdl(broken);
+  ASSERT_FALSE(unknown);
+  EXPECT_THAT(unknown.error(), HasSubstr("walker2 revision 12: readings[1].fix 2"));
+  broken = sample.sample();
+  std::vector<fleetmap_dds_GnssFix> fixes(broken.fixes._buffer,
+                                          broken.fixes._buffer + broken.fixes._length);
+  fixes[0].cov_yy = -1.0;
+  broken.fixes._buffer = fixes.data();
+  EXPECT_THAT(FromIdl(broken).error(), HasSubstr("fixes[0].covariance"));
+
+  const std::vector<std::pair<std::string, std::uint64_t>> agents{{"walker1", 3}, {"walker2", 12}};
+  occupancy::SparseOccupancyMap fused;
+  fused.agent_id = "merger";
+  fused.frame_id = batch.frame_id;
+  fused.resolution_m = 5.0;
+  const IdlMergedOccupancy merged(fused, agents);
+  ASSERT_EQ(merged.sample().agent_ids._length, 2u);
+  EXPECT_EQ(IdlString(merged.sample().agent_ids._buffer[1]), "walker2");
+  EXPECT_EQ(merged.sample().agent_revisions._buffer[1], 12u);
+}
+
 }  // namespace
 }  // namespace fleetmap::dds
