@@ -171,15 +171,8 @@ class Agent {
     const std::vector<gnss::GnssEpoch>& usable = prepared.usable;
     const std::vector<Eigen::Vector3d>& fixes = prepared.fixes;
     const std::vector<occupancy::SnrReading>& readings = prepared.readings;
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-    for (const Eigen::Vector3d& f : fixes) {
-      lo = lo.cwiseMin(f);
-      hi = hi.cwiseMax(f);
-    }
-    const double margin = g.map_height_m;
-    const occupancy::VoxelGrid grid = occupancy::LatticeGrid(
-        Eigen::Vector3d(lo.x() - margin, lo.y() - margin, ground_m),
-        Eigen::Vector3d(hi.x() + margin, hi.y() + margin, ground_m + g.map_height_m), g.cell_m);
+    const occupancy::VoxelGrid grid =
+        occupancy::LatticeGridAroundFixes(fixes, ground_m, g.cell_m, g.map_height_m);
     occupancy::LogOddsMap map(grid, {g.prior_occupied, mapper.log_odds.clamp_log_odds});
     const std::string frame =
         occupancy::EnuFrameId(origin->latitude_deg, origin->longitude_deg, origin->height_m);

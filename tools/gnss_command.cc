@@ -18,6 +18,7 @@
 #include "core/io/atomic_file.h"
 #include "core/occupancy/gnss_mapper.h"
 #include "core/occupancy/gnss_scene.h"
+#include "core/occupancy/joint_occupancy.h"
 #include "core/occupancy/shadow_matching.h"
 #include "tools/commands.h"
 #include "tools/export/octomap_export.h"
@@ -235,6 +236,98 @@ int RunGnssEval(const EvalArgs& args) {
     runs.push_back(std::move(run));
   }
 
+  // The merger's two occupancy modes with every receiver as an agent
+  // (docs/gnss.md): each agent's log-odds map on its own grid, fused
+  // (FuseOccupancy, the sum mode), and one loopy BP over all agents'
+  // readings (JointOccupancyMapper, as the merger's first run with all of
+  // them). Both on the agents' voxel lattice, so evaluated on a lattice grid
+  // over the scene's box with the truth on that grid.
+  const VoxelGrid lattice =
+      LatticeGrid(grid.origin(),
+                  grid.origin() + grid.cell_m() * Eigen::Vector3d(grid.nx(), grid.ny(), grid.nz()),
+                  grid.cell_m());
+  const absl::flat_hash_set<std::int64_t> lattice_occupied = TrueOccupiedCells(*scene, lattice);
+  const auto on_lattice = [&](const SparseOccupancyMap& m) {
+    const VoxelKey o = LatticeOffset(lattice);
+    std::vector<std::pair<std::int64_t, double>> cells;
+    for (std::size_t i = 0; i < m.keys.size(); ++i) {
+      const Eigen::Vector3i c(m.keys[i].ix - o.ix, m.keys[i].iy - o.iy, m.keys[i].iz - o.iz);
+      if (!lattice.Contains(c)) continue;
+      cells.emplace_back(lattice.Index(c.x(), c.y(), c.z()),
+                         1.0 / (1.0 + std::exp(-static_cast<double>(m.log_odds[i]))));
+    }
+    std::sort(cells.begin(), cells.end());
+    LoopyBpResult bp;
+    for (const auto& [cell, p] : cells) {
+      bp.cells.push_back(cell);
+      bp.p_occupied.push_back(p);
+    }
+    bp.converged = true;
+    return bp;
+  };
+  std::vector<Run> merger_runs;
+  {
+    const std::string frame =
+        EnuFrameId(origin.latitude_deg, origin.longitude_deg, origin.height_m);
+    std::vector<SparseOccupancyMap> agent_maps;
+    JointOccupancyOptions joint;
+    joint.particles_per_fix = args.particles;
+    joint.bp = base.bp;
+    joint.cell_m = grid.cell_m();
+    joint.map_height_m = scene->map_height_m;
+    JointOccupancyMapper mapper("merger", joint);
+    std::size_t readings = 0;
+    for (const SimulatedLog& s : simulated) {
+      const PreparedLog p =
+          PrepareLog(s.epochs, origin, base.readings, base.covariance, /*require_time=*/true);
+      if (p.fixes.empty()) continue;
+      const VoxelGrid agent_grid =
+          LatticeGridAroundFixes(p.fixes, 0.0, grid.cell_m(), scene->map_height_m);
+      LogOddsMap map(agent_grid, base.log_odds);
+      for (const SnrReading& r : p.readings) {
+        map.AddReading(p.fixes[r.epoch], r.elevation_deg, r.azimuth_deg, r.f_los, r.f_nlos);
+      }
+      readings += p.readings.size();
+      agent_maps.push_back(ToSparse(map, agent_grid, base.log_odds.prior_occupied));
+      agent_maps.back().agent_id = s.receiver_id;
+      agent_maps.back().frame_id = frame;
+      GnssReadingsBatch batch = ReadingsBatch(p, p.usable.size(), base.covariance);
+      batch.agent_id = s.receiver_id;
+      batch.frame_id = frame;
+      batch.revision = 1;
+      if (Result<bool> added = mapper.Submit(std::move(batch)); !added) {
+        std::cerr << "fleetmap gnss eval: " << added.error() << "\n";
+        return 1;
+      }
+    }
+    Result<SparseOccupancyMap> fused = FuseOccupancy(agent_maps, "merger");
+    Result<JointOccupancyRun> joint_run = mapper.Run();
+    if (!fused || !joint_run) {
+      std::cerr << "fleetmap gnss eval: " << (fused ? joint_run.error() : fused.error()) << "\n";
+      return 1;
+    }
+    Run sum;
+    sum.name = fmt::format(
+        "merger, sum mode: the {} receivers' log-odds maps (p0 = {:g}) fused, prior once",
+        agent_maps.size(), args.log_odds_prior);
+    sum.result.bp = on_lattice(*fused);
+    sum.result.num_readings = readings;
+    sum.iterative = false;
+    sum.accuracy = EvaluateOccupancy(lattice, sum.result.bp, lattice_occupied);
+    merger_runs.push_back(std::move(sum));
+    Run jr;
+    jr.name = fmt::format("merger, joint loopy BP mode: SLAM over all receivers' readings, K = {}",
+                          args.particles);
+    jr.result.bp = on_lattice(joint_run->map);
+    jr.result.bp.iterations = joint_run->iterations;
+    jr.result.bp.converged = joint_run->converged;
+    jr.result.bp.residual = joint_run->residual;
+    jr.result.num_readings = joint_run->readings;
+    jr.accuracy = EvaluateOccupancy(lattice, jr.result.bp, lattice_occupied);
+    merger_runs.push_back(std::move(jr));
+    std::cerr << fmt::format("merger modes ({:.1f} s)\n", seconds());
+  }
+
   std::string md = fmt::format(
       "Scene `{}` ({}), seed {}: {} receivers, {} epochs, {} SNR readings; grid {} x {} x {} "
       "cells of {} m up to {} m. Made by `fleetmap gnss eval {}`.\n\n",
@@ -244,7 +337,7 @@ int RunGnssEval(const EvalArgs& args) {
   std::string csv =
       "run,layer,height_from_m,open_observed,open_right,occupied_observed,"
       "occupied_right,auc\n";
-  for (const Run& run : runs) {
+  const auto table = [&](const Run& run) {
     const std::string how =
         run.iterative
             ? fmt::format("{} iterations{}, final residual {:.2e}", run.result.bp.iterations,
@@ -267,7 +360,13 @@ int RunGnssEval(const EvalArgs& args) {
                          a.open_right, a.occupied_observed, a.occupied_right, a.auc);
     }
     md += "\n";
-  }
+  };
+  for (const Run& run : runs) table(run);
+  md += fmt::format(
+      "## The merger's two occupancy modes, every receiver an agent\n\nOn the agents' voxel "
+      "lattice: a {} x {} x {} grid over the scene's box with its own truth.\n\n",
+      lattice.nx(), lattice.ny(), lattice.nz());
+  for (const Run& run : merger_runs) table(run);
   md += "### Positions\n\n| | mean horizontal error (m) | reduction |\n|---|---:|---:|\n";
   const double raw_error = MeanHorizontalError(runs.back().result.raw, truth);
   md += fmt::format("| raw fixes | {:.2f} | |\n", raw_error);

@@ -21,7 +21,8 @@ Status GnssReadingsBatch::Validate() const {
       return Error(fmt::format("{}: fixes[{}].position is not finite", who, i));
     }
     const Eigen::Matrix2d& c = f.covariance;
-    if (!c.allFinite() || c(0, 1) != c(1, 0) || c(0, 0) <= 0.0 || c(0, 0) * c(1, 1) - c(0, 1) * c(1, 0) <= 0.0) {
+    if (!c.allFinite() || c(0, 1) != c(1, 0) || c(0, 0) <= 0.0 ||
+        c(0, 0) * c(1, 1) - c(0, 1) * c(1, 0) <= 0.0) {
       return Error(fmt::format(
           "{}: fixes[{}].covariance [{}, {}; {}, {}] is not symmetric positive definite", who, i,
           c(0, 0), c(0, 1), c(1, 0), c(1, 1)));
@@ -93,15 +94,14 @@ Result<JointOccupancyRun> JointOccupancyMapper::Run() {
   std::vector<std::vector<Eigen::Vector3d>> particles;
   std::vector<SnrFactor> factors;
   std::vector<Eigen::Vector3d> directions;
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+  std::vector<Eigen::Vector3d> positions;
   std::string frame;
   for (const auto& [id, batch] : latest_) {
     if (batch.readings.empty()) continue;
     frame = batch.frame_id;
     const int first = static_cast<int>(particles.size());
     for (const GnssReadingsBatch::Fix& f : batch.fixes) {
-      lo = lo.cwiseMin(f.position);
-      hi = hi.cwiseMax(f.position);
+      positions.push_back(f.position);
       particles.push_back(
           SobolGaussianParticles(f.position, f.covariance, options_.particles_per_fix));
     }
@@ -111,12 +111,10 @@ Result<JointOccupancyRun> JointOccupancyMapper::Run() {
     }
   }
   if (factors.empty()) return Error("joint occupancy: no agent has a reading yet");
-  const double margin = options_.map_height_m;
-  const double ground = lo.z() - options_.antenna_height_m;
-  const VoxelGrid grid =
-      LatticeGrid(Eigen::Vector3d(lo.x() - margin, lo.y() - margin, ground),
-                  Eigen::Vector3d(hi.x() + margin, hi.y() + margin, ground + options_.map_height_m),
-                  options_.cell_m);
+  double ground = positions.front().z();
+  for (const Eigen::Vector3d& p : positions) ground = std::min(ground, p.z());
+  const VoxelGrid grid = LatticeGridAroundFixes(positions, ground - options_.antenna_height_m,
+                                                options_.cell_m, options_.map_height_m);
   TraceFactorRays(grid, particles, directions, factors, options_.bp.num_threads);
 
   LoopyBpOptions bp = options_.bp;
@@ -141,6 +139,7 @@ Result<JointOccupancyRun> JointOccupancyMapper::Run() {
   run.map.revision = ++revision_;
   run.iterations = result.iterations;
   run.converged = result.converged;
+  run.residual = result.residual;
   run.readings = factors.size();
   run.fixes = particles.size();
   last_ = run.map;

@@ -69,6 +69,7 @@ struct JointOccupancyRun {
   SparseOccupancyMap map;  // agent_id: the merger's; revision counts the runs
   int iterations = 0;
   bool converged = false;
+  double residual = 0.0;  // of the last iteration
   bool warm_started = false;
   std::size_t readings = 0;
   std::size_t fixes = 0;

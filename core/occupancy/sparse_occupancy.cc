@@ -55,6 +55,20 @@ VoxelGrid LatticeGrid(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, doub
                    static_cast<int>(n.z()));
 }
 
+VoxelGrid LatticeGridAroundFixes(std::span<const Eigen::Vector3d> fixes, double ground_m,
+                                 double cell_m, double map_height_m) {
+  FLEETMAP_CHECK(!fixes.empty(), "LatticeGridAroundFixes: no fix");
+  Eigen::Vector3d lo = fixes.front(), hi = fixes.front();
+  for (const Eigen::Vector3d& f : fixes) {
+    lo = lo.cwiseMin(f);
+    hi = hi.cwiseMax(f);
+  }
+  const double margin = map_height_m;
+  return LatticeGrid(Eigen::Vector3d(lo.x() - margin, lo.y() - margin, ground_m),
+                     Eigen::Vector3d(hi.x() + margin, hi.y() + margin, ground_m + map_height_m),
+                     cell_m);
+}
+
 SparseOccupancyMap ToSparse(const VoxelGrid& grid, std::span<const std::int64_t> cells,
                             std::span<const double> p_occupied, double prior_occupied) {
   FLEETMAP_CHECK(cells.size() == p_occupied.size(), "ToSparse: one probability per cell");

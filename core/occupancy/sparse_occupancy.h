@@ -58,6 +58,13 @@ constexpr double kMinSparseProbability = 1e-9;
 SparseOccupancyMap ToSparse(const VoxelGrid& grid, std::span<const std::int64_t> cells,
                             std::span<const double> p_occupied, double prior_occupied);
 
+// The grid a GNSS agent (and the joint mapper) lays out around its fixes:
+// map_height_m beyond them horizontally (a ray at 10 degrees rises 30 m over
+// 170 m: most of a ray inside), from ground_m up to ground_m + map_height_m,
+// on the lattice of multiples of cell_m. The fixes must not be empty.
+VoxelGrid LatticeGridAroundFixes(std::span<const Eigen::Vector3d> fixes, double ground_m,
+                                 double cell_m, double map_height_m);
+
 // The observed voxels of a log-odds map on a lattice grid.
 SparseOccupancyMap ToSparse(const LogOddsMap& map, const VoxelGrid& grid, double prior_occupied);
 
