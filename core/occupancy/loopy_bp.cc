@@ -139,10 +139,9 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
     ray_begin.reserve(num_rays + 1);
     ray_edges.reserve(num_ray_cells);
     absl::flat_hash_map<std::int64_t, std::uint32_t> number;
-    constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
     struct CachedNumber {
       std::int64_t cell = 0;
-      std::uint32_t number = kNone;
+      std::uint32_t number = kUnnumbered;
     };
     std::vector<CachedNumber> cache(4096);
     for (std::size_t f = 0; f < num_factors; ++f) {
@@ -180,7 +179,7 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
           // The rays of a reading cross mostly the same cells: a small
           // direct-mapped cache in front of the hash map takes most look-ups.
           CachedNumber& cached = cache[static_cast<std::uint64_t>(c) % cache.size()];
-          if (cached.cell != c || cached.number == kNone) {
+          if (cached.cell != c || cached.number == kUnnumbered) {
             const auto [it, added] =
                 number.try_emplace(c, static_cast<std::uint32_t>(result.cells.size()));
             if (added) result.cells.push_back(c);
