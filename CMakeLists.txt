@@ -22,6 +22,14 @@ if(FLEETMAP_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Floating point gives the same bits on every machine and in every build: no
+# fused multiply-add contraction. GCC's default (-ffp-contract=fast) fuses
+# a * b + c wherever the target has FMA (-march=native, or the check stage's
+# AVX-512 clone), and two copies of one formula would then differ in the last
+# bit; the check stage must equal TransformVisibilityMap exactly
+# (core/hexgrid/cell_mover.h).
+add_compile_options(-ffp-contract=off)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(Protobuf REQUIRED)

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/hexgrid/cell_mover.h"
+
 namespace fleetmap::bench {
 namespace {
 
@@ -27,8 +29,9 @@ ListHexMap ToList(const VisibilityMap& map) {
 ListHexMap ThesisTransform(const ListHexMap& prior, const HexGrid& grid,
                            const Rigid2d& user_from_prior) {
   ListHexMap moved;
+  const CellMover mover(grid, user_from_prior);  // centre moved and rounded as everywhere
   for (const ListHexagon& hex : prior) {
-    const HexCell target = grid.PointToCell(user_from_prior * grid.CellCenter(hex.cell));
+    const HexCell target = mover.Land(grid.CellCenter(hex.cell));
     ListHexagon* existing = nullptr;
     for (ListHexagon& m : moved) {  // the inner loop of 4.3.2
       if (m.cell == target) {

@@ -18,6 +18,7 @@ fleetmap_test(core_test
   core/gnss/gnss_logger_test.cc
   core/gnss/nmea_gpsd_test.cc
   core/gnss/nmea_test.cc
+  core/hexgrid/cell_mover_test.cc
   core/hexgrid/hex_grid_test.cc
   core/io/map_file_test.cc
   core/io/options_file_test.cc

@@ -2,6 +2,7 @@
 #define FLEETMAP_CORE_HEXGRID_HEX_GRID_H_
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -43,21 +44,31 @@ class HexGrid {
   explicit HexGrid(double side_m);
 
   double side_m() const { return side_m_; }
+  double inv_side_m() const { return inv_side_m_; }
 
   HexCell PointToCell(const Eigen::Vector2d& point) const {
     return PointToCell(point.x(), point.y());
   }
-  // x and y must be finite with |x|, |y| < 2^30 side lengths.
   HexCell PointToCell(double x, double y) const {
     // Fractional axial coordinates of the pointy-top layout.
-    const double qf = (kSqrt3Over3 * x - y / 3.0) * inv_side_m_;
-    const double rf = (2.0 / 3.0 * y) * inv_side_m_;
+    return RoundAxial((kSqrt3Over3 * x - y / 3.0) * inv_side_m_, (2.0 / 3.0 * y) * inv_side_m_);
+  }
+  // The cell of fractional axial coordinates (qf, rf): cube rounding, half
+  // up (translation invariant), then q + r + s = 0 restored by recomputing
+  // the coordinate that rounding moved most. Without branches (bitwise & and
+  // selects): the check stage runs this for every hexagon of every candidate,
+  // which coordinate to fix is unpredictable, and loops over many points
+  // vectorize. Coordinates beyond +-2^29 (and NaN) are clamped to it first:
+  // such points (over 5 * 10^8 side lengths out) get a cell on that bound, a
+  // meaningless but well-defined answer.
+  static HexCell RoundAxial(double qf, double rf) {
+    // A bitwise select (a conditional on doubles stops GCC's if-conversion).
+    const std::uint64_t keep =
+        0 - static_cast<std::uint64_t>((std::abs(qf) < kAxialLimit) & (std::abs(rf) < kAxialLimit));
+    const auto limit = std::bit_cast<std::uint64_t>(kAxialLimit);
+    qf = std::bit_cast<double>((std::bit_cast<std::uint64_t>(qf) & keep) | (limit & ~keep));
+    rf = std::bit_cast<double>((std::bit_cast<std::uint64_t>(rf) & keep) | (limit & ~keep));
     const double sf = -qf - rf;
-    // Cube rounding, half up (translation invariant), then restore
-    // q + r + s = 0 by recomputing the coordinate that rounding moved most.
-    // Without branches (bitwise & and selects): the check stage runs this
-    // for every hexagon of every candidate, and which coordinate to fix is
-    // unpredictable.
     const double rq = Floor(qf + 0.5);
     const double rr = Floor(rf + 0.5);
     const double rs = Floor(sf + 0.5);
@@ -85,9 +96,13 @@ class HexGrid {
 
  private:
   static constexpr double kSqrt3Over3 = 0.57735026918962576451;
-  // std::floor for |v| < 2^62, without a libm call on baseline x86-64.
+  static constexpr double kAxialLimit = 536870912.0;  // 2^29
+  // std::floor for |v| <= 2^31 - 1 (RoundAxial's clamping keeps |qf|, |rf|
+  // and |sf| = |qf + rf| at most 2^30), without a libm call on baseline x86-64 and
+  // through a 32-bit conversion so that loops over many points vectorize
+  // (SSE2/AVX2 have no packed double -> int64 conversion).
   static double Floor(double v) {
-    const double t = static_cast<double>(static_cast<std::int64_t>(v));
+    const double t = static_cast<double>(static_cast<std::int32_t>(v));
     return t - static_cast<double>(t > v);
   }
 

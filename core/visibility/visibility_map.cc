@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/common/result.h"
+#include "core/hexgrid/cell_mover.h"
 
 namespace fleetmap {
 
@@ -211,20 +212,18 @@ bool operator==(const VisibilityMap& a, const VisibilityMap& b) {
 VisibilityMap TransformVisibilityMap(const VisibilityMap& source,
                                      const Rigid2d& target_from_source) {
   const HexGrid& grid = source.grid();
+  const CellMover mover(grid, target_from_source);
   return MovedCopy(
-      source,
-      [&](HexCell cell) { return grid.PointToCell(target_from_source * grid.CellCenter(cell)); },
-      nullptr);
+      source, [&](HexCell cell) { return mover.Land(grid.CellCenter(cell)); }, nullptr);
 }
 
 VisibilityMap TransformAndRename(
     const VisibilityMap& source, const Rigid2d& target_from_source,
     const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old) {
   const HexGrid& grid = source.grid();
+  const CellMover mover(grid, target_from_source);
   return MovedCopy(
-      source,
-      [&](HexCell cell) { return grid.PointToCell(target_from_source * grid.CellCenter(cell)); },
-      &new_from_old);
+      source, [&](HexCell cell) { return mover.Land(grid.CellCenter(cell)); }, &new_from_old);
 }
 
 }  // namespace fleetmap

@@ -5,13 +5,6 @@
 
 namespace fleetmap {
 
-double HexRatio(double seen, double not_seen) {
-  const double total = seen + not_seen;
-  if (total <= 0.0) return 0.5;                   // limit of eq. 3.12 as W_Y + W_N -> 0
-  const double alpha = 1.0 / total;               // eq. 3.13
-  return (seen + alpha / 2.0) / (total + alpha);  // eq. 3.12
-}
-
 VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
                                              const VisibilityMap& prior_in_user,
                                              std::span<const Association> associations,

@@ -20,7 +20,12 @@ namespace fleetmap {
 // is continuous at W = 0 with value 1/2; that value is returned for
 // W_Y + W_N = 0 ("nothing known"). Such a pair never takes part in the
 // comparison of eq. 3.14 (see ComputeVisibilityMismatch).
-double HexRatio(double seen, double not_seen);
+inline double HexRatio(double seen, double not_seen) {
+  const double total = seen + not_seen;
+  if (total <= 0.0) return 0.5;                   // limit of eq. 3.12 as W_Y + W_N -> 0
+  const double alpha = 1.0 / total;               // eq. 3.13
+  return (seen + alpha / 2.0) / (total + alpha);  // eq. 3.12
+}
 
 // Outcome of the visibility mismatch metric of 3.2.
 struct VisibilityMismatch {

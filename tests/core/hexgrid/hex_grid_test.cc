@@ -1,7 +1,9 @@
 #include "core/hexgrid/hex_grid.h"
 
+#include <limits>
 #include <random>
 #include <set>
+#include <utility>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -127,6 +129,23 @@ TEST(HexCellKeyTest, RoundTripsNegativeAndLargeCoordinates) {
   }
   EXPECT_NE(CellKey({1, 0}), CellKey({0, 1}));
   EXPECT_NE(CellKey({-1, 0}), CellKey({0, -1}));
+}
+
+// Beyond +-2^29 in fractional axial coordinates (and for NaN) a point gets a
+// cell on that bound, the same for every such point, instead of an undefined
+// conversion; just inside the bound rounding is still exact.
+TEST(HexGridTest, HugeAndNanCoordinatesAreClamped) {
+  const HexGrid grid(1.0);
+  const HexCell clamped = HexGrid::RoundAxial(536870912.0, 536870912.0);
+  EXPECT_EQ(clamped, (HexCell{536870912, 536870912}));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const auto& [x, y] : {std::pair{1e300, 0.0}, std::pair{-1e300, 5.0}, std::pair{0.0, -inf},
+                             std::pair{nan, 1.0}, std::pair{2.0, nan}, std::pair{1e12, 1e12}}) {
+    EXPECT_EQ(grid.PointToCell(x, y), clamped) << x << ", " << y;
+  }
+  EXPECT_EQ(HexGrid::RoundAxial(536870911.0, -3.0), (HexCell{536870911, -3}));
+  EXPECT_EQ(HexGrid::RoundAxial(-536870911.2, 2.1), (HexCell{-536870911, 2}));
 }
 
 TEST(HexGridDeathTest, RejectsNonPositiveSide) {
