@@ -47,3 +47,9 @@ target_link_libraries(fleetmap_core
          absl::inlined_vector
   PRIVATE ZLIB::ZLIB CGAL::CGAL fmt::fmt PkgConfig::GEOGRAPHICLIB OpenMP::OpenMP_CXX)
 fleetmap_warnings(fleetmap_core)
+# The check stage's landing pass must vectorize (VisibilityMismatchEvaluator):
+# without trapping math GCC may if-convert its selects. IEEE results are
+# unchanged (no reassociation, no contraction); only FP exception flags are
+# not kept.
+set_source_files_properties(visibility/mismatch_evaluator.cc PROPERTIES COMPILE_OPTIONS
+                            -fno-trapping-math)

@@ -1,24 +1,61 @@
 #include "core/visibility/mismatch_evaluator.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 
 #include "core/common/result.h"
+#include "core/hexgrid/cell_mover.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+// The hot loops below are compiled for x86-64-v4 (AVX-512), AVX2, SSSE3
+// (byte shuffles) and the baseline and dispatched at load time (GCC function
+// multiversioning on x86-64 Linux). The arithmetic is the same in every
+// version (the build disables FMA contraction, CMakeLists.txt), so the
+// results are too.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && defined(__linux__)
+#define FLEETMAP_MULTIVERSION \
+  __attribute__((target_clones("arch=x86-64-v4", "avx2", "ssse3", "default")))
+#else
+#define FLEETMAP_MULTIVERSION
+#endif
+#define FLEETMAP_INLINE __attribute__((always_inline)) inline
 
 namespace fleetmap {
 namespace {
 
-// Eight fixed-point ratios, one per lane, and a lane mask (GCC/Clang vector
-// extensions: SSE2 on x86-64, NEON on AArch64, plain code elsewhere).
-constexpr std::size_t kLanes = 8;
+constexpr int kLanes = VisibilityMismatchEvaluator::kLanes;
+using GatherPlan = VisibilityMismatchEvaluator::GatherPlan;
+using GatherStep = VisibilityMismatchEvaluator::GatherStep;
+using Slot = VisibilityMismatchEvaluator::Slot;
+
+// Eight fixed-point ratios, one per lane, a lane mask and sixteen byte
+// indices (GCC/Clang vector extensions: SSE2 or better on x86-64, NEON on
+// AArch64, plain code elsewhere).
 using RatioLanes = std::uint16_t __attribute__((vector_size(16)));
 using LaneMask = std::int16_t __attribute__((vector_size(16)));
+using ByteLanes = std::uint8_t __attribute__((vector_size(16)));
 
-bool AnyLane(LaneMask mask) {
-  std::uint64_t words[2];
-  std::memcpy(words, &mask, sizeof words);
+template <typename To, typename From>
+FLEETMAP_INLINE To As(const From& from) {
+  static_assert(sizeof(To) == sizeof(From));
+  To to;
+  std::memcpy(&to, &from, sizeof to);
+  return to;
+}
+
+// Whether any lane of the mask is set (one movemask on x86-64).
+FLEETMAP_INLINE bool AnyLane(LaneMask mask) {
+#if defined(__SSE2__)
+  return _mm_movemask_epi8(As<__m128i>(mask)) != 0;
+#else
+  const auto words = As<std::array<std::uint64_t, 2> >(mask);
   return (words[0] | words[1]) != 0;
+#endif
 }
 
 // Assigns a dense column to every transmitter id present in the map.
@@ -32,6 +69,239 @@ absl::flat_hash_map<TransmitterId, int> ColumnsOf(const VisibilityMap& map) {
   return columns;
 }
 
+std::size_t RoundUpToLanes(std::size_t n) { return (n + kLanes - 1) / kLanes * kLanes; }
+
+// The gather plan for lanes k < columns.size() reading row column
+// columns[k]: for each group of kLanes lanes, one step per chunk of 8
+// columns the group reads, in order of first use.
+void PlanGather(const std::vector<int>& columns, GatherPlan& plan) {
+  plan.steps.clear();
+  plan.group_begin.clear();
+  for (std::size_t group = 0; group < columns.size(); group += kLanes) {
+    plan.group_begin.push_back(static_cast<int>(plan.steps.size()));
+    const std::size_t end = std::min(columns.size(), group + kLanes);
+    for (std::size_t k = group; k < end; ++k) {
+      const int offset = columns[k] / kLanes * kLanes;
+      auto step = std::find_if(plan.steps.begin() + plan.group_begin.back(), plan.steps.end(),
+                               [&](const GatherStep& s) { return s.offset == offset; });
+      if (step == plan.steps.end()) {
+        plan.steps.push_back(GatherStep{.offset = offset});
+        step = plan.steps.end() - 1;
+      }
+      const int lane = static_cast<int>(k - group);
+      const int column = columns[k] - offset;
+      step->shuffle[2 * lane] = static_cast<std::uint8_t>(2 * column);
+      step->shuffle[2 * lane + 1] = static_cast<std::uint8_t>(2 * column + 1);
+      step->select[lane] = -1;
+    }
+  }
+  plan.group_begin.push_back(static_cast<int>(plan.steps.size()));
+}
+
+// A gather step in registers.
+struct LaneStep {
+  explicit LaneStep(const GatherStep& step)
+      : offset(step.offset),
+        shuffle(As<ByteLanes>(step.shuffle)),
+        select(As<LaneMask>(step.select)) {}
+  std::int32_t offset;
+  ByteLanes shuffle;
+  LaneMask select;
+};
+
+// The step's columns of the table row in the lanes it selects, anything in
+// the others: one byte shuffle (pshufb with SSSE3, TBL on NEON).
+FLEETMAP_INLINE RatioLanes Shuffled(const FixedRatio* row, const LaneStep& step) {
+  const auto bytes =
+      As<ByteLanes>(*reinterpret_cast<const std::array<FixedRatio, kLanes>*>(row + step.offset));
+#if defined(__clang__)
+  ByteLanes shuffled;
+  for (int b = 0; b < 16; ++b) shuffled[b] = bytes[step.shuffle[b] & 15];
+  return As<RatioLanes>(shuffled);
+#else
+  return As<RatioLanes>(__builtin_shuffle(bytes, step.shuffle));
+#endif
+}
+
+// lanes with the lanes the step selects replaced by the step's columns.
+FLEETMAP_INLINE RatioLanes Apply(const FixedRatio* row, const LaneStep& step, RatioLanes lanes) {
+  return As<RatioLanes>((As<LaneMask>(Shuffled(row, step)) & step.select) |
+                        (As<LaneMask>(lanes) & ~step.select));
+}
+
+// Lanes of group g of a table row, per its plan; lanes no step fills hold
+// kNoEvidence (and so take no part).
+FLEETMAP_INLINE RatioLanes Gather(const FixedRatio* row, const GatherPlan& plan, int g) {
+  RatioLanes lanes = RatioLanes{} + kNoEvidence;
+  for (int s = plan.group_begin[g]; s < plan.group_begin[g + 1]; ++s) {
+    lanes = Apply(row, LaneStep(plan.steps[s]), lanes);
+  }
+  return lanes;
+}
+
+// The rule of HexagonComparison::AddPair (eq. 3.14), eight pairs at a time.
+struct LaneRule {
+  explicit LaneRule(const FixedThreshold& threshold)
+      : none(RatioLanes{} + kNoEvidence),
+        marked_from(RatioLanes{} + static_cast<std::uint16_t>(threshold.marked_from)),
+        informative_below(RatioLanes{} + static_cast<std::uint16_t>(threshold.informative_below)) {}
+  RatioLanes none, marked_from, informative_below;
+};
+
+struct LaneComparison {
+  LaneMask takes_part{}, marked{}, informative{};
+
+  // Pairs of the lanes in valid (all by default).
+  FLEETMAP_INLINE void Add(RatioLanes u, RatioLanes p, const LaneRule& rule,
+                           LaneMask valid = LaneMask{} - 1) {
+    const LaneMask takes = (u != rule.none) & (p != rule.none) & valid;
+    const RatioLanes smaller = u < p ? u : p;  // pminuw/pmaxuw from SSE4.1 on
+    const RatioLanes larger = u < p ? p : u;
+    takes_part |= takes;
+    marked |= takes & (larger - smaller >= rule.marked_from);
+    informative |= takes & (smaller < rule.informative_below);
+  }
+};
+
+struct Tally {
+  int n_common = 0, n_marked = 0, n_informative = 0;
+
+  // Counts the hexagon if counted is set (marked and informative lanes
+  // take part, so either implies compared).
+  FLEETMAP_INLINE void Count(const LaneComparison& c, bool counted) {
+#if defined(__SSE2__)
+    // One movemask for two masks: bits 0-7 take part, 8-15 marked.
+    const auto bits = static_cast<unsigned>(
+        _mm_movemask_epi8(_mm_packs_epi16(As<__m128i>(c.takes_part), As<__m128i>(c.marked))));
+    n_common += counted & ((bits & 0xffu) != 0);
+    n_marked += counted & (bits > 0xffu);
+#else
+    n_common += counted & AnyLane(c.takes_part);
+    n_marked += counted & AnyLane(c.marked);
+#endif
+    n_informative += counted & AnyLane(c.informative);
+  }
+};
+
+// Pass 1 over a dense user index: the user row each moved prior centre
+// lands in, or -1, landed as CellMover lands it. Written so that GCC
+// vectorizes it (4 centres per AVX2 operation; the file is compiled with
+// -fno-trapping-math, which lets it if-convert without changing a result).
+struct DenseLanding {
+  const double* x;
+  const double* y;
+  std::size_t n;
+  std::int32_t q0, r0;
+  std::uint32_t width_q, width_r;
+  const std::int32_t* index;  // width_q * width_r rows, then the sentinel -1
+};
+
+FLEETMAP_MULTIVERSION void LandDense(const DenseLanding& in, const CellMover& mover_ref,
+                                     std::int32_t* __restrict rows) {
+  const CellMover mover = mover_ref;  // local copies: no aliasing with rows
+  const DenseLanding d = in;
+  for (std::size_t i = 0; i < d.n; ++i) {
+    const HexCell cell = mover.Land(d.x[i], d.y[i]);
+    // Unsigned differences: out-of-box cells on either side compare large.
+    const std::uint32_t dq = static_cast<std::uint32_t>(cell.q) - static_cast<std::uint32_t>(d.q0);
+    const std::uint32_t dr = static_cast<std::uint32_t>(cell.r) - static_cast<std::uint32_t>(d.r0);
+    const bool inside = (dq < d.width_q) & (dr < d.width_r);
+    // Outside: the sentinel (an unconditional gather).
+    const auto at = static_cast<std::int32_t>(inside ? dq * d.width_r + dr : d.width_q * d.width_r);
+    rows[i] = d.index[at];
+  }
+}
+
+// Pass 2: eq. 3.14 for every user hexagon with a single prior hexagon,
+// without unpredictable branches: every prior hexagon is compared against
+// the user hexagon it lands in (user row 0 where it lands nowhere), and the
+// result counts only where it lands alone; the ones that share their landing
+// hexagon are listed in shared (in source order) instead.
+struct Landings {
+  const std::int32_t* rows;  // user row per prior hexagon, -1: none
+  std::size_t n;
+  const std::uint8_t* landed;  // prior hexagons per user row, at row + 1
+  const FixedRatio* user_h;
+  std::size_t user_stride;
+  const FixedRatio* prior_h;
+  std::size_t prior_stride;
+  const GatherPlan* user_plan;
+  const GatherPlan* prior_plan;
+  const FixedThreshold* threshold;
+};
+
+// kOneStep: both plans are one step (a single group of <= 8 pairs reading
+// one 8-column chunk per side, the usual case), held in registers.
+template <bool kOneStep>
+FLEETMAP_INLINE Tally CompareLoop(const Landings& d, std::uint32_t* __restrict shared,
+                                  std::size_t& num_shared) {
+  const LaneRule rule(*d.threshold);
+  const int num_groups = static_cast<int>(d.user_plan->group_begin.size()) - 1;
+  const LaneStep user_step(d.user_plan->steps.front());
+  const LaneStep prior_step(d.prior_plan->steps.front());
+  Tally tally;
+  std::size_t n_shared = 0;
+  for (std::size_t i = 0; i < d.n; ++i) {
+    const std::int32_t row = d.rows[i];
+    const bool lands = row >= 0;
+    const bool shares = d.landed[row + 1] > 1;
+    shared[n_shared] = static_cast<std::uint32_t>(i);
+    n_shared += lands & shares;
+    const FixedRatio* user_row =
+        d.user_h + static_cast<std::size_t>(lands ? row : 0) * d.user_stride;
+    const FixedRatio* prior_row = d.prior_h + i * d.prior_stride;
+    LaneComparison comparison;
+    if constexpr (kOneStep) {  // both steps select the lanes of the pairs
+      comparison.Add(Shuffled(user_row, user_step), Shuffled(prior_row, prior_step), rule,
+                     user_step.select);
+    } else {
+      for (int g = 0; g < num_groups; ++g) {
+        comparison.Add(Gather(user_row, *d.user_plan, g), Gather(prior_row, *d.prior_plan, g),
+                       rule);
+      }
+    }
+    tally.Count(comparison, lands & !shares);
+  }
+  num_shared = n_shared;
+  return tally;
+}
+
+// shared needs room for n + 1 entries.
+FLEETMAP_MULTIVERSION Tally CompareLandings(const Landings& d, std::uint32_t* shared,
+                                            std::size_t& num_shared) {
+  const bool one_step = d.user_plan->steps.size() == 1 && d.prior_plan->steps.size() == 1;
+  return one_step ? CompareLoop<true>(d, shared, num_shared)
+                  : CompareLoop<false>(d, shared, num_shared);
+}
+
+// FixedHexRatio of count accumulated (W_Y, W_N) pairs, vectorized.
+FLEETMAP_MULTIVERSION void FixedHexRatios(const double* __restrict seen,
+                                          const double* __restrict not_seen, std::size_t count,
+                                          FixedRatio* __restrict out) {
+  for (std::size_t k = 0; k < count; ++k) out[k] = FixedHexRatio(seen[k], not_seen[k]);
+}
+
+// Eq. 3.14 for the user hexagons where several prior hexagons landed, on
+// the fixed-point ratios of their accumulated counters (rows like the prior
+// table's, in the order of user_rows).
+FLEETMAP_MULTIVERSION Tally CompareAccumulated(const Landings& d,
+                                               const std::vector<std::uint32_t>& user_rows,
+                                               const FixedRatio* prior_h) {
+  const LaneRule rule(*d.threshold);
+  const int num_groups = static_cast<int>(d.user_plan->group_begin.size()) - 1;
+  Tally tally;
+  for (std::size_t b = 0; b < user_rows.size(); ++b) {
+    const FixedRatio* user_row = d.user_h + user_rows[b] * d.user_stride;
+    const FixedRatio* prior_row = prior_h + b * d.prior_stride;
+    LaneComparison comparison;
+    for (int g = 0; g < num_groups; ++g) {
+      comparison.Add(Gather(user_row, *d.user_plan, g), Gather(prior_row, *d.prior_plan, g), rule);
+    }
+    tally.Count(comparison, true);
+  }
+  return tally;
+}
+
 }  // namespace
 
 VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& user,
@@ -41,8 +311,8 @@ VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& us
   FLEETMAP_CHECK(user.hex_side_m() == prior.hex_side_m(), "maps of different hex sizes");
 
   user_column_ = ColumnsOf(user);
-  num_user_columns_ = static_cast<int>(user_column_.size()) + 1;
-  user_h_.assign(user.num_cells() * num_user_columns_, kNoEvidence);
+  user_stride_ = RoundUpToLanes(user_column_.size());
+  user_h_.assign(user.num_cells() * user_stride_, kNoEvidence);
   std::int64_t q_min = 0, q_max = -1, r_min = 0, r_max = -1;
   for (std::size_t i = 0; i < user.num_cells(); ++i) {
     const HexCell c = user.cells()[i].cell;
@@ -55,52 +325,58 @@ VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& us
     r_min = std::min<std::int64_t>(r_min, c.r);
     r_max = std::max<std::int64_t>(r_max, c.r);
     for (const TxCounters& t : user.cells()[i].counters) {
-      user_h_[i * num_user_columns_ + user_column_.at(t.id)] = FixedHexRatio(t.seen, t.not_seen);
+      user_h_[i * user_stride_ + user_column_.at(t.id)] = FixedHexRatio(t.seen, t.not_seen);
     }
   }
   // A dense index when the bounding box is not much larger than the map.
   const std::int64_t area = (q_max - q_min + 1) * (r_max - r_min + 1);
-  if (area <= 4 * static_cast<std::int64_t>(user.num_cells()) + 4096) {
+  if (!user.empty() && area <= 4 * static_cast<std::int64_t>(user.num_cells()) + 4096) {
     dense_ = true;
-    q0_ = q_min;
-    r0_ = r_min;
-    width_q_ = q_max - q_min + 1;
-    width_r_ = r_max - r_min + 1;
-    dense_index_.assign(static_cast<std::size_t>(std::max<std::int64_t>(area, 0)), -1);
+    q0_ = static_cast<std::int32_t>(q_min);
+    r0_ = static_cast<std::int32_t>(r_min);
+    width_q_ = static_cast<std::int32_t>(q_max - q_min + 1);
+    width_r_ = static_cast<std::int32_t>(r_max - r_min + 1);
+    dense_index_.assign(static_cast<std::size_t>(area) + 1, -1);  // + the sentinel
     for (std::size_t i = 0; i < user.num_cells(); ++i) {
       const HexCell c = user.cells()[i].cell;
-      dense_index_[(c.q - q0_) * width_r_ + (c.r - r0_)] = static_cast<std::int32_t>(i);
+      dense_index_[static_cast<std::size_t>(c.q - q0_) * width_r_ + (c.r - r0_)] =
+          static_cast<std::int32_t>(i);
     }
   }
 
   prior_column_ = ColumnsOf(prior);
-  num_prior_columns_ = static_cast<int>(prior_column_.size()) + 1;
+  prior_stride_ = RoundUpToLanes(prior_column_.size());
   prior_x_.reserve(prior.num_cells());
   prior_y_.reserve(prior.num_cells());
-  prior_counts_.assign(prior.num_cells() * num_prior_columns_ * 2, 0.0);
-  prior_h_.assign(prior.num_cells() * num_prior_columns_, kNoEvidence);
+  prior_seen_.assign(prior.num_cells() * prior_stride_, 0.0);
+  prior_not_seen_.assign(prior.num_cells() * prior_stride_, 0.0);
+  prior_h_.assign(prior.num_cells() * prior_stride_, kNoEvidence);
   for (std::size_t i = 0; i < prior.num_cells(); ++i) {
     // The same centres TransformVisibilityMap moves.
     const Eigen::Vector2d centre = prior.grid().CellCenter(prior.cells()[i].cell);
     prior_x_.push_back(centre.x());
     prior_y_.push_back(centre.y());
     for (const TxCounters& t : prior.cells()[i].counters) {
-      const std::size_t column = i * num_prior_columns_ + prior_column_.at(t.id);
-      prior_counts_[2 * column] = t.seen;
-      prior_counts_[2 * column + 1] = t.not_seen;
-      prior_h_[column] = FixedHexRatio(t.seen, t.not_seen);
+      const int column = prior_column_.at(t.id);
+      prior_seen_[i * prior_stride_ + column] = t.seen;
+      prior_not_seen_[i * prior_stride_ + column] = t.not_seen;
+      prior_h_[i * prior_stride_ + column] = FixedHexRatio(t.seen, t.not_seen);
     }
   }
-  slots_.assign(user.num_cells(), Slot{});
+  rows_.resize(prior.num_cells());
+  landed_.resize(user.num_cells() + 1);
+  shared_.resize(prior.num_cells() + 1);
+  scratch_.slots.assign(user.num_cells(), Slot{});
 }
 
 VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
     const Rigid2d& user_from_prior, std::span<const Association> associations) {
   // Columns of the associations present in both maps; the others have no
-  // evidence on at least one side and never take part. Padded to whole
-  // lanes with pairs of the kNoEvidence columns.
-  std::vector<int> user_cols;
-  std::vector<int> prior_cols;
+  // evidence on at least one side and never take part.
+  std::vector<int>& user_cols = scratch_.user_cols;  // reused: no allocation per candidate
+  std::vector<int>& prior_cols = scratch_.prior_cols;
+  user_cols.clear();
+  prior_cols.clear();
   for (const Association& a : associations) {
     const auto u = user_column_.find(a.user_id);
     const auto p = prior_column_.find(a.prior_id);
@@ -110,110 +386,95 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
   }
   const std::size_t num_pairs = user_cols.size();
   VisibilityMismatch result;
-  if (num_pairs == 0) return result;
-  const std::size_t num_lanes = (num_pairs + kLanes - 1) / kLanes * kLanes;
-  user_cols.resize(num_lanes, num_user_columns_ - 1);
-  prior_cols.resize(num_lanes, num_prior_columns_ - 1);
+  if (num_pairs == 0 || user_.empty()) return result;
+  PlanGather(user_cols, user_plan_);
+  PlanGather(prior_cols, prior_plan_);
 
-  if (++epoch_ == 0) {  // wrapped: clear the slots once every 2^32 candidates
-    std::fill(slots_.begin(), slots_.end(), Slot{});
-    epoch_ = 1;
-  }
-  collided_.clear();
-  accumulated_.clear();
-
-  // Eq. 3.14 for a user hexagon against the single prior hexagon i: the rule
-  // of HexagonComparison::AddPair, eight pairs at a time.
-  const int* const user_col = user_cols.data();
-  const int* const prior_col = prior_cols.data();
-  const RatioLanes none = RatioLanes{} + kNoEvidence;
-  const RatioLanes marked_from = RatioLanes{} + static_cast<std::uint16_t>(threshold_.marked_from);
-  const RatioLanes informative_below =
-      RatioLanes{} + static_cast<std::uint16_t>(threshold_.informative_below);
-  const auto compare_single = [&](std::int64_t row, std::size_t i) {
-    const FixedRatio* user_h = &user_h_[static_cast<std::size_t>(row) * num_user_columns_];
-    const FixedRatio* prior_h = &prior_h_[i * num_prior_columns_];
-    LaneMask takes_part{}, marked{}, informative{};
-    for (std::size_t k = 0; k < num_lanes; k += kLanes) {
-      const int* uc = user_col + k;
-      const int* pc = prior_col + k;
-      const RatioLanes u = {user_h[uc[0]], user_h[uc[1]], user_h[uc[2]], user_h[uc[3]],
-                            user_h[uc[4]], user_h[uc[5]], user_h[uc[6]], user_h[uc[7]]};
-      const RatioLanes p = {prior_h[pc[0]], prior_h[pc[1]], prior_h[pc[2]], prior_h[pc[3]],
-                            prior_h[pc[4]], prior_h[pc[5]], prior_h[pc[6]], prior_h[pc[7]]};
-      const LaneMask takes = (u != none) & (p != none);
-      const RatioLanes difference = u > p ? u - p : p - u;
-      const RatioLanes smaller = u > p ? p : u;
-      takes_part |= takes;
-      marked |= takes & (difference >= marked_from);
-      informative |= takes & (smaller < informative_below);
-    }
-    HexagonComparison hexagon;
-    hexagon.compared = AnyLane(takes_part);
-    hexagon.marked = AnyLane(marked);
-    hexagon.informative = AnyLane(informative);
-    return hexagon;
-  };
-  int n_common = 0, n_marked = 0, n_informative = 0;
-  const auto count = [&](const HexagonComparison& hexagon, int sign) {
-    n_common += sign * hexagon.compared;
-    n_marked += sign * (hexagon.compared & hexagon.marked);
-    n_informative += sign * (hexagon.compared & hexagon.informative);
-  };
-
-  // Step 2: move every prior hexagon centre onto the fixed grid (as
-  // Rigid2d * point computes it) and compare it where it lands.
-  const HexGrid& grid = user_.grid();
-  const Eigen::Matrix2d& rot = user_from_prior.rotation();
-  const double r00 = rot(0, 0), r01 = rot(0, 1), r10 = rot(1, 0), r11 = rot(1, 1);
-  const double tx = user_from_prior.translation().x();
-  const double ty = user_from_prior.translation().y();
+  // Pass 1 (step 2): move every prior hexagon centre onto the fixed grid.
+  const CellMover mover(user_.grid(), user_from_prior);
   const std::size_t num_prior = prior_x_.size();
-  for (std::size_t i = 0; i < num_prior; ++i) {
-    const double x = r00 * prior_x_[i] + r01 * prior_y_[i] + tx;
-    const double y = r10 * prior_x_[i] + r11 * prior_y_[i] + ty;
-    const std::int64_t row = UserRow(grid.PointToCell(x, y));
-    if (row < 0) continue;
-    Slot& slot = slots_[row];
-    if (slot.epoch != epoch_) {
-      slot = {epoch_, static_cast<std::int32_t>(i)};
-      count(compare_single(row, i), +1);
-      continue;
-    }
-    // A second prior hexagon lands here: take the comparison back and
-    // accumulate the counters instead (3.3.2).
-    if (slot.source >= 0) {
-      count(compare_single(row, static_cast<std::size_t>(slot.source)), -1);
-      const double* first =
-          &prior_counts_[static_cast<std::size_t>(slot.source) * num_prior_columns_ * 2];
-      slot.source = -1 - static_cast<std::int32_t>(accumulated_.size());
-      collided_.push_back(static_cast<std::uint32_t>(row));
-      for (std::size_t k = 0; k < num_pairs; ++k) {
-        accumulated_.push_back(first[2 * prior_cols[k]]);
-        accumulated_.push_back(first[2 * prior_cols[k] + 1]);
-      }
-    }
-    double* acc = &accumulated_[-1 - slot.source];
-    const double* counts = &prior_counts_[i * num_prior_columns_ * 2];
-    for (std::size_t k = 0; k < num_pairs; ++k) {
-      acc[2 * k] += counts[2 * prior_cols[k]];
-      acc[2 * k + 1] += counts[2 * prior_cols[k] + 1];
+  if (dense_) {
+    const DenseLanding landing{.x = prior_x_.data(),
+                               .y = prior_y_.data(),
+                               .n = num_prior,
+                               .q0 = q0_,
+                               .r0 = r0_,
+                               .width_q = static_cast<std::uint32_t>(width_q_),
+                               .width_r = static_cast<std::uint32_t>(width_r_),
+                               .index = dense_index_.data()};
+    LandDense(landing, mover, rows_.data());
+  } else {
+    for (std::size_t i = 0; i < num_prior; ++i) {
+      rows_[i] =
+          static_cast<std::int32_t>(user_.IndexOf(CellKey(mover.Land(prior_x_[i], prior_y_[i]))));
     }
   }
+  // How many prior hexagons land in each user hexagon (at most 3: a
+  // hexagon's diameter is 2 sides and neighbouring centres are sqrt(3) sides
+  // apart, so three fit only on its vertices). Without branches; slot 0
+  // counts the ones landing nowhere.
+  std::uint8_t* const landed = landed_.data();  // locals: a byte store aliases anything
+  const std::int32_t* const rows = rows_.data();
+  std::fill(landed, landed + landed_.size(), std::uint8_t{0});
+  for (std::size_t i = 0; i < num_prior; ++i) ++landed[rows[i] + 1];
 
-  // Step 3 for the hexagons with accumulated counters (eqs. 3.11, 3.14).
-  for (const std::uint32_t row : collided_) {
-    const FixedRatio* user_h = &user_h_[static_cast<std::size_t>(row) * num_user_columns_];
-    const double* acc = &accumulated_[-1 - slots_[row].source];
-    HexagonComparison hexagon;
-    for (std::size_t k = 0; k < num_pairs; ++k) {
-      hexagon.AddPair(user_h[user_cols[k]], FixedHexRatio(acc[2 * k], acc[2 * k + 1]), threshold_);
-    }
-    count(hexagon, +1);
+  // Pass 2 (step 3): compare where one prior hexagon landed.
+  const Landings landings{.rows = rows_.data(),
+                          .n = num_prior,
+                          .landed = landed_.data(),
+                          .user_h = user_h_.data(),
+                          .user_stride = user_stride_,
+                          .prior_h = prior_h_.data(),
+                          .prior_stride = prior_stride_,
+                          .user_plan = &user_plan_,
+                          .prior_plan = &prior_plan_,
+                          .threshold = &threshold_};
+  std::size_t num_shared = 0;
+  Tally tally = CompareLandings(landings, shared_.data(), num_shared);
+
+  // Where several landed: counters accumulated (3.3.2) per user hexagon in
+  // source order, as the transform adds them, whole rows of the prior table
+  // at a time (contiguous, vectorized; padding columns stay (0, 0), which is
+  // kNoEvidence), then compared through the prior plan like single rows.
+  if (++scratch_.epoch == 0) {  // wrapped: clear the slots once every 2^32 candidates
+    std::fill(scratch_.slots.begin(), scratch_.slots.end(), Slot{});
+    scratch_.epoch = 1;
   }
-  result.n_common = n_common;
-  result.n_marked = n_marked;
-  result.n_informative = n_informative;
+  const std::size_t stride = prior_stride_;
+  scratch_.collided.clear();
+  scratch_.seen.clear();
+  scratch_.not_seen.clear();
+  for (std::size_t s = 0; s < num_shared; ++s) {
+    const std::uint32_t i = shared_[s];
+    if (s + 16 < num_shared) {
+      __builtin_prefetch(&prior_seen_[shared_[s + 16] * stride]);
+      __builtin_prefetch(&prior_not_seen_[shared_[s + 16] * stride]);
+    }
+    const auto row = static_cast<std::uint32_t>(rows_[i]);
+    Slot& slot = scratch_.slots[row];
+    if (slot.epoch != scratch_.epoch) {
+      slot = {scratch_.epoch, static_cast<std::uint32_t>(scratch_.seen.size())};
+      scratch_.collided.push_back(row);
+      scratch_.seen.resize(scratch_.seen.size() + stride, 0.0);
+      scratch_.not_seen.resize(scratch_.not_seen.size() + stride, 0.0);
+    }
+    double* __restrict seen = &scratch_.seen[slot.accumulated];
+    double* __restrict not_seen = &scratch_.not_seen[slot.accumulated];
+    const double* __restrict add_seen = &prior_seen_[i * stride];
+    const double* __restrict add_not_seen = &prior_not_seen_[i * stride];
+    for (std::size_t c = 0; c < stride; ++c) {
+      seen[c] += add_seen[c];
+      not_seen[c] += add_not_seen[c];
+    }
+  }
+  scratch_.ratios.resize(scratch_.seen.size());
+  FixedHexRatios(scratch_.seen.data(), scratch_.not_seen.data(), scratch_.seen.size(),
+                 scratch_.ratios.data());
+  const Tally accumulated = CompareAccumulated(landings, scratch_.collided, scratch_.ratios.data());
+
+  result.n_common = tally.n_common + accumulated.n_common;
+  result.n_marked = tally.n_marked + accumulated.n_marked;
+  result.n_informative = tally.n_informative + accumulated.n_informative;
   return result;
 }
 

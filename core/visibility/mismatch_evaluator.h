@@ -19,71 +19,95 @@ namespace fleetmap {
 // Evaluate(user_from_prior, associations) returns exactly
 //   ComputeVisibilityMismatch(user,
 //       TransformVisibilityMap(prior, user_from_prior), associations, h)
-// without building the transformed map, in one pass over the prior
-// hexagons: each centre is moved and looked up among the user hexagons (a
-// dense index over the user map's bounding box, or a hash for sparse maps);
-// landing cells outside the user map cannot be common and are skipped. A
-// hexagon landing alone in a user hexagon is compared at once, on
-// fixed-point H ratios precomputed for both maps (FixedRatio, 2 bytes per
-// cell and transmitter, so both tables stay in cache). When a second prior
-// hexagon lands in the same user hexagon that comparison is taken back and
-// the counters are accumulated instead (in source order, as the transform
-// does), to be compared after the pass.
+// without building the transformed map, in two passes over the prior
+// hexagons:
+//  1. every centre is moved (CellMover, as TransformVisibilityMap moves it)
+//     and looked up among the user hexagons: a dense index over the user
+//     map's bounding box, vectorized, or a hash for sparse maps; landing
+//     cells outside the user map cannot be common. A byte per user hexagon
+//     counts the prior hexagons landing there.
+//  2. a hexagon landing alone in a user hexagon is compared at once, on
+//     fixed-point H ratios precomputed for both maps (FixedRatio, 2 bytes per
+//     cell and transmitter, rows padded to whole vectors of kLanes so that
+//     the associated columns of a row are fetched with one byte shuffle per
+//     8 columns), without unpredictable branches. Where several land in one
+//     user hexagon (about a tenth of them under a generic rotation) their
+//     counters are accumulated, in source order as the transform adds them,
+//     and compared after the pass.
+// The hot loops are compiled for several instruction sets (x86-64-v4,
+// AVX2, SSSE3, the baseline) and picked at run time on x86-64; all give the
+// same result.
 //
 // Holds references to both maps, which must outlive it. Not thread safe
 // (Evaluate reuses scratch buffers).
 class VisibilityMismatchEvaluator {
  public:
+  static constexpr int kLanes = 8;
+
   VisibilityMismatchEvaluator(const VisibilityMap& user, const VisibilityMap& prior,
                               double h_threshold);
 
   VisibilityMismatch Evaluate(const Rigid2d& user_from_prior,
                               std::span<const Association> associations);
 
- private:
-  // Row of the user cell, or -1.
-  std::int64_t UserRow(HexCell cell) const {
-    if (dense_) {
-      const std::int64_t q = static_cast<std::int64_t>(cell.q) - q0_;
-      const std::int64_t r = static_cast<std::int64_t>(cell.r) - r0_;
-      if (q < 0 || q >= width_q_ || r < 0 || r >= width_r_) return -1;
-      return dense_index_[q * width_r_ + r];
-    }
-    return user_.IndexOf(CellKey(cell));
-  }
+  // How the associated columns of one table row are fetched into lanes:
+  // for each group of kLanes pairs, one step per 8-column chunk of the row
+  // that the group uses (byte shuffle of the chunk, lanes it fills).
+  struct GatherStep {
+    std::int32_t offset = 0;  // first column of the chunk
+    std::uint8_t shuffle[16] = {};
+    std::int16_t select[kLanes] = {};  // -1 where the lane comes from this chunk
+  };
+  // Scratch reused across candidates for user hexagons where several prior
+  // hexagons land: per user row the candidate (epoch) that last wrote it
+  // and the offset of its accumulated counter rows.
+  struct Slot {
+    std::uint32_t epoch = 0;
+    std::uint32_t accumulated = 0;
+  };
+  struct Scratch {
+    std::vector<Slot> slots;
+    std::uint32_t epoch = 0;
+    std::vector<std::uint32_t> collided;     // user rows with accumulated counters
+    std::vector<double> seen, not_seen;      // accumulated W_Y, W_N rows per collided row
+    std::vector<FixedRatio> ratios;          // their fixed-point H ratios
+    std::vector<int> user_cols, prior_cols;  // columns of the candidate's pairs
+  };
+  struct GatherPlan {
+    std::vector<GatherStep> steps;
+    std::vector<int> group_begin;  // steps of group g: [group_begin[g], group_begin[g + 1])
+  };
 
+ private:
   const VisibilityMap& user_;
   FixedThreshold threshold_;
 
-  // User side: fixed-point H ratio per (cell, transmitter column); each row
-  // ends with one kNoEvidence column, for the padding pairs.
+  // User side: fixed-point H ratio per (cell, transmitter column), rows of
+  // user_stride_ columns (a multiple of kLanes; unused ones kNoEvidence).
   absl::flat_hash_map<TransmitterId, int> user_column_;
-  int num_user_columns_ = 0;  // with the padding column
+  std::size_t user_stride_ = 0;
   std::vector<FixedRatio> user_h_;
   // Dense index over the user map's axial bounding box, when compact.
   bool dense_ = false;
-  std::int64_t q0_ = 0, r0_ = 0, width_q_ = 0, width_r_ = 0;
+  std::int32_t q0_ = 0, r0_ = 0, width_q_ = 0, width_r_ = 0;
   std::vector<std::int32_t> dense_index_;
 
-  // Prior side: cell centres, (W_Y, W_N) and fixed-point H ratio per (cell,
-  // transmitter column), H rows also with a kNoEvidence column at the end.
+  // Prior side: cell centres, then W_Y, W_N and the fixed-point H ratio per
+  // (cell, transmitter column), each in rows of prior_stride_ columns
+  // (unused ones 0, 0 and kNoEvidence).
   absl::flat_hash_map<TransmitterId, int> prior_column_;
-  int num_prior_columns_ = 0;  // with the padding column
+  std::size_t prior_stride_ = 0;
   std::vector<double> prior_x_, prior_y_;
-  std::vector<double> prior_counts_;
+  std::vector<double> prior_seen_, prior_not_seen_;
   std::vector<FixedRatio> prior_h_;
 
-  // Scratch reused across candidates, per user row: the candidate (epoch)
-  // that last wrote the slot and either the single prior cell that landed
-  // there (>= 0) or -1 - the offset of its accumulated counters.
-  struct Slot {
-    std::uint32_t epoch = 0;
-    std::int32_t source = 0;
-  };
-  std::vector<Slot> slots_;
-  std::uint32_t epoch_ = 0;
-  std::vector<std::uint32_t> collided_;  // user rows with accumulated counters
-  std::vector<double> accumulated_;
+  // The user row each prior hexagon lands in (-1: none), and per user row
+  // + 1 how many land there.
+  std::vector<std::int32_t> rows_;
+  std::vector<std::uint8_t> landed_;
+  std::vector<std::uint32_t> shared_;  // prior hexagons sharing their landing cell
+  Scratch scratch_;
+  GatherPlan user_plan_, prior_plan_;
 };
 
 }  // namespace fleetmap

@@ -2,6 +2,8 @@
 
 #include <numbers>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -9,6 +11,25 @@
 
 namespace fleetmap {
 namespace {
+
+std::vector<TransmitterId> Ids(TransmitterId first, TransmitterId count) {
+  std::vector<TransmitterId> ids;
+  for (TransmitterId id = first; id < first + count; ++id) ids.push_back(id);
+  return ids;
+}
+
+// The evaluator's result, expected to equal transform-then-compare's
+// (returned, for further checks).
+VisibilityMismatch ExpectEqualsReference(VisibilityMismatchEvaluator& evaluator,
+                                         const VisibilityMap& user, const VisibilityMap& prior,
+                                         const Rigid2d& user_from_prior,
+                                         const std::vector<Association>& pairs, double h_threshold,
+                                         const std::string& label) {
+  const VisibilityMismatch reference = ComputeVisibilityMismatch(
+      user, TransformVisibilityMap(prior, user_from_prior), pairs, h_threshold);
+  EXPECT_EQ(evaluator.Evaluate(user_from_prior, pairs), reference) << label;
+  return reference;
+}
 
 // The fused fast path equals transform-then-compare exactly, for random maps,
 // transforms (including ones with many hexagon collisions) and associations.
@@ -24,11 +45,10 @@ TEST(VisibilityMismatchEvaluatorTest, EqualsReferenceTransformThenCompare) {
       const Rigid2d user_from_prior = testing::RandomRigid(rng, 3.0 * side);
       std::vector<Association> pairs{{0, 10}, {1, 11}, {4, 13}};
       if (k % 2 == 0) pairs.push_back({3, 99});  // unknown prior id: never compared
-      const VisibilityMismatch fast = evaluator.Evaluate(user_from_prior, pairs);
-      const VisibilityMismatch reference = ComputeVisibilityMismatch(
-          user, TransformVisibilityMap(prior, user_from_prior), pairs, 0.3);
-      EXPECT_EQ(fast, reference) << "trial " << trial << " k " << k;
-      EXPECT_GT(reference.n_common, 0);
+      const std::string label = "trial " + std::to_string(trial) + " k " + std::to_string(k);
+      EXPECT_GT(ExpectEqualsReference(evaluator, user, prior, user_from_prior, pairs, 0.3, label)
+                    .n_common,
+                0);
     }
   }
 }
@@ -37,11 +57,7 @@ TEST(VisibilityMismatchEvaluatorTest, EqualsReferenceTransformThenCompare) {
 // pairs, and a pair whose user transmitter has no counters.
 TEST(VisibilityMismatchEvaluatorTest, EqualsReferenceForManyAndRepeatedPairs) {
   std::mt19937 rng(45);
-  std::vector<TransmitterId> user_ids, prior_ids;
-  for (TransmitterId id = 0; id < 12; ++id) {
-    user_ids.push_back(id);
-    prior_ids.push_back(100 + id);
-  }
+  const std::vector<TransmitterId> user_ids = Ids(0, 12), prior_ids = Ids(100, 12);
   for (int trial = 0; trial < 10; ++trial) {
     const VisibilityMap user = testing::RandomVisibilityMap(rng, 1.0, 400, user_ids, true);
     const VisibilityMap prior = testing::RandomVisibilityMap(rng, 1.0, 400, prior_ids, true);
@@ -50,14 +66,95 @@ TEST(VisibilityMismatchEvaluatorTest, EqualsReferenceForManyAndRepeatedPairs) {
     for (TransmitterId id = 0; id < 11; ++id) pairs.push_back({id, 100 + (id + trial) % 12});
     pairs.push_back({3, 111});   // user 3 in a second pair
     pairs.push_back({50, 105});  // no user counters
-    const Rigid2d user_from_prior = testing::RandomRigid(rng, 2.0);
-    const VisibilityMismatch fast = evaluator.Evaluate(user_from_prior, pairs);
-    const VisibilityMismatch reference = ComputeVisibilityMismatch(
-        user, TransformVisibilityMap(prior, user_from_prior), pairs, 0.35);
-    EXPECT_EQ(fast, reference) << "trial " << trial;
+    const VisibilityMismatch reference =
+        ExpectEqualsReference(evaluator, user, prior, testing::RandomRigid(rng, 2.0), pairs, 0.35,
+                              "trial " + std::to_string(trial));
     EXPECT_GT(reference.n_common, 0);
     EXPECT_GT(reference.n_marked, 0);
   }
+}
+
+// Many transmitters with few of them associated, in an order that reads
+// several 8-column chunks of a row per lane group on both sides.
+TEST(VisibilityMismatchEvaluatorTest, EqualsReferenceWithAssociationsAcrossColumnChunks) {
+  std::mt19937 rng(46);
+  const std::vector<TransmitterId> user_ids = Ids(0, 27), prior_ids = Ids(200, 27);
+  std::vector<Association> pairs{{26, 201}, {3, 217}, {12, 226}, {19, 208}, {0, 200}};
+  std::vector<Association> two_groups = pairs;  // and a second group of lanes
+  for (TransmitterId id = 4; id < 12; ++id) two_groups.push_back({id, 200 + (id * 7) % 27});
+  for (int trial = 0; trial < 8; ++trial) {
+    const VisibilityMap user = testing::RandomVisibilityMap(rng, 1.0, 350, user_ids, true);
+    const VisibilityMap prior = testing::RandomVisibilityMap(rng, 1.0, 350, prior_ids, true);
+    VisibilityMismatchEvaluator evaluator(user, prior, 0.3);
+    EXPECT_GT(ExpectEqualsReference(evaluator, user, prior, testing::RandomRigid(rng, 2.0),
+                                    trial % 2 == 0 ? pairs : two_groups, 0.3,
+                                    "trial " + std::to_string(trial))
+                  .n_common,
+              0);
+  }
+}
+
+// Weighted (fractional) counters, whose sums depend on the order of the
+// additions where several prior hexagons land in one: the evaluator adds in
+// the transform's order, so the results match exactly.
+TEST(VisibilityMismatchEvaluatorTest, EqualsReferenceForFractionalCounters) {
+  std::mt19937 rng(49);
+  std::uniform_real_distribution<double> weight(0.0, 1.0);
+  const auto fractional = [&](const VisibilityMap& integral) {
+    VisibilityMap map(integral.hex_side_m());
+    for (const VisibilityMap::Cell& cell : integral.cells()) {
+      for (const TxCounters& t : cell.counters) {
+        map.Add(cell.cell, t.id, t.seen * weight(rng) / 3.0, t.not_seen * weight(rng) / 7.0);
+      }
+    }
+    return map;
+  };
+  for (int trial = 0; trial < 10; ++trial) {
+    const VisibilityMap user =
+        fractional(testing::RandomVisibilityMap(rng, 1.0, 400, {0, 1, 2, 3}, true));
+    const VisibilityMap prior =
+        fractional(testing::RandomVisibilityMap(rng, 1.0, 400, {0, 1, 2, 3}, true));
+    VisibilityMismatchEvaluator evaluator(user, prior, 0.1);
+    const std::vector<Association> pairs{{0, 0}, {1, 1}, {2, 2}, {3, 3}};
+    for (int k = 0; k < 4; ++k) {
+      ExpectEqualsReference(evaluator, user, prior, testing::RandomRigid(rng, 2.0), pairs, 0.1,
+                            "trial " + std::to_string(trial) + " k " + std::to_string(k));
+    }
+  }
+}
+
+// A user map spread so thin that its bounding box is far larger than the map
+// takes the hash look-up instead of the dense index; same results.
+TEST(VisibilityMismatchEvaluatorTest, EqualsReferenceForASparseUserMap) {
+  std::mt19937 rng(47);
+  VisibilityMap user = testing::RandomVisibilityMap(rng, 1.0, 300, {0, 1, 2}, true);
+  user.Add({4000, -3000}, 1, 2.0, 1.0);  // a far outlier: bounding box ~10^7 cells
+  const VisibilityMap prior = testing::RandomVisibilityMap(rng, 1.0, 300, {5, 6, 7}, true);
+  VisibilityMismatchEvaluator evaluator(user, prior, 0.25);
+  const std::vector<Association> pairs{{0, 5}, {1, 6}, {2, 7}};
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_GT(ExpectEqualsReference(evaluator, user, prior, testing::RandomRigid(rng, 3.0), pairs,
+                                    0.25, "k " + std::to_string(k))
+                  .n_common,
+              0);
+  }
+  // A candidate moving the prior map onto the outlier only.
+  const Rigid2d onto_outlier(0.0, user.grid().CellCenter({4000, -3000}) + Eigen::Vector2d(500, 0));
+  ExpectEqualsReference(evaluator, user, prior, onto_outlier, pairs, 0.25, "onto the outlier");
+}
+
+// Candidates far outside the user map compare nothing, also beyond the grid's
+// coordinate bound.
+TEST(VisibilityMismatchEvaluatorTest, FarAwayCandidatesCompareNothing) {
+  std::mt19937 rng(48);
+  const VisibilityMap user = testing::RandomVisibilityMap(rng, 1.0, 200, {0, 1}, false);
+  VisibilityMismatchEvaluator evaluator(user, user, 0.3);
+  const std::vector<Association> pairs{{0, 0}, {1, 1}};
+  for (const double shift : {1e4, 1e9, 1e15, 1e300}) {
+    EXPECT_EQ(evaluator.Evaluate(Rigid2d(0.3, Eigen::Vector2d(shift, -shift)), pairs).n_common, 0)
+        << shift;
+  }
+  EXPECT_EQ(evaluator.Evaluate(Rigid2d::Identity(), pairs).n_common, 200);
 }
 
 TEST(VisibilityMismatchEvaluatorTest, RecoversZeroForTheTrueTransformOfAMovedMap) {
