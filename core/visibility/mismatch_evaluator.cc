@@ -53,19 +53,38 @@ FLEETMAP_INLINE bool AnyLane(LaneMask mask) {
 #if defined(__SSE2__)
   return _mm_movemask_epi8(As<__m128i>(mask)) != 0;
 #else
-  const auto words = As<std::array<std::uint64_t, 2> >(mask);
+  const auto words = As<std::array<std::uint64_t, 2>>(mask);
   return (words[0] | words[1]) != 0;
 #endif
 }
 
-// Assigns a dense column to every transmitter id present in the map.
-absl::flat_hash_map<TransmitterId, int> ColumnsOf(const VisibilityMap& map) {
-  absl::flat_hash_map<TransmitterId, int> columns;
-  for (const VisibilityMap::Cell& cell : map.cells()) {
-    for (const TxCounters& t : cell.counters) {
-      columns.try_emplace(t.id, static_cast<int>(columns.size()));
+// Calls f(cell index, column, counters) for every counter of the map, with
+// columns[id] looked up through a cache of the previous cell's ids by
+// position: cells usually hold the same sorted ids as the cell before.
+// With assign, ids not in columns get the next column first.
+template <typename F>
+void ForEachColumn(const VisibilityMap& map, absl::flat_hash_map<TransmitterId, int>& columns,
+                   bool assign, F f) {
+  std::vector<std::pair<TransmitterId, int>> cache;
+  for (std::size_t i = 0; i < map.num_cells(); ++i) {
+    const VisibilityMap::Counters& counters = map.cells()[i].counters;
+    if (cache.size() < counters.size()) cache.resize(counters.size(), {0, -1});
+    for (std::size_t k = 0; k < counters.size(); ++k) {
+      const TxCounters& t = counters[k];
+      if (cache[k].second < 0 || cache[k].first != t.id) {
+        const auto it = assign ? columns.try_emplace(t.id, static_cast<int>(columns.size())).first
+                               : columns.find(t.id);
+        cache[k] = {t.id, it->second};
+      }
+      f(i, cache[k].second, t);
     }
   }
+}
+
+// A dense column for every transmitter id present in the map.
+absl::flat_hash_map<TransmitterId, int> ColumnsOf(const VisibilityMap& map) {
+  absl::flat_hash_map<TransmitterId, int> columns;
+  ForEachColumn(map, columns, true, [](std::size_t, int, const TxCounters&) {});
   return columns;
 }
 
@@ -112,8 +131,8 @@ struct LaneStep {
 // The step's columns of the table row in the lanes it selects, anything in
 // the others: one byte shuffle (pshufb with SSSE3, TBL on NEON).
 FLEETMAP_INLINE RatioLanes Shuffled(const FixedRatio* row, const LaneStep& step) {
-  const auto bytes =
-      As<ByteLanes>(*reinterpret_cast<const std::array<FixedRatio, kLanes>*>(row + step.offset));
+  ByteLanes bytes;
+  std::memcpy(&bytes, row + step.offset, sizeof bytes);  // 8 ratios; rows are whole chunks
 #if defined(__clang__)
   ByteLanes shuffled;
   for (int b = 0; b < 16; ++b) shuffled[b] = bytes[step.shuffle[b] & 15];
@@ -312,7 +331,7 @@ VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& us
 
   user_column_ = ColumnsOf(user);
   user_stride_ = RoundUpToLanes(user_column_.size());
-  user_h_.assign(user.num_cells() * user_stride_, kNoEvidence);
+  user_h_.resize(user.num_cells() * user_stride_);
   std::int64_t q_min = 0, q_max = -1, r_min = 0, r_max = -1;
   for (std::size_t i = 0; i < user.num_cells(); ++i) {
     const HexCell c = user.cells()[i].cell;
@@ -324,9 +343,14 @@ VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& us
     q_max = std::max<std::int64_t>(q_max, c.q);
     r_min = std::min<std::int64_t>(r_min, c.r);
     r_max = std::max<std::int64_t>(r_max, c.r);
-    for (const TxCounters& t : user.cells()[i].counters) {
-      user_h_[i * user_stride_ + user_column_.at(t.id)] = FixedHexRatio(t.seen, t.not_seen);
-    }
+  }
+  {  // the user's H ratios, vectorized through (W_Y, W_N) tables
+    std::vector<double> seen(user_h_.size(), 0.0), not_seen(user_h_.size(), 0.0);
+    ForEachColumn(user, user_column_, false, [&](std::size_t i, int column, const TxCounters& t) {
+      seen[i * user_stride_ + column] = t.seen;
+      not_seen[i * user_stride_ + column] = t.not_seen;
+    });
+    FixedHexRatios(seen.data(), not_seen.data(), seen.size(), user_h_.data());
   }
   // A dense index when the bounding box is not much larger than the map.
   const std::int64_t area = (q_max - q_min + 1) * (r_max - r_min + 1);
@@ -350,19 +374,18 @@ VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& us
   prior_y_.reserve(prior.num_cells());
   prior_seen_.assign(prior.num_cells() * prior_stride_, 0.0);
   prior_not_seen_.assign(prior.num_cells() * prior_stride_, 0.0);
-  prior_h_.assign(prior.num_cells() * prior_stride_, kNoEvidence);
-  for (std::size_t i = 0; i < prior.num_cells(); ++i) {
+  prior_h_.resize(prior.num_cells() * prior_stride_);
+  for (const VisibilityMap::Cell& cell : prior.cells()) {
     // The same centres TransformVisibilityMap moves.
-    const Eigen::Vector2d centre = prior.grid().CellCenter(prior.cells()[i].cell);
+    const Eigen::Vector2d centre = prior.grid().CellCenter(cell.cell);
     prior_x_.push_back(centre.x());
     prior_y_.push_back(centre.y());
-    for (const TxCounters& t : prior.cells()[i].counters) {
-      const int column = prior_column_.at(t.id);
-      prior_seen_[i * prior_stride_ + column] = t.seen;
-      prior_not_seen_[i * prior_stride_ + column] = t.not_seen;
-      prior_h_[i * prior_stride_ + column] = FixedHexRatio(t.seen, t.not_seen);
-    }
   }
+  ForEachColumn(prior, prior_column_, false, [&](std::size_t i, int column, const TxCounters& t) {
+    prior_seen_[i * prior_stride_ + column] = t.seen;
+    prior_not_seen_[i * prior_stride_ + column] = t.not_seen;
+  });
+  FixedHexRatios(prior_seen_.data(), prior_not_seen_.data(), prior_seen_.size(), prior_h_.data());
   rows_.resize(prior.num_cells());
   landed_.resize(user.num_cells() + 1);
   shared_.resize(prior.num_cells() + 1);
