@@ -194,12 +194,13 @@ class FleetMerger {
   const MatchResult& PairMatch(const HybridMap& agent, const HybridMap& reference);
 
   // A placed agent's share of the merged counters: its map moved into the
-  // global frame and renamed to global transmitter ids.
+  // global frame and renamed to global transmitter ids, in flat arrays (made,
+  // added and taken out without an allocation per cell).
   struct Contribution {
     std::uint64_t revision = 0;
     Rigid2d global_from_agent;
     std::vector<std::pair<TransmitterId, TransmitterId>> renaming;  // local -> global
-    VisibilityMap visibility{1.0};
+    FlatVisibility visibility;
   };
 
   MergerOptions options_;
