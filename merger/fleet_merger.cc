@@ -545,13 +545,13 @@ void FleetMerger::Fuse(std::vector<Placement> placed,
       const absl::flat_hash_map<TransmitterId, TransmitterId> rename(renaming.begin(),
                                                                      renaming.end());
       const VisibilityMap& source = placed[p].map->visibility;
-      share = Contribution{
-          placed[p].map->revision, placed[p].global_from_agent, renaming,
-          p == 0 ? RenameTransmittersFlat(source, rename)
-                 : TransformAndRenameFlat(source, placed[p].global_from_agent, rename)};
-      if (incremental) merged.visibility.SubtractFlat(cached->second.visibility);
+      share =
+          Contribution{placed[p].map->revision, placed[p].global_from_agent, renaming,
+                       p == 0 ? source.RenameTransmitters(rename)
+                              : TransformAndRename(source, placed[p].global_from_agent, rename)};
+      if (incremental) merged.visibility.SubtractMap(cached->second.visibility);
     }
-    if (!incremental || !reuse) merged.visibility.AddFlat(share.visibility);
+    if (!incremental || !reuse) merged.visibility.AddMap(share.visibility);
     contributions.emplace(placed[p].id, std::move(share));
     merged.creation_time_unix_ns =
         std::max(merged.creation_time_unix_ns, placed[p].map->creation_time_unix_ns);

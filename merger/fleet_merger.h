@@ -194,13 +194,12 @@ class FleetMerger {
   const MatchResult& PairMatch(const HybridMap& agent, const HybridMap& reference);
 
   // A placed agent's share of the merged counters: its map moved into the
-  // global frame and renamed to global transmitter ids, in flat arrays (made,
-  // added and taken out without an allocation per cell).
+  // global frame and renamed to global transmitter ids.
   struct Contribution {
     std::uint64_t revision = 0;
     Rigid2d global_from_agent;
     std::vector<std::pair<TransmitterId, TransmitterId>> renaming;  // local -> global
-    FlatVisibility visibility;
+    VisibilityMap visibility{1.0};
   };
 
   MergerOptions options_;

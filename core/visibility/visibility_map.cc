@@ -129,160 +129,75 @@ void VisibilityMap::AddMap(const VisibilityMap& other) {
   for (const Cell& cell : other.cells_) AddCounters(cell.cell, cell.counters);
 }
 
-void VisibilityMap::SubtractCounters(HexCell cell, std::span<const TxCounters> sorted) {
-  const auto found = index_.find(CellKey(cell));
-  FLEETMAP_CHECK(found != index_.end(), "SubtractMap: a cell that was never added");
-  Counters& counters = cells_[found->second].counters;
-  auto a = counters.begin();
-  for (const TxCounters& t : sorted) {
-    while (a != counters.end() && a->id < t.id) ++a;
-    FLEETMAP_CHECK(a != counters.end() && a->id == t.id,
-                   "SubtractMap: a counter that was never added");
-    // Rounding may leave -0.5 ulp where the exact difference is 0.
-    a->seen = std::max(0.0, a->seen - t.seen);
-    a->not_seen = std::max(0.0, a->not_seen - t.not_seen);
-  }
-  counters.erase(
-      std::remove_if(counters.begin(), counters.end(),
-                     [](const TxCounters& c) { return c.seen <= 0.0 && c.not_seen <= 0.0; }),
-      counters.end());
-  if (!counters.empty()) return;
-  // Remove the cell: the last cell takes its slot.
-  const std::uint32_t slot = found->second;
-  index_.erase(found);
-  if (slot + 1 != cells_.size()) {
-    cells_[slot] = std::move(cells_.back());
-    index_[CellKey(cells_[slot].cell)] = slot;
-  }
-  cells_.pop_back();
-}
-
 void VisibilityMap::SubtractMap(const VisibilityMap& other) {
   FLEETMAP_CHECK(other.hex_side_m() == hex_side_m(), "maps of different hex sizes");
-  for (const Cell& cell : other.cells_) SubtractCounters(cell.cell, cell.counters);
-}
-
-void VisibilityMap::AddFlat(const FlatVisibility& other) {
-  FLEETMAP_CHECK(other.hex_side_m == hex_side_m(), "maps of different hex sizes");
-  if (cells_.empty()) Reserve(other.num_cells());
-  for (std::size_t i = 0; i < other.num_cells(); ++i) {
-    AddCounters(other.cells[i], other.CountersOf(i));
+  for (const Cell& cell : other.cells_) {
+    const auto found = index_.find(CellKey(cell.cell));
+    FLEETMAP_CHECK(found != index_.end(), "SubtractMap: a cell that was never added");
+    Counters& counters = cells_[found->second].counters;
+    auto a = counters.begin();
+    for (const TxCounters& t : cell.counters) {
+      while (a != counters.end() && a->id < t.id) ++a;
+      FLEETMAP_CHECK(a != counters.end() && a->id == t.id,
+                     "SubtractMap: a counter that was never added");
+      // Rounding may leave -0.5 ulp where the exact difference is 0.
+      a->seen = std::max(0.0, a->seen - t.seen);
+      a->not_seen = std::max(0.0, a->not_seen - t.not_seen);
+    }
+    counters.erase(
+        std::remove_if(counters.begin(), counters.end(),
+                       [](const TxCounters& c) { return c.seen <= 0.0 && c.not_seen <= 0.0; }),
+        counters.end());
+    if (!counters.empty()) continue;
+    // Remove the cell: the last cell takes its slot.
+    const std::uint32_t slot = found->second;
+    index_.erase(found);
+    if (slot + 1 != cells_.size()) {
+      cells_[slot] = std::move(cells_.back());
+      index_[CellKey(cells_[slot].cell)] = slot;
+    }
+    cells_.pop_back();
   }
-}
-
-void VisibilityMap::SubtractFlat(const FlatVisibility& other) {
-  FLEETMAP_CHECK(other.hex_side_m == hex_side_m(), "maps of different hex sizes");
-  for (std::size_t i = 0; i < other.num_cells(); ++i) {
-    SubtractCounters(other.cells[i], other.CountersOf(i));
-  }
-}
-
-VisibilityMap VisibilityMap::FromFlat(const FlatVisibility& flat) {
-  VisibilityMap map(flat.hex_side_m);
-  map.AddFlat(flat);
-  return map;
 }
 
 namespace {
 
-using Renaming = absl::flat_hash_map<TransmitterId, TransmitterId>;
-
-// The counters of a cell renamed through new_from_old (ids not in it
-// dropped; null: kept), sorted by id.
-void Renamed(const VisibilityMap::Counters& counters, const Renaming* new_from_old,
-             std::vector<TxCounters>& out) {
-  out.clear();
-  for (const TxCounters& t : counters) {
+// A new map holding every cell of source at move(cell), its counters renamed
+// through new_from_old (ids not in it dropped; null: kept as they are);
+// cells landing in one hexagon are accumulated. One pass, one map built.
+template <typename Move>
+VisibilityMap MovedCopy(const VisibilityMap& source, Move move,
+                        const absl::flat_hash_map<TransmitterId, TransmitterId>* new_from_old) {
+  VisibilityMap target(source.hex_side_m());
+  target.Reserve(source.num_cells());
+  VisibilityMap::Counters counters;
+  for (const VisibilityMap::Cell& cell : source.cells()) {
     if (new_from_old == nullptr) {
-      out.push_back(t);
+      target.AddCounters(move(cell.cell), cell.counters);
       continue;
     }
-    const auto it = new_from_old->find(t.id);
-    if (it != new_from_old->end()) out.push_back({it->second, t.seen, t.not_seen});
-  }
-  if (new_from_old == nullptr) return;
-  std::sort(out.begin(), out.end(),
-            [](const TxCounters& x, const TxCounters& y) { return x.id < y.id; });
-  for (std::size_t k = 1; k < out.size(); ++k) {
-    FLEETMAP_CHECK(out[k - 1].id != out[k].id, "transmitter renaming is not injective");
-  }
-}
-
-// Every cell of source at move(cell), its counters renamed; cells landing in
-// one hexagon are accumulated in source order (3.3.2), and target cells come
-// in the order of the first source cell with counters landing there. One
-// hash look-up per source cell and no allocation per cell.
-template <typename Move>
-FlatVisibility MovedFlat(const VisibilityMap& source, Move move, const Renaming* new_from_old) {
-  const std::size_t n = source.num_cells();
-  FlatVisibility flat;
-  flat.hex_side_m = source.hex_side_m();
-  // The sources of every target cell, as a linked list in source order.
-  absl::flat_hash_map<std::uint64_t, std::uint32_t> index;
-  index.reserve(n);
-  flat.cells.reserve(n);
-  std::vector<std::int32_t> first, last, next(n, -1);
-  std::size_t total = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const VisibilityMap::Cell& cell = source.cells()[i];
-    if (new_from_old != nullptr &&
-        std::none_of(cell.counters.begin(), cell.counters.end(),
-                     [&](const TxCounters& t) { return new_from_old->contains(t.id); })) {
-      continue;  // nothing left after renaming: creates no cell
+    counters.clear();
+    for (const TxCounters& t : cell.counters) {
+      const auto it = new_from_old->find(t.id);
+      if (it != new_from_old->end()) counters.push_back({it->second, t.seen, t.not_seen});
     }
-    total += cell.counters.size();
-    const HexCell target = move(cell.cell);
-    const auto [it, inserted] =
-        index.try_emplace(CellKey(target), static_cast<std::uint32_t>(flat.cells.size()));
-    const auto source_index = static_cast<std::int32_t>(i);
-    if (inserted) {
-      flat.cells.push_back(target);
-      first.push_back(source_index);
-      last.push_back(source_index);
-    } else {
-      next[last[it->second]] = source_index;
-      last[it->second] = source_index;
+    if (counters.empty()) continue;
+    std::sort(counters.begin(), counters.end(),
+              [](const TxCounters& x, const TxCounters& y) { return x.id < y.id; });
+    for (std::size_t k = 1; k < counters.size(); ++k) {
+      FLEETMAP_CHECK(counters[k - 1].id != counters[k].id, "transmitter renaming is not injective");
     }
+    target.AddCounters(move(cell.cell), counters);
   }
-  // Their counters, summed (eqs. 3.15, 3.16 within one map).
-  flat.begin.reserve(flat.cells.size() + 1);
-  flat.counters.reserve(total);
-  std::vector<TxCounters> renamed, merged;
-  for (std::size_t j = 0; j < flat.cells.size(); ++j) {
-    const std::size_t start = flat.counters.size();
-    for (std::int32_t i = first[j]; i >= 0; i = next[i]) {
-      Renamed(source.cells()[i].counters, new_from_old, renamed);
-      if (flat.counters.size() == start) {
-        flat.counters.insert(flat.counters.end(), renamed.begin(), renamed.end());
-        continue;
-      }
-      // Merge two sorted lists, adding where ids meet.
-      merged.clear();
-      auto a = flat.counters.begin() + static_cast<std::ptrdiff_t>(start);
-      auto b = renamed.begin();
-      while (a != flat.counters.end() || b != renamed.end()) {
-        if (b == renamed.end() || (a != flat.counters.end() && a->id < b->id)) {
-          merged.push_back(*a++);
-        } else if (a == flat.counters.end() || b->id < a->id) {
-          merged.push_back(*b++);
-        } else {
-          merged.push_back({a->id, a->seen + b->seen, a->not_seen + b->not_seen});
-          ++a;
-          ++b;
-        }
-      }
-      flat.counters.resize(start);
-      flat.counters.insert(flat.counters.end(), merged.begin(), merged.end());
-    }
-    flat.begin.push_back(static_cast<std::uint32_t>(flat.counters.size()));
-  }
-  return flat;
+  return target;
 }
 
 }  // namespace
 
-VisibilityMap VisibilityMap::RenameTransmitters(const Renaming& new_from_old) const {
-  return FromFlat(RenameTransmittersFlat(*this, new_from_old));
+VisibilityMap VisibilityMap::RenameTransmitters(
+    const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old) const {
+  return MovedCopy(
+      *this, [](HexCell cell) { return cell; }, &new_from_old);
 }
 
 bool operator==(const VisibilityMap& a, const VisibilityMap& b) {
@@ -298,27 +213,17 @@ VisibilityMap TransformVisibilityMap(const VisibilityMap& source,
                                      const Rigid2d& target_from_source) {
   const HexGrid& grid = source.grid();
   const CellMover mover(grid, target_from_source);
-  return VisibilityMap::FromFlat(MovedFlat(
-      source, [&](HexCell cell) { return mover.Land(grid.CellCenter(cell)); }, nullptr));
+  return MovedCopy(
+      source, [&](HexCell cell) { return mover.Land(grid.CellCenter(cell)); }, nullptr);
 }
 
-VisibilityMap TransformAndRename(const VisibilityMap& source, const Rigid2d& target_from_source,
-                                 const Renaming& new_from_old) {
-  return VisibilityMap::FromFlat(TransformAndRenameFlat(source, target_from_source, new_from_old));
-}
-
-FlatVisibility TransformAndRenameFlat(const VisibilityMap& source,
-                                      const Rigid2d& target_from_source,
-                                      const Renaming& new_from_old) {
+VisibilityMap TransformAndRename(
+    const VisibilityMap& source, const Rigid2d& target_from_source,
+    const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old) {
   const HexGrid& grid = source.grid();
   const CellMover mover(grid, target_from_source);
-  return MovedFlat(
+  return MovedCopy(
       source, [&](HexCell cell) { return mover.Land(grid.CellCenter(cell)); }, &new_from_old);
-}
-
-FlatVisibility RenameTransmittersFlat(const VisibilityMap& source, const Renaming& new_from_old) {
-  return MovedFlat(
-      source, [](HexCell cell) { return cell; }, &new_from_old);
 }
 
 }  // namespace fleetmap

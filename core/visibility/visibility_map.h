@@ -26,23 +26,6 @@ struct TxCounters {
   friend bool operator==(const TxCounters&, const TxCounters&) = default;
 };
 
-// A visibility map in flat arrays: cells in order, each with its counters
-// (sorted by id, ids unique) in one shared array, so without an allocation
-// per cell. What the merger keeps of every agent's share of the merged map,
-// to take it out of the sum and put a new one in many times
-// (VisibilityMap::AddFlat, SubtractFlat).
-struct FlatVisibility {
-  double hex_side_m = 0.0;
-  std::vector<HexCell> cells;
-  std::vector<std::uint32_t> begin{0};  // counters of cells[i]: [begin[i], begin[i + 1])
-  std::vector<TxCounters> counters;
-
-  std::size_t num_cells() const { return cells.size(); }
-  std::span<const TxCounters> CountersOf(std::size_t i) const {
-    return std::span<const TxCounters>(counters).subspan(begin[i], begin[i + 1] - begin[i]);
-  }
-};
-
 // The hexagon visibility map M of eqs. 3.1 and 3.2: for every visited
 // hexagon, the weighted counters of every transmitter observed there.
 //
@@ -101,11 +84,6 @@ class VisibilityMap {
   // a in the last bits: for provisional sums (the merger's fast path); a sum
   // that must be reproducible is made afresh with AddMap.
   void SubtractMap(const VisibilityMap& other);
-  // AddMap and SubtractMap for a map in flat arrays.
-  void AddFlat(const FlatVisibility& other);
-  void SubtractFlat(const FlatVisibility& other);
-  // The map of a flat one (the same cells in the same order).
-  static VisibilityMap FromFlat(const FlatVisibility& flat);
 
   // A copy with transmitter ids renamed through new_from_old (which must be
   // injective on the ids present); ids not in it are dropped.
@@ -116,8 +94,6 @@ class VisibilityMap {
 
  private:
   Cell& FindOrCreate(HexCell cell);
-  // Subtracts the counters of one cell, as SubtractMap does.
-  void SubtractCounters(HexCell cell, std::span<const TxCounters> sorted);
 
   HexGrid grid_;
   std::vector<Cell> cells_;
@@ -136,14 +112,6 @@ VisibilityMap TransformVisibilityMap(const VisibilityMap& source,
 // new_from_old) in one pass, building one map instead of two.
 VisibilityMap TransformAndRename(
     const VisibilityMap& source, const Rigid2d& target_from_source,
-    const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old);
-// The same, and RenameTransmitters, as flat arrays (equal, cell for cell and
-// bit for bit, to the maps they return).
-FlatVisibility TransformAndRenameFlat(
-    const VisibilityMap& source, const Rigid2d& target_from_source,
-    const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old);
-FlatVisibility RenameTransmittersFlat(
-    const VisibilityMap& source,
     const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old);
 
 }  // namespace fleetmap

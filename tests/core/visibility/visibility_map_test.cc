@@ -1,6 +1,5 @@
 #include "core/visibility/visibility_map.h"
 
-#include <algorithm>
 #include <numbers>
 #include <random>
 
@@ -161,70 +160,6 @@ TEST(VisibilityMapTest, RenameTransmittersMapsAndDrops) {
 
 // 10^5 cells with 32 transmitters each (eq. 3.2 for a large map) fit
 // comfortably: the dense cell store holds 32 counters of 24 bytes per cell.
-// The one-pass move and rename (flat or not) equals moving every counter by
-// hand with Add, in the same cell order and to the bit, also with fractional
-// counters where colliding cells are summed (order matters) and with ids
-// that the renaming drops (a source cell left without counters creates no
-// cell); and equals the transform followed by the renaming.
-TEST(VisibilityMapTest, TransformAndRenameEqualsMovingEveryCounterByHand) {
-  std::mt19937 rng(23);
-  std::uniform_real_distribution<double> weight(0.0, 1.0);
-  for (int trial = 0; trial < 6; ++trial) {
-    VisibilityMap source(0.5 + 0.25 * trial);
-    const VisibilityMap integral =
-        testing::RandomVisibilityMap(rng, source.hex_side_m(), 300, {1, 2, 3, 4, 5}, true);
-    for (const VisibilityMap::Cell& cell : integral.cells()) {
-      for (const TxCounters& t : cell.counters) {
-        source.Add(cell.cell, t.id, t.seen * weight(rng), t.not_seen * weight(rng));
-      }
-    }
-    const absl::flat_hash_map<TransmitterId, TransmitterId> rename{{1, 40}, {3, 10}, {4, 30}};
-    const Rigid2d moved_from_source = testing::RandomRigid(rng, 10.0);
-    VisibilityMap by_hand(source.hex_side_m());
-    for (const VisibilityMap::Cell& cell : source.cells()) {
-      const HexCell target =
-          source.grid().PointToCell(moved_from_source * source.grid().CellCenter(cell.cell));
-      for (const TxCounters& t : cell.counters) {
-        if (rename.contains(t.id)) by_hand.Add(target, rename.at(t.id), t.seen, t.not_seen);
-      }
-    }
-    const FlatVisibility flat = TransformAndRenameFlat(source, moved_from_source, rename);
-    const VisibilityMap map = TransformAndRename(source, moved_from_source, rename);
-    ASSERT_EQ(flat.num_cells(), by_hand.num_cells());
-    ASSERT_EQ(map.num_cells(), by_hand.num_cells());
-    for (std::size_t i = 0; i < flat.num_cells(); ++i) {
-      const VisibilityMap::Cell& expected = by_hand.cells()[i];
-      ASSERT_EQ(flat.cells[i], expected.cell) << "trial " << trial << " cell " << i;
-      EXPECT_TRUE(std::ranges::equal(flat.CountersOf(i), expected.counters));
-      EXPECT_EQ(map.cells()[i].cell, expected.cell);
-      EXPECT_TRUE(std::ranges::equal(map.cells()[i].counters, expected.counters));
-    }
-    EXPECT_TRUE(map ==
-                TransformVisibilityMap(source, moved_from_source).RenameTransmitters(rename));
-    EXPECT_TRUE(VisibilityMap::FromFlat(RenameTransmittersFlat(source, rename)) ==
-                source.RenameTransmitters(rename));
-  }
-}
-
-TEST(VisibilityMapTest, AddFlatAndSubtractFlatAreAddMapAndSubtractMap) {
-  std::mt19937 rng(24);
-  const VisibilityMap a = testing::RandomVisibilityMap(rng, 1.0, 200, {1, 2, 3}, true);
-  const VisibilityMap b = testing::RandomVisibilityMap(rng, 1.0, 200, {2, 3, 4}, true);
-  const FlatVisibility b_flat =
-      TransformAndRenameFlat(b, Rigid2d::Identity(), {{2, 2}, {3, 3}, {4, 4}});
-  VisibilityMap by_map(1.0), by_flat(1.0);
-  by_map.AddMap(a);
-  by_map.AddMap(b);
-  by_flat.AddMap(a);
-  by_flat.AddFlat(b_flat);
-  EXPECT_TRUE(by_map == by_flat);
-  by_flat.SubtractFlat(b_flat);
-  by_map.SubtractMap(b);
-  EXPECT_TRUE(by_flat == by_map);
-  EXPECT_EQ(by_flat.num_cells(), a.num_cells());  // b's cells that a lacks are gone
-  EXPECT_DEATH(by_flat.SubtractFlat(b_flat), "never added");
-}
-
 TEST(VisibilityMapTest, HundredThousandCellsWithThirtyTwoTransmittersFit) {
   VisibilityMap map(0.5);
   map.Reserve(100000);
