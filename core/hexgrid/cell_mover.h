@@ -27,7 +27,7 @@ class CellMover {
     const Eigen::Matrix2d& rot = target_from_source.rotation();
     const Eigen::Vector2d& t = target_from_source.translation();
     const double inv = grid.inv_side_m();
-    constexpr double kSqrt3Over3 = 0.57735026918962576451;
+    constexpr double kSqrt3Over3 = HexGrid::kSqrt3Over3;
     // qf = inv (sqrt(3)/3 x' - y'/3), rf = inv (2/3 y'), (x', y') = R p + t.
     q_x_ = inv * (kSqrt3Over3 * rot(0, 0) - rot(1, 0) / 3.0);
     q_y_ = inv * (kSqrt3Over3 * rot(0, 1) - rot(1, 1) / 3.0);

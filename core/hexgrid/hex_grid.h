@@ -41,6 +41,8 @@ inline HexCell CellFromKey(std::uint64_t key) {
 // invariant under translation by whole cells.
 class HexGrid {
  public:
+  static constexpr double kSqrt3Over3 = 0.57735026918962576451;  // of the axial basis
+
   explicit HexGrid(double side_m);
 
   double side_m() const { return side_m_; }
@@ -95,7 +97,6 @@ class HexGrid {
   double CellArea() const;
 
  private:
-  static constexpr double kSqrt3Over3 = 0.57735026918962576451;
   static constexpr double kAxialLimit = 536870912.0;  // 2^29
   // std::floor for |v| <= 2^31 - 1 (RoundAxial's clamping keeps |qf|, |rf|
   // and |sf| = |qf + rf| at most 2^30), without a libm call on baseline x86-64 and
