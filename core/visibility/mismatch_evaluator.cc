@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 
@@ -10,6 +11,10 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define FLEETMAP_HAVE_AVX2_PATH 1
 #endif
 
 // The hot loops below are compiled for x86-64-v4 (AVX-512), AVX2, SSSE3
@@ -202,21 +207,23 @@ struct Tally {
   }
 };
 
-// Pass 1 over a dense user index: the user row each moved prior centre
-// lands in, or -1, landed as CellMover lands it. Written so that GCC
+// Pass 1 over a dense user index: the slot of the dense index each moved
+// prior centre lands in (width_q * width_r, the sentinel's slot, where it
+// lands outside the box), landed as CellMover lands it. Written so that GCC
 // vectorizes it (4 centres per AVX2 operation; the file is compiled with
 // -fno-trapping-math, which lets it if-convert without changing a result).
+// The index itself is read in the scalar counting loop that follows: GCC
+// emulates a gather here, which costs more than the scalar loads there.
 struct DenseLanding {
   const double* x;
   const double* y;
   std::size_t n;
   std::int32_t q0, r0;
   std::uint32_t width_q, width_r;
-  const std::int32_t* index;  // width_q * width_r rows, then the sentinel -1
 };
 
 FLEETMAP_MULTIVERSION void LandDense(const DenseLanding& in, const CellMover& mover_ref,
-                                     std::int32_t* __restrict rows) {
+                                     std::int32_t* __restrict slots) {
   const CellMover mover = mover_ref;  // local copies: no aliasing with rows
   const DenseLanding d = in;
   for (std::size_t i = 0; i < d.n; ++i) {
@@ -225,22 +232,21 @@ FLEETMAP_MULTIVERSION void LandDense(const DenseLanding& in, const CellMover& mo
     const std::uint32_t dq = static_cast<std::uint32_t>(cell.q) - static_cast<std::uint32_t>(d.q0);
     const std::uint32_t dr = static_cast<std::uint32_t>(cell.r) - static_cast<std::uint32_t>(d.r0);
     const bool inside = (dq < d.width_q) & (dr < d.width_r);
-    // Outside: the sentinel (an unconditional gather).
-    const auto at = static_cast<std::int32_t>(inside ? dq * d.width_r + dr : d.width_q * d.width_r);
-    rows[i] = d.index[at];
+    slots[i] = static_cast<std::int32_t>(inside ? dq * d.width_r + dr : d.width_q * d.width_r);
   }
 }
 
 // Pass 2: eq. 3.14 for every user hexagon with a single prior hexagon,
 // without unpredictable branches: every prior hexagon is compared against
-// the user hexagon it lands in (user row 0 where it lands nowhere), and the
-// result counts only where it lands alone; the ones that share their landing
-// hexagon are listed in shared (in source order) instead.
+// the user hexagon it lands in (user row -1, all kNoEvidence, where it lands
+// nowhere: nothing takes part), and the result counts where it lands alone;
+// the ones that share their landing hexagon are listed in shared (in source
+// order) instead.
 struct Landings {
   const std::int32_t* rows;  // user row per prior hexagon, -1: none
   std::size_t n;
-  const std::uint8_t* landed;  // prior hexagons per user row, at row + 1
-  const FixedRatio* user_h;
+  const std::uint8_t* landed;  // prior hexagons per user row, at row + 1; 0 at row -1
+  const FixedRatio* user_h;    // rows -1 (all kNoEvidence), 0, 1, ...
   std::size_t user_stride;
   const FixedRatio* prior_h;
   std::size_t prior_stride;
@@ -251,23 +257,22 @@ struct Landings {
 
 // kOneStep: both plans are one step (a single group of <= 8 pairs reading
 // one 8-column chunk per side, the usual case), held in registers.
+// Prior hexagons [begin, d.n); the tally and shared list continue those
+// of [0, begin).
 template <bool kOneStep>
-FLEETMAP_INLINE Tally CompareLoop(const Landings& d, std::uint32_t* __restrict shared,
-                                  std::size_t& num_shared) {
+FLEETMAP_INLINE Tally CompareLoop(const Landings& d, std::size_t begin, Tally tally,
+                                  std::uint32_t* __restrict shared, std::size_t& num_shared) {
   const LaneRule rule(*d.threshold);
   const int num_groups = static_cast<int>(d.user_plan->group_begin.size()) - 1;
   const LaneStep user_step(d.user_plan->steps.front());
   const LaneStep prior_step(d.prior_plan->steps.front());
-  Tally tally;
-  std::size_t n_shared = 0;
-  for (std::size_t i = 0; i < d.n; ++i) {
+  std::size_t n_shared = num_shared;
+  for (std::size_t i = begin; i < d.n; ++i) {
     const std::int32_t row = d.rows[i];
-    const bool lands = row >= 0;
     const bool shares = d.landed[row + 1] > 1;
     shared[n_shared] = static_cast<std::uint32_t>(i);
-    n_shared += lands & shares;
-    const FixedRatio* user_row =
-        d.user_h + static_cast<std::size_t>(lands ? row : 0) * d.user_stride;
+    n_shared += shares;
+    const FixedRatio* user_row = d.user_h + std::ptrdiff_t{row} * std::ptrdiff_t(d.user_stride);
     const FixedRatio* prior_row = d.prior_h + i * d.prior_stride;
     LaneComparison comparison;
     if constexpr (kOneStep) {  // both steps select the lanes of the pairs
@@ -279,18 +284,142 @@ FLEETMAP_INLINE Tally CompareLoop(const Landings& d, std::uint32_t* __restrict s
                        rule);
       }
     }
-    tally.Count(comparison, lands & !shares);
+    tally.Count(comparison, !shares);
   }
   num_shared = n_shared;
   return tally;
 }
 
-// shared needs room for n + 1 entries.
-FLEETMAP_MULTIVERSION Tally CompareLandings(const Landings& d, std::uint32_t* shared,
-                                            std::size_t& num_shared) {
+FLEETMAP_MULTIVERSION Tally CompareLandingsFrom(const Landings& d, std::size_t begin, Tally tally,
+                                                std::uint32_t* shared, std::size_t& num_shared) {
   const bool one_step = d.user_plan->steps.size() == 1 && d.prior_plan->steps.size() == 1;
-  return one_step ? CompareLoop<true>(d, shared, num_shared)
-                  : CompareLoop<false>(d, shared, num_shared);
+  return one_step ? CompareLoop<true>(d, begin, tally, shared, num_shared)
+                  : CompareLoop<false>(d, begin, tally, shared, num_shared);
+}
+
+#if defined(FLEETMAP_HAVE_AVX2_PATH)
+// CompareLoop<true> for two prior hexagons per 256-bit vector (one per
+// 128-bit half: vpshufb shuffles within halves, so the one-step shuffles
+// serve both), on pairs [0, d.n & ~1). The same integer rule as
+// LaneComparison::Add and Tally::Count, so the same result.
+#define FLEETMAP_AVX2 __attribute__((target("avx2")))
+
+// The 16 bytes at bytes in both halves.
+FLEETMAP_AVX2 FLEETMAP_INLINE __m256i Twice(const void* bytes) {
+  return _mm256_broadcastsi128_si256(_mm_loadu_si128(static_cast<const __m128i*>(bytes)));
+}
+
+// 8 ratios from a in the low half, 8 from b in the high one.
+FLEETMAP_AVX2 FLEETMAP_INLINE __m256i LoadTwo(const FixedRatio* a, const FixedRatio* b) {
+  return _mm256_inserti128_si256(
+      _mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(a))),
+      _mm_loadu_si128(reinterpret_cast<const __m128i*>(b)), 1);
+}
+
+FLEETMAP_AVX2 Tally CompareOneStepPairsAvx2(const Landings& d, std::uint32_t* __restrict shared,
+                                            std::size_t& num_shared) {
+  const GatherStep& user_step = d.user_plan->steps.front();
+  const GatherStep& prior_step = d.prior_plan->steps.front();
+  const __m256i user_shuffle = Twice(user_step.shuffle);
+  const __m256i prior_shuffle = Twice(prior_step.shuffle);
+  const __m256i select = Twice(user_step.select);
+  const __m256i none = _mm256_set1_epi16(static_cast<std::int16_t>(kNoEvidence));
+  const __m256i marked_from =
+      _mm256_set1_epi16(static_cast<std::int16_t>(d.threshold->marked_from));
+  const __m256i informative_below =
+      _mm256_set1_epi16(static_cast<std::int16_t>(d.threshold->informative_below));
+  const FixedRatio* const user_h = d.user_h + user_step.offset;
+  const auto user_stride = static_cast<std::ptrdiff_t>(d.user_stride);
+  Tally tally;
+  std::size_t n_shared = 0;
+  const std::size_t n = d.n & ~std::size_t{1};
+  for (std::size_t i = 0; i < n; i += 2) {
+    const std::int32_t row0 = d.rows[i];
+    const std::int32_t row1 = d.rows[i + 1];
+    const bool shares0 = d.landed[row0 + 1] > 1, shares1 = d.landed[row1 + 1] > 1;
+    shared[n_shared] = static_cast<std::uint32_t>(i);
+    n_shared += shares0;
+    shared[n_shared] = static_cast<std::uint32_t>(i + 1);
+    n_shared += shares1;
+    const FixedRatio* user0 = user_h + std::ptrdiff_t{row0} * user_stride;
+    const FixedRatio* user1 = user_h + std::ptrdiff_t{row1} * user_stride;
+    const FixedRatio* prior0 = d.prior_h + i * d.prior_stride + prior_step.offset;
+    const __m256i u = _mm256_shuffle_epi8(LoadTwo(user0, user1), user_shuffle);
+    const __m256i p = _mm256_shuffle_epi8(LoadTwo(prior0, prior0 + d.prior_stride), prior_shuffle);
+    // takes = (u != none) & (p != none) & select
+    const __m256i takes = _mm256_andnot_si256(
+        _mm256_or_si256(_mm256_cmpeq_epi16(u, none), _mm256_cmpeq_epi16(p, none)), select);
+    const __m256i smaller = _mm256_min_epu16(u, p);
+    const __m256i difference = _mm256_sub_epi16(_mm256_max_epu16(u, p), smaller);
+    // Unsigned a >= b as max(a, b) == a; a < b as its complement.
+    const __m256i marked = _mm256_and_si256(
+        takes, _mm256_cmpeq_epi16(_mm256_max_epu16(difference, marked_from), difference));
+    const __m256i informative = _mm256_andnot_si256(
+        _mm256_cmpeq_epi16(_mm256_max_epu16(smaller, informative_below), smaller), takes);
+    // Per 128-bit half: bytes 0-7 take part, 8-15 marked (as Tally::Count).
+    const auto bits =
+        static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_packs_epi16(takes, marked)));
+    const auto informative_bits = static_cast<std::uint32_t>(_mm256_movemask_epi8(informative));
+    const bool counted0 = !shares0, counted1 = !shares1;
+    tally.n_common += (counted0 & ((bits & 0xffu) != 0)) + (counted1 & ((bits & 0xff0000u) != 0));
+    tally.n_marked +=
+        (counted0 & ((bits & 0xff00u) != 0)) + (counted1 & ((bits & 0xff000000u) != 0));
+    tally.n_informative += (counted0 & ((informative_bits & 0xffffu) != 0)) +
+                           (counted1 & ((informative_bits & 0xffff0000u) != 0));
+  }
+  num_shared = n_shared;
+  return tally;
+}
+#endif
+
+#if defined(FLEETMAP_HAVE_AVX2_PATH)
+std::atomic<bool> allow_avx2{true};
+#endif
+
+// shared needs room for n + 1 entries.
+Tally CompareLandings(const Landings& d, std::uint32_t* shared, std::size_t& num_shared) {
+  num_shared = 0;
+#if defined(FLEETMAP_HAVE_AVX2_PATH)
+  static const bool has_avx2 = __builtin_cpu_supports("avx2");
+  const bool one_step = d.user_plan->steps.size() == 1 && d.prior_plan->steps.size() == 1;
+  if (has_avx2 && one_step && allow_avx2.load(std::memory_order_relaxed)) {
+    const Tally pairs = CompareOneStepPairsAvx2(d, shared, num_shared);
+    return CompareLandingsFrom(d, d.n & ~std::size_t{1}, pairs, shared, num_shared);
+  }
+#endif
+  return CompareLandingsFrom(d, 0, Tally{}, shared, num_shared);
+}
+
+// Adds the counter rows of the prior hexagons sources[s] to the
+// accumulated rows at element offsets targets[s], in order (the summation
+// order of TransformVisibilityMap), a whole row per vector loop.
+struct AccumulatedRows {
+  const double* seen;
+  const double* not_seen;
+  std::size_t stride;
+  const std::uint32_t* sources;
+  const std::uint32_t* targets;
+  std::size_t n;
+};
+
+FLEETMAP_MULTIVERSION void AccumulateRows(const AccumulatedRows& in, double* __restrict seen,
+                                          double* __restrict not_seen) {
+  const AccumulatedRows d = in;  // a local copy: no aliasing with the outputs
+  if (d.stride % kLanes != 0) __builtin_unreachable();  // rows are whole chunks: no remainder loop
+  for (std::size_t s = 0; s < d.n; ++s) {
+    if (s + 16 < d.n) {
+      __builtin_prefetch(d.seen + d.sources[s + 16] * d.stride);
+      __builtin_prefetch(d.not_seen + d.sources[s + 16] * d.stride);
+    }
+    const double* __restrict add_seen = d.seen + d.sources[s] * d.stride;
+    const double* __restrict add_not_seen = d.not_seen + d.sources[s] * d.stride;
+    double* __restrict to_seen = seen + d.targets[s];
+    double* __restrict to_not_seen = not_seen + d.targets[s];
+    for (std::size_t c = 0; c < d.stride; ++c) {
+      to_seen[c] += add_seen[c];
+      to_not_seen[c] += add_not_seen[c];
+    }
+  }
 }
 
 // FixedHexRatio of count accumulated (W_Y, W_N) pairs, vectorized.
@@ -323,6 +452,12 @@ FLEETMAP_MULTIVERSION Tally CompareAccumulated(const Landings& d,
 
 }  // namespace
 
+void VisibilityMismatchEvaluator::AllowAvx2([[maybe_unused]] bool allowed) {
+#if defined(FLEETMAP_HAVE_AVX2_PATH)
+  allow_avx2.store(allowed, std::memory_order_relaxed);
+#endif
+}
+
 VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& user,
                                                          const VisibilityMap& prior,
                                                          double h_threshold)
@@ -331,7 +466,7 @@ VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& us
 
   user_column_ = ColumnsOf(user);
   user_stride_ = RoundUpToLanes(user_column_.size());
-  user_h_.resize(user.num_cells() * user_stride_);
+  user_h_.assign((user.num_cells() + 1) * user_stride_, kNoEvidence);  // + row -1
   std::int64_t q_min = 0, q_max = -1, r_min = 0, r_max = -1;
   for (std::size_t i = 0; i < user.num_cells(); ++i) {
     const HexCell c = user.cells()[i].cell;
@@ -345,12 +480,13 @@ VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& us
     r_max = std::max<std::int64_t>(r_max, c.r);
   }
   {  // the user's H ratios, vectorized through (W_Y, W_N) tables
-    std::vector<double> seen(user_h_.size(), 0.0), not_seen(user_h_.size(), 0.0);
+    const std::size_t size = user.num_cells() * user_stride_;
+    std::vector<double> seen(size, 0.0), not_seen(size, 0.0);
     ForEachColumn(user, user_column_, false, [&](std::size_t i, int column, const TxCounters& t) {
       seen[i * user_stride_ + column] = t.seen;
       not_seen[i * user_stride_ + column] = t.not_seen;
     });
-    FixedHexRatios(seen.data(), not_seen.data(), seen.size(), user_h_.data());
+    FixedHexRatios(seen.data(), not_seen.data(), seen.size(), user_h_.data() + user_stride_);
   }
   // A dense index when the bounding box is not much larger than the map.
   const std::int64_t area = (q_max - q_min + 1) * (r_max - r_min + 1);
@@ -423,29 +559,39 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
                                .q0 = q0_,
                                .r0 = r0_,
                                .width_q = static_cast<std::uint32_t>(width_q_),
-                               .width_r = static_cast<std::uint32_t>(width_r_),
-                               .index = dense_index_.data()};
+                               .width_r = static_cast<std::uint32_t>(width_r_)};
     LandDense(landing, mover, rows_.data());
+  }
+  // The user row each prior hexagon lands in (-1: none), and how many prior
+  // hexagons land in each user hexagon (at most 3: a hexagon's diameter is 2
+  // sides and neighbouring centres are sqrt(3) sides apart, so three fit only
+  // on its vertices). Without branches: slot 0 counts the ones landing
+  // nowhere, and is cleared after.
+  std::uint8_t* const landed = landed_.data();  // locals: a byte store aliases anything
+  std::int32_t* const rows = rows_.data();
+  std::fill(landed, landed + landed_.size(), std::uint8_t{0});
+  if (dense_) {
+    const std::int32_t* const index = dense_index_.data();
+    for (std::size_t i = 0; i < num_prior; ++i) {
+      const std::int32_t row = index[rows[i]];  // rows holds the dense slots here
+      rows[i] = row;
+      ++landed[row + 1];
+    }
   } else {
     for (std::size_t i = 0; i < num_prior; ++i) {
-      rows_[i] =
+      const auto row =
           static_cast<std::int32_t>(user_.IndexOf(CellKey(mover.Land(prior_x_[i], prior_y_[i]))));
+      rows[i] = row;
+      ++landed[row + 1];
     }
   }
-  // How many prior hexagons land in each user hexagon (at most 3: a
-  // hexagon's diameter is 2 sides and neighbouring centres are sqrt(3) sides
-  // apart, so three fit only on its vertices). Without branches; slot 0
-  // counts the ones landing nowhere.
-  std::uint8_t* const landed = landed_.data();  // locals: a byte store aliases anything
-  const std::int32_t* const rows = rows_.data();
-  std::fill(landed, landed + landed_.size(), std::uint8_t{0});
-  for (std::size_t i = 0; i < num_prior; ++i) ++landed[rows[i] + 1];
+  landed[0] = 0;  // the ones landing nowhere (a byte that may have wrapped) share nothing
 
   // Pass 2 (step 3): compare where one prior hexagon landed.
   const Landings landings{.rows = rows_.data(),
                           .n = num_prior,
                           .landed = landed_.data(),
-                          .user_h = user_h_.data(),
+                          .user_h = user_h_.data() + user_stride_,
                           .user_stride = user_stride_,
                           .prior_h = prior_h_.data(),
                           .prior_stride = prior_stride_,
@@ -465,31 +611,25 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
   }
   const std::size_t stride = prior_stride_;
   scratch_.collided.clear();
-  scratch_.seen.clear();
-  scratch_.not_seen.clear();
+  scratch_.targets.resize(num_shared);
   for (std::size_t s = 0; s < num_shared; ++s) {
-    const std::uint32_t i = shared_[s];
-    if (s + 16 < num_shared) {
-      __builtin_prefetch(&prior_seen_[shared_[s + 16] * stride]);
-      __builtin_prefetch(&prior_not_seen_[shared_[s + 16] * stride]);
-    }
-    const auto row = static_cast<std::uint32_t>(rows_[i]);
+    const auto row = static_cast<std::uint32_t>(rows_[shared_[s]]);
     Slot& slot = scratch_.slots[row];
     if (slot.epoch != scratch_.epoch) {
-      slot = {scratch_.epoch, static_cast<std::uint32_t>(scratch_.seen.size())};
+      slot = {scratch_.epoch, static_cast<std::uint32_t>(scratch_.collided.size() * stride)};
       scratch_.collided.push_back(row);
-      scratch_.seen.resize(scratch_.seen.size() + stride, 0.0);
-      scratch_.not_seen.resize(scratch_.not_seen.size() + stride, 0.0);
     }
-    double* __restrict seen = &scratch_.seen[slot.accumulated];
-    double* __restrict not_seen = &scratch_.not_seen[slot.accumulated];
-    const double* __restrict add_seen = &prior_seen_[i * stride];
-    const double* __restrict add_not_seen = &prior_not_seen_[i * stride];
-    for (std::size_t c = 0; c < stride; ++c) {
-      seen[c] += add_seen[c];
-      not_seen[c] += add_not_seen[c];
-    }
+    scratch_.targets[s] = slot.accumulated;
   }
+  scratch_.seen.assign(scratch_.collided.size() * stride, 0.0);
+  scratch_.not_seen.assign(scratch_.collided.size() * stride, 0.0);
+  const AccumulatedRows rows_to_add{.seen = prior_seen_.data(),
+                                    .not_seen = prior_not_seen_.data(),
+                                    .stride = stride,
+                                    .sources = shared_.data(),
+                                    .targets = scratch_.targets.data(),
+                                    .n = num_shared};
+  AccumulateRows(rows_to_add, scratch_.seen.data(), scratch_.not_seen.data());
   scratch_.ratios.resize(scratch_.seen.size());
   FixedHexRatios(scratch_.seen.data(), scratch_.not_seen.data(), scratch_.seen.size(),
                  scratch_.ratios.data());

@@ -35,8 +35,9 @@ namespace fleetmap {
 //     counters are accumulated, in source order as the transform adds them,
 //     and compared after the pass.
 // The hot loops are compiled for several instruction sets (x86-64-v4,
-// AVX2, SSSE3, the baseline) and picked at run time on x86-64; all give the
-// same result.
+// AVX2, SSSE3, the baseline) and picked at run time on x86-64; with AVX2,
+// single landings are compared two hexagons per 256-bit vector. All give
+// the same result.
 //
 // Holds references to both maps, which must outlive it. Not thread safe
 // (Evaluate reuses scratch buffers).
@@ -49,6 +50,11 @@ class VisibilityMismatchEvaluator {
 
   VisibilityMismatch Evaluate(const Rigid2d& user_from_prior,
                               std::span<const Association> associations);
+
+  // Whether Evaluate may use its AVX2 loop where the CPU has AVX2 (the
+  // default); tests turn it off to check the portable loops against it.
+  // Process-wide; not to be changed while another thread evaluates.
+  static void AllowAvx2(bool allowed);
 
   // How the associated columns of one table row are fetched into lanes:
   // for each group of kLanes pairs, one step per 8-column chunk of the row
@@ -69,6 +75,7 @@ class VisibilityMismatchEvaluator {
     std::vector<Slot> slots;
     std::uint32_t epoch = 0;
     std::vector<std::uint32_t> collided;     // user rows with accumulated counters
+    std::vector<std::uint32_t> targets;      // per shared prior hexagon: its accumulated row
     std::vector<double> seen, not_seen;      // accumulated W_Y, W_N rows per collided row
     std::vector<FixedRatio> ratios;          // their fixed-point H ratios
     std::vector<int> user_cols, prior_cols;  // columns of the candidate's pairs

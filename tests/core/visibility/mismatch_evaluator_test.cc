@@ -18,8 +18,9 @@ std::vector<TransmitterId> Ids(TransmitterId first, TransmitterId count) {
   return ids;
 }
 
-// The evaluator's result, expected to equal transform-then-compare's
-// (returned, for further checks).
+// The evaluator's result, with and without its AVX2 loop (where the CPU
+// has one), expected to equal transform-then-compare's (returned, for
+// further checks).
 VisibilityMismatch ExpectEqualsReference(VisibilityMismatchEvaluator& evaluator,
                                          const VisibilityMap& user, const VisibilityMap& prior,
                                          const Rigid2d& user_from_prior,
@@ -28,6 +29,9 @@ VisibilityMismatch ExpectEqualsReference(VisibilityMismatchEvaluator& evaluator,
   const VisibilityMismatch reference = ComputeVisibilityMismatch(
       user, TransformVisibilityMap(prior, user_from_prior), pairs, h_threshold);
   EXPECT_EQ(evaluator.Evaluate(user_from_prior, pairs), reference) << label;
+  VisibilityMismatchEvaluator::AllowAvx2(false);
+  EXPECT_EQ(evaluator.Evaluate(user_from_prior, pairs), reference) << label << " (portable loops)";
+  VisibilityMismatchEvaluator::AllowAvx2(true);
   return reference;
 }
 
