@@ -32,9 +32,19 @@ struct TxCounters {
 // Cells are stored densely in insertion order (iteration is deterministic and
 // cache friendly) with a hash index from the 64-bit cell key, so look-up is
 // O(1) expected. Counters of a cell are kept sorted by transmitter id.
+//
+// Up to kInlineCounters counters live inside the cell (a cell is then 400
+// bytes); more go to one heap block per cell. 16 covers the maps fleetmap
+// makes and merges (the symmetric room's 7 transmitters, the fleet
+// benchmark's 16) without an allocation per cell, which copies, transforms,
+// decoded DDS samples and the merger's shares would otherwise pay: with 4,
+// the merger's update of a 10^4-cell map of 16 transmitters took 30 % longer,
+// the fleet's end-to-end p50 ~50 % and Channel-SLAM ~30 % (docs/BENCHMARKS.md,
+// 2026-12-14). A map of 10^5 cells x 32 transmitters takes ~114 MiB instead
+// of ~86 MiB.
 class VisibilityMap {
  public:
-  static constexpr std::size_t kInlineCounters = 4;
+  static constexpr std::size_t kInlineCounters = 16;
   using Counters = absl::InlinedVector<TxCounters, kInlineCounters>;
   struct Cell {
     HexCell cell;
