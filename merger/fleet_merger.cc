@@ -557,6 +557,29 @@ void FleetMerger::Fuse(std::vector<Placement> placed,
         std::max(merged.creation_time_unix_ns, placed[p].map->creation_time_unix_ns);
   }
 
+  if (incremental) {
+    // Taking a share out of a sum can leave a rounding residue ((a + b) - a
+    // - b need not be 0) in a counter whose global transmitter id is gone
+    // (every share holding it was renamed): drop such counters, so that the
+    // merged map never names a transmitter it does not have. Only ids of
+    // the previous merged map can be left over.
+    std::set<TransmitterId> current;
+    for (const Transmitter& t : merged.transmitters) current.insert(t.id);
+    std::set<TransmitterId> gone;
+    for (const Transmitter& t : merged_.transmitters) {
+      if (!current.contains(t.id)) gone.insert(t.id);
+    }
+    if (!gone.empty()) {
+      VisibilityMap residue(merged.visibility.hex_side_m());
+      for (const VisibilityMap::Cell& cell : merged.visibility.cells()) {
+        for (const TxCounters& t : cell.counters) {
+          if (gone.contains(t.id)) residue.Add(cell.cell, t.id, t.seen, t.not_seen);
+        }
+      }
+      merged.visibility.SubtractMap(residue);  // x - x: exactly 0, dropped
+    }
+  }
+
   // Reports.
   for (std::size_t p = 0; p < placed.size(); ++p) {
     AlignmentReport report;
