@@ -224,7 +224,7 @@ struct DenseLanding {
 
 FLEETMAP_MULTIVERSION void LandDense(const DenseLanding& in, const CellMover& mover_ref,
                                      std::int32_t* __restrict slots) {
-  const CellMover mover = mover_ref;  // local copies: no aliasing with rows
+  const CellMover mover = mover_ref;  // local copies: no aliasing with slots
   const DenseLanding d = in;
   for (std::size_t i = 0; i < d.n; ++i) {
     const HexCell cell = mover.Land(d.x[i], d.y[i]);
@@ -298,10 +298,6 @@ FLEETMAP_MULTIVERSION Tally CompareLandingsFrom(const Landings& d, std::size_t b
 }
 
 #if defined(FLEETMAP_HAVE_AVX2_PATH)
-// CompareLoop<true> for two prior hexagons per 256-bit vector (one per
-// 128-bit half: vpshufb shuffles within halves, so the one-step shuffles
-// serve both), on pairs [0, d.n & ~1). The same integer rule as
-// LaneComparison::Add and Tally::Count, so the same result.
 #define FLEETMAP_AVX2 __attribute__((target("avx2")))
 
 // The 16 bytes at bytes in both halves.
@@ -316,6 +312,10 @@ FLEETMAP_AVX2 FLEETMAP_INLINE __m256i LoadTwo(const FixedRatio* a, const FixedRa
       _mm_loadu_si128(reinterpret_cast<const __m128i*>(b)), 1);
 }
 
+// CompareLoop<true> for two prior hexagons per 256-bit vector (one per
+// 128-bit half: vpshufb shuffles within halves, so the one-step shuffles
+// serve both), on pairs [0, d.n & ~1). The same integer rule as
+// LaneComparison::Add and Tally::Count, so the same result.
 FLEETMAP_AVX2 Tally CompareOneStepPairsAvx2(const Landings& d, std::uint32_t* __restrict shared,
                                             std::size_t& num_shared) {
   const GatherStep& user_step = d.user_plan->steps.front();
@@ -370,10 +370,8 @@ FLEETMAP_AVX2 Tally CompareOneStepPairsAvx2(const Landings& d, std::uint32_t* __
   num_shared = n_shared;
   return tally;
 }
-#endif
 
-#if defined(FLEETMAP_HAVE_AVX2_PATH)
-std::atomic<bool> allow_avx2{true};
+std::atomic<bool> allow_avx2{true};  // VisibilityMismatchEvaluator::AllowAvx2
 #endif
 
 // shared needs room for n + 1 entries.
