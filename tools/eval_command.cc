@@ -108,6 +108,37 @@ std::string Csv(const std::vector<TableRow>& rows) {
   return out;
 }
 
+// The evidence bound of every check-stage row: the most successes a method
+// that never merges wrongly could reach on what the maps hold.
+std::string EvidenceBoundTable(const std::vector<TableRow>& rows) {
+  std::string out =
+      "| Configuration | Hexagon side | Success rate | Wrong merges accepted | Plain method right, "
+      "evidence ambiguous | Evidence bound | Total |\n"
+      "|---|---:|---:|---:|---:|---:|---:|\n";
+  for (const TableRow& r : rows) {
+    if (!r.check_stage) continue;
+    out += fmt::format("| {} | {:g} m | {:.2f}% | {} | {} | {}/{} ({:.2f}%) | {} |\n", r.label,
+                       r.hex_side_m, 100.0 * r.success_rate(), r.wrong_merges, r.ambiguous_right,
+                       r.evidence_bound, r.total(),
+                       r.total() == 0 ? 0.0 : 100.0 * r.evidence_bound / r.total(), r.total());
+  }
+  return out;
+}
+
+std::string EvidenceBoundCsv(const std::vector<TableRow>& rows) {
+  std::string out =
+      "method,hex_side_m,successful,total,success_rate,wrong_merges,ambiguous_right,"
+      "evidence_bound,evidence_bound_rate\n";
+  for (const TableRow& r : rows) {
+    if (!r.check_stage) continue;
+    out +=
+        fmt::format("\"{}\",{:g},{},{},{:.4f},{},{},{},{:.4f}\n", r.label, r.hex_side_m,
+                    r.successful, r.total(), r.success_rate(), r.wrong_merges, r.ambiguous_right,
+                    r.evidence_bound, r.total() == 0 ? 0.0 : double(r.evidence_bound) / r.total());
+  }
+  return out;
+}
+
 // One point of the list-size sweep (Fig. 4.7).
 struct SweepPoint {
   int nt;
@@ -221,10 +252,11 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
       "check stage, judged by the success criterion; prints and writes Tables 4.1 and 4.2.");
   cmd->add_option("--scenario", args->scenario_path, "scenario file")->capture_default_str();
   cmd->add_option("--seed", args->options.seed, "seed of the whole run")->capture_default_str();
-  cmd->add_option("-o,--out", args->out_dir,
-                  "write the tables (table_4_1, table_4_2, failure_reasons, fig_4_7, fig_4_8 "
-                  "as .md and .csv) and the pictures fig_4_7.png and fig_4_8.png into this "
-                  "directory");
+  cmd->add_option(
+      "-o,--out", args->out_dir,
+      "write the tables (table_4_1, table_4_2, failure_reasons, evidence_bound, fig_4_7, fig_4_8 "
+      "as .md and .csv) and the pictures fig_4_7.png and fig_4_8.png into this "
+      "directory");
   AddMatchingFlags(*cmd, args->matching);
   cmd->callback([args, cmd, &exit_code] {
     exit_code = 1;
@@ -331,11 +363,15 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
     std::vector<TableRow> all = table_41;
     all.insert(all.end(), table_42.begin(), table_42.end());
     const std::string reasons = ReasonsTable(all);
+    const std::string bound = EvidenceBoundTable(all);
     std::cout << header << "Table 4.1 (hexagon side 1 m)\n\n"
               << t41 << "\nTable 4.2 (standard method "
               << "with the check stage)\n\n"
               << t42 << "\nFailure reasons (a pair can fail for several)\n\n"
-              << reasons << "\nFig. 4.7 (standard method + check stage, hexagon side 1 m)\n\n"
+              << reasons
+              << "\nEvidence bound (the most successes a method that never merges wrongly "
+                 "could reach on the maps' evidence)\n\n"
+              << bound << "\nFig. 4.7 (standard method + check stage, hexagon side 1 m)\n\n"
               << sweep << "\nFig. 4.8\n\n"
               << fig48;
     if (!args->out_dir.empty()) {
@@ -344,6 +380,8 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
       for (const auto& [name, text] : {std::pair{"table_4_1.md", header + t41},
                                        {"table_4_2.md", header + t42},
                                        {"failure_reasons.md", header + reasons},
+                                       {"evidence_bound.md", header + bound},
+                                       {"evidence_bound.csv", EvidenceBoundCsv(all)},
                                        {"fig_4_7.md", header + sweep},
                                        {"fig_4_7.csv", sweep_csv},
                                        {"fig_4_8.md", header + fig48},

@@ -1,10 +1,13 @@
 #include "core/evaluation/thesis_evaluation.h"
 
+#include <algorithm>
 #include <numbers>
 #include <random>
 #include <set>
 
 #include <fmt/format.h>
+
+#include "core/visibility/mismatch_evaluator.h"
 
 namespace fleetmap {
 
@@ -65,6 +68,46 @@ std::vector<EvaluationMap> BuildEvaluationMaps(
   progress(total, total, "truth");
   return maps;
 }
+
+bool EvidenceSeparatesRight(std::span<const CandidateEvidence> candidates) {
+  for (const CandidateEvidence& r : candidates) {
+    if (!r.right) continue;
+    const bool separated = std::all_of(candidates.begin(), candidates.end(), [&r](const auto& w) {
+      return w.right || w.associations < r.associations || w.marked > r.marked;
+    });
+    if (separated) return true;
+  }
+  return false;
+}
+
+namespace {
+
+// The evidence of the first max_list_size candidates of a plain result, each
+// judged by the success criterion and by the visibility check.
+std::vector<CandidateEvidence> CandidatesEvidence(const EvaluationMap& user_map,
+                                                  const EvaluationMap& prior_map, std::size_t h,
+                                                  const MatchResult& plain,
+                                                  const ThesisEvaluationOptions& options,
+                                                  const EvaluationTruth& truth) {
+  const HybridMap& user = user_map.per_hex[h];
+  const HybridMap& prior = prior_map.per_hex[h];
+  VisibilityMismatchEvaluator evaluator(user.visibility, prior.visibility,
+                                        options.matching.h_threshold);
+  const std::size_t n = std::min<std::size_t>(
+      plain.candidates.size(), static_cast<std::size_t>(options.matching.max_list_size));
+  std::vector<CandidateEvidence> out;
+  for (std::size_t k = 0; k < n; ++k) {
+    const MatchCandidate& c = plain.candidates[k];
+    const MatchEvaluation e =
+        EvaluateMerge(user, user_map.world_from_map, prior, prior_map.world_from_map,
+                      c.user_from_prior, c.associations, truth, options.particle_grid_m);
+    out.push_back({e.outcome == MatchOutcome::kSuccess, static_cast<int>(c.associations.size()),
+                   evaluator.Evaluate(c.user_from_prior, c.associations).n_marked});
+  }
+  return out;
+}
+
+}  // namespace
 
 std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std::size_t h,
                                     const MethodConfig& config,
@@ -134,6 +177,15 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
                         &e_plain, truth, options.particle_grid_m);
       count(plain_row, e_plain, *r_plain);
       count(check_row, e_check, *r_check);
+      if (e_plain.outcome == MatchOutcome::kExcluded) continue;
+      if (e_plain.outcome == MatchOutcome::kFailure) {
+        ++check_row.evidence_bound;
+      } else if (EvidenceSeparatesRight(
+                     CandidatesEvidence(maps[i], maps[j], h, *r_plain, options, truth))) {
+        ++check_row.evidence_bound;
+      } else {
+        ++check_row.ambiguous_right;
+      }
     }
   }
   return {plain_row, check_row};

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,25 @@ std::vector<EvaluationMap> BuildEvaluationMaps(
     const ScenarioGeometry& geometry, const ThesisEvaluationOptions& options,
     const std::function<void(int, int, const std::string&)>& progress);
 
+// One candidate of a pair as the evidence bound sees it: whether it is right
+// (EvaluateMerge), how many transmitters it associates and how many compared
+// hexagons its visibility check marks (eq. 3.14).
+struct CandidateEvidence {
+  bool right = false;
+  int associations = 0;
+  int marked = 0;
+};
+
+// Whether the maps' evidence tells some right candidate r from every wrong
+// one: each wrong candidate that associates at least as many transmitters as
+// r has more marked hexagons than r. Where it does not, a wrong candidate is
+// at least as well supported as each right one, by the geometry (as many
+// transmitters explained) and by visibility (no more disagreement): a rule
+// that accepted the right one would accept the wrong one in the same
+// situation (a symmetric layout's rotations, maps without overlap). Ours, not
+// the thesis' (docs/evaluation.md, "Evidence bound").
+bool EvidenceSeparatesRight(std::span<const CandidateEvidence> candidates);
+
 struct MethodConfig {
   MatchingMethod method = MatchingMethod::kStandard;
   int nt = 3;
@@ -80,6 +100,13 @@ struct TableRow {
   // candidate and so avoided the plain method's wrong merge (4.3.1).
   int rejected_successes = 0;
   int accepted_first = 0;  // merged on the method's first candidate
+  // Check-stage rows: the most successes a method that never merges wrongly
+  // could reach on the evidence the maps hold (EvidenceSeparatesRight): every
+  // pair where the plain method is wrong, and those where it is right and the
+  // evidence tells a right candidate from every wrong one. A pair where it
+  // does not can only be rejected, which 4.2 counts as a failure.
+  int evidence_bound = 0;
+  int ambiguous_right = 0;  // plain method right, evidence ambiguous
   // Failure reasons by kind ("wrong association", "not associated: duplicated",
   // "combined transmitter off", "check stage lost a right merge"), counted
   // once per failed pair and kind.

@@ -390,7 +390,7 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
   EXPECT_THAT(r.out, HasSubstr("3 maps (2 tracks and the true map), 3 pairs"));
   for (const char* name :
        {"table_4_1.md", "table_4_2.md", "table_4_1.csv", "table_4_2.csv", "failure_reasons.md",
-        "fig_4_7.md", "fig_4_7.csv", "fig_4_8.md", "fig_4_8.csv"}) {
+        "evidence_bound.md", "evidence_bound.csv", "fig_4_7.md", "fig_4_7.csv", "fig_4_8.md", "fig_4_8.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(out / name)) << name;
   }
   for (const char* name : {"fig_4_7.png", "fig_4_8.png"}) {
@@ -421,6 +421,22 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
     ++rows;
   }
   EXPECT_EQ(rows, 8);
+  // The evidence bound of every check-stage row (4 of Table 4.1, 9 of 4.2):
+  // each counted pair is either within the bound or one where the plain
+  // method was right and the evidence ambiguous.
+  std::ifstream bound(out / "evidence_bound.csv");
+  std::getline(bound, line);
+  EXPECT_EQ(line,
+            "method,hex_side_m,successful,total,success_rate,wrong_merges,ambiguous_right,"
+            "evidence_bound,evidence_bound_rate");
+  rows = 0;
+  while (std::getline(bound, line)) {
+    const std::vector<std::string> f = FieldsAfterQuotedName(line);
+    ASSERT_EQ(f.size(), 8u) << line;
+    EXPECT_EQ(std::stoi(f[5]) + std::stoi(f[6]), std::stoi(f[2])) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 13);
 }
 
 }  // namespace
