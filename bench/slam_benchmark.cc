@@ -1,7 +1,10 @@
 // One agent's Channel-SLAM run with the default options on tracks of the
 // symmetric room, as a real-time factor (simulated seconds per second of
 // computation; issue target: >= 20 on one core). Measurements are simulated
-// once, outside the timing.
+// once, outside the timing. Each iteration runs the filter with kFilterSeeds
+// seeds: its cost depends on the random draws (how fast transmitter clouds
+// converge and are thinned), by up to 2x between seeds, so one seed would
+// measure its luck as much as the code.
 #include <benchmark/benchmark.h>
 
 #include "core/scenario/scenario.h"
@@ -22,16 +25,22 @@ void BM_ChannelSlamTrack(benchmark::State& state) {
   SimulationOptions sim;
   sim.seed = 5;
   const SimulatedRun run = SimulateTrack(geometry, *track, sim);
+  constexpr int kFilterSeeds = 8;
   const double simulated_s = run.truth.back().time_s;
   for (auto _ : state) {
-    ChannelSlam slam(ChannelSlamOptions{});
-    for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
-    benchmark::DoNotOptimize(slam.MeanPosition());
+    for (int seed = 1; seed <= kFilterSeeds; ++seed) {
+      ChannelSlamOptions options;
+      options.seed = static_cast<std::uint64_t>(seed);
+      ChannelSlam slam(options);
+      for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
+      benchmark::DoNotOptimize(slam.MeanPosition());
+    }
   }
   state.counters["simulated_s"] = simulated_s;
+  state.counters["filter_seeds"] = kFilterSeeds;
   // Real-time factor: simulated seconds per second of computation.
   state.counters["realtime_factor"] =
-      benchmark::Counter(simulated_s, benchmark::Counter::kIsIterationInvariantRate);
+      benchmark::Counter(kFilterSeeds * simulated_s, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 // Tracks 1 (straight, 14 s), 4 (loop, 24 s), 10 (diamond, 39 s), 12 (around

@@ -44,7 +44,7 @@ add_library(fleetmap_core STATIC
 target_include_directories(fleetmap_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(fleetmap_core
   PUBLIC fleetmap_idl Eigen3::Eigen absl::flat_hash_map absl::flat_hash_set
-         absl::inlined_vector
+         absl::inlined_vector absl::random_distributions
   PRIVATE ZLIB::ZLIB CGAL::CGAL fmt::fmt PkgConfig::GEOGRAPHICLIB OpenMP::OpenMP_CXX)
 fleetmap_warnings(fleetmap_core)
 # The check stage's landing pass must vectorize (VisibilityMismatchEvaluator):

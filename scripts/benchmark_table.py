@@ -8,13 +8,14 @@ import sys
 
 
 def slam_table(data):
-    print("| track | simulated (s) | computation (ms, median) | real-time factor |")
+    print("| track | simulated (s) | computation per run (ms, median) | real-time factor |")
     print("|---:|---:|---:|---:|")
     for b in data["benchmarks"]:
         if b.get("aggregate_name") != "median":
             continue
         track = b["name"].split("/")[1].split("_")[0]
-        print(f"| {track} | {b['simulated_s']:.1f} | {b['real_time']:,.0f} | "
+        runs = b.get("filter_seeds", 1)  # an iteration runs the filter once per seed
+        print(f"| {track} | {b['simulated_s']:.1f} | {b['real_time'] / runs:,.0f} | "
               f"{b['realtime_factor']:.1f}x |")
 
 

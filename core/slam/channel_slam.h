@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <absl/container/flat_hash_map.h>
+#include <absl/random/gaussian_distribution.h>
 
 #include "core/common/result.h"
 #include "core/map/hybrid_map.h"
@@ -113,7 +114,16 @@ class ChannelSlam {
 
   ChannelSlamOptions options_;
   std::mt19937_64 rng_;
-  std::normal_distribution<double> unit_{0.0, 1.0};
+  // Abseil's ziggurat Gaussian: std::normal_distribution (the polar method,
+  // with a log, a square root and rejections per pair) took 40 % of the
+  // filter's time; a run is 1.2-1.3x faster with this one (docs/BENCHMARKS.md,
+  // 2026-12-16). A seed reproduces a run in any process built against the
+  // same Abseil release (Debian 12: 20220623); Abseil does not promise the
+  // same draws across releases, as std's distributions differ across
+  // standard libraries. Not absl::InsecureBitGen: seeded from a seed
+  // sequence it mixes in a per-process salt, so two processes with the same
+  // seed would build different maps.
+  absl::gaussian_distribution<double> unit_{0.0, 1.0};
   std::vector<UserParticle> users_;
   std::size_t num_epochs_ = 0;
   double last_time_s_ = 0.0;

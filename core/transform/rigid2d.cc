@@ -5,7 +5,7 @@
 
 namespace fleetmap {
 
-double NormalizeAngle(double angle_rad) {
+double NormalizeAngleSlow(double angle_rad) {
   double a = std::remainder(angle_rad, 2.0 * std::numbers::pi);
   if (a <= -std::numbers::pi) a += 2.0 * std::numbers::pi;
   return a;

@@ -1,6 +1,8 @@
 #ifndef FLEETMAP_CORE_TRANSFORM_RIGID2D_H_
 #define FLEETMAP_CORE_TRANSFORM_RIGID2D_H_
 
+#include <numbers>
+
 #include <Eigen/Core>
 
 namespace fleetmap {
@@ -32,8 +34,17 @@ class Rigid2d {
   Eigen::Matrix2d rotation_ = Eigen::Matrix2d::Identity();
 };
 
-// Normalizes an angle to (-pi, pi].
-double NormalizeAngle(double angle_rad);
+// NormalizeAngle's general case: std::remainder and the fold of -pi.
+double NormalizeAngleSlow(double angle_rad);
+
+// Normalizes an angle to (-pi, pi]. Inline, with the common case of an angle
+// already in range first: Channel-SLAM normalizes every AOA residual (2.29),
+// and the library call was a tenth of its time. The result is the same bit
+// for bit: std::remainder(a, 2 pi) is a itself for a in (-pi, pi].
+inline double NormalizeAngle(double angle_rad) {
+  if (angle_rad > -std::numbers::pi && angle_rad <= std::numbers::pi) return angle_rad;
+  return NormalizeAngleSlow(angle_rad);
+}
 
 }  // namespace fleetmap
 

@@ -333,6 +333,24 @@ TEST_F(FleetmapCliTest, SimulatePrintsOneJsonLinePerEpoch) {
   EXPECT_THAT(noise.err, HasSubstr("SimulationOptions.toa_std_m: value -1"));
 }
 
+// A seed names one run in every process: agents, fleetmap slam and fleetmap
+// eval build the same maps (a generator salted per process would not).
+TEST_F(FleetmapCliTest, SlamBuildsTheSameMapInTwoProcesses) {
+  std::vector<std::string> maps;
+  for (const char* name : {"first", "second"}) {
+    const auto out = dir_ / name;
+    const auto r =
+        RunCommand({kCli, "slam", FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb",
+                    "--track", "13", "--seed", "4", "-o", out.string()},
+                   300);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    maps.push_back(Head(out / "track13_hex1.fmap", 1 << 24));
+  }
+  EXPECT_FALSE(maps[0].empty());
+  EXPECT_TRUE(maps[0] == maps[1]) << "maps of " << maps[0].size() << " and " << maps[1].size()
+                                  << " bytes differ";
+}
+
 TEST_F(FleetmapCliTest, SlamWritesMapsPerHexSizeAndTheTruthBeside) {
   const auto out = dir_ / "slam";
   const auto r =
@@ -388,9 +406,9 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("map  3/3: truth"));
   EXPECT_THAT(r.out, HasSubstr("3 maps (2 tracks and the true map), 3 pairs"));
-  for (const char* name :
-       {"table_4_1.md", "table_4_2.md", "table_4_1.csv", "table_4_2.csv", "failure_reasons.md",
-        "evidence_bound.md", "evidence_bound.csv", "fig_4_7.md", "fig_4_7.csv", "fig_4_8.md", "fig_4_8.csv"}) {
+  for (const char* name : {"table_4_1.md", "table_4_2.md", "table_4_1.csv", "table_4_2.csv",
+                           "failure_reasons.md", "evidence_bound.md", "evidence_bound.csv",
+                           "fig_4_7.md", "fig_4_7.csv", "fig_4_8.md", "fig_4_8.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(out / name)) << name;
   }
   for (const char* name : {"fig_4_7.png", "fig_4_8.png"}) {

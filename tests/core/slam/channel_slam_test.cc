@@ -1,5 +1,8 @@
 #include "core/slam/channel_slam.h"
 
+#include <set>
+#include <string>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -94,6 +97,22 @@ TEST_F(ChannelSlamTest, SameSeedSameMap) {
     else
       EXPECT_EQ(bytes, first);
   }
+}
+
+// All 64 bits of the seed count: seeds that agree in their low 32 bits
+// still give different runs.
+TEST_F(ChannelSlamTest, EveryBitOfTheSeedCounts) {
+  const SimulatedRun run = Simulate(13, 3);
+  std::set<std::string> maps;
+  for (const std::uint64_t seed :
+       {std::uint64_t{1}, std::uint64_t{2}, (std::uint64_t{1} << 32) + 1}) {
+    ChannelSlamOptions options;
+    options.seed = seed;
+    ChannelSlam slam(options);
+    for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
+    maps.insert(ToProto(slam.Maps("agent", 0.1)[1]).SerializeAsString());
+  }
+  EXPECT_EQ(maps.size(), 3u);
 }
 
 TEST(ChannelSlamOptionsTest, EveryRuleNamesTheField) {

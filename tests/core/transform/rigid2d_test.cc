@@ -1,7 +1,10 @@
 #include "core/transform/rigid2d.h"
 
+#include <cmath>
+#include <cstring>
 #include <numbers>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -37,6 +40,28 @@ TEST(Rigid2dTest, NormalizesAngles) {
   EXPECT_NEAR(NormalizeAngle(-std::numbers::pi), std::numbers::pi, 1e-12);
   EXPECT_NEAR(NormalizeAngle(-0.5), -0.5, 1e-15);
   EXPECT_NEAR(Rigid2d(7.0, Eigen::Vector2d::Zero()).angle(), 7.0 - 2 * std::numbers::pi, 1e-12);
+}
+
+// The in-range shortcut gives what the general case gives, bit for bit, at
+// and next to the ends of the range and across it.
+TEST(Rigid2dTest, TheInRangeShortcutIsExact) {
+  constexpr double pi = std::numbers::pi;
+  std::vector<double> angles = {pi,
+                                -pi,
+                                std::nextafter(pi, 0.0),
+                                std::nextafter(-pi, 0.0),
+                                std::nextafter(pi, 4.0),
+                                std::nextafter(-pi, -4.0),
+                                0.0,
+                                -0.0};
+  for (int i = -2000; i <= 2000; ++i) angles.push_back(i * 0.0123);
+  for (const double a : angles) {
+    const double fast = NormalizeAngle(a), slow = NormalizeAngleSlow(a);
+    EXPECT_EQ(std::memcmp(&fast, &slow, sizeof fast), 0) << a;
+    EXPECT_GT(fast, -pi) << a;
+    EXPECT_LE(fast, pi) << a;
+  }
+  EXPECT_TRUE(std::isnan(NormalizeAngle(std::nan(""))));
 }
 
 }  // namespace
