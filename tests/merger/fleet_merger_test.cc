@@ -282,6 +282,62 @@ TEST_F(FleetMergerTest, FastUpdatesKeepVerifiedAlignmentsAndSettleOnTheCanonical
   EXPECT_TRUE(merger.Settle().empty());  // nothing left to settle
 }
 
+// The counters of transmitter `id` in every cell of `map` set to (seen,
+// not_seen), or dropped with the transmitter when `drop` is true.
+HybridMap WithCounters(HybridMap map, TransmitterId id, double seen, double not_seen,
+                       bool drop = false) {
+  VisibilityMap visibility(map.visibility.hex_side_m());
+  for (const VisibilityMap::Cell& cell : map.visibility.cells()) {
+    for (const TxCounters& c : cell.counters) {
+      if (c.id != id) {
+        visibility.Add(cell.cell, c.id, c.seen, c.not_seen);
+      } else if (!drop) {
+        visibility.Add(cell.cell, c.id, seen, not_seen);
+      }
+    }
+  }
+  map.visibility = std::move(visibility);
+  if (drop) std::erase_if(map.transmitters, [id](const Transmitter& t) { return t.id == id; });
+  return map;
+}
+
+// On the fast path changed shares are taken out of the provisional sum and
+// put back; where every share of a global transmitter is renamed, taking
+// them out leaves what floating point could not cancel ((0.1 + 0.2) - 0.1 -
+// 0.2 = 5.6e-17). Here the anchor's new revision drops the transmitter that
+// a1 was associated with, so the global id of the pair is gone: the merged
+// map must not keep a counter under it (a merged map naming a transmitter it
+// does not hold is invalid, and subscribers reject it).
+TEST_F(FleetMergerTest, AFastUpdateKeepsNoCounterUnderAGlobalIdThatIsGone) {
+  const TransmitterId shared = world_.transmitters.front().id;
+  FleetMerger merger(options_);
+  merger.Submit(
+      {WithCounters(View(0, 1), shared, 0.1, 0.1), WithCounters(View(1, 1), shared, 0.2, 0.2)});
+  ASSERT_EQ(merger.placement().size(), 2u);
+  const auto holds = [](const HybridMap& m, TransmitterId id) {
+    return std::any_of(m.transmitters.begin(), m.transmitters.end(),
+                       [id](const Transmitter& t) { return t.id == id; });
+  };
+  const AlignmentReport& before = merger.reports().at("a1");
+  const auto pair = std::find_if(before.associations.begin(), before.associations.end(),
+                                 [shared](const Association& a) { return a.user_id == shared; });
+  ASSERT_NE(pair, before.associations.end());
+  const TransmitterId gone = pair->prior_id;
+  ASSERT_TRUE(holds(merger.merged(), gone));
+
+  merger.Submit({WithCounters(View(0, 2), shared, 0, 0, /*drop=*/true)}, SubmitMode::kFast);
+  ASSERT_TRUE(merger.provisional()) << "the fast path was not taken";
+  EXPECT_EQ(merger.reports().at("a1").verdict, AgentVerdict::kMerged);
+  EXPECT_FALSE(holds(merger.merged(), gone));
+  for (const VisibilityMap::Cell& cell : merger.merged().visibility.cells()) {
+    for (const TxCounters& c : cell.counters) {
+      EXPECT_TRUE(holds(merger.merged(), c.id))
+          << "counter (" << c.seen << ", " << c.not_seen << ") under transmitter " << c.id
+          << ", which the merged map does not hold";
+    }
+  }
+}
+
 TEST_F(FleetMergerTest, FastUpdatesFallBackToTheFullMatchWhenTheyDoNotApply) {
   options_.matching.accept_first_without_overlap = false;
   FleetMerger merger(options_);
