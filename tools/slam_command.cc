@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -62,6 +63,27 @@ void RegisterSlamCommand(CLI::App& app, int& exit_code) {
       }
       std::cout << fmt::format("wrote {} ({} transmitters, {} hexagons)\n", path.string(),
                                m.transmitters.size(), m.visibility.num_cells());
+    }
+    // How far the filter's transmitters are from the truth (evaluation
+    // only: the ids are the scene's, and the truth is not in the map).
+    double sum = 0.0, worst = 0.0;
+    int counted = 0;
+    const HybridMap& first = map.per_hex.front();
+    for (const Transmitter& t : first.transmitters) {
+      const auto scene =
+          std::find_if(geometry.transmitters().begin(), geometry.transmitters().end(),
+                       [&t](const SceneTransmitter& s) { return s.id == t.id; });
+      if (scene == geometry.transmitters().end()) continue;
+      const double error = (map.world_from_map * t.position - scene->position).norm();
+      sum += error;
+      ++counted;
+      worst = std::max(worst, error);
+      std::cout << fmt::format("transmitter {} ({}): {:.2f} m from the truth, std {:.2f} m\n", t.id,
+                               scene->name, error, PositionStdDev(t));
+    }
+    if (counted > 0) {
+      std::cout << fmt::format("mean transmitter error {:.2f} m, worst {:.2f} m over {}\n",
+                               sum / counted, worst, counted);
     }
     proto::MapTruth truth;
     truth.set_scenario(scenario->name);

@@ -358,6 +358,9 @@ TEST_F(FleetmapCliTest, SlamWritesMapsPerHexSizeAndTheTruthBeside) {
                   "--track", "10", "--seed", "2", "-o", out.string()},
                  300);
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Errors against the truth, per transmitter and on average.
+  EXPECT_THAT(r.out, HasSubstr("transmitter 0 (Tx0): "));
+  EXPECT_THAT(r.out, HasSubstr("mean transmitter error "));
   for (const char* side : {"2", "1", "0.5"}) {
     EXPECT_TRUE(std::filesystem::exists(out / ("track10_hex" + std::string(side) + ".fmap")))
         << side;
