@@ -21,3 +21,54 @@ build/tools/fleetmap gnss eval "$exact" --residual-threshold 0 --particles 5 \
   -o docs/evaluation/gnss/exact-fixes
 sed -i "s|$exact|$scene with HDOP 0.01, from scripts/run-gnss-eval.sh|g" \
   docs/evaluation/gnss/exact-fixes/accuracy.md
+
+# The crowd and the channel (docs/gnss.md, "A crowd, and a channel measured
+# on a real drive"): the SNR spread of the real F9K drive against the two
+# scenes' channels, the crowd scene mapped, and the table of both channels
+# with 3, 12 and 36 walkers (about five minutes).
+crowd=config/gnss/city_crowd.txtpb
+f9k=../shared/gnss-data/gps-measurement-tools/MTV.Local1.ublox-F9K.20200206-181434.nmea
+{
+  echo "Made by \`scripts/run-gnss-eval.sh\` (\`fleetmap gnss snr-stats\`), $(date -u +%Y-%m-%d)."
+  echo
+  for source in "$f9k" "--scene $scene" "--scene $crowd"; do
+    echo '```'
+    # shellcheck disable=SC2086  # "--scene FILE" splits into its two words
+    build/tools/fleetmap gnss snr-stats $source 2>/dev/null
+    echo '```'
+    echo
+  done
+} > docs/evaluation/gnss/snr-stats.md.tmp
+mv docs/evaluation/gnss/snr-stats.md.tmp docs/evaluation/gnss/snr-stats.md
+build/tools/fleetmap gnss eval "$crowd" -o docs/evaluation/gnss/city-crowd
+variants=$(mktemp -d)
+trap 'rm -f "$exact"; rm -rf "$variants"' EXIT
+paper_channel='s/rician_k: 10.0 nlos_offset_db: 18.0 nlos_sigma_db: 5.0/rician_k: 2.0 nlos_offset_db: 18.0 nlos_sigma_db: 10.0/'
+keep12='id: "walker[0-9]+_([4-9]|1[01])"'  # walkers _0 .. _3 of each walk
+keep3='id: "walker[0-9]+_([1-9]|1[01])"'   # walker _0: the city block's walks
+grep -v -E "$keep3" "$crowd" > "$variants/drive-3.txtpb"
+grep -v -E "$keep12" "$crowd" > "$variants/drive-12.txtpb"
+for n in 3 12; do
+  sed "$paper_channel" "$variants/drive-$n.txtpb" > "$variants/paper-$n.txtpb"
+done
+sed "$paper_channel" "$crowd" > "$variants/paper-36.txtpb"
+for v in paper-3 paper-12 paper-36 drive-3 drive-12; do
+  build/tools/fleetmap gnss eval "$variants/$v.txtpb" -o "$variants/$v" > /dev/null
+done
+{
+  echo "Loopy BP SLAM (K = 30, prior 0.5, the paper's R_th and at most 60 iterations) on"
+  echo "the city block's buildings and satellites with 3, 12 or 36 walkers, and the SNR"
+  echo "drawn with the paper's channel (Rician K 2, NLOS sigma 10 dB) or the channel"
+  echo "measured on the real F9K drive (K 10, sigma 5 dB); the mapper's model is the"
+  echo "paper's in every row. Made by \`scripts/run-gnss-eval.sh\` from"
+  echo "\`$crowd\` (walkers and channel edited by the script), $(date -u +%Y-%m-%d)."
+  echo
+  scripts/gnss_crowd_table.py \
+    "paper's channel, 3 walkers=$variants/paper-3" \
+    "paper's channel, 12 walkers=$variants/paper-12" \
+    "paper's channel, 36 walkers=$variants/paper-36" \
+    "drive's channel, 3 walkers=$variants/drive-3" \
+    "drive's channel, 12 walkers=$variants/drive-12" \
+    "drive's channel, 36 walkers (city_crowd.txtpb)=docs/evaluation/gnss/city-crowd"
+} > docs/evaluation/gnss/crowd-sweep.md.tmp
+mv docs/evaluation/gnss/crowd-sweep.md.tmp docs/evaluation/gnss/crowd-sweep.md

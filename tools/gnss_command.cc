@@ -146,6 +146,18 @@ Status ReadGnssLog(const std::string& path, std::string format, const std::strin
   return {};
 }
 
+// A CSV field, quoted (RFC 4180) where it holds a comma, a quote or a line
+// break: run names such as "log-odds, inverse sensor model" do.
+std::string CsvField(const std::string& field) {
+  if (field.find_first_of(",\"\n\r") == std::string::npos) return field;
+  std::string out = "\"";
+  for (const char c : field) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
 struct EvalArgs {
   std::string scene;
   std::string out;
@@ -355,7 +367,7 @@ int RunGnssEval(const EvalArgs& args) {
       md += fmt::format("| {} | {} | {} | {:.1f}% | {} | {:.1f}% | {:.3f} |\n", layer, height,
                         a.open_observed, 100.0 * a.OpenRate(), a.occupied_observed,
                         100.0 * a.OccupiedRate(), a.auc);
-      csv += fmt::format("{},{},{},{},{},{},{},{:.4f}\n", run.name, layer,
+      csv += fmt::format("{},{},{},{},{},{},{},{:.4f}\n", CsvField(run.name), layer,
                          a.layer < 0 ? -1.0 : a.layer * grid.cell_m(), a.open_observed,
                          a.open_right, a.occupied_observed, a.occupied_right, a.auc);
     }
@@ -368,8 +380,10 @@ int RunGnssEval(const EvalArgs& args) {
       lattice.nx(), lattice.ny(), lattice.nz());
   for (const Run& run : merger_runs) table(run);
   md += "### Positions\n\n| | mean horizontal error (m) | reduction |\n|---|---:|---:|\n";
+  std::string positions_csv = "positions,mean_horizontal_error_m,reduction\n";
   const double raw_error = MeanHorizontalError(runs.back().result.raw, truth);
   md += fmt::format("| raw fixes | {:.2f} | |\n", raw_error);
+  positions_csv += fmt::format("raw fixes,{:.4f},0\n", raw_error);
   for (const Run& run : runs) {
     if (!run.positions) continue;
     std::vector<Eigen::Vector3d> corrected;
@@ -377,6 +391,8 @@ int RunGnssEval(const EvalArgs& args) {
     const double error = MeanHorizontalError(corrected, truth);
     md += fmt::format("| corrected: {} | {:.2f} | {:.1f}% |\n", run.name, error,
                       100.0 * (1.0 - error / raw_error));
+    positions_csv += fmt::format("{},{:.4f},{:.4f}\n", CsvField("corrected: " + run.name), error,
+                                 1.0 - error / raw_error);
   }
   // Bayesian shadow matching of every receiver against a frozen map: no map
   // at all (every cell free: the readings weigh every particle alike, so
@@ -403,6 +419,9 @@ int RunGnssEval(const EvalArgs& args) {
     const double error = MeanHorizontalError(positions, truth);
     md += fmt::format("| Bayesian shadow matching against {} | {:.2f} | {:.1f}% |\n", map_name,
                       error, 100.0 * (1.0 - error / raw_error));
+    positions_csv +=
+        fmt::format("{},{:.4f},{:.4f}\n", CsvField("Bayesian shadow matching against " + map_name),
+                    error, 1.0 - error / raw_error);
     std::cerr << fmt::format("shadow matching against {}: {:.2f} m ({:.1f} s)\n", map_name, error,
                              seconds());
   }
@@ -424,8 +443,8 @@ int RunGnssEval(const EvalArgs& args) {
         return 1;
       }
     }
-    for (const auto& [name, text] :
-         {std::pair{"accuracy.md", md}, std::pair{"accuracy.csv", csv}}) {
+    for (const auto& [name, text] : {std::pair{"accuracy.md", md}, std::pair{"accuracy.csv", csv},
+                                     std::pair{"positions.csv", positions_csv}}) {
       const std::filesystem::path path = std::filesystem::path(args.out) / name;
       if (Status w = WriteFileAtomically(path, text); !w) {
         std::cerr << "fleetmap gnss eval: " << w.error() << "\n";
@@ -611,6 +630,83 @@ int RunGnssMap(const MapArgs& args) {
   return 0;
 }
 
+struct SnrStatsArgs {
+  std::string log;
+  std::string scene;
+  std::string format = "auto";
+  std::string provider = "GPS";
+};
+
+// The spread of SNR readings below their window's strongest (docs/gnss.md,
+// "How sharp is the channel"): of a real log, or of every receiver of a
+// simulated scene, so that a scene's channel can be set like a receiver's.
+int RunSnrStats(const SnrStatsArgs& args) {
+  using namespace occupancy;
+  std::vector<SnrReading> readings;
+  std::string source;
+  std::size_t epochs = 0;
+  if (!args.scene.empty()) {
+    Result<GnssScene> scene = ReadGnssSceneFile(args.scene);
+    if (!scene) {
+      std::cerr << "fleetmap gnss snr-stats: " << scene.error() << "\n";
+      return 1;
+    }
+    const std::vector<SimulatedLog> simulated = SimulateGnss(*scene);
+    for (const SimulatedLog& s : simulated) {
+      epochs += s.epochs.size();
+      std::vector<SnrReading> r = BuildSnrReadings(s.epochs, {});
+      readings.insert(readings.end(), r.begin(), r.end());
+    }
+    source = fmt::format("scene {} ({} receivers, Rician K {}, NLOS sigma {} dB)", args.scene,
+                         simulated.size(), scene->rician_k, scene->nlos_sigma_db);
+  } else {
+    std::vector<GnssEpoch> decoded;
+    std::string summary;
+    const Status read = ReadGnssLog(
+        args.log, args.format, args.provider,
+        [&](GnssEpoch&& e) { decoded.push_back(std::move(e)); }, summary);
+    if (!read) {
+      std::cerr << "fleetmap gnss snr-stats: " << read.error() << "\n";
+      return 1;
+    }
+    std::cerr << summary << "\n";
+    epochs = decoded.size();
+    readings = BuildSnrReadings(decoded, {});
+    source = "log " + args.log;
+  }
+  const SnrSpread spread = MeasureSnrSpread(readings);
+  const SnrReadingOptions defaults;
+  std::cout << fmt::format(
+      "{}: {} epochs, {} SNR readings above the {} degree mask, Omega_hat per satellite and {} s "
+      "window\n",
+      source, epochs, spread.readings, defaults.elevation_mask_deg, defaults.window_s);
+  if (spread.readings == 0) return 0;
+  std::cout << fmt::format(
+      "z - Omega_hat (dB): p10 {:.1f}, p25 {:.1f}, median {:.1f}, p75 {:.1f}, p90 {:.1f}\n",
+      spread.Quantile(0.1), spread.Quantile(0.25), spread.Quantile(0.5), spread.Quantile(0.75),
+      spread.Quantile(0.9));
+  std::cout << fmt::format(
+      "share at least -2 dB: {:.1f} %, at least -10 dB: {:.1f} %, below -28 dB: {:.2f} %\n",
+      100.0 * spread.ShareAtLeast(-2.0), 100.0 * spread.ShareAtLeast(-10.0),
+      100.0 * (1.0 - spread.ShareAtLeast(-28.0)));
+  std::cout << "histogram, 2 dB bins (upper edge: share):";
+  for (int top = 0; top > -40; top -= 2) {
+    const double share = spread.ShareAtLeast(top - 2.0) -
+                         (top == 0 ? 0.0 : spread.ShareAtLeast(static_cast<double>(top)));
+    std::cout << fmt::format(" {}: {:.1f} %", top, 100.0 * share);
+  }
+  std::cout << fmt::format(" below -40: {:.2f} %\n", 100.0 * (1.0 - spread.ShareAtLeast(-40.0)));
+  return 0;
+}
+
+// --format and --provider of every subcommand that reads a log.
+void AddLogFormatOptions(CLI::App& cmd, std::string& format, std::string& provider) {
+  cmd.add_option("--format", format, "auto (from the first 4 KiB), nmea, gnsslogger")
+      ->check(CLI::IsMember({"auto", "nmea", "gnsslogger"}))
+      ->capture_default_str();
+  cmd.add_option("--provider", provider, "GnssLogger: the Fix rows used")->capture_default_str();
+}
+
 }  // namespace
 
 void RegisterGnssCommand(CLI::App& app, int& exit_code) {
@@ -628,11 +724,7 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
       "fix and its uncertainty, satellites with constellation, id, elevation, azimuth, SNR); a "
       "summary with the lines skipped (bad checksums, malformed rows) goes to stderr.");
   decode->add_option("LOG", args->path, "NMEA 0183 log or GnssLogger .txt")->required();
-  decode->add_option("--format", args->format, "auto (from the first lines), nmea, gnsslogger")
-      ->check(CLI::IsMember({"auto", "nmea", "gnsslogger"}))
-      ->capture_default_str();
-  decode->add_option("--provider", args->provider, "GnssLogger: the Fix rows used")
-      ->capture_default_str();
+  AddLogFormatOptions(*decode, args->format, args->provider);
   decode->callback([args, &exit_code] {
     std::string summary;
     const Status read = ReadGnssLog(
@@ -645,6 +737,24 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
     }
     std::cerr << summary << "\n";
     exit_code = 0;
+  });
+
+  auto stats_args = std::make_shared<SnrStatsArgs>();
+  CLI::App* stats = gnss->add_subcommand(
+      "snr-stats",
+      "How far the SNR readings of a real log, or of a simulated scene's receivers, lie below "
+      "their satellite's strongest reading of the window (Omega_hat of eq. (2)): quantiles and a "
+      "histogram, to compare a scene's channel with a receiver's (docs/gnss.md).");
+  stats->add_option("LOG", stats_args->log, "NMEA 0183 log or GnssLogger .txt");
+  stats->add_option("--scene", stats_args->scene, "a scene file instead of a log (simulated)");
+  AddLogFormatOptions(*stats, stats_args->format, stats_args->provider);
+  stats->callback([stats_args, &exit_code] {
+    if (stats_args->log.empty() == stats_args->scene.empty()) {
+      std::cerr << "fleetmap gnss snr-stats: give a LOG or --scene SCENE (one of them)\n";
+      exit_code = 2;
+      return;
+    }
+    exit_code = RunSnrStats(*stats_args);
   });
 
   auto eval_args = std::make_shared<EvalArgs>();
@@ -681,11 +791,7 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
       "the incremental log-odds map; positions against a reference trajectory (--reference); "
       "with -o DIR: summary.md, positions.csv, map.bt (OctoMap) and slices.png (docs/gnss.md).");
   map->add_option("LOG", map_args->log, "the receiver's log")->required();
-  map->add_option("--format", map_args->format, "auto, nmea, gnsslogger")
-      ->check(CLI::IsMember({"auto", "nmea", "gnsslogger"}))
-      ->capture_default_str();
-  map->add_option("--provider", map_args->provider, "GnssLogger: the Fix rows used")
-      ->capture_default_str();
+  AddLogFormatOptions(*map, map_args->format, map_args->provider);
   map->add_option("--reference", map_args->reference,
                   "NMEA log of a reference trajectory (GGA and RMC), matched by time");
   map->add_option("-o,--out", map_args->out, "output directory");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <tuple>
 
@@ -64,7 +65,8 @@ std::vector<SnrReading> BuildSnrReadings(const std::vector<gnss::GnssEpoch>& epo
       const Seen& s = list[j];
       const SnrLikelihood lik = EvaluateSnr(s.snr_db, omega_hat_db, options.model);
       out.push_back({s.epoch, static_cast<gnss::Constellation>(constellation), svid,
-                     s.elevation_deg, s.azimuth_deg, s.snr_db, false, lik.los, lik.nlos});
+                     s.elevation_deg, s.azimuth_deg, s.snr_db, false, lik.los, lik.nlos,
+                     omega_hat_db});
       if (j + 1 == list.size()) break;
       // Epochs between this observation and the next without one: lost.
       const Seen& next = list[j + 1];
@@ -74,7 +76,7 @@ std::vector<SnrReading> BuildSnrReadings(const std::vector<gnss::GnssEpoch>& epo
         if (el < options.elevation_mask_deg) continue;
         out.push_back({t, static_cast<gnss::Constellation>(constellation), svid, el,
                        InterpolateAzimuth(s.azimuth_deg, next.azimuth_deg, f), std::nullopt, true,
-                       options.lost_f_los, options.lost_f_nlos});
+                       options.lost_f_los, options.lost_f_nlos, omega_hat_db});
       }
     }
   }
@@ -83,6 +85,30 @@ std::vector<SnrReading> BuildSnrReadings(const std::vector<gnss::GnssEpoch>& epo
            std::tuple(b.epoch, static_cast<int>(b.constellation), b.svid);
   });
   return out;
+}
+
+SnrSpread MeasureSnrSpread(const std::vector<SnrReading>& readings) {
+  SnrSpread spread;
+  for (const SnrReading& r : readings) {
+    if (r.snr_db) spread.below.push_back(*r.snr_db - r.omega_hat_db);
+  }
+  std::sort(spread.below.begin(), spread.below.end());
+  spread.readings = spread.below.size();
+  return spread;
+}
+
+double SnrSpread::Quantile(double q) const {
+  if (below.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const double pos = std::clamp(q, 0.0, 1.0) * static_cast<double>(below.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(pos));
+  if (i + 1 >= below.size()) return below.back();
+  return below[i] + (pos - static_cast<double>(i)) * (below[i + 1] - below[i]);
+}
+
+double SnrSpread::ShareAtLeast(double db) const {
+  if (below.empty()) return 0.0;
+  const auto first = std::lower_bound(below.begin(), below.end(), db);
+  return static_cast<double>(below.end() - first) / static_cast<double>(below.size());
 }
 
 }  // namespace fleetmap::occupancy

@@ -41,11 +41,28 @@ struct SnrReading {
   bool interpolated = false;     // a lost satellite's reading
   double f_los = 0.0;
   double f_nlos = 0.0;
+  double omega_hat_db = 0.0;  // Omega_hat of its satellite and window, dB
 };
 
 // Readings in epoch order, satellites in (constellation, svid) order.
 std::vector<SnrReading> BuildSnrReadings(const std::vector<gnss::GnssEpoch>& epochs,
                                          const SnrReadingOptions& options);
+
+// How far below its window's strongest reading each reading lies: the
+// distribution the sensor model of eq. (2) describes (LOS Rician about
+// Omega_hat, NLOS about Omega_hat - 18 dB). `fleetmap gnss snr-stats` prints
+// it for a real log or a simulated scene, so that a scene's channel can be
+// compared with a receiver's (docs/gnss.md, "How sharp is the channel").
+struct SnrSpread {
+  std::size_t readings = 0;   // with an SNR (lost satellites' readings left out)
+  std::vector<double> below;  // z - Omega_hat_dB of each, dB (<= 0), ascending
+  // The q-quantile of `below` (linear interpolation between order
+  // statistics); NaN when empty.
+  double Quantile(double q) const;
+  // The share of readings with z - Omega_hat_dB >= db (db <= 0).
+  double ShareAtLeast(double db) const;
+};
+SnrSpread MeasureSnrSpread(const std::vector<SnrReading>& readings);
 
 }  // namespace fleetmap::occupancy
 

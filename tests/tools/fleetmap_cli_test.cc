@@ -60,6 +60,17 @@ TEST_F(FleetmapCliTest, GnssEvalWritesAccuracyTablesAndRejectsBadScenes) {
   std::string header;
   std::getline(csv, header);
   EXPECT_EQ(header.rfind("run,layer,", 0), 0u) << header;
+  // Run names hold commas: quoted.
+  std::string first;
+  std::getline(csv, first);
+  EXPECT_EQ(first.rfind("\"log-odds, inverse sensor model (claim 8), p0 = 0.2, raw fixes\",0,", 0),
+            0u)
+      << first;
+  std::ifstream positions(dir_ / "eval" / "positions.csv");
+  std::getline(positions, header);
+  EXPECT_EQ(header, "positions,mean_horizontal_error_m,reduction");
+  std::getline(positions, first);
+  EXPECT_EQ(first.rfind("raw fixes,", 0), 0u) << first;
 
   const std::filesystem::path bad = dir_ / "bad.txtpb";
   std::ofstream(bad) << "name: \"x\" cell_m: -2\n";
@@ -75,25 +86,28 @@ std::string Sentence(const std::string& body) {
   return fmt::format("${}*{:02X}\n", body, sum);
 }
 
-// A short walk east (GGA, RMC, GSV) mapped with its own fixes as the
-// reference: every epoch matches, the raw error is 0, and the map, its
-// OctoMap file, the positions and the slices are written.
+// A short walk east (GGA, RMC, GSV): 20 epochs, five satellites above the
+// mask, satellite 7 at 43 and 30 dB-Hz in turn, the others steady.
+void WriteWalkLog(const std::filesystem::path& log) {
+  std::ofstream out(log);
+  for (int t = 0; t < 20; ++t) {
+    const std::string time = fmt::format("1015{:02d}.00", t);
+    // 0.0001' of longitude is ~0.12 m here: about 1.2 m/s.
+    const std::string lon = fmt::format("01322.{:04d}", 5000 + 10 * t);
+    out << Sentence(fmt::format("GPRMC,{},A,5230.0000,N,{},E,2.3,90.0,040321,,,A", time, lon));
+    out << Sentence(fmt::format("GPGGA,{},5230.0000,N,{},E,1,06,1.0,40.0,M,45.0,M,,", time, lon));
+    out << Sentence(fmt::format("GPGSV,2,1,05,03,60,045,{},07,40,120,{},12,25,200,{},15,70,300,{}",
+                                44, t % 2 ? 30 : 43, 41, 45));
+    out << Sentence("GPGSV,2,2,05,21,15,010,28");
+  }
+}
+
+// The walk mapped with its own fixes as the reference: every epoch matches,
+// the raw error is 0, and the map, its OctoMap file, the positions and the
+// slices are written.
 TEST_F(FleetmapCliTest, GnssMapWritesTheMapAndComparesWithTheReference) {
   const std::filesystem::path log = dir_ / "walk.nmea";
-  {
-    std::ofstream out(log);
-    for (int t = 0; t < 20; ++t) {
-      const std::string time = fmt::format("1015{:02d}.00", t);
-      // 0.0001' of longitude is ~0.12 m here: about 1.2 m/s.
-      const std::string lon = fmt::format("01322.{:04d}", 5000 + 10 * t);
-      out << Sentence(fmt::format("GPRMC,{},A,5230.0000,N,{},E,2.3,90.0,040321,,,A", time, lon));
-      out << Sentence(fmt::format("GPGGA,{},5230.0000,N,{},E,1,06,1.0,40.0,M,45.0,M,,", time, lon));
-      out << Sentence(
-          fmt::format("GPGSV,2,1,05,03,60,045,{},07,40,120,{},12,25,200,{},15,70,300,{}", 44,
-                      t % 2 ? 30 : 43, 41, 45));
-      out << Sentence("GPGSV,2,2,05,21,15,010,28");
-    }
-  }
+  WriteWalkLog(log);
   const auto r = RunCommand({kCli, "gnss", "map", log.string(), "--reference", log.string(),
                              "--particles", "5", "--iterations", "5", "--cell-m", "2",
                              "--map-height-m", "10", "-o", (dir_ / "map").string()});
@@ -113,6 +127,34 @@ TEST_F(FleetmapCliTest, GnssMapWritesTheMapAndComparesWithTheReference) {
   const auto missing = RunCommand({kCli, "gnss", "map", (dir_ / "none.nmea").string()});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("none.nmea: cannot open"), std::string::npos) << missing.err;
+}
+
+// snr-stats of the walk: 100 readings, satellite 7's ten at 30 dB-Hz lie
+// 13 dB below its 43, every other reading at its satellite's maximum; of a
+// scene, every receiver's readings; a log and a scene at once is an error.
+TEST_F(FleetmapCliTest, GnssSnrStatsMeasuresTheSpreadBelowTheWindowMaximum) {
+  const std::filesystem::path log = dir_ / "walk.nmea";
+  WriteWalkLog(log);
+  const auto r = RunCommand({kCli, "gnss", "snr-stats", log.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("20 epochs, 100 SNR readings above the 10 degree mask"));
+  // p10 lies between the tenth reading (-13) and the eleventh (0).
+  EXPECT_THAT(r.out, HasSubstr("p10 -1.3, p25 0.0, median 0.0"));
+  EXPECT_THAT(r.out, HasSubstr("share at least -2 dB: 90.0 %, at least -10 dB: 90.0 %"));
+  EXPECT_THAT(r.out, HasSubstr("0: 90.0 % -2: 0.0 %"));
+  EXPECT_THAT(r.out, HasSubstr("-12: 10.0 %"));
+
+  const std::string scene = FLEETMAP_SOURCE_DIR "/config/gnss/city_block.txtpb";
+  const auto s = RunCommand({kCli, "gnss", "snr-stats", "--scene", scene});
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_THAT(s.out, HasSubstr("(3 receivers, Rician K 2, NLOS sigma 10 dB): 442 epochs"));
+
+  const auto both = RunCommand({kCli, "gnss", "snr-stats", log.string(), "--scene", scene});
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_THAT(both.err, HasSubstr("one of them"));
+  const auto missing = RunCommand({kCli, "gnss", "snr-stats", (dir_ / "none.nmea").string()});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_THAT(missing.err, HasSubstr("none.nmea: cannot open"));
 }
 
 TEST_F(FleetmapCliTest, GnssDecodePrintsEpochsAsJsonLinesAndCountsBadLines) {

@@ -1,5 +1,7 @@
 #include "core/occupancy/snr_readings.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 namespace fleetmap::occupancy {
@@ -46,6 +48,29 @@ TEST(SnrReadingsTest, MaskOmegaHatAndLostSatellites) {
   EXPECT_NEAR(r[2].azimuth_deg, 0.0, 1e-12);
   EXPECT_EQ(r[2].f_los, 0.1);
   EXPECT_EQ(r[2].f_nlos, 0.9);
+  for (const SnrReading& x : r) EXPECT_EQ(x.omega_hat_db, 46.0);
+}
+
+TEST(SnrReadingsTest, TheSpreadBelowTheWindowMaximum) {
+  // Satellite 1 at 46, 40, 43 dB; satellite 3 at 30 and 30; satellite 1 is
+  // lost once (no SNR: not in the spread).
+  const std::vector<gnss::GnssEpoch> epochs = {
+      Epoch(0.0, {Sat(1, 40.0, 10.0, 46.0), Sat(3, 20.0, 200.0, 30.0)}),
+      Epoch(1.0, {Sat(1, 40.0, 10.0, 40.0), Sat(3, 20.0, 200.0, 30.0)}),
+      Epoch(2.0, {Sat(3, 20.0, 200.0, 31.0)}),
+      Epoch(3.0, {Sat(1, 40.0, 10.0, 43.0)}),
+  };
+  const SnrSpread spread = MeasureSnrSpread(BuildSnrReadings(epochs, {}));
+  ASSERT_EQ(spread.readings, 6u);
+  EXPECT_EQ(spread.below, (std::vector<double>{-6.0, -3.0, -1.0, -1.0, 0.0, 0.0}));
+  EXPECT_DOUBLE_EQ(spread.Quantile(0.0), -6.0);
+  EXPECT_DOUBLE_EQ(spread.Quantile(1.0), 0.0);
+  EXPECT_DOUBLE_EQ(spread.Quantile(0.5), -1.0);
+  EXPECT_DOUBLE_EQ(spread.Quantile(0.1), -4.5);  // halfway between -6 and -3
+  EXPECT_DOUBLE_EQ(spread.ShareAtLeast(-1.0), 4.0 / 6.0);
+  EXPECT_DOUBLE_EQ(spread.ShareAtLeast(-10.0), 1.0);
+  EXPECT_DOUBLE_EQ(spread.ShareAtLeast(0.5), 0.0);
+  EXPECT_TRUE(std::isnan(MeasureSnrSpread({}).Quantile(0.5)));
 }
 
 TEST(SnrReadingsTest, WindowsAndSignalsOfOneSatellite) {
