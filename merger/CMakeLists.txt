@@ -1,7 +1,7 @@
 # The merger: its algorithm (no DDS, unit-tested) and the fleetmap-merger
 # service around it.
-add_library(fleetmap_merger STATIC fleet_merger.cc occupancy_fusion.cc)
-target_link_libraries(fleetmap_merger PUBLIC fleetmap_core PRIVATE fmt::fmt)
+add_library(fleetmap_merger STATIC fleet_merger.cc joint_occupancy_worker.cc occupancy_fusion.cc)
+target_link_libraries(fleetmap_merger PUBLIC fleetmap_core Threads::Threads PRIVATE fmt::fmt)
 fleetmap_warnings(fleetmap_merger)
 
 add_library(fleetmap_merger_dds STATIC merger_messages.cc)

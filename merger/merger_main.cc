@@ -16,6 +16,7 @@
 #include "core/io/atomic_file.h"
 #include "core/io/text_proto.h"
 #include "merger/fleet_merger.h"
+#include "merger/joint_occupancy_worker.h"
 #include "merger/merger_messages.h"
 #include "merger/occupancy_fusion.h"
 #include "transport/dds_options.h"
@@ -63,6 +64,11 @@ class MergerService {
     if (Status s = waitset_.Attach(status_.condition()); !s) return s;
     if (Status s = waitset_.Attach(occupancy_.condition()); !s) return s;
     if (Status s = waitset_.Attach(readings_.condition()); !s) return s;
+    if (joint_mode()) {
+      // Its runs end by waking the loop, which publishes their maps.
+      joint_ = std::make_unique<JointOccupancyWorker>(options_.merger_id, options_.joint_occupancy,
+                                                      [this] { waitset_.Wake(); });
+    }
     return {};
   }
 
@@ -88,9 +94,11 @@ class MergerService {
     while (!StopRequested()) {
       auto woke = waitset_.Wait(tick);
       if (!woke) return std::unexpected(woke.error());
+      waitset_.ClearWake();  // before taking the joint outcome: no wake is lost
       if (Status s = TakeStatus(); !s) return s;
       if (Status s = TakeOccupancy(); !s) return s;
       if (Status s = TakeReadings(); !s) return s;
+      if (Status s = PublishJointOutcome(); !s) return s;
       std::vector<HybridMap> batch;
       std::vector<AlignmentReport> reports;
       const auto woke_at = std::chrono::steady_clock::now();
@@ -194,45 +202,66 @@ class MergerService {
   }
   static constexpr int kMaxOccupancyBatch = 64;
 
+  // Takes what a reader holds and drops it, unread: the samples of the
+  // other occupancy mode.
+  template <typename Sample>
+  static Status Drop(dds::Reader<Sample>& reader) {
+    auto taken = reader.Take([](const Sample&, const dds::SampleMeta&) {});
+    if (!taken) return std::unexpected(taken.error());
+    return {};
+  }
+
   // Occupancy maps (GNSS agents, docs/gnss.md): fused and published as they
-  // change. In the joint loopy BP mode they are taken and left aside: the
+  // change. In the joint loopy BP mode they are dropped undecoded: the
   // readings make the map.
   Status TakeOccupancy() {
-    Result<bool> changed =
-        TakeAndSubmit(occupancy_, "occupancy map", [&](occupancy::SparseOccupancyMap m) {
-          return joint_mode() ? Result<bool>(false) : occupancy_fusion_.Submit(std::move(m));
-        });
+    if (joint_mode()) return Drop(occupancy_);
+    Result<bool> changed = TakeAndSubmit(
+        occupancy_, "occupancy map",
+        [&](occupancy::SparseOccupancyMap m) { return occupancy_fusion_.Submit(std::move(m)); });
     if (!changed) return std::unexpected(changed.error());
     if (!*changed) return {};
     dirty_ = true;  // the state file keeps the agents' occupancy maps too
     return PublishOccupancy();
   }
 
-  // GNSS readings (joint loopy BP mode): each agent's latest batch kept, one
-  // loopy BP over all of them after every round that brought a new one, its
-  // map published on fleetmap/merged_occupancy. Ignored in the sum mode.
+  // GNSS readings (joint loopy BP mode): converted here and handed to the
+  // worker, which keeps each agent's latest batch and runs one loopy BP over
+  // all of them on its own thread (merger/joint_occupancy_worker.h). Dropped
+  // undecoded in the sum mode.
   Status TakeReadings() {
-    Result<bool> changed =
+    if (!joint_mode()) return Drop(readings_);
+    Result<bool> taken =
         TakeAndSubmit(readings_, "GNSS readings", [&](occupancy::GnssReadingsBatch b) {
-          return joint_mode() ? joint_.Submit(std::move(b)) : Result<bool>(false);
+          joint_->Submit(std::move(b));
+          return Result<bool>(false);
         });
-    if (!changed) return std::unexpected(changed.error());
-    if (!*changed) return {};
-    const auto start = std::chrono::steady_clock::now();
-    Result<occupancy::JointOccupancyRun> run = joint_.Run();
+    if (!taken) return std::unexpected(taken.error());
+    return {};
+  }
+
+  // The worker's rejections and its newest finished run, published on
+  // fleetmap/merged_occupancy.
+  Status PublishJointOutcome() {
+    if (!joint_) return {};
+    std::optional<JointOccupancyWorker::Outcome> outcome = joint_->TakeOutcome();
+    if (!outcome) return {};
+    for (const std::string& why : outcome->rejected)
+      spdlog::warn("GNSS readings rejected: {}", why);
+    if (!outcome->run) return {};
+    const Result<occupancy::JointOccupancyRun>& run = *outcome->run;
     if (!run) {
       spdlog::warn("joint occupancy: {}", run.error());
       return {};
     }
-    const auto agents = joint_.agents();
-    const dds::IdlMergedOccupancy sample(run->map, agents);
+    const dds::IdlMergedOccupancy sample(run->map, outcome->agents);
     if (Status s = merged_occupancy_writer_.Write(sample.sample()); !s) return s;
     spdlog::info(
         "merged occupancy revision {} (joint loopy BP{}): {} agents, {} fixes, {} readings, {} "
         "voxels, {} iterations{}, {:.2f} s",
-        run->map.revision, run->warm_started ? ", warm start" : "", agents.size(), run->fixes,
-        run->readings, run->map.keys.size(), run->iterations, run->converged ? " (converged)" : "",
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        run->map.revision, run->warm_started ? ", warm start" : "", outcome->agents.size(),
+        run->fixes, run->readings, run->map.keys.size(), run->iterations,
+        run->converged ? " (converged)" : "", outcome->seconds);
     return {};
   }
 
@@ -281,7 +310,6 @@ class MergerService {
   std::set<std::string> alive_;
   std::unique_ptr<dds::Node> node_;
   OccupancyFusion occupancy_fusion_;
-  occupancy::JointOccupancyMapper joint_{options_.merger_id, options_.joint_occupancy};
   dds::Reader<fleetmap_dds_AgentMap> maps_;
   dds::Reader<fleetmap_dds_OccupancyMap> occupancy_;
   dds::Reader<fleetmap_dds_GnssReadings> readings_;
@@ -290,6 +318,8 @@ class MergerService {
   dds::Writer<fleetmap_dds_MergedMap> merged_writer_;
   dds::Writer<fleetmap_dds_AlignmentReport> report_writer_;
   dds::WaitSet waitset_;
+  // Last: destroyed (its thread joined) before the waitset its runs wake.
+  std::unique_ptr<JointOccupancyWorker> joint_;
 };
 
 int Main(int argc, char** argv) {

@@ -1,5 +1,5 @@
 # GoogleTest suite; tests/ mirrors the source tree.
-add_library(fleetmap_testing STATIC testing/test_maps.cc testing/subprocess.cc)
+add_library(fleetmap_testing STATIC testing/test_maps.cc testing/subprocess.cc testing/gnss_batches.cc)
 target_link_libraries(fleetmap_testing PUBLIC fleetmap_core GTest::gmock)
 target_compile_definitions(fleetmap_testing PRIVATE FLEETMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 fleetmap_warnings(fleetmap_testing)
@@ -67,7 +67,8 @@ fleetmap_test(export_test tools/octomap_export_test.cc tools/chart_test.cc)
 target_link_libraries(export_test PRIVATE fleetmap_tools ${OCTOMAP_LIBRARIES})
 target_include_directories(export_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
-fleetmap_test(merger_test merger/fleet_merger_test.cc core/occupancy/sparse_occupancy_test.cc)
+fleetmap_test(merger_test merger/fleet_merger_test.cc merger/joint_occupancy_worker_test.cc
+  core/occupancy/sparse_occupancy_test.cc)
 target_link_libraries(merger_test PRIVATE fleetmap_merger)
 
 fleetmap_test(transport_test transport/convert_test.cc)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/occupancy/gnss_scene.h"
+#include "tests/testing/gnss_batches.h"
 
 namespace fleetmap::occupancy {
 namespace {
@@ -13,23 +14,9 @@ namespace {
 class JointOccupancyTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto scene = ReadGnssSceneFile(FLEETMAP_SOURCE_DIR "/config/gnss/city_block.txtpb");
-    ASSERT_TRUE(scene) << scene.error();
-    const EnuOrigin origin{scene->origin_latitude_deg, scene->origin_longitude_deg,
-                           scene->origin_height_m};
-    frame_ = EnuFrameId(origin.latitude_deg, origin.longitude_deg, origin.height_m);
-    const GnssMapperOptions mapper;
-    for (const SimulatedLog& log : SimulateGnss(*scene)) {
-      if (log.receiver_id != "walker1" && log.receiver_id != "walker2") continue;
-      const PreparedLog p =
-          PrepareLog(log.epochs, origin, mapper.readings, mapper.covariance, true);
-      GnssReadingsBatch b = ReadingsBatch(p, p.usable.size(), mapper.covariance);
-      b.agent_id = log.receiver_id;
-      b.frame_id = frame_;
-      b.revision = 7;
-      batches_.push_back(std::move(b));
-    }
+    batches_ = testing::CityBlockBatches({"walker1", "walker2"}, 7);
     ASSERT_EQ(batches_.size(), 2u);
+    frame_ = batches_[0].frame_id;
   }
 
   static JointOccupancyOptions Options() {
