@@ -25,6 +25,7 @@ add_library(fleetmap_core STATIC
   occupancy/loopy_bp.cc
   occupancy/particles.cc
   occupancy/shadow_matching.cc
+  occupancy/alternating_mapper.cc
   occupancy/snr_model.cc
   occupancy/sparse_occupancy.cc
   occupancy/snr_readings.cc

@@ -30,6 +30,7 @@ fleetmap_test(core_test
   core/matching/matching_options_test.cc
   core/occupancy/gnss_scene_test.cc
   core/occupancy/log_odds_map_test.cc
+  core/occupancy/alternating_mapper_test.cc
   core/occupancy/joint_occupancy_test.cc
   core/occupancy/loopy_bp_test.cc
   core/occupancy/particles_test.cc

@@ -16,6 +16,7 @@
 #include "core/gnss/gnss_logger.h"
 #include "core/gnss/nmea.h"
 #include "core/io/atomic_file.h"
+#include "core/occupancy/alternating_mapper.h"
 #include "core/occupancy/gnss_mapper.h"
 #include "core/occupancy/gnss_scene.h"
 #include "core/occupancy/joint_occupancy.h"
@@ -166,6 +167,7 @@ struct EvalArgs {
   double prior = 0.5;
   double residual_threshold = 1e-3;
   double log_odds_prior = 0.2;
+  int alternating_rounds = 1;
 };
 
 // The accuracy tables of one scene (docs/gnss.md).
@@ -202,6 +204,8 @@ int RunGnssEval(const EvalArgs& args) {
     std::vector<LayerAccuracy> accuracy;
     bool positions = false;  // SLAM: corrected positions to report
     bool iterative = true;   // loopy BP (the log-odds map is one pass)
+    // Other positions the run made (the alternating mapper's filtered ones).
+    std::vector<std::pair<std::string, std::vector<PositionEstimate>>> more_positions;
   };
   std::vector<Run> runs;
   GnssMapperOptions base;
@@ -247,6 +251,41 @@ int RunGnssEval(const EvalArgs& args) {
     run.accuracy = EvaluateOccupancy(grid, run.result.bp, occupied);
     runs.push_back(std::move(run));
   }
+  // The hot-started SLAM map: the pictures and the last shadow matching.
+  const std::size_t hot_index = runs.size() - 1, slam_index = runs.size() - 2;
+  if (args.alternating_rounds > 0) {
+    // Patent method 2200: SLAM (the run above), shadow matching against its
+    // map, SLAM again from the filtered positions; so many turns.
+    GnssMapperOptions options = base;
+    options.particles_per_fix = args.particles;
+    options.bp.update_positions = true;
+    Run run;
+    run.name = fmt::format(
+        "loopy BP SLAM, K = {}, prior {:g}, alternating with shadow matching (method 2200), {} "
+        "turn{}",
+        args.particles, args.prior, args.alternating_rounds,
+        args.alternating_rounds == 1 ? "" : "s");
+    run.positions = true;
+    options.bp.on_iteration = [&](int iteration, double residual) {
+      std::cerr << fmt::format("\r{}: loopy BP iteration {:>3}, residual {:.2e} ({:.1f} s)   ",
+                               run.name, iteration, residual, seconds())
+                << std::flush;
+    };
+    AlternatingMapperOptions alternating;
+    alternating.rounds = args.alternating_rounds;
+    AlternatingMapperResult r =
+        RunAlternatingMapper(logs, origin, grid, options, alternating, &runs[slam_index].result);
+    std::cerr << "\n";
+    run.result = std::move(r.maps.back());
+    for (std::size_t turn = 0; turn < r.filtered.size(); ++turn) {
+      run.more_positions.emplace_back(
+          fmt::format("shadow matching of turn {} (against the map before it)", turn + 1),
+          std::move(r.filtered[turn]));
+    }
+    run.accuracy = EvaluateOccupancy(grid, run.result.bp, occupied);
+    runs.push_back(std::move(run));
+  }
+  const Run& hot = runs[hot_index];
 
   // The merger's two occupancy modes with every receiver as an agent
   // (docs/gnss.md): each agent's log-odds map on its own grid, fused
@@ -343,12 +382,11 @@ int RunGnssEval(const EvalArgs& args) {
   std::string md = fmt::format(
       "Scene `{}` ({}), seed {}: {} receivers, {} epochs, {} SNR readings; grid {} x {} x {} "
       "cells of {} m up to {} m. Made by `fleetmap gnss eval {}`.\n\n",
-      scene->name, args.scene, scene->seed, simulated.size(), truth.size(),
-      runs.back().result.num_readings, grid.nx(), grid.ny(), grid.nz(), grid.cell_m(),
-      scene->map_height_m, args.scene);
+      scene->name, args.scene, scene->seed, simulated.size(), truth.size(), hot.result.num_readings,
+      grid.nx(), grid.ny(), grid.nz(), grid.cell_m(), scene->map_height_m, args.scene);
   std::string csv =
       "run,layer,height_from_m,open_observed,open_right,occupied_observed,"
-      "occupied_right,auc\n";
+      "occupied_right,auc,near_half\n";
   const auto table = [&](const Run& run) {
     const std::string how =
         run.iterative
@@ -357,19 +395,22 @@ int RunGnssEval(const EvalArgs& args) {
             : fmt::format("one pass over {} readings", run.result.num_readings);
     md += fmt::format(
         "### {}\n\n{}\n\n| layer | height (m) | observed open | open right (P < 0.5) | observed "
-        "occupied | occupied right (P >= 0.5) | AUC |\n|---:|---:|---:|---:|---:|---:|---:|\n",
-        run.name, how);
+        "occupied | occupied right (P >= 0.5) | AUC | within {:g} of 0.5 |\n"
+        "|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        run.name, how, LayerAccuracy::kNearHalf);
     for (const LayerAccuracy& a : run.accuracy) {
       const std::string layer = a.layer < 0 ? "all" : std::to_string(a.layer);
       const std::string height = a.layer < 0 ? ""
                                              : fmt::format("{:g}–{:g}", a.layer * grid.cell_m(),
                                                            (a.layer + 1) * grid.cell_m());
-      md += fmt::format("| {} | {} | {} | {:.1f}% | {} | {:.1f}% | {:.3f} |\n", layer, height,
-                        a.open_observed, 100.0 * a.OpenRate(), a.occupied_observed,
-                        100.0 * a.OccupiedRate(), a.auc);
-      csv += fmt::format("{},{},{},{},{},{},{},{:.4f}\n", CsvField(run.name), layer,
+      const std::int64_t observed = a.open_observed + a.occupied_observed;
+      md += fmt::format("| {} | {} | {} | {:.1f}% | {} | {:.1f}% | {:.3f} | {:.1f}% |\n", layer,
+                        height, a.open_observed, 100.0 * a.OpenRate(), a.occupied_observed,
+                        100.0 * a.OccupiedRate(), a.auc,
+                        observed ? 100.0 * double(a.near_half) / double(observed) : 0.0);
+      csv += fmt::format("{},{},{},{},{},{},{},{:.4f},{}\n", CsvField(run.name), layer,
                          a.layer < 0 ? -1.0 : a.layer * grid.cell_m(), a.open_observed,
-                         a.open_right, a.occupied_observed, a.occupied_right, a.auc);
+                         a.open_right, a.occupied_observed, a.occupied_right, a.auc, a.near_half);
     }
     md += "\n";
   };
@@ -381,7 +422,7 @@ int RunGnssEval(const EvalArgs& args) {
   for (const Run& run : merger_runs) table(run);
   md += "### Positions\n\n| | mean horizontal error (m) | reduction |\n|---|---:|---:|\n";
   std::string positions_csv = "positions,mean_horizontal_error_m,reduction\n";
-  const double raw_error = MeanHorizontalError(runs.back().result.raw, truth);
+  const double raw_error = MeanHorizontalError(hot.result.raw, truth);
   md += fmt::format("| raw fixes | {:.2f} | |\n", raw_error);
   positions_csv += fmt::format("raw fixes,{:.4f},0\n", raw_error);
   for (const Run& run : runs) {
@@ -393,23 +434,26 @@ int RunGnssEval(const EvalArgs& args) {
                       100.0 * (1.0 - error / raw_error));
     positions_csv += fmt::format("{},{:.4f},{:.4f}\n", CsvField("corrected: " + run.name), error,
                                  1.0 - error / raw_error);
+    for (const auto& [what, estimates] : run.more_positions) {
+      std::vector<Eigen::Vector3d> means;
+      for (const PositionEstimate& e : estimates) means.push_back(e.mean);
+      const double e = MeanHorizontalError(means, truth);
+      md += fmt::format("| {}: {} | {:.2f} | {:.1f}% |\n", run.name, what, e,
+                        100.0 * (1.0 - e / raw_error));
+      positions_csv += fmt::format("{},{:.4f},{:.4f}\n", CsvField(run.name + ": " + what), e,
+                                   1.0 - e / raw_error);
+    }
   }
   // Bayesian shadow matching of every receiver against a frozen map: no map
   // at all (every cell free: the readings weigh every particle alike, so
   // this is the constant-velocity filter of the fixes alone, the baseline),
   // the truth (P 0.98 / 0.02; a crisp 0.999 / 0.001 made the filter lose
   // track, docs/gnss.md), the log-odds map and the last SLAM map.
-  const auto lookup_of = [](const LoopyBpResult& bp) {
-    return [&bp](std::int64_t cell) {
-      const double p = bp.Occupancy(cell);
-      return p < 0.0 ? 0.5 : p;
-    };
-  };
   const std::vector<std::pair<std::string, OccupancyLookup>> frozen{
       {"no map (the motion model alone)", [](std::int64_t) { return 0.0; }},
       {"the true map", [&](std::int64_t c) { return occupied.contains(c) ? 0.98 : 0.02; }},
-      {"the log-odds map", lookup_of(runs.front().result.bp)},
-      {"the map of " + runs.back().name, lookup_of(runs.back().result.bp)}};
+      {"the log-odds map", FrozenMap(runs.front().result.bp)},
+      {"the map of " + hot.name, FrozenMap(hot.result.bp)}};
   for (const auto& [map_name, lookup] : frozen) {
     std::vector<Eigen::Vector3d> positions;
     for (const SimulatedLog& s : simulated) {
@@ -431,7 +475,7 @@ int RunGnssEval(const EvalArgs& args) {
     std::error_code ec;
     std::filesystem::create_directories(args.out, ec);
     // Pictures: the truth over the cells the last mapper observed, and its map.
-    const LoopyBpResult& last = runs.back().result.bp;
+    const LoopyBpResult& last = hot.result.bp;
     std::vector<double> truth_p;
     for (const std::int64_t c : last.cells) truth_p.push_back(occupied.contains(c) ? 1.0 : 0.0);
     for (const auto& [name, p] : {std::pair{"truth.png", &std::as_const(truth_p)},
@@ -781,6 +825,11 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
   eval->add_option("--log-odds-prior", eval_args->log_odds_prior,
                    "p0 of the log-odds map's inverse sensor model")
       ->check(CLI::Range(1e-6, 1.0 - 1e-6))
+      ->capture_default_str();
+  eval->add_option("--alternating-turns", eval_args->alternating_rounds,
+                   "turns of shadow matching and loopy BP SLAM after the first SLAM (patent "
+                   "method 2200; 0: leave that mapper out)")
+      ->check(CLI::Range(0, 10))
       ->capture_default_str();
   eval->callback([eval_args, &exit_code] { exit_code = RunGnssEval(*eval_args); });
 

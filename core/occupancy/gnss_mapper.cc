@@ -4,6 +4,7 @@
 
 #include <GeographicLib/LocalCartesian.hpp>
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "core/common/result.h"
@@ -119,7 +120,8 @@ void TraceFactorRays(const VoxelGrid& grid,
 }
 
 GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOrigin& origin,
-                               const VoxelGrid& grid, const GnssMapperOptions& options) {
+                               const VoxelGrid& grid, const GnssMapperOptions& options,
+                               const ParticleCentres* centres) {
   FLEETMAP_CHECK(options.particles_per_fix >= 1, "K must be >= 1");
   GnssMapperResult result;
   std::vector<int> num_particles;
@@ -138,8 +140,16 @@ GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOr
       result.raw.push_back(p.fixes[u]);
       result.log_of.push_back(l);
       result.epoch_of.push_back(p.index[u]);
-      particles.push_back(SobolGaussianParticles(
-          p.fixes[u], *FixCovariance(p.usable[u], options.covariance), options.particles_per_fix));
+      const auto centre =
+          centres ? centres->find({l, p.index[u]}) : ParticleCentres::const_iterator();
+      if (centres && centre != centres->end()) {
+        particles.push_back(SobolGaussianParticles(
+            centre->second.position, centre->second.covariance, options.particles_per_fix));
+      } else {
+        particles.push_back(SobolGaussianParticles(p.fixes[u],
+                                                   *FixCovariance(p.usable[u], options.covariance),
+                                                   options.particles_per_fix));
+      }
       num_particles.push_back(options.particles_per_fix);
     }
     for (const SnrReading& r : p.readings) {
@@ -200,6 +210,7 @@ std::vector<LayerAccuracy> EvaluateOccupancy(const VoxelGrid& grid, const LoopyB
     const bool truth = occupied.contains(bp.cells[i]);
     const double p = bp.p_occupied[i];
     for (LayerAccuracy* a : {&layers[static_cast<std::size_t>(z)], &total}) {
+      a->near_half += std::abs(p - 0.5) < LayerAccuracy::kNearHalf;
       if (truth) {
         ++a->occupied_observed;
         a->occupied_right += p >= 0.5;

@@ -11,7 +11,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -103,16 +105,33 @@ LogOddsMap RunLogOddsMapper(const std::vector<ReceiverLog>& logs, const EnuOrigi
 // for EvaluateOccupancy.
 LoopyBpResult AsBpResult(const LogOddsMap& map);
 
+// Where an epoch's particles are drawn instead of from its fix and C_t: a
+// position (ENU) and a horizontal covariance, keyed by (log, epoch of that
+// log). The alternating mapper's later rounds (alternating_mapper.h).
+struct ParticleCentre {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Identity();
+};
+using ParticleCentres = std::map<std::pair<std::size_t, std::size_t>, ParticleCentre>;
+
 // Runs the mapper over the logs on the given grid (options.bp.on_iteration
-// reports progress).
+// reports progress). With centres, the epochs found there draw their K
+// particles about the given position and covariance; result.raw stays the
+// fixes.
 GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOrigin& origin,
-                               const VoxelGrid& grid, const GnssMapperOptions& options);
+                               const VoxelGrid& grid, const GnssMapperOptions& options,
+                               const ParticleCentres* centres = nullptr);
 
 // Map quality against the truth over the cells some ray crossed.
 struct LayerAccuracy {
   int layer = 0;                                           // z index; -1 for all layers together
   std::int64_t open_observed = 0, open_right = 0;          // truth open, P < 0.5
   std::int64_t occupied_observed = 0, occupied_right = 0;  // truth occupied, P >= 0.5
+  // Cells, of either truth, within kNearHalf of the decision at 0.5: how many
+  // decisions a small shift of the beliefs would flip (the paper's "gray
+  // zones").
+  static constexpr double kNearHalf = 0.05;
+  std::int64_t near_half = 0;
   double auc = 0.5;  // area under the ROC curve of P against the truth (0.5 if one class is empty)
   double OpenRate() const {
     return open_observed ? double(open_right) / double(open_observed) : 0.0;

@@ -54,6 +54,10 @@ TEST_F(FleetmapCliTest, GnssEvalWritesAccuracyTablesAndRejectsBadScenes) {
   EXPECT_NE(r.out.find("raw fixes"), std::string::npos);
   EXPECT_NE(r.out.find("log-odds, inverse sensor model"), std::string::npos);
   EXPECT_NE(r.out.find("hot start from the log-odds map"), std::string::npos);
+  EXPECT_NE(r.out.find("alternating with shadow matching (method 2200), 1 turn"),
+            std::string::npos);
+  EXPECT_NE(r.out.find("shadow matching of turn 1"), std::string::npos);
+  EXPECT_NE(r.out.find("within 0.05 of 0.5"), std::string::npos);
   EXPECT_NE(r.err.find("loopy BP iteration"), std::string::npos) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir_ / "eval" / "accuracy.md"));
   std::ifstream csv(dir_ / "eval" / "accuracy.csv");

@@ -163,7 +163,7 @@ TEST(GnssMapperTest, EvaluatesLayersAndAuc) {
   const VoxelGrid grid(Eigen::Vector3d::Zero(), 1.0, 2, 1, 2);
   LoopyBpResult bp;
   bp.cells = {0, 1, 2, 3};
-  bp.p_occupied = {0.9, 0.2, 0.6, 0.4};
+  bp.p_occupied = {0.9, 0.2, 0.54, 0.46};
   const absl::flat_hash_set<std::int64_t> occupied{0, 3};
   const std::vector<LayerAccuracy> a = EvaluateOccupancy(grid, bp, occupied);
   ASSERT_EQ(a.size(), 3u);
@@ -171,7 +171,9 @@ TEST(GnssMapperTest, EvaluatesLayersAndAuc) {
   EXPECT_EQ(a[0].open_right, 1);  // cell 1 at 0.2
   EXPECT_EQ(a[0].occupied_right, 1);
   EXPECT_DOUBLE_EQ(a[0].auc, 1.0);
-  EXPECT_EQ(a[1].open_right, 0);  // cell 2 at 0.6 is wrong
+  EXPECT_EQ(a[0].near_half, 0);
+  EXPECT_EQ(a[1].open_right, 0);  // cell 2 at 0.54 is wrong
+  EXPECT_EQ(a[1].near_half, 2);   // 0.54 and 0.46: within 0.05 of 0.5
   EXPECT_EQ(a[1].occupied_right, 0);
   EXPECT_DOUBLE_EQ(a[1].auc, 0.0);
   EXPECT_EQ(a[2].layer, -1);
