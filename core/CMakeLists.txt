@@ -31,6 +31,7 @@ add_library(fleetmap_core STATIC
   occupancy/snr_readings.cc
   occupancy/voxel_grid.cc
   scenario/exact_predicates.cc
+  scenario/proto_geometry.cc
   scenario/scenario.cc
   scenario/scenario_geometry.cc
   simulation/measurement_simulator.cc

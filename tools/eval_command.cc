@@ -319,6 +319,7 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
     for (const int nt : {3, 4}) {
       for (const int n_list : {1, 2, 3, 5, 10, 20, 30, 50, 100, 150, 200, 250}) {
         ThesisEvaluationOptions swept = args->options;
+        swept.evidence_bound = false;  // not in the sweep's table
         swept.matching.max_list_size = n_list;
         swept.matching.candidate_pool_size = std::max(swept.matching.candidate_pool_size, n_list);
         const TableRow row = EvaluatePairs(

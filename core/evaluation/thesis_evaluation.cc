@@ -177,7 +177,7 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
                         &e_plain, truth, options.particle_grid_m);
       count(plain_row, e_plain, *r_plain);
       count(check_row, e_check, *r_check);
-      if (e_plain.outcome == MatchOutcome::kExcluded) continue;
+      if (!options.evidence_bound || e_plain.outcome == MatchOutcome::kExcluded) continue;
       if (e_plain.outcome == MatchOutcome::kFailure) {
         ++check_row.evidence_bound;
       } else if (EvidenceSeparatesRight(

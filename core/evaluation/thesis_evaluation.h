@@ -26,6 +26,10 @@ struct ThesisEvaluationOptions {
   ChannelSlamOptions slam;
   MatchingOptions matching;  // base options; method, NT and check stage set per row
   double particle_grid_m = 0.1;
+  // TableRow::evidence_bound and ambiguous_right of the check-stage rows
+  // (a second pass over every candidate of the plain method; the list-size
+  // sweep of Fig. 4.7 leaves it out).
+  bool evidence_bound = true;
 };
 
 // One map of the protocol: a track's SLAM map or the true map, per hex size

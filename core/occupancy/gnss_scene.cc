@@ -11,6 +11,7 @@
 #include "core/io/text_proto.h"
 #include "core/occupancy/gnss_mapper.h"
 #include "core/scenario/exact_predicates.h"
+#include "core/scenario/proto_geometry.h"
 #include "idl/gnss_scene.pb.h"
 
 namespace fleetmap::occupancy {
@@ -24,13 +25,6 @@ Status Positive(double v, const std::string& field) {
 Status NonNegative(double v, const std::string& field) {
   if (!(std::isfinite(v) && v >= 0.0)) return Error(fmt::format("{}: {} must be >= 0", field, v));
   return {};
-}
-
-Result<Eigen::Vector2d> Point(const proto::Vector2& v, const std::string& field) {
-  if (!std::isfinite(v.x()) || !std::isfinite(v.y())) {
-    return Error(fmt::format("{}: ({}, {}) is not finite", field, v.x(), v.y()));
-  }
-  return Eigen::Vector2d(v.x(), v.y());
 }
 
 // "yyyy-mm-ddThh:mm:ssZ" as seconds since 1970 UTC.
@@ -99,18 +93,9 @@ Result<GnssScene> FromProto(const proto::GnssScene& m) {
     const std::string field = fmt::format("buildings[{}]", i);
     SceneBuilding b;
     b.name = m.buildings(i).name();
-    for (int v = 0; v < m.buildings(i).footprint_size(); ++v) {
-      auto p = Point(m.buildings(i).footprint(v), fmt::format("{}.footprint[{}]", field, v));
-      if (!p) return Error(p.error());
-      b.footprint.push_back(*p);
-    }
-    if (b.footprint.size() < 3) {
-      return Error(
-          fmt::format("{}.footprint: {} vertices, a polygon needs 3", field, b.footprint.size()));
-    }
-    if (!IsSimplePolygon(b.footprint)) {
-      return Error(field + ".footprint: the polygon is not simple");
-    }
+    auto footprint = ReadPolygon(m.buildings(i).footprint(), field + ".footprint");
+    if (!footprint) return Error(footprint.error());
+    b.footprint = std::move(*footprint);
     b.height_m = m.buildings(i).height_m();
     if (auto ok = Positive(b.height_m, field + ".height_m"); !ok) return Error(ok.error());
     s.buildings.push_back(std::move(b));
@@ -119,7 +104,7 @@ Result<GnssScene> FromProto(const proto::GnssScene& m) {
     const std::string field = fmt::format("trees[{}]", i);
     const proto::Tree& t = m.trees(i);
     SceneTree tree;
-    auto c = Point(t.center(), field + ".center");
+    auto c = ReadPoint(t.center(), field + ".center");
     if (!c) return Error(c.error());
     tree.center = *c;
     tree.radius_m = t.radius_m();
@@ -180,7 +165,7 @@ Result<GnssScene> FromProto(const proto::GnssScene& m) {
       }
     }
     for (int v = 0; v < p.path_size(); ++v) {
-      auto pt = Point(p.path(v), fmt::format("{}.path[{}]", field, v));
+      auto pt = ReadPoint(p.path(v), fmt::format("{}.path[{}]", field, v));
       if (!pt) return Error(pt.error());
       for (std::size_t b = 0; b < s.buildings.size(); ++b) {
         if (PolygonSide(s.buildings[b].footprint, *pt) != Side::kOutside) {

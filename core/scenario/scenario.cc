@@ -7,6 +7,7 @@
 
 #include "core/io/text_proto.h"
 #include "core/scenario/exact_predicates.h"
+#include "core/scenario/proto_geometry.h"
 #include "idl/scenario.pb.h"
 
 namespace fleetmap {
@@ -16,28 +17,6 @@ std::string Str(double v) {
   std::ostringstream out;
   out << v;
   return out.str();
-}
-
-Result<Eigen::Vector2d> Point(const proto::Vector2& v, const std::string& field) {
-  if (!std::isfinite(v.x()) || !std::isfinite(v.y())) {
-    return Error(field + ": (" + Str(v.x()) + ", " + Str(v.y()) + ") is not finite");
-  }
-  return Eigen::Vector2d(v.x(), v.y());
-}
-
-Result<std::vector<Eigen::Vector2d>> Polygon(
-    const google::protobuf::RepeatedPtrField<proto::Vector2>& vertices, const std::string& field) {
-  std::vector<Eigen::Vector2d> polygon;
-  for (int i = 0; i < vertices.size(); ++i) {
-    auto p = Point(vertices[i], field + "[" + std::to_string(i) + "]");
-    if (!p) return Error(p.error());
-    polygon.push_back(*p);
-  }
-  if (polygon.size() < 3) {
-    return Error(field + ": " + std::to_string(polygon.size()) + " vertices, a polygon needs 3");
-  }
-  if (!IsSimplePolygon(polygon)) return Error(field + ": the polygon is not simple");
-  return polygon;
 }
 
 // Whether the straight leg a-b crosses or touches any segment.
@@ -74,9 +53,9 @@ Result<Scenario> FromProto(const proto::Scenario& m) {
   for (int i = 0; i < m.walls_size(); ++i) {
     const std::string field = "walls[" + std::to_string(i) + "]";
     const proto::Wall& w = m.walls(i);
-    auto a = Point(w.a(), field + ".a");
+    auto a = ReadPoint(w.a(), field + ".a");
     if (!a) return Error(a.error());
-    auto b = Point(w.b(), field + ".b");
+    auto b = ReadPoint(w.b(), field + ".b");
     if (!b) return Error(b.error());
     if (*a == *b) return Error(field + ": a and b coincide, the wall has length 0");
     const bool reflecting = !w.has_reflecting() || w.reflecting();
@@ -88,7 +67,7 @@ Result<Scenario> FromProto(const proto::Scenario& m) {
   for (int i = 0; i < m.obstacles_size(); ++i) {
     const std::string field = "obstacles[" + std::to_string(i) + "]";
     const proto::Obstacle& o = m.obstacles(i);
-    auto polygon = Polygon(o.vertices(), field + ".vertices");
+    auto polygon = ReadPolygon(o.vertices(), field + ".vertices");
     if (!polygon) return Error(polygon.error());
     const std::size_t n = polygon->size();
     const std::size_t first = s.segments.size();
@@ -122,7 +101,7 @@ Result<Scenario> FromProto(const proto::Scenario& m) {
       return Error(field + ".id: value " + std::to_string(t.id()) + " duplicates transmitters[" +
                    std::to_string(it->second) + "].id");
     }
-    auto p = Point(t.position(), field + ".position");
+    auto p = ReadPoint(t.position(), field + ".position");
     if (!p) return Error(p.error());
     if (t.has_clock_offset_m() && !std::isfinite(t.clock_offset_m())) {
       return Error(field + ".clock_offset_m: value " + Str(t.clock_offset_m()) + " is not finite");
@@ -131,7 +110,7 @@ Result<Scenario> FromProto(const proto::Scenario& m) {
                               *p, t.clock_offset_m()});
   }
 
-  auto walkable = Polygon(m.walkable_area(), "walkable_area");
+  auto walkable = ReadPolygon(m.walkable_area(), "walkable_area");
   if (!walkable) return Error(walkable.error());
   s.walkable_area = std::move(*walkable);
 
@@ -158,7 +137,7 @@ Result<Scenario> FromProto(const proto::Scenario& m) {
     }
     for (int k = 0; k < t.waypoints_size(); ++k) {
       const std::string kf = field + ".waypoints[" + std::to_string(k) + "]";
-      auto p = Point(t.waypoints(k), kf);
+      auto p = ReadPoint(t.waypoints(k), kf);
       if (!p) return Error(p.error());
       if (!Walkable(s, *p)) {
         return Error(kf + ": (" + Str(p->x()) + ", " + Str(p->y()) +
