@@ -52,15 +52,23 @@ for n in 3 12; do
   sed "$paper_channel" "$variants/drive-$n.txtpb" > "$variants/paper-$n.txtpb"
 done
 sed "$paper_channel" "$crowd" > "$variants/paper-36.txtpb"
-for v in paper-3 paper-12 paper-36 drive-3 drive-12; do
+# The crowd with other seeds of the simulator (fixes, SNR): how much the
+# rows move by chance alone.
+for seed in 8 9; do
+  sed "s/^seed: 7$/seed: $seed/" "$crowd" > "$variants/drive-36-seed$seed.txtpb"
+done
+for v in paper-3 paper-12 paper-36 drive-3 drive-12 drive-36-seed8 drive-36-seed9; do
   build/tools/fleetmap gnss eval "$variants/$v.txtpb" -o "$variants/$v" > /dev/null
 done
 {
-  echo "Loopy BP SLAM (K = 30, prior 0.5, the paper's R_th and at most 60 iterations) on"
-  echo "the city block's buildings and satellites with 3, 12 or 36 walkers, and the SNR"
+  echo "Loopy BP SLAM (K = 30, prior 0.5, the paper's R_th and at most 60 iterations),"
+  echo "and the same followed by one turn of shadow matching and SLAM again (patent"
+  echo "method 2200), on the city block's buildings and satellites with 3, 12 or 36"
+  echo "walkers, and the SNR"
   echo "drawn with the paper's channel (Rician K 2, NLOS sigma 10 dB) or the channel"
   echo "measured on the real F9K drive (K 10, sigma 5 dB); the mapper's model is the"
-  echo "paper's in every row. Made by \`scripts/run-gnss-eval.sh\` from"
+  echo "paper's in every row; the scene's seed is 7 but where a row says otherwise."
+  echo "Made by \`scripts/run-gnss-eval.sh\` from"
   echo "\`$crowd\` (walkers and channel edited by the script), $(date -u +%Y-%m-%d)."
   echo
   scripts/gnss_crowd_table.py \
@@ -69,6 +77,8 @@ done
     "paper's channel, 36 walkers=$variants/paper-36" \
     "drive's channel, 3 walkers=$variants/drive-3" \
     "drive's channel, 12 walkers=$variants/drive-12" \
-    "drive's channel, 36 walkers (city_crowd.txtpb)=docs/evaluation/gnss/city-crowd"
+    "drive's channel, 36 walkers (city_crowd.txtpb)=docs/evaluation/gnss/city-crowd" \
+    "drive's channel, 36 walkers, seed 8=$variants/drive-36-seed8" \
+    "drive's channel, 36 walkers, seed 9=$variants/drive-36-seed9"
 } > docs/evaluation/gnss/crowd-sweep.md.tmp
 mv docs/evaluation/gnss/crowd-sweep.md.tmp docs/evaluation/gnss/crowd-sweep.md
