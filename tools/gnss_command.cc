@@ -513,6 +513,8 @@ struct MapArgs {
   double uere_m = 5.0;
   std::optional<double> uere_all_m;
   bool hot_start = true;
+  int alternating_turns = 0;
+  double acceleration_sigma_mps2 = 0.5;
 };
 
 // The mapper on a real log (docs/gnss.md): SLAM by loopy BP, hot-started
@@ -577,7 +579,16 @@ int RunGnssMap(const MapArgs& args) {
               << std::flush;
   };
   const std::vector<ReceiverLog> logs{{epochs}};
-  const GnssMapperResult result = RunGnssMapper(logs, origin, grid, options);
+  GnssMapperResult result;
+  if (args.alternating_turns > 0) {
+    // Patent method 2200: shadow matching against the map, SLAM again.
+    AlternatingMapperOptions alternating;
+    alternating.rounds = args.alternating_turns;
+    alternating.shadow.acceleration_sigma_mps2 = args.acceleration_sigma_mps2;
+    result = std::move(RunAlternatingMapper(logs, origin, grid, options, alternating).maps.back());
+  } else {
+    result = RunGnssMapper(logs, origin, grid, options);
+  }
   std::cerr << "\n";
 
   // Positions against the reference, matched by UTC time of day (to 10 ms):
@@ -622,6 +633,13 @@ int RunGnssMap(const MapArgs& args) {
     csv += fmt::format("{:.2f},{:.3f},{:.3f},{:.3f},{:.3f},{}\n", t.value_or(0.0),
                        result.raw[i].x(), result.raw[i].y(), c.x(), c.y(), ref_cols);
   }
+  std::string how = args.hot_start ? ", hot start from the log-odds map" : "";
+  if (args.alternating_turns > 0) {
+    how += fmt::format(
+        ", then {} turn(s) of shadow matching (acceleration sigma {} m/s^2) and SLAM again "
+        "(method 2200)",
+        args.alternating_turns, args.acceleration_sigma_mps2);
+  }
   std::string md = fmt::format(
       "Log `{}`: {} epochs with a fix, {} SNR readings; grid {} x {} x {} cells of {} m; K = {}, "
       "UERE {}, prior {}{}; loopy BP {} iterations{}.\n\n",
@@ -630,8 +648,7 @@ int RunGnssMap(const MapArgs& args) {
       args.uere_all_m
           ? fmt::format("{} m for every fix", *args.uere_all_m)
           : fmt::format("{} m for plain fixes, by quality for RTK and DGPS", args.uere_m),
-      args.prior, args.hot_start ? ", hot start from the log-odds map" : "", result.bp.iterations,
-      result.bp.converged ? " (converged)" : "");
+      args.prior, how, result.bp.iterations, result.bp.converged ? " (converged)" : "");
   std::int64_t occupied = 0;
   for (const double p : result.bp.p_occupied) occupied += p >= 0.5;
   md += fmt::format("Observed cells: {}, of them {} with P(occupied) >= 0.5.\n\n",
@@ -869,6 +886,15 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
                   "one UERE for fixes of every quality (RTK and DGPS too)")
       ->check(CLI::Range(0.001, 100.0));
   map->add_flag("!--no-hot-start", map_args->hot_start, "start loopy BP from the flat prior");
+  map->add_option("--alternating-turns", map_args->alternating_turns,
+                  "turns of shadow matching against the map and SLAM again (patent method 2200)")
+      ->check(CLI::Range(0, 10))
+      ->capture_default_str();
+  map->add_option("--acceleration-sigma", map_args->acceleration_sigma_mps2,
+                  "shadow matching's white acceleration noise per axis, m/s^2 (0.5 walking; "
+                  "more for vehicles)")
+      ->check(CLI::Range(0.01, 100.0))
+      ->capture_default_str();
   map->callback([map_args, &exit_code] { exit_code = RunGnssMap(*map_args); });
 }
 

@@ -128,6 +128,16 @@ TEST_F(FleetmapCliTest, GnssMapWritesTheMapAndComparesWithTheReference) {
   while (std::getline(positions, line)) ++rows;
   EXPECT_EQ(rows, 20);
 
+  // With a turn of method 2200 (shadow matching, SLAM again) on the same log.
+  const auto alternating =
+      RunCommand({kCli, "gnss", "map", log.string(), "--reference", log.string(), "--particles",
+                  "5", "--iterations", "5", "--cell-m", "2", "--map-height-m", "10",
+                  "--alternating-turns", "1", "--acceleration-sigma", "1"});
+  ASSERT_EQ(alternating.exit_code, 0) << alternating.err;
+  EXPECT_THAT(alternating.out, HasSubstr("then 1 turn(s) of shadow matching (acceleration sigma 1 "
+                                         "m/s^2) and SLAM again (method 2200)"));
+  EXPECT_THAT(alternating.out, HasSubstr("20 epochs matched by time of day"));
+
   const auto missing = RunCommand({kCli, "gnss", "map", (dir_ / "none.nmea").string()});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("none.nmea: cannot open"), std::string::npos) << missing.err;
