@@ -167,7 +167,7 @@ struct EvalArgs {
   double prior = 0.5;
   double residual_threshold = 1e-3;
   double log_odds_prior = 0.2;
-  int alternating_rounds = 1;
+  int alternating_turns = 1;
 };
 
 // The accuracy tables of one scene (docs/gnss.md).
@@ -208,6 +208,14 @@ int RunGnssEval(const EvalArgs& args) {
     std::vector<std::pair<std::string, std::vector<PositionEstimate>>> more_positions;
   };
   std::vector<Run> runs;
+  // Loopy BP's iterations of the named run on stderr, on one line.
+  const auto progress = [&](const std::string& name) {
+    return [&seconds, name](int iteration, double residual) {
+      std::cerr << fmt::format("\r{}: loopy BP iteration {:>3}, residual {:.2e} ({:.1f} s)   ",
+                               name, iteration, residual, seconds())
+                << std::flush;
+    };
+  };
   GnssMapperOptions base;
   base.bp.max_iterations = args.iterations;
   base.bp.prior_occupied = args.prior;
@@ -241,11 +249,7 @@ int RunGnssEval(const EvalArgs& args) {
             ? fmt::format("loopy BP SLAM, K = {}, prior {:g}", args.particles, args.prior)
             : fmt::format("loopy BP SLAM, K = {}, hot start from the log-odds map", args.particles);
     run.positions = slam;
-    options.bp.on_iteration = [&](int iteration, double residual) {
-      std::cerr << fmt::format("\r{}: loopy BP iteration {:>3}, residual {:.2e} ({:.1f} s)   ",
-                               run.name, iteration, residual, seconds())
-                << std::flush;
-    };
+    options.bp.on_iteration = progress(run.name);
     run.result = RunGnssMapper(logs, origin, grid, options);
     std::cerr << "\n";
     run.accuracy = EvaluateOccupancy(grid, run.result.bp, occupied);
@@ -253,7 +257,7 @@ int RunGnssEval(const EvalArgs& args) {
   }
   // The hot-started SLAM map: the pictures and the last shadow matching.
   const std::size_t hot_index = runs.size() - 1, slam_index = runs.size() - 2;
-  if (args.alternating_rounds > 0) {
+  if (args.alternating_turns > 0) {
     // Patent method 2200: SLAM (the run above), shadow matching against its
     // map, SLAM again from the filtered positions; so many turns.
     GnssMapperOptions options = base;
@@ -263,16 +267,11 @@ int RunGnssEval(const EvalArgs& args) {
     run.name = fmt::format(
         "loopy BP SLAM, K = {}, prior {:g}, alternating with shadow matching (method 2200), {} "
         "turn{}",
-        args.particles, args.prior, args.alternating_rounds,
-        args.alternating_rounds == 1 ? "" : "s");
+        args.particles, args.prior, args.alternating_turns, args.alternating_turns == 1 ? "" : "s");
     run.positions = true;
-    options.bp.on_iteration = [&](int iteration, double residual) {
-      std::cerr << fmt::format("\r{}: loopy BP iteration {:>3}, residual {:.2e} ({:.1f} s)   ",
-                               run.name, iteration, residual, seconds())
-                << std::flush;
-    };
+    options.bp.on_iteration = progress(run.name);
     AlternatingMapperOptions alternating;
-    alternating.rounds = args.alternating_rounds;
+    alternating.rounds = args.alternating_turns;
     AlternatingMapperResult r =
         RunAlternatingMapper(logs, origin, grid, options, alternating, &runs[slam_index].result);
     std::cerr << "\n";
@@ -740,8 +739,8 @@ int RunSnrStats(const SnrStatsArgs& args) {
   std::cout << fmt::format(
       "{}: {} epochs, {} SNR readings above the {} degree mask, Omega_hat per satellite and {} s "
       "window\n",
-      source, epochs, spread.readings, defaults.elevation_mask_deg, defaults.window_s);
-  if (spread.readings == 0) return 0;
+      source, epochs, spread.readings(), defaults.elevation_mask_deg, defaults.window_s);
+  if (spread.readings() == 0) return 0;
   std::cout << fmt::format(
       "z - Omega_hat (dB): p10 {:.1f}, p25 {:.1f}, median {:.1f}, p75 {:.1f}, p90 {:.1f}\n",
       spread.Quantile(0.1), spread.Quantile(0.25), spread.Quantile(0.5), spread.Quantile(0.75),
@@ -758,6 +757,15 @@ int RunSnrStats(const SnrStatsArgs& args) {
   }
   std::cout << fmt::format(" below -40: {:.2f} %\n", 100.0 * (1.0 - spread.ShareAtLeast(-40.0)));
   return 0;
+}
+
+// --alternating-turns of the subcommands that map (patent method 2200).
+void AddAlternatingTurnsOption(CLI::App& cmd, int& turns) {
+  cmd.add_option("--alternating-turns", turns,
+                 "turns of shadow matching against the map and loopy BP SLAM again after the "
+                 "first SLAM (patent method 2200); 0: none")
+      ->check(CLI::Range(0, 10))
+      ->capture_default_str();
 }
 
 // --format and --provider of every subcommand that reads a log.
@@ -843,11 +851,7 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
                    "p0 of the log-odds map's inverse sensor model")
       ->check(CLI::Range(1e-6, 1.0 - 1e-6))
       ->capture_default_str();
-  eval->add_option("--alternating-turns", eval_args->alternating_rounds,
-                   "turns of shadow matching and loopy BP SLAM after the first SLAM (patent "
-                   "method 2200; 0: leave that mapper out)")
-      ->check(CLI::Range(0, 10))
-      ->capture_default_str();
+  AddAlternatingTurnsOption(*eval, eval_args->alternating_turns);
   eval->callback([eval_args, &exit_code] { exit_code = RunGnssEval(*eval_args); });
 
   auto map_args = std::make_shared<MapArgs>();
@@ -886,10 +890,7 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
                   "one UERE for fixes of every quality (RTK and DGPS too)")
       ->check(CLI::Range(0.001, 100.0));
   map->add_flag("!--no-hot-start", map_args->hot_start, "start loopy BP from the flat prior");
-  map->add_option("--alternating-turns", map_args->alternating_turns,
-                  "turns of shadow matching against the map and SLAM again (patent method 2200)")
-      ->check(CLI::Range(0, 10))
-      ->capture_default_str();
+  AddAlternatingTurnsOption(*map, map_args->alternating_turns);
   map->add_option("--acceleration-sigma", map_args->acceleration_sigma_mps2,
                   "shadow matching's white acceleration noise per axis, m/s^2 (0.5 walking; "
                   "more for vehicles)")

@@ -140,16 +140,16 @@ GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOr
       result.raw.push_back(p.fixes[u]);
       result.log_of.push_back(l);
       result.epoch_of.push_back(p.index[u]);
-      const auto centre =
-          centres ? centres->find({l, p.index[u]}) : ParticleCentres::const_iterator();
-      if (centres && centre != centres->end()) {
-        particles.push_back(SobolGaussianParticles(
-            centre->second.position, centre->second.covariance, options.particles_per_fix));
-      } else {
-        particles.push_back(SobolGaussianParticles(p.fixes[u],
-                                                   *FixCovariance(p.usable[u], options.covariance),
-                                                   options.particles_per_fix));
+      const ParticleCentre* centre = nullptr;
+      if (centres) {
+        const auto it = centres->find({l, p.index[u]});
+        if (it != centres->end()) centre = &it->second;
       }
+      particles.push_back(centre ? SobolGaussianParticles(centre->position, centre->covariance,
+                                                          options.particles_per_fix)
+                                 : SobolGaussianParticles(
+                                       p.fixes[u], *FixCovariance(p.usable[u], options.covariance),
+                                       options.particles_per_fix));
       num_particles.push_back(options.particles_per_fix);
     }
     for (const SnrReading& r : p.readings) {

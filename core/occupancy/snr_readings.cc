@@ -93,7 +93,6 @@ SnrSpread MeasureSnrSpread(const std::vector<SnrReading>& readings) {
     if (r.snr_db) spread.below.push_back(*r.snr_db - r.omega_hat_db);
   }
   std::sort(spread.below.begin(), spread.below.end());
-  spread.readings = spread.below.size();
   return spread;
 }
 

@@ -54,8 +54,10 @@ std::vector<SnrReading> BuildSnrReadings(const std::vector<gnss::GnssEpoch>& epo
 // it for a real log or a simulated scene, so that a scene's channel can be
 // compared with a receiver's (docs/gnss.md, "How sharp is the channel").
 struct SnrSpread {
-  std::size_t readings = 0;   // with an SNR (lost satellites' readings left out)
-  std::vector<double> below;  // z - Omega_hat_dB of each, dB (<= 0), ascending
+  // z - Omega_hat_dB of each reading with an SNR (lost satellites' readings
+  // left out), dB (<= 0), ascending.
+  std::vector<double> below;
+  std::size_t readings() const { return below.size(); }
   // The q-quantile of `below` (linear interpolation between order
   // statistics); NaN when empty.
   double Quantile(double q) const;

@@ -61,7 +61,7 @@ TEST(SnrReadingsTest, TheSpreadBelowTheWindowMaximum) {
       Epoch(3.0, {Sat(1, 40.0, 10.0, 43.0)}),
   };
   const SnrSpread spread = MeasureSnrSpread(BuildSnrReadings(epochs, {}));
-  ASSERT_EQ(spread.readings, 6u);
+  ASSERT_EQ(spread.readings(), 6u);
   EXPECT_EQ(spread.below, (std::vector<double>{-6.0, -3.0, -1.0, -1.0, 0.0, 0.0}));
   EXPECT_DOUBLE_EQ(spread.Quantile(0.0), -6.0);
   EXPECT_DOUBLE_EQ(spread.Quantile(1.0), 0.0);
