@@ -7,12 +7,18 @@
 // write until the merged map that includes that revision arrives here. p50 and p99 over the
 // iterations are reported as counters (milliseconds).
 //
-// BM_Throughput/cells/agents: the agents publish new revisions in turn,
-// 250 per second in all, for 3 s; the counter is the number of distinct
+// BM_Throughput/cells/agents/offered: the agents publish new revisions in turn,
+// `offered` per second in all, for 3 s; the counter is the number of distinct
 // (agent, revision) alignment reports the merger produced per second (over
 // the window and 1 s after it), i.e.
 // updates it fully processed (KEEP_LAST 1 lets it skip revisions it is too
 // slow for; those are not counted).
+//
+// BM_EncodeAgentMap/cells, BM_DecodeAgentMap/cells: no DDS traffic, only
+// the conversions each side of a publication makes (transport/convert.h):
+// an agent's map (cells in the order its SLAM made them) into the IDL
+// sample, and a received sample back into a validated core map, as the
+// merger does before it merges.
 //
 // Every agent maps the same synthetic world (core/simulation/synthetic_maps)
 // in its own frame, so every update is matched and fused for real.
@@ -252,6 +258,33 @@ void BM_Throughput(benchmark::State& state) {
   state.counters["agents"] = agents;
 }
 
+HybridMap OneAgentMap(int cells) {
+  std::mt19937 rng(3);
+  const double radius = std::sqrt(cells * 2.598 / 3.14159);
+  const HybridMap world = RandomWorldMap(rng, 16, radius, radius / 4, radius, 1.0);
+  return AgentView(world, RandomRigid(rng, 100.0), "agent00", 1, 1.0);
+}
+
+void BM_EncodeAgentMap(benchmark::State& state) {
+  const HybridMap map = OneAgentMap(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    const dds::IdlAgentMap sample(map);
+    benchmark::DoNotOptimize(sample.sample().hybrid_map.visibility.seen._buffer);
+  }
+  state.counters["cells"] = static_cast<double>(map.visibility.num_cells());
+}
+
+void BM_DecodeAgentMap(benchmark::State& state) {
+  const HybridMap map = OneAgentMap(static_cast<int>(state.range(0)));
+  const dds::IdlAgentMap sample(map);
+  for (auto _ : state) {
+    Result<HybridMap> back = dds::FromIdl(sample.sample().hybrid_map, map.agent_id);
+    if (!back) state.SkipWithError(back.error().c_str());
+    benchmark::DoNotOptimize(back);
+  }
+  state.counters["cells"] = static_cast<double>(map.visibility.num_cells());
+}
+
 void LatencyArgs(benchmark::internal::Benchmark* b) {
   // Cases that take minutes with the current merger (its cost per update
   // grows with agents x cells, docs/BENCHMARKS.md) are left out.
@@ -260,6 +293,8 @@ void LatencyArgs(benchmark::internal::Benchmark* b) {
   b->Args({100000, 1});
 }
 
+BENCHMARK(BM_EncodeAgentMap)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DecodeAgentMap)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Latency)
     ->Apply(LatencyArgs)
     ->UseManualTime()
@@ -270,6 +305,7 @@ BENCHMARK(BM_Throughput)
     ->Args({1000, 20, 500})
     ->Args({10000, 20, 50})
     ->Args({10000, 20, 100})
+    ->Args({10000, 20, 200})
     ->UseManualTime()
     ->Iterations(1)
     ->Unit(benchmark::kSecond);

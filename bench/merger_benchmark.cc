@@ -58,8 +58,15 @@ void Submit(benchmark::State& state, bool anchor, SubmitMode mode) {
   std::uint64_t revision = 1;
   HybridMap& m = maps[anchor ? 0 : 1];
   for (auto _ : state) {
+    // The service moves each decoded map into Submit; the copy that stands
+    // in for decoding is not timed (BM_DecodeAgentMap in fleet_benchmark
+    // times decoding).
+    state.PauseTiming();
     m.revision = ++revision;
-    benchmark::DoNotOptimize(merger.Submit({m}, mode, SubmitInput::kDecoded));
+    std::vector<HybridMap> batch;
+    batch.push_back(m);
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(merger.Submit(std::move(batch), mode, SubmitInput::kDecoded));
   }
   if (mode == SubmitMode::kFast && !merger.provisional()) {
     state.SkipWithError("the fast path did not apply");

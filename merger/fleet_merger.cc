@@ -545,11 +545,20 @@ void FleetMerger::Fuse(std::vector<Placement> placed,
       const absl::flat_hash_map<TransmitterId, TransmitterId> rename(renaming.begin(),
                                                                      renaming.end());
       const VisibilityMap& source = placed[p].map->visibility;
-      share =
-          Contribution{placed[p].map->revision, placed[p].global_from_agent, renaming,
-                       p == 0 ? source.RenameTransmitters(rename)
-                              : TransformAndRename(source, placed[p].global_from_agent, rename)};
-      if (incremental) merged.visibility.SubtractMap(cached->second.visibility);
+      // The new share is written into the old one's memory, once the old one
+      // is out of the sum (contributions_ is replaced below).
+      VisibilityMap storage(source.hex_side_m());
+      if (cached != contributions_.end()) {
+        if (incremental) merged.visibility.SubtractMap(cached->second.visibility);
+        storage = std::move(cached->second.visibility);
+      }
+      if (p == 0) {
+        RenameTransmittersInto(source, rename, &storage);
+      } else {
+        TransformAndRenameInto(source, placed[p].global_from_agent, rename, &storage);
+      }
+      share = Contribution{placed[p].map->revision, placed[p].global_from_agent, renaming,
+                           std::move(storage)};
     }
     if (!incremental || !reuse) merged.visibility.AddMap(share.visibility);
     contributions.emplace(placed[p].id, std::move(share));

@@ -40,8 +40,12 @@ def fleet_tables(merger_path, fleet_path):
     print()
     print("| end to end over DDS | cells | agents | p50 (ms) | p99 (ms) | updates/s processed | offered/s |")
     print("|---|---:|---:|---:|---:|---:|---:|")
+    conversions = []
     for b in fleet["benchmarks"]:
         parts = b["name"].split("/")
+        if parts[0] in ("BM_EncodeAgentMap", "BM_DecodeAgentMap"):
+            conversions.append(b)
+            continue
         cells, agents = int(parts[1]), int(parts[2])
         if "error_occurred" in b and b["error_occurred"]:
             print(f"| {parts[0]} | {cells:,} | {agents} | error: {b.get('error_message', '')} | | | |")
@@ -50,6 +54,16 @@ def fleet_tables(merger_path, fleet_path):
         else:
             print(f"| throughput | {cells:,} | {agents} | | | {b['updates_per_s']:.1f} | "
                   f"{b['published_per_s']:.0f} |")
+    if conversions:
+        print()
+        print("| conversion (no DDS traffic) | cells | ms per map |")
+        print("|---|---:|---:|")
+        for b in conversions:
+            parts = b["name"].split("/")
+            unit = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b["time_unit"]]
+            what = "agent map to IDL sample" if parts[0] == "BM_EncodeAgentMap" else \
+                "IDL sample to validated map"
+            print(f"| {what} | {int(parts[1]):,} | {b['real_time'] * unit:,.2f} |")
 
 
 def main(path, slam=False):

@@ -10,8 +10,8 @@
 namespace fleetmap::dds {
 namespace {
 
-template <typename Seq, typename T>
-void PointAt(Seq& seq, std::vector<T>& storage) {
+template <typename Seq, typename T, typename A>
+void PointAt(Seq& seq, std::vector<T, A>& storage) {
   seq._maximum = static_cast<std::uint32_t>(storage.size());
   seq._length = static_cast<std::uint32_t>(storage.size());
   seq._buffer = storage.empty() ? nullptr : storage.data();

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/huge_page_allocator.h"
 #include "core/common/result.h"
 #include "core/map/hybrid_map.h"
 #include "core/occupancy/joint_occupancy.h"
@@ -41,10 +42,12 @@ class IdlHybridMap {
   std::string frame_id_;
   std::vector<fleetmap_dds_Transmitter> transmitters_;
   std::vector<TransmitterStorage> particles_;
-  std::vector<std::int32_t> q_, r_;
-  std::vector<std::uint32_t> num_counters_;
-  std::vector<std::uint32_t> ids_;
-  std::vector<double> seen_, not_seen_;
+  // In 2 MiB pages where the kernel gives them: 13 MB of counters per array
+  // at 10^5 cells (core/common/huge_page_allocator.h).
+  HugePageVector<std::int32_t> q_, r_;
+  HugePageVector<std::uint32_t> num_counters_;
+  HugePageVector<std::uint32_t> ids_;
+  HugePageVector<double> seen_, not_seen_;
 };
 
 // An AgentMap sample of a core map (its agent_id is the key).

@@ -6,11 +6,13 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <numeric>
 #include <span>
 #include <sstream>
 
 #include <absl/container/flat_hash_map.h>
 #include <absl/container/flat_hash_set.h>
+#include <absl/container/inlined_vector.h>
 
 #include "core/io/atomic_file.h"
 #include "core/io/text_proto.h"
@@ -143,11 +145,22 @@ proto::HybridMap ToProtoWithoutCells(const HybridMap& map) {
 }
 
 std::vector<const VisibilityMap::Cell*> CanonicalCells(const VisibilityMap& visibility) {
+  // Sorted by a 64-bit key that orders as (q, r) does, held beside the
+  // pointer: comparing through the pointers fetched a 400-byte cell from
+  // memory per comparison.
+  const auto ordered = [](std::int32_t v) {
+    return static_cast<std::uint32_t>(v) ^ std::uint32_t{0x80000000};
+  };
+  std::vector<std::pair<std::uint64_t, const VisibilityMap::Cell*>> keyed;
+  keyed.reserve(visibility.num_cells());
+  for (const auto& cell : visibility.cells()) {
+    keyed.emplace_back(std::uint64_t{ordered(cell.cell.q)} << 32 | ordered(cell.cell.r), &cell);
+  }
+  std::sort(keyed.begin(), keyed.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<const VisibilityMap::Cell*> cells;
-  cells.reserve(visibility.num_cells());
-  for (const auto& cell : visibility.cells()) cells.push_back(&cell);
-  std::sort(cells.begin(), cells.end(),
-            [](const auto* a, const auto* b) { return a->cell < b->cell; });
+  cells.reserve(keyed.size());
+  for (const auto& [key, cell] : keyed) cells.push_back(cell);
   return cells;
 }
 
@@ -171,18 +184,22 @@ Status AddCellRecords(std::size_t num_cells, const std::function<CellRecord(std:
                       HybridMap& map) {
   absl::flat_hash_set<TransmitterId> known;
   for (const Transmitter& t : map.transmitters) known.insert(t.id);
-  map.visibility.Reserve(map.visibility.num_cells() + num_cells);
-  absl::flat_hash_map<std::uint64_t, std::size_t> index_of_cell;
+  // Every record adds one cell, in order: cell c is record c's, and the
+  // map's own index finds a record's duplicate.
+  FLEETMAP_CHECK(map.visibility.empty(), "AddCellRecords: the map already holds cells");
+  map.visibility.Reserve(num_cells);
   VisibilityMap::Counters counters;
+  absl::InlinedVector<TransmitterId, VisibilityMap::kInlineCounters> pattern;
+  absl::InlinedVector<std::uint32_t, VisibilityMap::kInlineCounters> order;
+  bool have_pattern = false;
   for (std::size_t c = 0; c < num_cells; ++c) {
     const CellRecord cell = cell_at(c);
     // Field names are built only for an error: a map holds 10^5 cells.
     const auto field_of = [c] { return "visibility.cells[" + std::to_string(c) + "]"; };
     const HexCell hex{cell.q, cell.r};
-    const auto [it, inserted] = index_of_cell.try_emplace(CellKey(hex), c);
-    if (!inserted) {
+    if (const std::int64_t slot = map.visibility.IndexOf(CellKey(hex)); slot >= 0) {
       return Error(field_of() + ": cell (" + std::to_string(hex.q) + ", " + std::to_string(hex.r) +
-                   ") duplicates visibility.cells[" + std::to_string(it->second) + "]");
+                   ") duplicates visibility.cells[" + std::to_string(slot) + "]");
     }
     if (cell.seen.size() != cell.transmitter_ids.size() ||
         cell.not_seen.size() != cell.transmitter_ids.size()) {
@@ -190,38 +207,53 @@ Status AddCellRecords(std::size_t num_cells, const std::function<CellRecord(std:
                    " transmitter_ids but " + std::to_string(cell.seen.size()) + " seen and " +
                    std::to_string(cell.not_seen.size()) + " not_seen counters");
     }
-    counters.clear();
+    // Neighbouring cells mostly hold the same transmitters in the same
+    // order: the id list of the last cell that passed is kept with its
+    // sorting order, and a cell with the same list skips the id checks (one
+    // hash look-up per counter) and the sort. The values are checked always.
+    const bool same_ids = have_pattern && std::ranges::equal(cell.transmitter_ids, pattern);
+    const auto kf = [](std::size_t k) { return "[" + std::to_string(k) + "]"; };
     for (std::size_t k = 0; k < cell.transmitter_ids.size(); ++k) {
-      const auto kf = [k] { return "[" + std::to_string(k) + "]"; };
       const TransmitterId id = cell.transmitter_ids[k];
-      if (!known.contains(id)) {
-        return Error(field_of() + ".transmitter_ids" + kf() + ": value " + std::to_string(id) +
+      if (!same_ids && !known.contains(id)) {
+        return Error(field_of() + ".transmitter_ids" + kf(k) + ": value " + std::to_string(id) +
                      " is not the id of any transmitter of the map");
       }
       for (const auto& [v, name] :
            {std::pair{cell.seen[k], ".seen"}, std::pair{cell.not_seen[k], ".not_seen"}}) {
         if (!std::isfinite(v)) {
-          return Error(field_of() + name + kf() + ": value " + Value(v) + " is not finite");
+          return Error(field_of() + name + kf(k) + ": value " + Value(v) + " is not finite");
         }
         if (v < 0.0)
-          return Error(field_of() + name + kf() + ": value " + Value(v) + " is negative");
+          return Error(field_of() + name + kf(k) + ": value " + Value(v) + " is negative");
       }
-      counters.push_back({id, cell.seen[k], cell.not_seen[k]});
     }
-    std::sort(counters.begin(), counters.end(),
-              [](const TxCounters& x, const TxCounters& y) { return x.id < y.id; });
-    for (std::size_t k = 1; k < counters.size(); ++k) {
-      if (counters[k - 1].id == counters[k].id) {
-        // Report the second occurrence in file order, as the field says.
-        int second = -1, seen_once = 0;
-        for (std::size_t i2 = 0; i2 < cell.transmitter_ids.size(); ++i2) {
-          if (cell.transmitter_ids[i2] == counters[k].id && ++seen_once == 2) {
-            second = static_cast<int>(i2);
-          }
+    if (!same_ids) {
+      const auto ids = cell.transmitter_ids;
+      order.resize(ids.size());
+      std::iota(order.begin(), order.end(), 0u);
+      // Stable: equal ids stay in file order, so that the second occurrence
+      // of the smallest repeated id is the one reported, as the field says.
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::uint32_t x, std::uint32_t y) { return ids[x] < ids[y]; });
+      for (std::size_t k = 1; k < order.size(); ++k) {
+        if (ids[order[k - 1]] == ids[order[k]]) {
+          const std::size_t second = order[k];
+          return Error(field_of() + ".transmitter_ids[" + std::to_string(second) + "]: value " +
+                       std::to_string(ids[second]) + " appears twice in the cell");
         }
-        return Error(field_of() + ".transmitter_ids[" + std::to_string(second) + "]: value " +
-                     std::to_string(counters[k].id) + " appears twice in the cell");
       }
+      pattern.assign(ids.begin(), ids.end());
+      have_pattern = true;
+    }
+    // Filled in place: push_back of a temporary TxCounters stalled on store
+    // forwarding and took most of a decode's time.
+    counters.resize(order.size());
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      const std::uint32_t k = order[i];
+      counters[i].id = cell.transmitter_ids[k];
+      counters[i].seen = cell.seen[k];
+      counters[i].not_seen = cell.not_seen[k];
     }
     map.visibility.AddCounters(hex, counters);
   }

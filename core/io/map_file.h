@@ -35,7 +35,7 @@ struct CellRecord {
 };
 // Validates cell_at(0 .. num_cells - 1) by the cell rules of FromProto (one
 // code for map files and DDS samples) and adds them, in that order, to
-// map.visibility; map.transmitters must be in place. Errors name
+// map.visibility, which must be empty; map.transmitters must be in place. Errors name
 // "visibility.cells[c]...". On error map.visibility is partly filled.
 Status AddCellRecords(std::size_t num_cells, const std::function<CellRecord(std::size_t)>& cell_at,
                       HybridMap& map);

@@ -31,7 +31,8 @@ std::size_t VisibilityMap::ApproximateMemoryBytes() const {
 VisibilityMap::Cell& VisibilityMap::FindOrCreate(HexCell cell) {
   const auto [it, inserted] =
       index_.try_emplace(CellKey(cell), static_cast<std::uint32_t>(cells_.size()));
-  if (inserted) cells_.push_back(Cell{cell, {}});
+  // Built in place: pushing a Cell{cell, {}} copied all 400 bytes.
+  if (inserted) cells_.emplace_back(cell);
   return cells_[it->second];
 }
 
@@ -83,6 +84,10 @@ void VisibilityMap::AddCounters(HexCell cell, std::span<const TxCounters> sorted
         "counters must be finite and >= 0, got seen=" + std::to_string(t.seen) +
             " not_seen=" + std::to_string(t.not_seen));
   }
+  AddValidCounters(cell, sorted);
+}
+
+void VisibilityMap::AddValidCounters(HexCell cell, std::span<const TxCounters> sorted) {
   const std::size_t before = cells_.size();
   Counters& counters = FindOrCreate(cell).counters;
   if (cells_.size() != before) {
@@ -121,17 +126,33 @@ void VisibilityMap::AddCounters(HexCell cell, std::span<const TxCounters> sorted
   counters = std::move(merged);
 }
 
+void VisibilityMap::Prefetch(HexCell cell) const {
+  const auto it = index_.find(CellKey(cell));
+  if (it == index_.end()) return;
+  const char* p = reinterpret_cast<const char*>(&cells_[it->second]);
+  for (std::size_t offset = 0; offset < sizeof(Cell); offset += 64) {
+    __builtin_prefetch(p + offset, /*rw=*/1);
+  }
+}
+
 void VisibilityMap::AddMap(const VisibilityMap& other) {
   FLEETMAP_CHECK(other.hex_side_m() == hex_side_m(), "maps of different hex sizes");
   // Reserving on every call would rehash the index each time a map is added
   // to a growing sum; reserve only into an empty map.
   if (cells_.empty()) Reserve(other.cells_.size());
-  for (const Cell& cell : other.cells_) AddCounters(cell.cell, cell.counters);
+  const std::size_t n = other.cells_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i + kPrefetchAhead < n) Prefetch(other.cells_[i + kPrefetchAhead].cell);
+    AddValidCounters(other.cells_[i].cell, other.cells_[i].counters);
+  }
 }
 
 void VisibilityMap::SubtractMap(const VisibilityMap& other) {
   FLEETMAP_CHECK(other.hex_side_m() == hex_side_m(), "maps of different hex sizes");
-  for (const Cell& cell : other.cells_) {
+  const std::size_t n = other.cells_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i + kPrefetchAhead < n) Prefetch(other.cells_[i + kPrefetchAhead].cell);
+    const Cell& cell = other.cells_[i];
     const auto found = index_.find(CellKey(cell.cell));
     FLEETMAP_CHECK(found != index_.end(), "SubtractMap: a cell that was never added");
     Counters& counters = cells_[found->second].counters;
@@ -160,44 +181,76 @@ void VisibilityMap::SubtractMap(const VisibilityMap& other) {
   }
 }
 
-namespace {
-
-// A new map holding every cell of source at move(cell), its counters renamed
-// through new_from_old (ids not in it dropped; null: kept as they are);
-// cells landing in one hexagon are accumulated. One pass, one map built.
 template <typename Move>
-VisibilityMap MovedCopy(const VisibilityMap& source, Move move,
-                        const absl::flat_hash_map<TransmitterId, TransmitterId>* new_from_old) {
-  VisibilityMap target(source.hex_side_m());
-  target.Reserve(source.num_cells());
-  VisibilityMap::Counters counters;
-  for (const VisibilityMap::Cell& cell : source.cells()) {
-    if (new_from_old == nullptr) {
-      target.AddCounters(move(cell.cell), cell.counters);
-      continue;
-    }
-    counters.clear();
-    for (const TxCounters& t : cell.counters) {
-      const auto it = new_from_old->find(t.id);
-      if (it != new_from_old->end()) counters.push_back({it->second, t.seen, t.not_seen});
-    }
-    if (counters.empty()) continue;
-    std::sort(counters.begin(), counters.end(),
-              [](const TxCounters& x, const TxCounters& y) { return x.id < y.id; });
-    for (std::size_t k = 1; k < counters.size(); ++k) {
-      FLEETMAP_CHECK(counters[k - 1].id != counters[k].id, "transmitter renaming is not injective");
-    }
-    target.AddCounters(move(cell.cell), counters);
+void VisibilityMap::MoveCells(const VisibilityMap& source, Move move,
+                              const absl::flat_hash_map<TransmitterId, TransmitterId>* new_from_old,
+                              VisibilityMap* target) {
+  FLEETMAP_CHECK(target != &source, "MoveCells: target is the source");
+  if (target->hex_side_m() != source.hex_side_m()) {
+    *target = VisibilityMap(source.hex_side_m());
   }
-  return target;
+  target->cells_.clear();  // capacity kept
+  target->index_.clear();
+  target->Reserve(source.num_cells());
+  if (new_from_old == nullptr) {
+    for (const Cell& cell : source.cells_) target->AddValidCounters(move(cell.cell), cell.counters);
+    return;
+  }
+  // Neighbouring cells mostly hold the same transmitters: the renaming of a
+  // cell's id list (which source counters survive, in which order) is kept
+  // and reused while the next cell's ids are the same, instead of one hash
+  // look-up per counter and a sort per cell.
+  absl::InlinedVector<TransmitterId, kInlineCounters> pattern_ids;
+  struct Pick {
+    TransmitterId id;    // renamed
+    std::uint32_t from;  // index into the source cell's counters
+  };
+  absl::InlinedVector<Pick, kInlineCounters> picks;
+  bool have_pattern = false;
+  Counters counters;
+  for (const Cell& cell : source.cells_) {
+    const bool same = have_pattern && cell.counters.size() == pattern_ids.size() &&
+                      std::equal(cell.counters.begin(), cell.counters.end(), pattern_ids.begin(),
+                                 [](const TxCounters& c, TransmitterId id) { return c.id == id; });
+    if (!same) {
+      pattern_ids.clear();
+      picks.clear();
+      for (std::uint32_t k = 0; k < cell.counters.size(); ++k) {
+        pattern_ids.push_back(cell.counters[k].id);
+        const auto it = new_from_old->find(cell.counters[k].id);
+        if (it != new_from_old->end()) picks.push_back({it->second, k});
+      }
+      std::sort(picks.begin(), picks.end(),
+                [](const Pick& x, const Pick& y) { return x.id < y.id; });
+      for (std::size_t k = 1; k < picks.size(); ++k) {
+        FLEETMAP_CHECK(picks[k - 1].id != picks[k].id, "transmitter renaming is not injective");
+      }
+      have_pattern = true;
+    }
+    if (picks.empty()) continue;
+    counters.resize(picks.size());  // filled in place (see AddCellRecords)
+    for (std::size_t i = 0; i < picks.size(); ++i) {
+      const TxCounters& t = cell.counters[picks[i].from];
+      counters[i].id = picks[i].id;
+      counters[i].seen = t.seen;
+      counters[i].not_seen = t.not_seen;
+    }
+    target->AddValidCounters(move(cell.cell), counters);
+  }
 }
-
-}  // namespace
 
 VisibilityMap VisibilityMap::RenameTransmitters(
     const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old) const {
-  return MovedCopy(
-      *this, [](HexCell cell) { return cell; }, &new_from_old);
+  VisibilityMap target(hex_side_m());
+  RenameTransmittersInto(*this, new_from_old, &target);
+  return target;
+}
+
+void RenameTransmittersInto(const VisibilityMap& source,
+                            const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old,
+                            VisibilityMap* target) {
+  VisibilityMap::MoveCells(
+      source, [](HexCell cell) { return cell; }, &new_from_old, target);
 }
 
 bool operator==(const VisibilityMap& a, const VisibilityMap& b) {
@@ -213,17 +266,28 @@ VisibilityMap TransformVisibilityMap(const VisibilityMap& source,
                                      const Rigid2d& target_from_source) {
   const HexGrid& grid = source.grid();
   const CellMover mover(grid, target_from_source);
-  return MovedCopy(
-      source, [&](HexCell cell) { return mover.Land(grid.CellCenter(cell)); }, nullptr);
+  VisibilityMap target(source.hex_side_m());
+  VisibilityMap::MoveCells(
+      source, [&](HexCell cell) { return mover.Land(grid.CellCenter(cell)); }, nullptr, &target);
+  return target;
 }
 
 VisibilityMap TransformAndRename(
     const VisibilityMap& source, const Rigid2d& target_from_source,
     const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old) {
+  VisibilityMap target(source.hex_side_m());
+  TransformAndRenameInto(source, target_from_source, new_from_old, &target);
+  return target;
+}
+
+void TransformAndRenameInto(const VisibilityMap& source, const Rigid2d& target_from_source,
+                            const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old,
+                            VisibilityMap* target) {
   const HexGrid& grid = source.grid();
   const CellMover mover(grid, target_from_source);
-  return MovedCopy(
-      source, [&](HexCell cell) { return mover.Land(grid.CellCenter(cell)); }, &new_from_old);
+  VisibilityMap::MoveCells(
+      source, [&](HexCell cell) { return mover.Land(grid.CellCenter(cell)); }, &new_from_old,
+      target);
 }
 
 }  // namespace fleetmap

@@ -11,6 +11,7 @@
 #include <absl/container/inlined_vector.h>
 
 #include "core/common/association.h"
+#include "core/common/huge_page_allocator.h"
 #include "core/hexgrid/hex_grid.h"
 #include "core/transform/rigid2d.h"
 
@@ -47,6 +48,11 @@ class VisibilityMap {
   static constexpr std::size_t kInlineCounters = 16;
   using Counters = absl::InlinedVector<TxCounters, kInlineCounters>;
   struct Cell {
+    // User-provided, so that a new cell is not zero-filled first: only the
+    // counters' size is set, not their 384-byte inline buffer.
+    Cell() {}  // NOLINT(modernize-use-equals-default)
+    explicit Cell(HexCell c) : cell(c) {}
+
     HexCell cell;
     Counters counters;
   };
@@ -73,7 +79,12 @@ class VisibilityMap {
   // The counters of transmitter id in cell, if any.
   std::optional<TxCounters> Counter(HexCell cell, TransmitterId id) const;
 
-  const std::vector<Cell>& cells() const { return cells_; }
+  // Cells of large maps sit in 2 MiB pages where the kernel gives them
+  // (HugePageAllocator): a 10^5-cell map is 40 MB, and the merger decodes,
+  // moves and sums maps of that size on every update; in 4 KiB pages their
+  // first touch cost more than the work (docs/BENCHMARKS.md, issue 4).
+  using CellStore = std::vector<Cell, HugePageAllocator<Cell>>;
+  const CellStore& cells() const { return cells_; }
   std::size_t num_cells() const { return cells_.size(); }
   bool empty() const { return cells_.empty(); }
   void Reserve(std::size_t num_cells);
@@ -103,10 +114,37 @@ class VisibilityMap {
   friend bool operator==(const VisibilityMap& a, const VisibilityMap& b);
 
  private:
+  friend void TransformAndRenameInto(
+      const VisibilityMap& source, const Rigid2d& target_from_source,
+      const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old, VisibilityMap* target);
+  friend void RenameTransmittersInto(
+      const VisibilityMap& source,
+      const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old, VisibilityMap* target);
+  friend VisibilityMap TransformVisibilityMap(const VisibilityMap& source,
+                                              const Rigid2d& target_from_source);
+
+  // *target (not source) cleared, its storage kept, and filled with every
+  // cell of source at move(cell), its counters renamed through new_from_old
+  // (ids not in it dropped; null: kept as they are); cells landing in one
+  // hexagon are accumulated. Defined and used in visibility_map.cc only.
+  template <typename Move>
+  static void MoveCells(const VisibilityMap& source, Move move,
+                        const absl::flat_hash_map<TransmitterId, TransmitterId>* new_from_old,
+                        VisibilityMap* target);
+
   Cell& FindOrCreate(HexCell cell);
+  // Asks the CPU to fetch this map's cell, if it has it: AddMap and
+  // SubtractMap visit another map's cells in that map's order, which is
+  // random in this one's memory, and wait on memory for each cell without
+  // it (docs/BENCHMARKS.md, issue 4). Only a hint: nothing changes.
+  void Prefetch(HexCell cell) const;
+  static constexpr std::size_t kPrefetchAhead = 8;
+  // AddCounters without the check of the values: for counters taken from a
+  // VisibilityMap, which holds only finite counters >= 0.
+  void AddValidCounters(HexCell cell, std::span<const TxCounters> sorted);
 
   HexGrid grid_;
-  std::vector<Cell> cells_;
+  CellStore cells_;
   absl::flat_hash_map<std::uint64_t, std::uint32_t> index_;
 };
 
@@ -123,6 +161,19 @@ VisibilityMap TransformVisibilityMap(const VisibilityMap& source,
 VisibilityMap TransformAndRename(
     const VisibilityMap& source, const Rigid2d& target_from_source,
     const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old);
+
+// The same as `*target = TransformAndRename(...)` and
+// `*target = source.RenameTransmitters(...)` (equal maps, cells in the same
+// order), written into *target's storage: its cells are dropped, but the
+// memory they held is reused. For the merger's shares, which are remade on
+// every update: a fresh 4 MB map per update of a 10^4-cell map costs a page
+// fault per 4 KiB on first touch. target must not be &source.
+void TransformAndRenameInto(const VisibilityMap& source, const Rigid2d& target_from_source,
+                            const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old,
+                            VisibilityMap* target);
+void RenameTransmittersInto(const VisibilityMap& source,
+                            const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old,
+                            VisibilityMap* target);
 
 }  // namespace fleetmap
 

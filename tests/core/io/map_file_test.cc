@@ -151,6 +151,19 @@ INSTANTIATE_TEST_SUITE_P(
                      m.mutable_visibility()->mutable_cells(0)->set_transmitter_ids(0, 999);
                    },
                    "visibility.cells[0].transmitter_ids[0]: value 999 is not the id of any"},
+        // Cells after the first with the same transmitter list skip the id
+        // checks (map_file.cc): a later cell whose list differs is checked.
+        Corruption{"UnknownTransmitterIdInALaterCell",
+                   [](proto::HybridMap& m) {
+                     m.mutable_visibility()->mutable_cells(7)->set_transmitter_ids(3, 999);
+                   },
+                   "visibility.cells[7].transmitter_ids[3]: value 999 is not the id of any"},
+        Corruption{"TransmitterTwiceInALaterCell",
+                   [](proto::HybridMap& m) {
+                     auto* c = m.mutable_visibility()->mutable_cells(7);
+                     c->set_transmitter_ids(3, c->transmitter_ids(0));
+                   },
+                   "visibility.cells[7].transmitter_ids[3]: value 1 appears twice in the cell"},
         Corruption{"DuplicateCell",
                    [](proto::HybridMap& m) {
                      *m.mutable_visibility()->add_cells() = m.visibility().cells(4);

@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/hexgrid/cell_mover.h"
 #include "tests/testing/test_maps.h"
 
 namespace fleetmap {
@@ -156,6 +157,44 @@ TEST(VisibilityMapTest, RenameTransmittersMapsAndDrops) {
   EXPECT_THAT(renamed.Find({0, 0})->counters,
               ElementsAre(FieldsAre(10u, 0.0, 1.0), FieldsAre(20u, 1.0, 0.0)));
   EXPECT_EQ(renamed.Find({0, 1}), nullptr);  // id 3 dropped, the cell with it
+}
+
+// TransformAndRenameInto reuses a renaming while neighbouring cells hold the
+// same transmitters: cells whose lists change, repeat, lose every id or land
+// in one hexagon must come out as counter-by-counter Add would make them,
+// also when the target held another map of another hex size before.
+TEST(VisibilityMapTest, TransformAndRenameIntoEqualsCounterByCounterAdds) {
+  std::mt19937 rng(11);
+  VisibilityMap source(1.0);
+  std::uniform_real_distribution<double> count(0.0, 5.0);
+  const std::vector<std::vector<TransmitterId>> lists = {
+      {1, 2, 3}, {1, 2, 3}, {2, 3}, {4}, {1, 2, 3}, {1, 3, 4}, {1, 3, 4}, {4}, {2}};
+  for (int c = 0; c < 90; ++c) {
+    for (const TransmitterId id : lists[c % lists.size()]) {
+      source.Add({c % 10, c / 10}, id, count(rng), count(rng));
+    }
+  }
+  const absl::flat_hash_map<TransmitterId, TransmitterId> rename = {{1, 30}, {2, 10}, {3, 20}};
+  // Not a grid symmetry: some cells land in one hexagon.
+  const Rigid2d moved(0.3, Eigen::Vector2d(0.4, -0.7));
+  const HexGrid& grid = source.grid();
+  const CellMover mover(grid, moved);
+  VisibilityMap expected(1.0);
+  for (const VisibilityMap::Cell& cell : source.cells()) {
+    const HexCell to = mover.Land(grid.CellCenter(cell.cell));
+    for (const TxCounters& t : cell.counters) {
+      if (rename.contains(t.id)) expected.Add(to, rename.at(t.id), t.seen, t.not_seen);
+    }
+  }
+  ASSERT_LT(expected.num_cells(), 90u);  // some landed together
+  VisibilityMap target = testing::RandomVisibilityMap(rng, 0.5, 50, {7, 8}, true);
+  TransformAndRenameInto(source, moved, rename, &target);
+  EXPECT_EQ(target.hex_side_m(), 1.0);
+  EXPECT_EQ(target, expected);
+  EXPECT_EQ(target, TransformAndRename(source, moved, rename));
+  RenameTransmittersInto(source, rename, &target);
+  EXPECT_EQ(target, source.RenameTransmitters(rename));
+  EXPECT_EQ(target.Totals().count(4), 0u);  // id 4 dropped everywhere
 }
 
 // 10^5 cells with 32 transmitters each (eq. 3.2 for a large map) fit
