@@ -3,7 +3,10 @@
 from the accuracy.csv and positions.csv that `fleetmap gnss eval -o DIR`
 wrote for each variant: the "all" rows of loopy BP SLAM (K = 30, prior 0.5)
 and of the same alternating with shadow matching (patent method 2200, one
-turn), and their position errors against the raw fixes.
+turn; with --smoother, shadow matching and smoothing), and their position
+errors against the raw fixes. A mapper a directory has no run of is left
+out; a LABEL given twice (two directories of one scene) prints each mapper
+once.
 
   gnss_crowd_table.py LABEL=DIR [LABEL=DIR ...]
 """
@@ -13,13 +16,17 @@ import sys
 
 SLAM = "loopy BP SLAM, K = 30, prior 0.5"
 ALTERNATING = SLAM + ", alternating with shadow matching (method 2200), 1 turn"
-MAPPERS = [("SLAM", SLAM), ("SLAM + shadow matching, 1 turn", ALTERNATING)]
+SMOOTHED = SLAM + ", alternating with shadow matching and smoothing (method 2200), 1 turn"
+MAPPERS = [("SLAM", SLAM), ("SLAM + shadow matching, 1 turn", ALTERNATING),
+           ("SLAM + shadow matching and smoothing, 1 turn", SMOOTHED)]
 
 
 def row(label, mapper, run, directory):
     d = pathlib.Path(directory)
     with open(d / "accuracy.csv", newline="") as f:
         rows = [r for r in csv.DictReader(f) if r["run"] == run and r["layer"] == "all"]
+    if not rows:
+        return None
     if len(rows) != 1:
         sys.exit(f"{d / 'accuracy.csv'}: no single 'all' row of {run!r}")
     a = rows[0]
@@ -41,10 +48,18 @@ def main():
     print("| scene | mapper | open right (≥ 95 %) | occupied right (≥ 80 %) | AUC | raw fixes | "
           "corrected (≥ 30 % less) |")
     print("|---|---|---:|---:|---:|---:|---:|")
+    printed = set()
     for arg in sys.argv[1:]:
         label, _, directory = arg.partition("=")
+        found = False
         for mapper, run in MAPPERS:
-            print(row(label, mapper, run, directory))
+            line = row(label, mapper, run, directory)
+            found = found or line is not None
+            if line is not None and (label, mapper) not in printed:
+                printed.add((label, mapper))
+                print(line)
+        if not found:
+            sys.exit(f"{directory}: none of the mappers' runs")
 
 
 if __name__ == "__main__":

@@ -82,3 +82,22 @@ done
     "drive's channel, 36 walkers, seed 9=$variants/drive-36-seed9"
 } > docs/evaluation/gnss/crowd-sweep.md.tmp
 mv docs/evaluation/gnss/crowd-sweep.md.tmp docs/evaluation/gnss/crowd-sweep.md
+# Method 2200 with the smoother instead of the filter (--smoother), on the
+# crowd with seeds 7, 8 and 9, beside the filter's rows of the runs above.
+build/tools/fleetmap gnss eval "$crowd" --smoother -o docs/evaluation/gnss/city-crowd-smoother
+for seed in 8 9; do
+  build/tools/fleetmap gnss eval "$variants/drive-36-seed$seed.txtpb" --smoother \
+    -o "$variants/smoother-seed$seed" > /dev/null
+done
+{
+  echo "Patent method 2200 (one turn) with shadow matching's positions filtered (the"
+  echo "default) or smoothed (\`--smoother\`: a Rauch-Tung-Striebel pass over the"
+  echo "particle filter's moments, docs/gnss.md), on \`$crowd\` with the simulator's"
+  echo "seeds 7, 8 and 9. Made by \`scripts/run-gnss-eval.sh\`, $(date -u +%Y-%m-%d)."
+  echo
+  scripts/gnss_crowd_table.py \
+    "seed 7=docs/evaluation/gnss/city-crowd" "seed 7=docs/evaluation/gnss/city-crowd-smoother" \
+    "seed 8=$variants/drive-36-seed8" "seed 8=$variants/smoother-seed8" \
+    "seed 9=$variants/drive-36-seed9" "seed 9=$variants/smoother-seed9"
+} > docs/evaluation/gnss/smoother.md.tmp
+mv docs/evaluation/gnss/smoother.md.tmp docs/evaluation/gnss/smoother.md

@@ -168,6 +168,7 @@ struct EvalArgs {
   double residual_threshold = 1e-3;
   double log_odds_prior = 0.2;
   int alternating_turns = 1;
+  bool smoother = false;
 };
 
 // The accuracy tables of one scene (docs/gnss.md).
@@ -265,20 +266,23 @@ int RunGnssEval(const EvalArgs& args) {
     options.bp.update_positions = true;
     Run run;
     run.name = fmt::format(
-        "loopy BP SLAM, K = {}, prior {:g}, alternating with shadow matching (method 2200), {} "
+        "loopy BP SLAM, K = {}, prior {:g}, alternating with shadow matching{} (method 2200), {} "
         "turn{}",
-        args.particles, args.prior, args.alternating_turns, args.alternating_turns == 1 ? "" : "s");
+        args.particles, args.prior, args.smoother ? " and smoothing" : "", args.alternating_turns,
+        args.alternating_turns == 1 ? "" : "s");
     run.positions = true;
     options.bp.on_iteration = progress(run.name);
     AlternatingMapperOptions alternating;
     alternating.rounds = args.alternating_turns;
+    alternating.shadow.smooth = args.smoother;
     AlternatingMapperResult r =
         RunAlternatingMapper(logs, origin, grid, options, alternating, &runs[slam_index].result);
     std::cerr << "\n";
     run.result = std::move(r.maps.back());
     for (std::size_t turn = 0; turn < r.filtered.size(); ++turn) {
       run.more_positions.emplace_back(
-          fmt::format("shadow matching of turn {} (against the map before it)", turn + 1),
+          fmt::format("shadow matching{} of turn {} (against the map before it)",
+                      args.smoother ? " and smoothing" : "", turn + 1),
           std::move(r.filtered[turn]));
     }
     run.accuracy = EvaluateOccupancy(grid, run.result.bp, occupied);
@@ -513,6 +517,7 @@ struct MapArgs {
   std::optional<double> uere_all_m;
   bool hot_start = true;
   int alternating_turns = 0;
+  bool smoother = false;
   double acceleration_sigma_mps2 = 0.5;
 };
 
@@ -584,6 +589,7 @@ int RunGnssMap(const MapArgs& args) {
     AlternatingMapperOptions alternating;
     alternating.rounds = args.alternating_turns;
     alternating.shadow.acceleration_sigma_mps2 = args.acceleration_sigma_mps2;
+    alternating.shadow.smooth = args.smoother;
     result = std::move(RunAlternatingMapper(logs, origin, grid, options, alternating).maps.back());
   } else {
     result = RunGnssMapper(logs, origin, grid, options);
@@ -760,12 +766,15 @@ int RunSnrStats(const SnrStatsArgs& args) {
 }
 
 // --alternating-turns of the subcommands that map (patent method 2200).
-void AddAlternatingTurnsOption(CLI::App& cmd, int& turns) {
+void AddAlternatingTurnsOption(CLI::App& cmd, int& turns, bool& smoother) {
   cmd.add_option("--alternating-turns", turns,
                  "turns of shadow matching against the map and loopy BP SLAM again after the "
                  "first SLAM (patent method 2200); 0: none")
       ->check(CLI::Range(0, 10))
       ->capture_default_str();
+  cmd.add_flag("--smoother", smoother,
+               "in those turns, smooth the shadow-matching positions (a Rauch-Tung-Striebel pass "
+               "over the particle filter's moments) instead of taking the filtered ones");
 }
 
 // --format and --provider of every subcommand that reads a log.
@@ -851,7 +860,7 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
                    "p0 of the log-odds map's inverse sensor model")
       ->check(CLI::Range(1e-6, 1.0 - 1e-6))
       ->capture_default_str();
-  AddAlternatingTurnsOption(*eval, eval_args->alternating_turns);
+  AddAlternatingTurnsOption(*eval, eval_args->alternating_turns, eval_args->smoother);
   eval->callback([eval_args, &exit_code] { exit_code = RunGnssEval(*eval_args); });
 
   auto map_args = std::make_shared<MapArgs>();
@@ -890,7 +899,7 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
                   "one UERE for fixes of every quality (RTK and DGPS too)")
       ->check(CLI::Range(0.001, 100.0));
   map->add_flag("!--no-hot-start", map_args->hot_start, "start loopy BP from the flat prior");
-  AddAlternatingTurnsOption(*map, map_args->alternating_turns);
+  AddAlternatingTurnsOption(*map, map_args->alternating_turns, map_args->smoother);
   map->add_option("--acceleration-sigma", map_args->acceleration_sigma_mps2,
                   "shadow matching's white acceleration noise per axis, m/s^2 (0.5 walking; "
                   "more for vehicles)")

@@ -13,6 +13,19 @@
 // the same expression loopy BP sends to the particles (paper 001, II.B.2),
 // with the map held constant. Systematic resampling when the effective
 // sample size falls below a fraction of the particles.
+//
+// Smoothing (options.smooth; the patent's "particle filter or smoother",
+// claim 13): a Rauch-Tung-Striebel pass backwards over the filter's own
+// Gaussian summaries of the 4-D state (decision, docs/gnss.md): per epoch the
+// weighted mean and covariance of the particles after the update (filtered)
+// and of the propagated particles before it (predicted), with the linear
+// constant-velocity transition F between them,
+//   G_t = P_t|t F' P_t+1|t^-1,  m_t = m_t|t + G_t (m_t+1 - m_t+1|t),
+//   P_t = P_t|t + G_t (P_t+1 - P_t+1|t) G_t'.
+// Exact for a linear Gaussian motion model; here it carries the later
+// epochs' evidence back through the motion model without a second pass over
+// the readings (an O(N^2) particle smoother would cost 10^9 transition
+// evaluations on the city crowd).
 
 #include <cstdint>
 #include <functional>
@@ -30,6 +43,7 @@ struct ShadowMatchingOptions {
   double initial_speed_sigma_mps = 1.0;  // per axis, around 0
   double resample_below = 0.5;           // ESS / particles
   std::uint64_t seed = 1;
+  bool smooth = false;  // positions: smoothed (RTS on the filter's moments), not filtered
   SnrReadingOptions readings;
   FixCovarianceOptions covariance;
 };
@@ -37,8 +51,9 @@ struct ShadowMatchingOptions {
 // P(m = 1) of a cell of the grid (the frozen map).
 using OccupancyLookup = std::function<double(std::int64_t cell)>;
 
-// The filtered position of every epoch with a fix and a time (in order),
-// with its covariance, and which epoch of the log it belongs to.
+// The filtered (or, with options.smooth, smoothed) position of every epoch
+// with a fix and a time (in order), with its covariance, and which epoch of
+// the log it belongs to.
 struct ShadowMatchingResult {
   std::vector<PositionEstimate> positions;
   std::vector<std::size_t> epoch_of;

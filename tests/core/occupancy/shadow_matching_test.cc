@@ -96,6 +96,37 @@ TEST_F(ShadowMatchingTest, TheBuildingsShadowPullsTheBiasedFixesBack) {
   EXPECT_EQ(again.positions.back().mean, with_map.positions.back().mean);
 }
 
+// Against no map, the filter follows the fixes' mean path (6 m west of the
+// truth) with their noise; the smoother, which also uses the later fixes,
+// follows it more closely, with smaller covariances, and ends where the
+// filter ends.
+TEST_F(ShadowMatchingTest, TheSmootherFollowsTheFixesMeanPathCloserThanTheFilter) {
+  ShadowMatchingOptions options;
+  options.covariance.uere_m = 2.0;
+  const auto no_map = [](std::int64_t) { return 0.0; };
+  const ShadowMatchingResult filtered = ShadowMatch(epochs_, origin_, grid_, no_map, options);
+  options.smooth = true;
+  const ShadowMatchingResult smoothed = ShadowMatch(epochs_, origin_, grid_, no_map, options);
+  ASSERT_EQ(smoothed.positions.size(), filtered.positions.size());
+  const auto off_mean_path = [&](const ShadowMatchingResult& r) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < r.positions.size(); ++i) {
+      const Eigen::Vector3d path = truth_[r.epoch_of[i]] + Eigen::Vector3d(-6.0, 0.0, 0.0);
+      sum += (r.positions[i].mean - path).head<2>().norm();
+    }
+    return sum / static_cast<double>(r.positions.size());
+  };
+  EXPECT_LT(off_mean_path(smoothed),
+            0.8 * off_mean_path(filtered));  // measured: 1.24 m against 1.89 m
+  for (std::size_t i = 5; i + 5 < smoothed.positions.size(); ++i) {
+    const auto trace = [i](const ShadowMatchingResult& r) {
+      return r.positions[i].covariance.topLeftCorner(2, 2).trace();
+    };
+    EXPECT_LT(trace(smoothed), trace(filtered)) << "epoch " << i;
+  }
+  EXPECT_EQ(smoothed.positions.back().mean, filtered.positions.back().mean);
+}
+
 TEST_F(ShadowMatchingTest, EpochsWithoutAFixAreSkipped) {
   epochs_[10].fix.reset();
   const ShadowMatchingResult r =
