@@ -19,6 +19,9 @@ def slam_table(data):
               f"{b['realtime_factor']:.1f}x |")
 
 
+UNIT_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}  # Google Benchmark's time_unit
+
+
 def fleet_tables(merger_path, fleet_path):
     """The merger's cost per update and the fleet's latency and throughput."""
     with open(merger_path) as f:
@@ -33,7 +36,7 @@ def fleet_tables(merger_path, fleet_path):
     print("|---|---:|---:|---:|")
     for b in merger["benchmarks"]:
         parts = b["name"].split("/")
-        unit = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b["time_unit"]]
+        unit = UNIT_MS[b["time_unit"]]
         cells = parts[1] if len(parts) > 1 else "-"
         agents = parts[2] if len(parts) > 2 else "-"
         print(f"| {parts[0]} | {int(cells):,} | {agents} | {b['real_time'] * unit:,.1f} |")
@@ -60,7 +63,7 @@ def fleet_tables(merger_path, fleet_path):
         print("|---|---:|---:|")
         for b in conversions:
             parts = b["name"].split("/")
-            unit = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b["time_unit"]]
+            unit = UNIT_MS[b["time_unit"]]
             what = "agent map to IDL sample" if parts[0] == "BM_EncodeAgentMap" else \
                 "IDL sample to validated map"
             print(f"| {what} | {int(parts[1]):,} | {b['real_time'] * unit:,.2f} |")
@@ -104,7 +107,7 @@ def main(path, slam=False):
         ratio = f"{thesis / fast:,.0f}x" if thesis and fast else "-"
         print(f"| {n:,} | {fmt(fast)} | {fmt(setup)} | {fmt(plain)} | {fmt(thesis)} | {ratio} |")
     if large_map:
-        unit = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[large_map["time_unit"]]
+        unit = UNIT_MS[large_map["time_unit"]]
         print()
         print(f"Visibility map of 10^5 cells x 32 transmitters: {large_map['MiB']:.1f} MiB, "
               f"built in {large_map['real_time'] * unit:.0f} ms.")

@@ -113,8 +113,8 @@ HybridMap CombineMaps(const HybridMap& user, const HybridMap& prior, const Rigid
     }
   }
 
-  combined.visibility.AddMap(TransformVisibilityMap(prior.visibility, user_from_prior)
-                                 .RenameTransmitters(combined_from_prior));
+  combined.visibility.AddMap(
+      TransformAndRename(prior.visibility, user_from_prior, combined_from_prior));
   return combined;
 }
 
