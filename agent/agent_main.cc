@@ -18,6 +18,7 @@
 #include <spdlog/spdlog.h>
 
 #include "agent/agent_options.h"
+#include "core/common/malloc_tuning.h"
 #include "core/evaluation/thesis_evaluation.h"
 #include "core/gnss/nmea.h"
 #include "core/io/text_proto.h"
@@ -394,6 +395,7 @@ class Agent {
 };
 
 int Main(int argc, char** argv) {
+  (void)KeepLargeBlocksInHeap();  // maps of megabytes encoded per publication
   std::string config_path = std::string(FLEETMAP_CONFIG_DIR) + "/agent.txtpb";
   std::optional<std::string> scenario, agent_id, partition;
   std::optional<std::uint32_t> track, domain;

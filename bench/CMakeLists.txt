@@ -13,15 +13,22 @@ target_link_libraries(slam_benchmark PRIVATE fleetmap_core benchmark::benchmark)
 target_compile_definitions(slam_benchmark PRIVATE FLEETMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 fleetmap_warnings(slam_benchmark)
 
+# main() of the services' benchmarks: malloc set up as in the services.
+add_library(fleetmap_service_benchmark_main OBJECT service_benchmark_main.cc)
+target_link_libraries(fleetmap_service_benchmark_main PRIVATE fleetmap_core benchmark::benchmark)
+fleetmap_warnings(fleetmap_service_benchmark_main)
+
 add_executable(fleet_benchmark fleet_benchmark.cc)
-target_link_libraries(fleet_benchmark PRIVATE fleetmap_merger_dds fleetmap_process benchmark::benchmark)
+target_link_libraries(fleet_benchmark PRIVATE fleetmap_service_benchmark_main fleetmap_merger_dds
+                                              fleetmap_process benchmark::benchmark)
 target_compile_definitions(fleet_benchmark PRIVATE
   FLEETMAP_MERGER_BIN="$<TARGET_FILE:fleetmap-merger>")
 add_dependencies(fleet_benchmark fleetmap-merger)
 fleetmap_warnings(fleet_benchmark)
 
 add_executable(merger_benchmark merger_benchmark.cc)
-target_link_libraries(merger_benchmark PRIVATE fleetmap_merger benchmark::benchmark)
+target_link_libraries(merger_benchmark PRIVATE fleetmap_service_benchmark_main fleetmap_merger
+                                               benchmark::benchmark)
 fleetmap_warnings(merger_benchmark)
 
 # OctoMap (Debian's liboctomap-dev, found at the top level) as the baseline

@@ -12,7 +12,10 @@
 // (agent, revision) alignment reports the merger produced per second (over
 // the window and 1 s after it), i.e.
 // updates it fully processed (KEEP_LAST 1 lets it skip revisions it is too
-// slow for; those are not counted).
+// slow for; those are not counted). merger_cpu_ms_per_update is the
+// merger's CPU time (user + system, /proc) from the first write to its last
+// report, per update processed: its own cost, less sensitive than the rate
+// to what else runs on the same cores.
 //
 // BM_EncodeAgentMap/cells, BM_DecodeAgentMap/cells: no DDS traffic, only
 // the conversions each side of a publication makes (transport/convert.h):
@@ -30,10 +33,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <random>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -166,6 +171,25 @@ std::unique_ptr<Fleet> StartAlignedFleet(benchmark::State& state) {
   return fleet;
 }
 
+// CPU seconds (user + system) a process has used so far, from
+// /proc/PID/stat; 0 where it cannot be read.
+double ProcessCpuSeconds(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  // Fields after the command name in parentheses (which may hold spaces):
+  // state is field 3, utime 14, stime 15.
+  const std::size_t close = text.rfind(')');
+  if (close == std::string::npos) return 0.0;
+  std::istringstream rest(text.substr(close + 1));
+  std::string field;
+  double utime = 0.0, stime = 0.0;
+  for (int f = 3; f <= 15 && rest >> field; ++f) {
+    if (f == 14) utime = std::stod(field);
+    if (f == 15) stime = std::stod(field);
+  }
+  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -216,21 +240,26 @@ void BM_Throughput(benchmark::State& state) {
   std::set<std::pair<std::string, std::uint64_t>> processed;
   std::uint64_t first = 0;
   Clock::time_point last_new = Clock::now();
+  double last_new_cpu_s = 0.0;  // the merger's CPU seconds then
   const auto take_reports = [&] {
+    bool any = false;
     (void)fleet->report_reader.Take(
         [&](const fleetmap_dds_AlignmentReport& s, const dds::SampleMeta& m) {
           if (m.valid_data && s.revision >= first &&
               processed.emplace(dds::IdlString(s.agent_id), s.revision).second) {
             last_new = Clock::now();
+            any = true;
           }
         });
+    if (any) last_new_cpu_s = ProcessCpuSeconds(fleet->merger->pid());
   };
-  double published = 0.0, window_s = 0.0, rate = 0.0;
+  double published = 0.0, window_s = 0.0, rate = 0.0, merger_cpu_s = 0.0;
   for (auto _ : state) {
     first = std::numeric_limits<std::uint64_t>::max();
     take_reports();
     processed.clear();
     first = fleet->revision + 1;
+    const double cpu0 = ProcessCpuSeconds(fleet->merger->pid());
     const auto t0 = Clock::now();
     int a = 0;
     auto next = t0;
@@ -249,11 +278,18 @@ void BM_Throughput(benchmark::State& state) {
       take_reports();
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
+    // The merger's CPU from the first write to its last report (not its
+    // settling once maps stop).
+    merger_cpu_s = last_new_cpu_s - cpu0;
     const double elapsed_s = std::chrono::duration<double>(last_new - t0).count();
     rate = static_cast<double>(processed.size()) / std::max(elapsed_s, 1e-9);
     state.SetIterationTime(std::chrono::duration<double>(Clock::now() - t0).count());
   }
   state.counters["updates_per_s"] = rate;
+  // CPU per processed update: what the merger needs per update, less
+  // sensitive than the rate to what else runs on the two cores.
+  state.counters["merger_cpu_ms_per_update"] =
+      processed.empty() ? 0.0 : 1000.0 * merger_cpu_s / static_cast<double>(processed.size());
   state.counters["published_per_s"] = published / std::max(window_s, 1e-9);
   state.counters["agents"] = agents;
 }
@@ -313,4 +349,4 @@ BENCHMARK(BM_Throughput)
 }  // namespace
 }  // namespace fleetmap
 
-BENCHMARK_MAIN();
+// main(): bench/service_benchmark_main.cc.

@@ -119,4 +119,4 @@ BENCHMARK(BM_Settle)->Args({10000, 20})->Iterations(3)->Unit(benchmark::kMillise
 }  // namespace
 }  // namespace fleetmap
 
-BENCHMARK_MAIN();
+// main(): bench/service_benchmark_main.cc.

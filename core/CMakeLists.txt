@@ -1,5 +1,6 @@
 # Algorithms. No DDS here (docs/STYLE: core/ knows nothing of DDS).
 add_library(fleetmap_core STATIC
+  common/malloc_tuning.cc
   evaluation/match_evaluation.cc
   evaluation/thesis_evaluation.cc
   gnss/gnss_logger.cc

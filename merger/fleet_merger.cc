@@ -541,15 +541,21 @@ void FleetMerger::Fuse(std::vector<Placement> placed,
     Contribution share;
     if (reuse) {
       share = std::move(cached->second);
+      if (!incremental) merged.visibility.AddMap(share.visibility);  // a sum made afresh
     } else {
       const absl::flat_hash_map<TransmitterId, TransmitterId> rename(renaming.begin(),
                                                                      renaming.end());
       const VisibilityMap& source = placed[p].map->visibility;
-      // The new share is written into the old one's memory, once the old one
-      // is out of the sum (contributions_ is replaced below).
+      // Incrementally the old share is replaced in the sum by the new one in
+      // one pass (ReplaceMap); the new share is written into the memory of
+      // the share replaced before (spare_share_), and the old one's memory
+      // becomes the spare. Otherwise the new share is written into the old
+      // one's memory (contributions_ is replaced below).
+      const bool replace = incremental && cached != contributions_.end();
       VisibilityMap storage(source.hex_side_m());
-      if (cached != contributions_.end()) {
-        if (incremental) merged.visibility.SubtractMap(cached->second.visibility);
+      if (replace) {
+        storage = std::move(spare_share_);
+      } else if (cached != contributions_.end()) {
         storage = std::move(cached->second.visibility);
       }
       if (p == 0) {
@@ -557,10 +563,15 @@ void FleetMerger::Fuse(std::vector<Placement> placed,
       } else {
         TransformAndRenameInto(source, placed[p].global_from_agent, rename, &storage);
       }
+      if (replace) {
+        merged.visibility.ReplaceMap(cached->second.visibility, storage);
+        spare_share_ = std::move(cached->second.visibility);
+      } else {
+        merged.visibility.AddMap(storage);
+      }
       share = Contribution{placed[p].map->revision, placed[p].global_from_agent, renaming,
                            std::move(storage)};
     }
-    if (!incremental || !reuse) merged.visibility.AddMap(share.visibility);
     contributions.emplace(placed[p].id, std::move(share));
     merged.creation_time_unix_ns =
         std::max(merged.creation_time_unix_ns, placed[p].map->creation_time_unix_ns);

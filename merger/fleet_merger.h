@@ -205,6 +205,9 @@ class FleetMerger {
   MergerOptions options_;
   std::map<std::string, HybridMap> agents_;
   std::map<std::string, Contribution> contributions_;  // latest valid map per agent
+  // The memory of the share replaced last on the fast path (Fuse), reused
+  // for the next share made; holds no counters that count.
+  VisibilityMap spare_share_{1.0};
   std::string anchor_;
   std::map<PairKey, MatchResult> cache_;
   HybridMap merged_;

@@ -13,6 +13,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "core/common/malloc_tuning.h"
 #include "core/io/atomic_file.h"
 #include "core/io/text_proto.h"
 #include "merger/fleet_merger.h"
@@ -87,10 +88,11 @@ class MergerService {
     // Woken at least this often to settle and snapshot.
     const auto tick = std::chrono::milliseconds(
         std::clamp(static_cast<int>(options_.settle_after_s * 1000.0 / 4.0), 10, 100));
-    // At most this many maps per round: the reader holds at most one sample
-    // per agent (KEEP_LAST 1), so one round decodes no superseded revision,
-    // while taking until empty would keep decoding what arrives meanwhile.
-    constexpr int kMaxBatch = 64;
+    // At most this many maps per round, taken in one dds_take: the reader
+    // holds at most one sample per agent (KEEP_LAST 1), so a round decodes
+    // no superseded revision, while taking until empty would keep decoding
+    // what arrives meanwhile (and an agent's next revision after its last).
+    constexpr int kMaxBatch = dds::Reader<fleetmap_dds_AgentMap>::kBatch;
     while (!StopRequested()) {
       auto woke = waitset_.Wait(tick);
       if (!woke) return std::unexpected(woke.error());
@@ -323,6 +325,7 @@ class MergerService {
 };
 
 int Main(int argc, char** argv) {
+  (void)KeepLargeBlocksInHeap();  // maps of megabytes decoded and freed per update
   Args args;
   CLI::App app(
       "fleetmap-merger: aligns every agent's map into one global map and publishes it "

@@ -41,8 +41,9 @@ def fleet_tables(merger_path, fleet_path):
         agents = parts[2] if len(parts) > 2 else "-"
         print(f"| {parts[0]} | {int(cells):,} | {agents} | {b['real_time'] * unit:,.1f} |")
     print()
-    print("| end to end over DDS | cells | agents | p50 (ms) | p99 (ms) | updates/s processed | offered/s |")
-    print("|---|---:|---:|---:|---:|---:|---:|")
+    print("| end to end over DDS | cells | agents | p50 (ms) | p99 (ms) | updates/s processed "
+          "| offered/s | merger CPU ms/update |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|")
     conversions = []
     for b in fleet["benchmarks"]:
         parts = b["name"].split("/")
@@ -51,12 +52,16 @@ def fleet_tables(merger_path, fleet_path):
             continue
         cells, agents = int(parts[1]), int(parts[2])
         if "error_occurred" in b and b["error_occurred"]:
-            print(f"| {parts[0]} | {cells:,} | {agents} | error: {b.get('error_message', '')} | | | |")
+            print(f"| {parts[0]} | {cells:,} | {agents} | error: {b.get('error_message', '')} "
+                  "| | | | |")
         elif parts[0] == "BM_Latency":
-            print(f"| latency | {cells:,} | {agents} | {b['p50_ms']:.1f} | {b['p99_ms']:.1f} | | |")
+            print(f"| latency | {cells:,} | {agents} | {b['p50_ms']:.1f} | {b['p99_ms']:.1f} | | | |")
         else:
+            # merger_cpu_ms_per_update: since 2026-12-17 (older JSON lacks it).
+            cpu = b.get("merger_cpu_ms_per_update")
+            cpu_text = f"{cpu:.1f}" if cpu is not None else ""
             print(f"| throughput | {cells:,} | {agents} | | | {b['updates_per_s']:.1f} | "
-                  f"{b['published_per_s']:.0f} |")
+                  f"{b['published_per_s']:.0f} | {cpu_text} |")
     if conversions:
         print()
         print("| conversion (no DDS traffic) | cells | ms per map |")

@@ -14,6 +14,7 @@ endfunction()
 
 fleetmap_test(core_test
   core/common/huge_page_allocator_test.cc
+  core/common/malloc_tuning_test.cc
   core/evaluation/evidence_bound_test.cc
   core/evaluation/match_evaluation_test.cc
   core/gnss/gnss_logger_test.cc

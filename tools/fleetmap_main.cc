@@ -1,9 +1,11 @@
 // The `fleetmap` command-line tool. Each subcommand lives in its own file.
 #include <CLI/CLI.hpp>
 
+#include "core/common/malloc_tuning.h"
 #include "tools/commands.h"
 
 int main(int argc, char** argv) {
+  (void)fleetmap::KeepLargeBlocksInHeap();  // as the services do
   CLI::App app{
       "fleetmap: hybrid maps (transmitters + hexagon visibility), map matching with the "
       "visibility check stage, and map files."};

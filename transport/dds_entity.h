@@ -138,7 +138,10 @@ struct SampleMeta {
 // A reader of one topic type T, with a read condition (any sample state) to
 // attach to a WaitSet. Take() hands every available sample (at most
 // max_samples) to a callback while it is on loan and returns the loan, also
-// if the callback throws.
+// if the callback throws. Up to kBatch samples come from one dds_take, i.e.
+// from one state of the reader's history: with KEEP_LAST 1, at most one per
+// instance (a second call could bring the same agent's next revision, taken
+// while the callback decoded the first).
 template <typename T>
 class Reader {
  public:
@@ -147,9 +150,10 @@ class Reader {
       : reader_(std::move(reader)), condition_(std::move(condition)), topic_(std::move(topic)) {}
   dds_entity_t condition() const { return condition_.get(); }
 
+  static constexpr int kBatch = 64;
+
   Result<int> Take(const std::function<void(const T&, const SampleMeta&)>& on_sample,
                    int max_samples = std::numeric_limits<int>::max()) const {
-    constexpr int kBatch = 16;
     int total = 0;
     while (total < max_samples) {
       void* samples[kBatch] = {};

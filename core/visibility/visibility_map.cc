@@ -94,6 +94,10 @@ void VisibilityMap::AddValidCounters(HexCell cell, std::span<const TxCounters> s
     counters.assign(sorted.begin(), sorted.end());  // a new cell
     return;
   }
+  AddValidCountersTo(counters, sorted);
+}
+
+void VisibilityMap::AddValidCountersTo(Counters& counters, std::span<const TxCounters> sorted) {
   // Both sorted by id. Usually the cell already holds every id: add in place.
   std::size_t found = 0;
   for (auto a = counters.begin(); a != counters.end() && found < sorted.size(); ++a) {
@@ -152,33 +156,81 @@ void VisibilityMap::SubtractMap(const VisibilityMap& other) {
   const std::size_t n = other.cells_.size();
   for (std::size_t i = 0; i < n; ++i) {
     if (i + kPrefetchAhead < n) Prefetch(other.cells_[i + kPrefetchAhead].cell);
-    const Cell& cell = other.cells_[i];
-    const auto found = index_.find(CellKey(cell.cell));
-    FLEETMAP_CHECK(found != index_.end(), "SubtractMap: a cell that was never added");
-    Counters& counters = cells_[found->second].counters;
-    auto a = counters.begin();
-    for (const TxCounters& t : cell.counters) {
-      while (a != counters.end() && a->id < t.id) ++a;
-      FLEETMAP_CHECK(a != counters.end() && a->id == t.id,
-                     "SubtractMap: a counter that was never added");
-      // Rounding may leave -0.5 ulp where the exact difference is 0.
-      a->seen = std::max(0.0, a->seen - t.seen);
-      a->not_seen = std::max(0.0, a->not_seen - t.not_seen);
-    }
-    counters.erase(
-        std::remove_if(counters.begin(), counters.end(),
-                       [](const TxCounters& c) { return c.seen <= 0.0 && c.not_seen <= 0.0; }),
-        counters.end());
-    if (!counters.empty()) continue;
-    // Remove the cell: the last cell takes its slot.
-    const std::uint32_t slot = found->second;
-    index_.erase(found);
-    if (slot + 1 != cells_.size()) {
-      cells_[slot] = std::move(cells_.back());
-      index_[CellKey(cells_[slot].cell)] = slot;
-    }
-    cells_.pop_back();
+    SubtractCellAt(other.cells_[i].cell, other.cells_[i].counters);
   }
+}
+
+void VisibilityMap::SubtractCellAt(HexCell cell, std::span<const TxCounters> sorted) {
+  const auto found = index_.find(CellKey(cell));
+  FLEETMAP_CHECK(found != index_.end(), "SubtractMap: a cell that was never added");
+  SubtractCell(found, sorted, /*remove_empty=*/true);
+}
+
+void VisibilityMap::SubtractCell(IndexIterator found, std::span<const TxCounters> sorted,
+                                 bool remove_empty) {
+  Counters& counters = cells_[found->second].counters;
+  auto a = counters.begin();
+  for (const TxCounters& t : sorted) {
+    while (a != counters.end() && a->id < t.id) ++a;
+    FLEETMAP_CHECK(a != counters.end() && a->id == t.id,
+                   "SubtractMap: a counter that was never added");
+    // Rounding may leave -0.5 ulp where the exact difference is 0.
+    a->seen = std::max(0.0, a->seen - t.seen);
+    a->not_seen = std::max(0.0, a->not_seen - t.not_seen);
+  }
+  counters.erase(
+      std::remove_if(counters.begin(), counters.end(),
+                     [](const TxCounters& c) { return c.seen <= 0.0 && c.not_seen <= 0.0; }),
+      counters.end());
+  if (!counters.empty() || !remove_empty) return;
+  // Remove the cell: the last cell takes its slot.
+  const std::uint32_t slot = found->second;
+  index_.erase(found);
+  if (slot + 1 != cells_.size()) {
+    cells_[slot] = std::move(cells_.back());
+    index_[CellKey(cells_[slot].cell)] = slot;
+  }
+  cells_.pop_back();
+}
+
+void VisibilityMap::ReplaceMap(const VisibilityMap& old_part, const VisibilityMap& new_part) {
+  FLEETMAP_CHECK(old_part.hex_side_m() == hex_side_m() && new_part.hex_side_m() == hex_side_m(),
+                 "maps of different hex sizes");
+  FLEETMAP_CHECK(&old_part != &new_part && &old_part != this && &new_part != this,
+                 "ReplaceMap: the parts must be distinct maps other than this one");
+  // Every cell's counters get their subtraction before their addition, as
+  // in SubtractMap then AddMap: a cell of new_part is added alone only where
+  // old_part lacks it or has it before the current place (already
+  // subtracted); where old_part has it further on, the old cells up to it
+  // are subtracted first.
+  const std::size_t n_old = old_part.cells_.size();
+  const std::size_t n_new = new_part.cells_.size();
+  std::size_t i = 0;
+  for (std::size_t j = 0; j < n_new;) {
+    if (j + kPrefetchAhead < n_new) Prefetch(new_part.cells_[j + kPrefetchAhead].cell);
+    const Cell& added = new_part.cells_[j];
+    if (i < n_old && old_part.cells_[i].cell == added.cell) {
+      const auto found = index_.find(CellKey(added.cell));
+      FLEETMAP_CHECK(found != index_.end(), "ReplaceMap: a cell that was never added");
+      // Not removed when emptied: the addition refills it (a cell of a map
+      // holds counters).
+      SubtractCell(found, old_part.cells_[i].counters, /*remove_empty=*/false);
+      AddValidCountersTo(cells_[found->second].counters, added.counters);
+      ++i;
+      ++j;
+      continue;
+    }
+    const std::int64_t k = old_part.IndexOf(CellKey(added.cell));
+    if (k > static_cast<std::int64_t>(i)) {
+      for (; i < static_cast<std::size_t>(k); ++i) {
+        SubtractCellAt(old_part.cells_[i].cell, old_part.cells_[i].counters);
+      }
+      continue;  // now aligned
+    }
+    AddValidCounters(added.cell, added.counters);
+    ++j;
+  }
+  for (; i < n_old; ++i) SubtractCellAt(old_part.cells_[i].cell, old_part.cells_[i].counters);
 }
 
 template <typename Move>

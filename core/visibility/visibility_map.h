@@ -105,6 +105,14 @@ class VisibilityMap {
   // a in the last bits: for provisional sums (the merger's fast path); a sum
   // that must be reproducible is made afresh with AddMap.
   void SubtractMap(const VisibilityMap& other);
+  // SubtractMap(old_part) followed by AddMap(new_part), with the same
+  // counters bit for bit (each cell's subtraction comes before its addition;
+  // only the order of the cells in cells() may differ), in one pass: a cell
+  // that both parts list at the same place in their order is looked up once,
+  // not twice. For the merger's fast path, which replaces an agent's share
+  // of the sum with the share of its next revision, mostly the same cells in
+  // the same order. old_part must not be new_part or this map.
+  void ReplaceMap(const VisibilityMap& old_part, const VisibilityMap& new_part);
 
   // A copy with transmitter ids renamed through new_from_old (which must be
   // injective on the ids present); ids not in it are dropped.
@@ -142,6 +150,15 @@ class VisibilityMap {
   // AddCounters without the check of the values: for counters taken from a
   // VisibilityMap, which holds only finite counters >= 0.
   void AddValidCounters(HexCell cell, std::span<const TxCounters> sorted);
+  // The work of AddValidCounters on a cell's counters (empty for a new cell).
+  static void AddValidCountersTo(Counters& counters, std::span<const TxCounters> sorted);
+  // SubtractMap's work on one cell, found at `found` in index_: subtracts the
+  // (sorted, present) counters, clamps at zero and drops counters left at
+  // (0, 0); removes the cell if it is left empty and remove_empty is set.
+  using IndexIterator = absl::flat_hash_map<std::uint64_t, std::uint32_t>::iterator;
+  void SubtractCell(IndexIterator found, std::span<const TxCounters> sorted, bool remove_empty);
+  // SubtractCell for the cell, which must be in this map.
+  void SubtractCellAt(HexCell cell, std::span<const TxCounters> sorted);
 
   HexGrid grid_;
   CellStore cells_;

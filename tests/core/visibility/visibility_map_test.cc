@@ -1,5 +1,6 @@
 #include "core/visibility/visibility_map.h"
 
+#include <algorithm>
 #include <numbers>
 #include <random>
 
@@ -73,6 +74,70 @@ TEST(VisibilityMapTest, SubtractMapClampsRoundingAndDropsEmptyCounters) {
   sum.SubtractMap(rest);
   EXPECT_FALSE(sum.Counter({0, 0}, 1).has_value());
   EXPECT_TRUE(sum.Counter({0, 0}, 2).has_value());
+}
+
+// ReplaceMap(old, new) must leave the counters SubtractMap(old) then
+// AddMap(new) leave, bit for bit, whatever the order of the parts' cells:
+// counters with fractions (sums round), cells of the new part in the old
+// part's order, moved ahead or back, new cells, dropped cells, cells the
+// old part alone filled (emptied, then refilled or removed), new ids.
+TEST(VisibilityMapTest, ReplaceMapEqualsSubtractThenAddBitForBit) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> value(0.0, 3.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const VisibilityMap others = testing::RandomVisibilityMap(rng, 1.0, 150, {1, 2, 3}, true);
+    std::vector<HexCell> cells;
+    for (int q = -8; q <= 8; ++q) {
+      for (int r = -8; r <= 8; ++r) cells.push_back({q, r});
+    }
+    std::shuffle(cells.begin(), cells.end(), rng);
+    cells.resize(120);
+    VisibilityMap old_part(1.0);
+    for (const HexCell c : cells) {
+      old_part.Add(c, 1, value(rng), value(rng));
+      if (c.q % 2 == 0) old_part.Add(c, 3, value(rng), 0.0);
+    }
+    // The new part: mostly the old cells in the old order with new values,
+    // some dropped, some new ones in between, a stretch moved later and
+    // one moved earlier, and a new id here and there.
+    std::vector<HexCell> order;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (i % 9 == 4) continue;         // dropped
+      if (i >= 30 && i < 40) continue;  // moved to the end
+      order.push_back(cells[i]);
+      if (i % 7 == 0) order.push_back({cells[i].q + 20, cells[i].r});  // new cell
+    }
+    for (std::size_t i = 30; i < 40; ++i) order.push_back(cells[i]);
+    std::swap(order[5], order[60]);
+    VisibilityMap new_part(1.0);
+    for (const HexCell c : order) {
+      new_part.Add(c, 1, value(rng), value(rng));
+      if (c.q % 2 == 0 || c.r % 3 == 0) new_part.Add(c, 3, value(rng), value(rng));
+      if (c.r % 5 == 0) new_part.Add(c, 4, value(rng), 0.0);
+    }
+    VisibilityMap sequential(1.0);
+    sequential.AddMap(others);
+    sequential.AddMap(old_part);
+    VisibilityMap replaced = sequential;
+    sequential.SubtractMap(old_part);
+    sequential.AddMap(new_part);
+    replaced.ReplaceMap(old_part, new_part);
+    ASSERT_EQ(replaced.num_cells(), sequential.num_cells()) << "trial " << trial;
+    for (const auto& cell : sequential.cells()) {
+      const auto* r = replaced.Find(cell.cell);
+      ASSERT_NE(r, nullptr) << "trial " << trial;
+      ASSERT_EQ(r->counters.size(), cell.counters.size()) << "trial " << trial;
+      for (std::size_t k = 0; k < cell.counters.size(); ++k) {
+        // Exact: the same operations in the same order.
+        EXPECT_EQ(r->counters[k], cell.counters[k]) << "trial " << trial;
+      }
+    }
+    // Taking the new part back leaves what the others hold, in both.
+    replaced.ReplaceMap(new_part, old_part);
+    sequential.SubtractMap(new_part);
+    sequential.AddMap(old_part);
+    EXPECT_TRUE(replaced == sequential) << "trial " << trial;
+  }
 }
 
 TEST(VisibilityMapDeathTest, SubtractMapRefusesWhatWasNeverAdded) {
