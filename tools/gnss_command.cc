@@ -389,7 +389,7 @@ int RunGnssEval(const EvalArgs& args) {
       grid.nx(), grid.ny(), grid.nz(), grid.cell_m(), scene->map_height_m, args.scene);
   std::string csv =
       "run,layer,height_from_m,open_observed,open_right,occupied_observed,"
-      "occupied_right,auc,near_half\n";
+      "occupied_right,auc,near_half,open_above_obstacle_observed,open_above_obstacle_right\n";
   const auto table = [&](const Run& run) {
     const std::string how =
         run.iterative
@@ -411,11 +411,19 @@ int RunGnssEval(const EvalArgs& args) {
                         height, a.open_observed, 100.0 * a.OpenRate(), a.occupied_observed,
                         100.0 * a.OccupiedRate(), a.auc,
                         observed ? 100.0 * double(a.near_half) / double(observed) : 0.0);
-      csv += fmt::format("{},{},{},{},{},{},{},{:.4f},{}\n", CsvField(run.name), layer,
+      csv += fmt::format("{},{},{},{},{},{},{},{:.4f},{},{},{}\n", CsvField(run.name), layer,
                          a.layer < 0 ? -1.0 : a.layer * grid.cell_m(), a.open_observed,
-                         a.open_right, a.occupied_observed, a.occupied_right, a.auc, a.near_half);
+                         a.open_right, a.occupied_observed, a.occupied_right, a.auc, a.near_half,
+                         a.open_above_obstacle_observed, a.open_above_obstacle_right);
     }
-    md += "\n";
+    // Where the open cells lie in the plane: over an obstacle (a true
+    // occupied cell below them in their column) or not.
+    const LayerAccuracy& all = run.accuracy.back();
+    md += fmt::format(
+        "\nOpen cells above an obstacle (a truly occupied cell below them): {} observed, "
+        "{:.1f}% right; the other open cells: {} observed, {:.1f}% right.\n\n",
+        all.open_above_obstacle_observed, 100.0 * all.OpenAboveObstacleRate(),
+        all.open_observed - all.open_above_obstacle_observed, 100.0 * all.OpenElsewhereRate());
   };
   for (const Run& run : runs) table(run);
   md += fmt::format(

@@ -206,9 +206,14 @@ std::vector<LayerAccuracy> EvaluateOccupancy(const VoxelGrid& grid, const LoopyB
   total.layer = -1;
   std::vector<std::pair<double, bool>> all;
   for (std::size_t i = 0; i < bp.cells.size(); ++i) {
-    const int z = grid.Coordinates(bp.cells[i]).z();
+    const Eigen::Vector3i c = grid.Coordinates(bp.cells[i]);
+    const int z = c.z();
     const bool truth = occupied.contains(bp.cells[i]);
     const double p = bp.p_occupied[i];
+    bool above_obstacle = false;
+    for (int below = 0; !truth && !above_obstacle && below < z; ++below) {
+      above_obstacle = occupied.contains(grid.Index(c.x(), c.y(), below));
+    }
     for (LayerAccuracy* a : {&layers[static_cast<std::size_t>(z)], &total}) {
       a->near_half += std::abs(p - 0.5) < LayerAccuracy::kNearHalf;
       if (truth) {
@@ -217,6 +222,8 @@ std::vector<LayerAccuracy> EvaluateOccupancy(const VoxelGrid& grid, const LoopyB
       } else {
         ++a->open_observed;
         a->open_right += p < 0.5;
+        a->open_above_obstacle_observed += above_obstacle;
+        a->open_above_obstacle_right += above_obstacle && p < 0.5;
       }
     }
     scored[static_cast<std::size_t>(z)].emplace_back(p, truth);

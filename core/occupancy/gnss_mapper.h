@@ -132,12 +132,25 @@ struct LayerAccuracy {
   // zones").
   static constexpr double kNearHalf = 0.05;
   std::int64_t near_half = 0;
+  // Of the open cells, those above an obstacle: a truth-occupied cell lies
+  // below them in their column (the air over roofs and trees, which every
+  // ray a building blocks on its way up also crosses after the roof).
+  std::int64_t open_above_obstacle_observed = 0, open_above_obstacle_right = 0;
   double auc = 0.5;  // area under the ROC curve of P against the truth (0.5 if one class is empty)
   double OpenRate() const {
     return open_observed ? double(open_right) / double(open_observed) : 0.0;
   }
   double OccupiedRate() const {
     return occupied_observed ? double(occupied_right) / double(occupied_observed) : 0.0;
+  }
+  double OpenAboveObstacleRate() const {
+    return open_above_obstacle_observed
+               ? double(open_above_obstacle_right) / double(open_above_obstacle_observed)
+               : 0.0;
+  }
+  double OpenElsewhereRate() const {
+    const std::int64_t n = open_observed - open_above_obstacle_observed;
+    return n ? double(open_right - open_above_obstacle_right) / double(n) : 0.0;
   }
 };
 // One entry per layer with observed cells (ascending z), then the total.

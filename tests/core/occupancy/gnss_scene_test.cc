@@ -175,6 +175,13 @@ TEST(GnssMapperTest, EvaluatesLayersAndAuc) {
   EXPECT_EQ(a[1].open_right, 0);  // cell 2 at 0.54 is wrong
   EXPECT_EQ(a[1].near_half, 2);   // 0.54 and 0.46: within 0.05 of 0.5
   EXPECT_EQ(a[1].occupied_right, 0);
+  // Cell 2 is open above the occupied cell 0; cell 1 has nothing below.
+  EXPECT_EQ(a[0].open_above_obstacle_observed, 0);
+  EXPECT_EQ(a[1].open_above_obstacle_observed, 1);
+  EXPECT_EQ(a[1].open_above_obstacle_right, 0);
+  EXPECT_EQ(a[2].open_above_obstacle_observed, 1);
+  EXPECT_DOUBLE_EQ(a[2].OpenAboveObstacleRate(), 0.0);
+  EXPECT_DOUBLE_EQ(a[2].OpenElsewhereRate(), 1.0);
   EXPECT_DOUBLE_EQ(a[1].auc, 0.0);
   EXPECT_EQ(a[2].layer, -1);
   EXPECT_EQ(a[2].open_observed + a[2].occupied_observed, 4);
