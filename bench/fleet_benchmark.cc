@@ -301,6 +301,22 @@ HybridMap OneAgentMap(int cells) {
   return AgentView(world, RandomRigid(rng, 100.0), "agent00", 1, 1.0);
 }
 
+// Megabytes of the sample's arrays and transmitters: what CDR carries,
+// less its headers and padding.
+double SampleMegabytes(const fleetmap_dds_HybridMap& m) {
+  const fleetmap_dds_VisibilityMap& v = m.visibility;
+  std::size_t bytes = (v.q._length + v.r._length + v.num_counters._length) * sizeof(std::int32_t) +
+                      v.transmitter_id._length * sizeof(*v.transmitter_id._buffer) +
+                      (v.seen._length + v.not_seen._length) * sizeof(*v.seen._buffer);
+  for (std::uint32_t i = 0; i < m.transmitters._length; ++i) {
+    const fleetmap_dds_Transmitter& t = m.transmitters._buffer[i];
+    bytes +=
+        8 + 6 * sizeof(double) + 1 +
+        (t.particle_x._length + t.particle_y._length + t.particle_weight._length) * sizeof(double);
+  }
+  return static_cast<double>(bytes) / 1e6;
+}
+
 void BM_EncodeAgentMap(benchmark::State& state) {
   const HybridMap map = OneAgentMap(static_cast<int>(state.range(0)));
   for (auto _ : state) {
@@ -308,6 +324,7 @@ void BM_EncodeAgentMap(benchmark::State& state) {
     benchmark::DoNotOptimize(sample.sample().hybrid_map.visibility.seen._buffer);
   }
   state.counters["cells"] = static_cast<double>(map.visibility.num_cells());
+  state.counters["sample_mb"] = SampleMegabytes(dds::IdlAgentMap(map).sample().hybrid_map);
 }
 
 void BM_DecodeAgentMap(benchmark::State& state) {

@@ -69,8 +69,8 @@ IdlHybridMap::IdlHybridMap(const HybridMap& core) : frame_id_(core.frame_id) {
     num_counters_.push_back(static_cast<std::uint32_t>(cell->counters.size()));
     for (const TxCounters& t : cell->counters) {
       ids_.push_back(t.id);
-      seen_.push_back(t.seen);
-      not_seen_.push_back(t.not_seen);
+      seen_.push_back(static_cast<float>(t.seen));
+      not_seen_.push_back(static_cast<float>(t.not_seen));
     }
   }
   sample_.frame_id = frame_id_.data();
@@ -148,8 +148,8 @@ Result<HybridMap> FromIdl(const fleetmap_dds_HybridMap& sample, const std::strin
   Status added = AddCellRecords(
       q.size(),
       [&](std::size_t i) {
-        return CellRecord{q[i], r[i], ids.subspan(first[i], n[i]), seen.subspan(first[i], n[i]),
-                          not_seen.subspan(first[i], n[i])};
+        return CellRecordOf<float>{q[i], r[i], ids.subspan(first[i], n[i]),
+                                   seen.subspan(first[i], n[i]), not_seen.subspan(first[i], n[i])};
       },
       *map);
   if (!added) return std::unexpected(added.error());

@@ -47,7 +47,7 @@ class IdlHybridMap {
   HugePageVector<std::int32_t> q_, r_;
   HugePageVector<std::uint32_t> num_counters_;
   HugePageVector<std::uint32_t> ids_;
-  HugePageVector<double> seen_, not_seen_;
+  HugePageVector<float> seen_, not_seen_;
 };
 
 // An AgentMap sample of a core map (its agent_id is the key).

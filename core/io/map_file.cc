@@ -180,8 +180,12 @@ proto::HybridMap ToProto(const HybridMap& map) {
   return m;
 }
 
-Status AddCellRecords(std::size_t num_cells, const std::function<CellRecord(std::size_t)>& cell_at,
-                      HybridMap& map) {
+namespace {
+
+template <typename Counter>
+Status AddCellRecordsOf(std::size_t num_cells,
+                        const std::function<CellRecordOf<Counter>(std::size_t)>& cell_at,
+                        HybridMap& map) {
   absl::flat_hash_set<TransmitterId> known;
   for (const Transmitter& t : map.transmitters) known.insert(t.id);
   // Every record adds one cell, in order: cell c is record c's, and the
@@ -193,7 +197,7 @@ Status AddCellRecords(std::size_t num_cells, const std::function<CellRecord(std:
   absl::InlinedVector<std::uint32_t, VisibilityMap::kInlineCounters> order;
   bool have_pattern = false;
   for (std::size_t c = 0; c < num_cells; ++c) {
-    const CellRecord cell = cell_at(c);
+    const CellRecordOf<Counter> cell = cell_at(c);
     // Field names are built only for an error: a map holds 10^5 cells.
     const auto field_of = [c] { return "visibility.cells[" + std::to_string(c) + "]"; };
     const HexCell hex{cell.q, cell.r};
@@ -258,6 +262,19 @@ Status AddCellRecords(std::size_t num_cells, const std::function<CellRecord(std:
     map.visibility.AddCounters(hex, counters);
   }
   return {};
+}
+
+}  // namespace
+
+Status AddCellRecords(std::size_t num_cells, const std::function<CellRecord(std::size_t)>& cell_at,
+                      HybridMap& map) {
+  return AddCellRecordsOf<double>(num_cells, cell_at, map);
+}
+
+Status AddCellRecords(std::size_t num_cells,
+                      const std::function<CellRecordOf<float>(std::size_t)>& cell_at,
+                      HybridMap& map) {
+  return AddCellRecordsOf<float>(num_cells, cell_at, map);
 }
 
 Result<HybridMap> FromProto(const proto::HybridMap& m) {

@@ -25,19 +25,25 @@ proto::HybridMap ToProtoWithoutCells(const HybridMap& map);
 std::vector<const VisibilityMap::Cell*> CanonicalCells(const VisibilityMap& visibility);
 
 // One hexagon as a map file or a DDS sample carries it; the three spans are
-// the parallel counter arrays, in the order given.
-struct CellRecord {
+// the parallel counter arrays, in the order given. Map files hold the
+// counters as double, DDS samples as float (idl/fleetmap.idl).
+template <typename Counter>
+struct CellRecordOf {
   std::int32_t q = 0;
   std::int32_t r = 0;
   std::span<const std::uint32_t> transmitter_ids;
-  std::span<const double> seen;
-  std::span<const double> not_seen;
+  std::span<const Counter> seen;
+  std::span<const Counter> not_seen;
 };
+using CellRecord = CellRecordOf<double>;
 // Validates cell_at(0 .. num_cells - 1) by the cell rules of FromProto (one
 // code for map files and DDS samples) and adds them, in that order, to
 // map.visibility, which must be empty; map.transmitters must be in place. Errors name
 // "visibility.cells[c]...". On error map.visibility is partly filled.
 Status AddCellRecords(std::size_t num_cells, const std::function<CellRecord(std::size_t)>& cell_at,
+                      HybridMap& map);
+Status AddCellRecords(std::size_t num_cells,
+                      const std::function<CellRecordOf<float>(std::size_t)>& cell_at,
                       HybridMap& map);
 
 // Validates and converts. The error names the field path and the value, e.g.

@@ -644,10 +644,10 @@ TEST_F(PublishedMapsTest, AMalformedSampleIsRejectedAndReportedWhileTheMergedMap
   // NaN counters.
   const dds::IdlAgentMap good(A(2, 1.0));
   fleetmap_dds_AgentMap nan_sample = good.sample();
-  std::vector<double> seen(nan_sample.hybrid_map.visibility.seen._buffer,
-                           nan_sample.hybrid_map.visibility.seen._buffer +
-                               nan_sample.hybrid_map.visibility.seen._length);
-  seen[1] = std::nan("");
+  std::vector<float> seen(nan_sample.hybrid_map.visibility.seen._buffer,
+                          nan_sample.hybrid_map.visibility.seen._buffer +
+                              nan_sample.hybrid_map.visibility.seen._length);
+  seen[1] = std::nanf("");
   nan_sample.hybrid_map.visibility.seen._buffer = seen.data();
   bus.Publish(nan_sample);
   ASSERT_TRUE(bus.WaitFor([&] { return bus.ReportFor("agent01", 2) != nullptr; },

@@ -28,8 +28,42 @@ HybridMap SampleMap() {
   return map;
 }
 
+// Through memory: GCC 12 at -O2 drops the round trip double -> float ->
+// double of a struct's two counters when it vectorizes them (seen here).
+double RoundedToFloat(double v) {
+  volatile float f = static_cast<float>(v);
+  return f;
+}
+
+// The map with f applied to every counter value.
+template <typename F>
+HybridMap WithCounters(const HybridMap& map, F f) {
+  HybridMap out = map;
+  out.visibility = VisibilityMap(map.visibility.hex_side_m());
+  for (const VisibilityMap::Cell& cell : map.visibility.cells()) {
+    std::vector<TxCounters> counters(cell.counters.begin(), cell.counters.end());
+    for (TxCounters& t : counters) {
+      t.seen = f(t.seen);
+      t.not_seen = f(t.not_seen);
+    }
+    out.visibility.AddCounters(cell.cell, counters);
+  }
+  return out;
+}
+
 TEST(ConvertTest, AgentMapRoundTripsThroughTheIdlSample) {
-  const HybridMap map = SampleMap();
+  // Weighted counters (eqs. 3.9, 3.10) in thirds, which float cannot hold.
+  const HybridMap original = WithCounters(SampleMap(), [](double v) { return v / 3.0 + 0.1; });
+  // Counters travel as float: a map of float values comes back byte for
+  // byte, any other with each counter rounded to the nearest float.
+  const HybridMap map = WithCounters(original, RoundedToFloat);
+  ASSERT_NE(map.visibility, original.visibility);
+  for (const HybridMap& sent : {map, original}) {
+    const IdlAgentMap sample(sent);
+    Result<HybridMap> back = FromIdl(sample.sample().hybrid_map, "agent07");
+    ASSERT_TRUE(back) << back.error();
+    EXPECT_EQ(back->visibility, map.visibility);
+  }
   const IdlAgentMap sample(map);
   EXPECT_STREQ(sample.sample().agent_id, "agent07");
   EXPECT_EQ(sample.sample().hybrid_map.visibility.q._length, map.visibility.num_cells());
@@ -65,7 +99,7 @@ struct Mutable {
   }
   fleetmap_dds_HybridMap sample;
   std::vector<std::int32_t> q;
-  std::vector<double> seen;
+  std::vector<float> seen;
 };
 
 TEST(ConvertTest, MalformedSamplesNameTheField) {
@@ -87,15 +121,23 @@ TEST(ConvertTest, MalformedSamplesNameTheField) {
   }
   {
     Mutable m(good.sample().hybrid_map);
-    m.seen[3] = std::nan("");
+    m.seen[3] = std::nanf("");
     const auto r = FromIdl(m.sample, "agent07");
     ASSERT_FALSE(r);
     EXPECT_THAT(r.error(), HasSubstr("nan"));
   }
   {
     Mutable m(good.sample().hybrid_map);
-    m.seen[0] = -1.0;
+    m.seen[0] = -1.0f;
     EXPECT_FALSE(FromIdl(m.sample, "agent07"));
+  }
+  {  // a counter beyond float's range arrives as infinity, and is refused
+    HybridMap huge = map;
+    const VisibilityMap::Cell& first = huge.visibility.cells().front();
+    huge.visibility.AddCounters(first.cell, {{TxCounters{first.counters.front().id, 1e39, 0.0}}});
+    const auto r = FromIdl(IdlAgentMap(huge).sample().hybrid_map, "agent07");
+    ASSERT_FALSE(r);
+    EXPECT_THAT(r.error(), HasSubstr("value inf is not finite"));
   }
   {
     fleetmap_dds_HybridMap s = good.sample().hybrid_map;
