@@ -62,7 +62,7 @@ struct Fleet {
   dds::Writer<fleetmap_dds_AgentMap> writer;
   dds::Reader<fleetmap_dds_MergedMap> merged_reader;
   dds::Reader<fleetmap_dds_AlignmentReport> report_reader;
-  std::vector<std::unique_ptr<dds::IdlAgentMap>> samples;  // one per agent
+  std::vector<std::unique_ptr<dds::IdlAgentMap>> samples;  // one per agent, encoded once
   std::vector<HybridMap> maps;
   std::uint64_t revision = 0;
 
@@ -125,13 +125,19 @@ std::unique_ptr<Fleet> StartFleet(benchmark::State& state, int cells, int agents
   return fleet;
 }
 
-// Publishes agent a's map with the next revision; returns it.
+// Publishes agent a's map with the next revision; returns it. The agent's
+// sample is encoded once, on its first publication, and later ones change
+// only its revision: an agent encodes its map on its own machine
+// (BM_EncodeAgentMap times that), and here the 20 agents' encoding would
+// take a quarter of a core from the merger under test.
 std::uint64_t Publish(Fleet& fleet, int a) {
-  HybridMap& map = fleet.maps[a];
-  map.revision = ++fleet.revision;
-  const dds::IdlAgentMap sample(map);
-  (void)fleet.writer.Write(sample.sample());
-  return map.revision;
+  if (fleet.samples.size() <= static_cast<std::size_t>(a)) fleet.samples.resize(a + 1);
+  std::unique_ptr<dds::IdlAgentMap>& encoded = fleet.samples[a];
+  if (!encoded) encoded = std::make_unique<dds::IdlAgentMap>(fleet.maps[a]);
+  fleetmap_dds_AgentMap sample = encoded->sample();  // shares the encoded arrays
+  sample.hybrid_map.revision = ++fleet.revision;
+  (void)fleet.writer.Write(sample);
+  return sample.hybrid_map.revision;
 }
 
 // Waits until a merged map holding (agent, revision) arrives; false on timeout.
@@ -232,6 +238,8 @@ void BM_Latency(benchmark::State& state) {
 // the rate is the number of those updates the merger reported on, over the
 // time from the first write to the last such report (so a merger that keeps
 // up shows the offered rate, one that falls behind its own).
+constexpr int kWarmUpSeconds = 2;
+
 void BM_Throughput(benchmark::State& state) {
   const int agents = static_cast<int>(state.range(1));
   const int offered_per_s = static_cast<int>(state.range(2));
@@ -256,21 +264,28 @@ void BM_Throughput(benchmark::State& state) {
   double published = 0.0, window_s = 0.0, rate = 0.0, merger_cpu_s = 0.0;
   for (auto _ : state) {
     first = std::numeric_limits<std::uint64_t>::max();
-    take_reports();
+    int a = 0;
+    auto next = Clock::now();
+    // Offers the load, paced, until `until`.
+    const auto offer = [&](Clock::time_point until, bool counted) {
+      while (Clock::now() < until) {
+        std::this_thread::sleep_until(next);
+        next += std::chrono::microseconds(1'000'000 / offered_per_s);
+        Publish(*fleet, a);
+        a = (a + 1) % agents;
+        published += counted ? 1.0 : 0.0;
+        take_reports();
+      }
+    };
+    // A warm-up of the same load first, so that the window measures the
+    // sustained rate (the merger's heap and batches in their steady state),
+    // not the transition from idle.
+    offer(Clock::now() + std::chrono::seconds(kWarmUpSeconds), false);
     processed.clear();
     first = fleet->revision + 1;
     const double cpu0 = ProcessCpuSeconds(fleet->merger->pid());
     const auto t0 = Clock::now();
-    int a = 0;
-    auto next = t0;
-    while (Clock::now() - t0 < std::chrono::seconds(3)) {
-      std::this_thread::sleep_until(next);
-      next += std::chrono::microseconds(1'000'000 / offered_per_s);
-      Publish(*fleet, a);
-      a = (a + 1) % agents;
-      published += 1.0;
-      take_reports();
-    }
+    offer(t0 + std::chrono::seconds(3), true);
     window_s += std::chrono::duration<double>(Clock::now() - t0).count();
     // What was published in the window and processed by its end + 1 s.
     const auto drain = Clock::now() + std::chrono::seconds(1);

@@ -204,19 +204,23 @@ std::uint64_t FleetMerger::latest_revision(const std::string& agent_id) const {
 }
 
 std::optional<std::string> FleetMerger::Check(const HybridMap& map) const {
+  return CheckAgentMap(map, options_);
+}
+
+std::optional<std::string> CheckAgentMap(const HybridMap& map, const MergerOptions& options) {
   if (map.agent_id.empty()) return "agent_id: must not be empty";
   if (map.revision == 0) return "revision: value 0; revisions start at 1";
-  if (map.visibility.hex_side_m() != options_.hex_side_m) {
+  if (map.visibility.hex_side_m() != options.hex_side_m) {
     return fmt::format("visibility.hex_side_m: value {} differs from the merger's {}",
-                       map.visibility.hex_side_m(), options_.hex_side_m);
+                       map.visibility.hex_side_m(), options.hex_side_m);
   }
-  if (map.visibility.num_cells() > options_.max_cells) {
+  if (map.visibility.num_cells() > options.max_cells) {
     return fmt::format("visibility: {} cells, more than max_cells = {}", map.visibility.num_cells(),
-                       options_.max_cells);
+                       options.max_cells);
   }
-  if (map.transmitters.size() > options_.max_transmitters) {
+  if (map.transmitters.size() > options.max_transmitters) {
     return fmt::format("transmitters: {} transmitters, more than max_transmitters = {}",
-                       map.transmitters.size(), options_.max_transmitters);
+                       map.transmitters.size(), options.max_transmitters);
   }
   return std::nullopt;
 }

@@ -127,6 +127,11 @@ struct AlignmentReport {
 //  4. The visibility counters are the sum over placed agents of their maps
 //     moved into the global frame (3.3.2, eqs. 3.15, 3.16), renamed to global
 //     ids: never a history added up.
+// The rules FleetMerger::Submit checks a map by before storing it (agent id,
+// revision, hex size, max_cells, max_transmitters); nullopt when it passes,
+// else the reason, naming the field and the value.
+std::optional<std::string> CheckAgentMap(const HybridMap& map, const MergerOptions& options);
+
 class FleetMerger {
  public:
   explicit FleetMerger(MergerOptions options);

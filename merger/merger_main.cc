@@ -18,6 +18,7 @@
 #include "core/io/text_proto.h"
 #include "merger/fleet_merger.h"
 #include "merger/joint_occupancy_worker.h"
+#include "merger/map_decoder.h"
 #include "merger/merger_messages.h"
 #include "merger/occupancy_fusion.h"
 #include "transport/dds_options.h"
@@ -61,7 +62,6 @@ class MergerService {
     auto waitset = dds::WaitSet::Create(node_->participant);
     if (!waitset) return std::unexpected(waitset.error());
     waitset_ = std::move(*waitset);
-    if (Status s = waitset_.Attach(maps_.condition()); !s) return s;
     if (Status s = waitset_.Attach(status_.condition()); !s) return s;
     if (Status s = waitset_.Attach(occupancy_.condition()); !s) return s;
     if (Status s = waitset_.Attach(readings_.condition()); !s) return s;
@@ -70,6 +70,12 @@ class MergerService {
       joint_ = std::make_unique<JointOccupancyWorker>(options_.merger_id, options_.joint_occupancy,
                                                       [this] { waitset_.Wake(); });
     }
+    // The agents' maps are taken and decoded on a thread of their own, which
+    // wakes this loop when it has left some in pending_.
+    auto decoder = AgentMapDecoder::Start(node_->participant, maps_, options_, pending_,
+                                          [this] { waitset_.Wake(); });
+    if (!decoder) return std::unexpected(decoder.error());
+    decoder_ = std::move(*decoder);
     return {};
   }
 
@@ -88,11 +94,6 @@ class MergerService {
     // Woken at least this often to settle and snapshot.
     const auto tick = std::chrono::milliseconds(
         std::clamp(static_cast<int>(options_.settle_after_s * 1000.0 / 4.0), 10, 100));
-    // At most this many maps per round, taken in one dds_take: the reader
-    // holds at most one sample per agent (KEEP_LAST 1), so a round decodes
-    // no superseded revision, while taking until empty would keep decoding
-    // what arrives meanwhile (and an agent's next revision after its last).
-    constexpr int kMaxBatch = dds::Reader<fleetmap_dds_AgentMap>::kBatch;
     while (!StopRequested()) {
       auto woke = waitset_.Wait(tick);
       if (!woke) return std::unexpected(woke.error());
@@ -101,24 +102,16 @@ class MergerService {
       if (Status s = TakeOccupancy(); !s) return s;
       if (Status s = TakeReadings(); !s) return s;
       if (Status s = PublishJointOutcome(); !s) return s;
-      std::vector<HybridMap> batch;
+      if (std::optional<std::string> error = decoder_->error()) return std::unexpected(*error);
+      // Every map decoded since the last round (one per agent, its newest)
+      // and every sample refused meanwhile.
+      PendingMaps::Batch pending = pending_.Take();
+      std::vector<HybridMap> batch = std::move(pending.maps);
       std::vector<AlignmentReport> reports;
-      const auto woke_at = std::chrono::steady_clock::now();
-      auto taken = maps_.Take(
-          [&](const fleetmap_dds_AgentMap& sample, const dds::SampleMeta& meta) {
-            if (!meta.valid_data) return;
-            const std::string agent = dds::IdlString(sample.agent_id);
-            Result<HybridMap> map = dds::FromIdl(sample.hybrid_map, agent);
-            if (!map) {
-              spdlog::warn("agent {} revision {}: rejected: {}", agent, sample.hybrid_map.revision,
-                           map.error());
-              reports.push_back(merger_.Invalid(agent, sample.hybrid_map.revision, map.error()));
-              return;
-            }
-            batch.push_back(std::move(*map));
-          },
-          kMaxBatch);
-      if (!taken) return std::unexpected(taken.error());
+      for (const PendingMaps::Refused& r : pending.refused) {
+        spdlog::warn("agent {} revision {}: rejected: {}", r.agent_id, r.revision, r.reason);
+        reports.push_back(merger_.Invalid(r.agent_id, r.revision, r.reason));
+      }
       const auto now = std::chrono::steady_clock::now();
       const std::size_t batch_size = batch.size();
       const std::uint64_t before = merger_.merged_revision();
@@ -151,9 +144,10 @@ class MergerService {
       const auto merged_at = std::chrono::steady_clock::now();
       if (Status s = Publish(reports, changed); !s) return s;
       const auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
-      spdlog::debug("{} maps: decoded in {:.1f} ms, merged in {:.1f} ms, published in {:.1f} ms",
-                    batch_size, ms(now - woke_at), ms(merged_at - now),
-                    ms(std::chrono::steady_clock::now() - merged_at));
+      spdlog::debug(
+          "{} maps ({} overtaken while pending): merged in {:.1f} ms, published in {:.1f} ms",
+          batch_size, pending.overtaken, ms(merged_at - now),
+          ms(std::chrono::steady_clock::now() - merged_at));
       if (Status s = MaybeSnapshot(last_snapshot, false); !s) return s;
     }
     spdlog::info("stopping on signal {}", StopSignal());
@@ -320,8 +314,11 @@ class MergerService {
   dds::Writer<fleetmap_dds_MergedMap> merged_writer_;
   dds::Writer<fleetmap_dds_AlignmentReport> report_writer_;
   dds::WaitSet waitset_;
-  // Last: destroyed (its thread joined) before the waitset its runs wake.
+  PendingMaps pending_;
+  // Last: destroyed (their threads joined) before the waitset they wake,
+  // the reader the decoder takes from and pending_.
   std::unique_ptr<JointOccupancyWorker> joint_;
+  std::unique_ptr<AgentMapDecoder> decoder_;
 };
 
 int Main(int argc, char** argv) {
@@ -342,7 +339,7 @@ int Main(int argc, char** argv) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  spdlog::set_default_logger(spdlog::stderr_color_st("merger"));
+  spdlog::set_default_logger(spdlog::stderr_color_mt("merger"));
   spdlog::set_level(spdlog::level::from_str(args.log_level));
 
   proto::MergerConfig config;

@@ -70,6 +70,7 @@ target_link_libraries(export_test PRIVATE fleetmap_tools ${OCTOMAP_LIBRARIES})
 target_include_directories(export_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 
 fleetmap_test(merger_test merger/fleet_merger_test.cc merger/joint_occupancy_worker_test.cc
+  merger/pending_maps_test.cc
   core/occupancy/sparse_occupancy_test.cc)
 target_link_libraries(merger_test PRIVATE fleetmap_merger)
 

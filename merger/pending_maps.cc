@@ -1,0 +1,41 @@
+#include "merger/pending_maps.h"
+
+#include <utility>
+
+namespace fleetmap {
+
+void PendingMaps::Put(HybridMap map) {
+  const std::lock_guard lock(mutex_);
+  auto [it, inserted] = maps_.try_emplace(map.agent_id);
+  if (!inserted) {
+    ++overtaken_;
+    if (it->second.revision >= map.revision) return;  // the pending one is newer
+  }
+  it->second = std::move(map);
+}
+
+void PendingMaps::Refuse(Refused refused) {
+  const std::lock_guard lock(mutex_);
+  refused_.push_back(std::move(refused));
+}
+
+PendingMaps::Batch PendingMaps::Take() {
+  Batch batch;
+  std::map<std::string, HybridMap> maps;
+  {
+    const std::lock_guard lock(mutex_);
+    batch.refused = std::exchange(refused_, {});
+    batch.overtaken = std::exchange(overtaken_, 0);
+    maps = std::exchange(maps_, {});
+  }
+  batch.maps.reserve(maps.size());
+  for (auto& [id, map] : maps) batch.maps.push_back(std::move(map));
+  return batch;
+}
+
+bool PendingMaps::empty() const {
+  const std::lock_guard lock(mutex_);
+  return maps_.empty() && refused_.empty();
+}
+
+}  // namespace fleetmap
