@@ -1,5 +1,6 @@
 # Algorithms. No DDS here (docs/STYLE: core/ knows nothing of DDS).
 add_library(fleetmap_core STATIC
+  common/huge_page_allocator.cc
   common/malloc_tuning.cc
   evaluation/match_evaluation.cc
   evaluation/thesis_evaluation.cc

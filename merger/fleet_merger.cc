@@ -419,6 +419,16 @@ void FleetMerger::Rebuild() {
   Fuse(std::move(placed), std::move(reports), /*incremental=*/false);
 }
 
+std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> FleetMerger::ReferenceTable(
+    const HybridMap& reference) {
+  auto& [revision, table] = reference_tables_[reference.agent_id];
+  if (table == nullptr || revision != reference.revision) {
+    table = VisibilityMismatchEvaluator::CompileUser(reference.visibility);
+    revision = reference.revision;
+  }
+  return table;
+}
+
 bool FleetMerger::FastUpdate(const std::set<std::string>& stored) {
   if (placed_.empty()) return false;
   std::vector<Placement> placed = placed_;
@@ -431,8 +441,8 @@ bool FleetMerger::FastUpdate(const std::set<std::string>& stored) {
     ++found;
     if (p == 0) continue;  // the anchor stays at the identity
     const HybridMap& reference = *placed[index_of.at(entry.reference)].map;
-    Result<MatchResult> verified =
-        VerifyMatch(reference, *entry.map, entry.match.associations, options_.matching);
+    Result<MatchResult> verified = VerifyMatch(reference, *entry.map, entry.match.associations,
+                                               options_.matching, ReferenceTable(reference));
     if (!verified || verified->verdict != MatchVerdict::kMerged) return false;
     entry.match = std::move(*verified);
     entry.reference_from_agent = entry.match.user_from_prior;

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -14,6 +15,7 @@
 #include "core/matching/map_matcher.h"
 #include "core/matching/matching_options.h"
 #include "core/occupancy/joint_occupancy.h"
+#include "core/visibility/mismatch_evaluator.h"
 #include "idl/fleet.pb.h"
 
 // The merger's algorithm, free of DDS (docs/merger.md): it keeps every agent's
@@ -189,6 +191,11 @@ class FleetMerger {
   // The kFast update of the stored agents; false (nothing changed) when it
   // does not apply.
   bool FastUpdate(const std::set<std::string>& stored);
+  // The check stage's table of a reference map (its side of the evaluator),
+  // made once per reference revision: every fast update of the agents
+  // matched against it re-verifies against the same map.
+  std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> ReferenceTable(
+      const HybridMap& reference);
   // Steps 3 and 4 and the reports, from the placements and the reports of
   // the unplaced agents. incremental: subtract and add the changed shares
   // instead of summing all of them.
@@ -213,6 +220,10 @@ class FleetMerger {
   // The memory of the share replaced last on the fast path (Fuse), reused
   // for the next share made; holds no counters that count.
   VisibilityMap spare_share_{1.0};
+  // ReferenceTable's: per reference agent, the revision its table is of.
+  std::map<std::string,
+           std::pair<std::uint64_t, std::shared_ptr<const VisibilityMismatchEvaluator::UserTable>>>
+      reference_tables_;
   std::string anchor_;
   std::map<PairKey, MatchResult> cache_;
   HybridMap merged_;

@@ -54,6 +54,9 @@ void AgentMapDecoder::Loop() {
     auto woke = waitset_.Wait(std::chrono::milliseconds(200));
     if (!woke) return fail(woke.error());
     waitset_.ClearWake();
+    // One batch ahead of the merging loop (PendingMaps::WaitUntilEmpty).
+    while (!stop_.load() && !pending_.WaitUntilEmpty(std::chrono::milliseconds(50))) {
+    }
     // Up to one reader batch per round (one dds_take: at most one sample
     // per agent, KEEP_LAST 1), handed over as soon as it is decoded.
     const auto start = std::chrono::steady_clock::now();

@@ -7,7 +7,11 @@
 // samples it refused, in a PendingMaps; then it calls on_ready, with which
 // the merging loop wakes its waitset. Decoding a 10^4-cell sample takes
 // 1-3 ms, a third of an update's time on the merging loop before: now the
-// next batch is decoded while the last one is merged.
+// next batch is decoded while the last one is merged. It stays one batch
+// ahead: it takes new samples only once the loop has taken what it left
+// (PendingMaps::WaitUntilEmpty), so that under overload the revisions that
+// newer ones overtake are dropped undecoded by the reader (KEEP_LAST 1), as
+// before, instead of being decoded for nothing.
 //
 // The thread owns no state of the merger: it reads the reader (a Cyclone
 // entity, thread safe) and writes only into the PendingMaps.

@@ -28,9 +28,15 @@ PendingMaps::Batch PendingMaps::Take() {
     batch.overtaken = std::exchange(overtaken_, 0);
     maps = std::exchange(maps_, {});
   }
+  taken_.notify_all();
   batch.maps.reserve(maps.size());
   for (auto& [id, map] : maps) batch.maps.push_back(std::move(map));
   return batch;
+}
+
+bool PendingMaps::WaitUntilEmpty(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  return taken_.wait_for(lock, timeout, [this] { return maps_.empty() && refused_.empty(); });
 }
 
 bool PendingMaps::empty() const {

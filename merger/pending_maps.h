@@ -1,6 +1,8 @@
 #ifndef FLEETMAP_MERGER_PENDING_MAPS_H_
 #define FLEETMAP_MERGER_PENDING_MAPS_H_
 
+#include <chrono>
+#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -42,9 +44,16 @@ class PendingMaps {
   // Everything pending; empty when nothing is.
   Batch Take();
   bool empty() const;
+  // Waits up to `timeout` until nothing is pending (a Take took it); true
+  // when nothing is. The decoding thread waits so before it takes the next
+  // samples: it decodes one batch ahead of the merging loop, not revisions
+  // that newer ones would overtake before the loop gets to them (those stay
+  // in the DDS reader, which keeps one sample per agent, undecoded).
+  bool WaitUntilEmpty(std::chrono::milliseconds timeout);
 
  private:
   mutable std::mutex mutex_;
+  std::condition_variable taken_;
   std::map<std::string, HybridMap> maps_;
   std::vector<Refused> refused_;
   std::size_t overtaken_ = 0;

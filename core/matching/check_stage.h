@@ -1,6 +1,7 @@
 #ifndef FLEETMAP_CORE_MATCHING_CHECK_STAGE_H_
 #define FLEETMAP_CORE_MATCHING_CHECK_STAGE_H_
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -9,6 +10,7 @@
 #include "core/map/hybrid_map.h"
 #include "core/matching/match_candidate.h"
 #include "core/matching/matching_options.h"
+#include "core/visibility/mismatch_evaluator.h"
 #include "core/visibility/visibility_metric.h"
 
 namespace fleetmap {
@@ -42,9 +44,12 @@ struct CheckStageResult {
 // candidate with V_ratio <= v_threshold is accepted, or, with
 // Selection::kBestVisibility, the passing one with the lowest V_ratio. See
 // MatchingOptions::accept_first_without_overlap for maps that do not overlap.
-CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
-                               std::span<const MatchCandidate> candidates,
-                               const MatchingOptions& options);
+// user_table: the user map's side of the evaluator made before
+// (VisibilityMismatchEvaluator::CompileUser(user.visibility)), or null.
+CheckStageResult RunCheckStage(
+    const HybridMap& user, const HybridMap& prior, std::span<const MatchCandidate> candidates,
+    const MatchingOptions& options,
+    std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> user_table = nullptr);
 
 }  // namespace fleetmap
 

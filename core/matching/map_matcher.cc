@@ -50,10 +50,12 @@ Result<MatchResult> Prepare(const HybridMap& user, const HybridMap& prior,
 // Judges result.candidates (non-empty) with the check stage, or takes the
 // first with the check stage off, and fills the verdict.
 void Decide(const HybridMap& user, const HybridMap& prior, const MatchingOptions& options,
-            MatchResult& result) {
+            MatchResult& result,
+            std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> user_table = nullptr) {
   std::ostringstream reason;
   if (options.check_stage) {
-    CheckStageResult check = RunCheckStage(user, prior, result.candidates, options);
+    CheckStageResult check =
+        RunCheckStage(user, prior, result.candidates, options, std::move(user_table));
     result.tried = std::move(check.checks);
     if (check.accepted) {
       const CandidateCheck& accepted = result.tried[*check.accepted];
@@ -126,9 +128,10 @@ Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
   return result;
 }
 
-Result<MatchResult> VerifyMatch(const HybridMap& user, const HybridMap& prior,
-                                std::span<const Association> earlier,
-                                const MatchingOptions& options) {
+Result<MatchResult> VerifyMatch(
+    const HybridMap& user, const HybridMap& prior, std::span<const Association> earlier,
+    const MatchingOptions& options,
+    std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> user_table) {
   Result<MatchResult> prepared = Prepare(user, prior, options);
   if (!prepared) return prepared;
   MatchResult& result = *prepared;
@@ -164,7 +167,7 @@ Result<MatchResult> VerifyMatch(const HybridMap& user, const HybridMap& prior,
     return result;
   }
   result.candidates.push_back(std::move(*candidate));
-  Decide(user, prior, options, result);
+  Decide(user, prior, options, result, std::move(user_table));
   result.reason = "re-verified the earlier associations: " + result.reason;
   return result;
 }

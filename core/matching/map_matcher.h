@@ -1,6 +1,7 @@
 #ifndef FLEETMAP_CORE_MATCHING_MAP_MATCHER_H_
 #define FLEETMAP_CORE_MATCHING_MAP_MATCHER_H_
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -61,9 +62,11 @@ Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
 // method) remain or they no longer fit within association_distance_m. It
 // neither looks for a better candidate nor tests ambiguity: a full MatchMaps
 // does that.
-Result<MatchResult> VerifyMatch(const HybridMap& user, const HybridMap& prior,
-                                std::span<const Association> earlier,
-                                const MatchingOptions& options);
+// user_table: as RunCheckStage's (the merger keeps the reference map's).
+Result<MatchResult> VerifyMatch(
+    const HybridMap& user, const HybridMap& prior, std::span<const Association> earlier,
+    const MatchingOptions& options,
+    std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> user_table = nullptr);
 
 }  // namespace fleetmap
 

@@ -456,15 +456,15 @@ void VisibilityMismatchEvaluator::AllowAvx2([[maybe_unused]] bool allowed) {
 #endif
 }
 
-VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& user,
-                                                         const VisibilityMap& prior,
-                                                         double h_threshold)
-    : user_(user), threshold_(h_threshold) {
-  FLEETMAP_CHECK(user.hex_side_m() == prior.hex_side_m(), "maps of different hex sizes");
-
-  user_column_ = ColumnsOf(user);
-  user_stride_ = RoundUpToLanes(user_column_.size());
-  user_h_.assign((user.num_cells() + 1) * user_stride_, kNoEvidence);  // + row -1
+std::shared_ptr<const VisibilityMismatchEvaluator::UserTable>
+VisibilityMismatchEvaluator::CompileUser(const VisibilityMap& user) {
+  auto table = std::make_shared<UserTable>();
+  UserTable& t = *table;
+  t.num_cells = user.num_cells();
+  t.hex_side_m = user.hex_side_m();
+  t.column = ColumnsOf(user);
+  t.stride = RoundUpToLanes(t.column.size());
+  t.h.assign((user.num_cells() + 1) * t.stride, kNoEvidence);  // + row -1
   std::int64_t q_min = 0, q_max = -1, r_min = 0, r_max = -1;
   for (std::size_t i = 0; i < user.num_cells(); ++i) {
     const HexCell c = user.cells()[i].cell;
@@ -478,29 +478,45 @@ VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& us
     r_max = std::max<std::int64_t>(r_max, c.r);
   }
   {  // the user's H ratios, vectorized through (W_Y, W_N) tables
-    const std::size_t size = user.num_cells() * user_stride_;
+    const std::size_t size = user.num_cells() * t.stride;
     std::vector<double> seen(size, 0.0), not_seen(size, 0.0);
-    ForEachColumn(user, user_column_, false, [&](std::size_t i, int column, const TxCounters& t) {
-      seen[i * user_stride_ + column] = t.seen;
-      not_seen[i * user_stride_ + column] = t.not_seen;
+    ForEachColumn(user, t.column, false, [&](std::size_t i, int column, const TxCounters& c) {
+      seen[i * t.stride + column] = c.seen;
+      not_seen[i * t.stride + column] = c.not_seen;
     });
-    FixedHexRatios(seen.data(), not_seen.data(), seen.size(), user_h_.data() + user_stride_);
+    FixedHexRatios(seen.data(), not_seen.data(), seen.size(), t.h.data() + t.stride);
   }
   // A dense index when the bounding box is not much larger than the map.
   const std::int64_t area = (q_max - q_min + 1) * (r_max - r_min + 1);
   if (!user.empty() && area <= 4 * static_cast<std::int64_t>(user.num_cells()) + 4096) {
-    dense_ = true;
-    q0_ = static_cast<std::int32_t>(q_min);
-    r0_ = static_cast<std::int32_t>(r_min);
-    width_q_ = static_cast<std::int32_t>(q_max - q_min + 1);
-    width_r_ = static_cast<std::int32_t>(r_max - r_min + 1);
-    dense_index_.assign(static_cast<std::size_t>(area) + 1, -1);  // + the sentinel
+    t.dense = true;
+    t.q0 = static_cast<std::int32_t>(q_min);
+    t.r0 = static_cast<std::int32_t>(r_min);
+    t.width_q = static_cast<std::int32_t>(q_max - q_min + 1);
+    t.width_r = static_cast<std::int32_t>(r_max - r_min + 1);
+    t.dense_index.assign(static_cast<std::size_t>(area) + 1, -1);  // + the sentinel
     for (std::size_t i = 0; i < user.num_cells(); ++i) {
       const HexCell c = user.cells()[i].cell;
-      dense_index_[static_cast<std::size_t>(c.q - q0_) * width_r_ + (c.r - r0_)] =
+      t.dense_index[static_cast<std::size_t>(c.q - t.q0) * t.width_r + (c.r - t.r0)] =
           static_cast<std::int32_t>(i);
     }
   }
+  return table;
+}
+
+VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& user,
+                                                         const VisibilityMap& prior,
+                                                         double h_threshold)
+    : VisibilityMismatchEvaluator(CompileUser(user), user, prior, h_threshold) {}
+
+VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(
+    std::shared_ptr<const UserTable> user_table, const VisibilityMap& user,
+    const VisibilityMap& prior, double h_threshold)
+    : user_(user), threshold_(h_threshold), table_(std::move(user_table)) {
+  FLEETMAP_CHECK(user.hex_side_m() == prior.hex_side_m(), "maps of different hex sizes");
+  FLEETMAP_CHECK(table_ != nullptr && table_->num_cells == user.num_cells() &&
+                     table_->hex_side_m == user.hex_side_m(),
+                 "the user table is not the user map's");
 
   prior_column_ = ColumnsOf(prior);
   prior_stride_ = RoundUpToLanes(prior_column_.size());
@@ -535,9 +551,9 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
   user_cols.clear();
   prior_cols.clear();
   for (const Association& a : associations) {
-    const auto u = user_column_.find(a.user_id);
+    const auto u = table_->column.find(a.user_id);
     const auto p = prior_column_.find(a.prior_id);
-    if (u == user_column_.end() || p == prior_column_.end()) continue;
+    if (u == table_->column.end() || p == prior_column_.end()) continue;
     user_cols.push_back(u->second);
     prior_cols.push_back(p->second);
   }
@@ -550,14 +566,14 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
   // Pass 1 (step 2): move every prior hexagon centre onto the fixed grid.
   const CellMover mover(user_.grid(), user_from_prior);
   const std::size_t num_prior = prior_x_.size();
-  if (dense_) {
+  if (table_->dense) {
     const DenseLanding landing{.x = prior_x_.data(),
                                .y = prior_y_.data(),
                                .n = num_prior,
-                               .q0 = q0_,
-                               .r0 = r0_,
-                               .width_q = static_cast<std::uint32_t>(width_q_),
-                               .width_r = static_cast<std::uint32_t>(width_r_)};
+                               .q0 = table_->q0,
+                               .r0 = table_->r0,
+                               .width_q = static_cast<std::uint32_t>(table_->width_q),
+                               .width_r = static_cast<std::uint32_t>(table_->width_r)};
     LandDense(landing, mover, rows_.data());
   }
   // The user row each prior hexagon lands in (-1: none), and how many prior
@@ -568,8 +584,8 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
   std::uint8_t* const landed = landed_.data();  // locals: a byte store aliases anything
   std::int32_t* const rows = rows_.data();
   std::fill(landed, landed + landed_.size(), std::uint8_t{0});
-  if (dense_) {
-    const std::int32_t* const index = dense_index_.data();
+  if (table_->dense) {
+    const std::int32_t* const index = table_->dense_index.data();
     for (std::size_t i = 0; i < num_prior; ++i) {
       const std::int32_t row = index[rows[i]];  // rows holds the dense slots here
       rows[i] = row;
@@ -589,8 +605,8 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
   const Landings landings{.rows = rows_.data(),
                           .n = num_prior,
                           .landed = landed_.data(),
-                          .user_h = user_h_.data() + user_stride_,
-                          .user_stride = user_stride_,
+                          .user_h = table_->h.data() + table_->stride,
+                          .user_stride = table_->stride,
                           .prior_h = prior_h_.data(),
                           .prior_stride = prior_stride_,
                           .user_plan = &user_plan_,

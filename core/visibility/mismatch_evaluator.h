@@ -2,6 +2,7 @@
 #define FLEETMAP_CORE_VISIBILITY_MISMATCH_EVALUATOR_H_
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -45,7 +46,34 @@ class VisibilityMismatchEvaluator {
  public:
   static constexpr int kLanes = 8;
 
+  // The user map's side of the evaluator (its transmitter columns, its
+  // fixed-point H ratios, the dense index of its cells): a function of the
+  // user map alone, about half of what the constructor builds for maps of
+  // equal size. Made once, it serves every evaluator of that map against
+  // other prior maps (the merger re-verifies every agent's new revision
+  // against the same reference map).
+  struct UserTable {
+    std::size_t num_cells = 0;
+    double hex_side_m = 0.0;
+    // Fixed-point H ratio per (cell, transmitter column), rows of stride
+    // columns (a multiple of kLanes; unused ones kNoEvidence), after a row
+    // -1 of kNoEvidence.
+    absl::flat_hash_map<TransmitterId, int> column;
+    std::size_t stride = 0;
+    std::vector<FixedRatio> h;
+    // Dense index over the map's axial bounding box, when compact.
+    bool dense = false;
+    std::int32_t q0 = 0, r0 = 0, width_q = 0, width_r = 0;
+    std::vector<std::int32_t> dense_index;
+  };
+  static std::shared_ptr<const UserTable> CompileUser(const VisibilityMap& user);
+
   VisibilityMismatchEvaluator(const VisibilityMap& user, const VisibilityMap& prior,
+                              double h_threshold);
+  // With user's table made before (CompileUser(user), the same map unchanged
+  // since: checked by its cell count and hex size only).
+  VisibilityMismatchEvaluator(std::shared_ptr<const UserTable> user_table,
+                              const VisibilityMap& user, const VisibilityMap& prior,
                               double h_threshold);
 
   VisibilityMismatch Evaluate(const Rigid2d& user_from_prior,
@@ -89,15 +117,7 @@ class VisibilityMismatchEvaluator {
   const VisibilityMap& user_;
   FixedThreshold threshold_;
 
-  // User side: fixed-point H ratio per (cell, transmitter column), rows of
-  // user_stride_ columns (a multiple of kLanes; unused ones kNoEvidence).
-  absl::flat_hash_map<TransmitterId, int> user_column_;
-  std::size_t user_stride_ = 0;
-  std::vector<FixedRatio> user_h_;
-  // Dense index over the user map's axial bounding box, when compact.
-  bool dense_ = false;
-  std::int32_t q0_ = 0, r0_ = 0, width_q_ = 0, width_r_ = 0;
-  std::vector<std::int32_t> dense_index_;
+  std::shared_ptr<const UserTable> table_;  // the user side
 
   // Prior side: cell centres, then W_Y, W_N and the fixed-point H ratio per
   // (cell, transmitter column), each in rows of prior_stride_ columns

@@ -51,6 +51,20 @@ TEST(PendingMapsTest, KeepsEachAgentsHighestRevisionAndEveryRefusal) {
   EXPECT_EQ(batch.overtaken, 0u);
 }
 
+TEST(PendingMapsTest, WaitUntilEmptyReturnsOnceTheLoopTookEverything) {
+  PendingMaps pending;
+  EXPECT_TRUE(pending.WaitUntilEmpty(std::chrono::milliseconds(0)));
+  pending.Refuse({"a", 1, "why"});
+  EXPECT_FALSE(pending.WaitUntilEmpty(std::chrono::milliseconds(1)));  // a refusal is pending too
+  pending.Put(Map("a", 2));
+  std::thread loop([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    (void)pending.Take();
+  });
+  EXPECT_TRUE(pending.WaitUntilEmpty(std::chrono::seconds(30)));
+  loop.join();
+}
+
 TEST(PendingMapsTest, APutFromAnotherThreadIsTakenWhole) {
   PendingMaps pending;
   constexpr int kRevisions = 2000;
