@@ -374,6 +374,7 @@ BENCHMARK(BM_Throughput)
     ->Args({10000, 20, 50})
     ->Args({10000, 20, 100})
     ->Args({10000, 20, 200})
+    ->Args({10000, 20, 300})  // above the target: how much headroom
     ->UseManualTime()
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
