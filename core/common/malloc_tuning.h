@@ -24,7 +24,7 @@ inline constexpr std::size_t kKeptHugeBlocks = std::size_t{256} << 20;
 // It also lets HugePageAllocator keep up to kKeptHugeBlocks of freed blocks
 // for requests of the same size (huge_page_allocator.h; not under ASan):
 // the cells of the maps the merger's decoding thread makes were otherwise
-// fresh pages on every update, 25 % of its CPU at 200 updates/s.
+// fresh pages on every update, 13 % of all CPU time at 200 updates/s.
 // Process-wide; call once at the start of main, before threads start.
 // Returns false where the C library refused a setting (non-glibc builds:
 // nothing is done).
