@@ -240,11 +240,25 @@ AlignmentReport FleetMerger::Invalid(const std::string& agent_id, std::uint64_t 
   return report;
 }
 
+PreparedAgentMap PrepareAgentMap(HybridMap map) {
+  auto table = VisibilityMismatchEvaluator::CompilePrior(map.visibility);
+  return {std::move(map), std::move(table)};
+}
+
 std::vector<AlignmentReport> FleetMerger::Submit(std::vector<HybridMap> maps, SubmitMode mode,
                                                  SubmitInput input) {
+  std::vector<PreparedAgentMap> prepared;
+  prepared.reserve(maps.size());
+  for (HybridMap& map : maps) prepared.push_back({std::move(map), nullptr});
+  return Submit(std::move(prepared), mode, input);
+}
+
+std::vector<AlignmentReport> FleetMerger::Submit(std::vector<PreparedAgentMap> maps,
+                                                 SubmitMode mode, SubmitInput input) {
   std::vector<AlignmentReport> out;
   std::set<std::string> stored;
-  for (HybridMap& map : maps) {
+  prior_tables_.clear();
+  for (auto& [map, prior_table] : maps) {
     const bool identified = !map.agent_id.empty() && map.revision != 0;
     if (identified && map.revision <= latest_revision(map.agent_id)) continue;  // duplicate, late
     std::optional<std::string> error = Check(map);
@@ -253,6 +267,7 @@ std::vector<AlignmentReport> FleetMerger::Submit(std::vector<HybridMap> maps, Su
       // (q, r) order, symmetric covariances), validated by the same rules:
       // equal content then accumulates and rounds alike, restored or not.
       Result<HybridMap> canonical = FromProto(ToProto(map));
+      prior_table = nullptr;  // of the map before
       if (canonical) {
         map = std::move(*canonical);
       } else {
@@ -265,6 +280,11 @@ std::vector<AlignmentReport> FleetMerger::Submit(std::vector<HybridMap> maps, Su
     }
     const std::string id = map.agent_id;
     agents_[id] = std::move(map);
+    if (prior_table != nullptr) {
+      prior_tables_[id] = std::move(prior_table);
+    } else {
+      prior_tables_.erase(id);  // an earlier map's in this batch
+    }
     stored.insert(id);
   }
   if (stored.empty()) return out;
@@ -275,6 +295,7 @@ std::vector<AlignmentReport> FleetMerger::Submit(std::vector<HybridMap> maps, Su
     Rebuild();
     provisional_ = false;
   }
+  prior_tables_.clear();
   std::vector<AlignmentReport> changed = ChangedReports(before, stored);
   out.insert(out.end(), changed.begin(), changed.end());
   return out;
@@ -309,7 +330,8 @@ const MatchResult& FleetMerger::PairMatch(const HybridMap& agent, const HybridMa
   const PairKey key{agent.agent_id, agent.revision, reference.agent_id, reference.revision};
   if (const auto it = cache_.find(key); it != cache_.end()) return it->second;
   // The reference is the thesis' user map, the agent's the prior moved onto it.
-  Result<MatchResult> r = MatchMaps(reference, agent, options_.matching);
+  Result<MatchResult> r =
+      MatchMaps(reference, agent, options_.matching, TablesFor(agent, reference));
   MatchResult result;
   if (r) {
     result = std::move(*r);
@@ -429,6 +451,15 @@ std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> FleetMerger::Refer
   return table;
 }
 
+CheckStageTables FleetMerger::TablesFor(const HybridMap& agent, const HybridMap& reference) {
+  CheckStageTables tables;
+  tables.user = ReferenceTable(reference);
+  if (const auto it = prior_tables_.find(agent.agent_id); it != prior_tables_.end()) {
+    tables.prior = it->second;
+  }
+  return tables;
+}
+
 bool FleetMerger::FastUpdate(const std::set<std::string>& stored) {
   if (placed_.empty()) return false;
   std::vector<Placement> placed = placed_;
@@ -442,7 +473,7 @@ bool FleetMerger::FastUpdate(const std::set<std::string>& stored) {
     if (p == 0) continue;  // the anchor stays at the identity
     const HybridMap& reference = *placed[index_of.at(entry.reference)].map;
     Result<MatchResult> verified = VerifyMatch(reference, *entry.map, entry.match.associations,
-                                               options_.matching, ReferenceTable(reference));
+                                               options_.matching, TablesFor(*entry.map, reference));
     if (!verified || verified->verdict != MatchVerdict::kMerged) return false;
     entry.match = std::move(*verified);
     entry.reference_from_agent = entry.match.user_from_prior;

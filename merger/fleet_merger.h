@@ -134,6 +134,17 @@ struct AlignmentReport {
 // else the reason, naming the field and the value.
 std::optional<std::string> CheckAgentMap(const HybridMap& map, const MergerOptions& options);
 
+// An agent map with the check stage's table of it as the prior map
+// (VisibilityMismatchEvaluator::CompilePrior), made where the map was
+// decoded: the service's decoding thread makes it for every map it decodes,
+// so that the merging thread re-verifies the map (SubmitMode::kFast) or
+// matches it without making it (docs/merger.md, "Two threads").
+struct PreparedAgentMap {
+  HybridMap map;
+  std::shared_ptr<const VisibilityMismatchEvaluator::PriorTable> prior_table;  // null: none
+};
+PreparedAgentMap PrepareAgentMap(HybridMap map);
+
 class FleetMerger {
  public:
   explicit FleetMerger(MergerOptions options);
@@ -145,6 +156,12 @@ class FleetMerger {
   // Returns one report per stored or rejected map, plus one for every other
   // agent whose alignment changed.
   std::vector<AlignmentReport> Submit(std::vector<HybridMap> maps,
+                                      SubmitMode mode = SubmitMode::kCanonical,
+                                      SubmitInput input = SubmitInput::kAny);
+  // The same, with the prior tables of the maps made before (each of its
+  // map exactly as given; with SubmitInput::kAny, which may bring a map to
+  // another cell order, they are not used). The result is the same.
+  std::vector<AlignmentReport> Submit(std::vector<PreparedAgentMap> maps,
                                       SubmitMode mode = SubmitMode::kCanonical,
                                       SubmitInput input = SubmitInput::kAny);
 
@@ -204,6 +221,10 @@ class FleetMerger {
   std::vector<AlignmentReport> ChangedReports(const std::map<std::string, AlignmentReport>& before,
                                               const std::set<std::string>& stored) const;
   const MatchResult& PairMatch(const HybridMap& agent, const HybridMap& reference);
+  // The check stage's tables for matching agent against reference: the
+  // reference's user table, and the agent's prior table if this Submit
+  // brought one.
+  CheckStageTables TablesFor(const HybridMap& agent, const HybridMap& reference);
 
   // A placed agent's share of the merged counters: its map moved into the
   // global frame and renamed to global transmitter ids.
@@ -224,6 +245,10 @@ class FleetMerger {
   std::map<std::string,
            std::pair<std::uint64_t, std::shared_ptr<const VisibilityMismatchEvaluator::UserTable>>>
       reference_tables_;
+  // The prior tables of the maps stored by the Submit in progress (empty
+  // between calls: a table is as large as its map).
+  std::map<std::string, std::shared_ptr<const VisibilityMismatchEvaluator::PriorTable>>
+      prior_tables_;
   std::string anchor_;
   std::map<PairKey, MatchResult> cache_;
   HybridMap merged_;

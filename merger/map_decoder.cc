@@ -72,7 +72,9 @@ void AgentMapDecoder::Loop() {
           if (refused) {
             pending_.Refuse({agent, revision, std::move(*refused)});
           } else {
-            pending_.Put(std::move(*map));
+            // The check stage's side of the map made here, not on the
+            // merging thread.
+            pending_.Put(PrepareAgentMap(std::move(*map)));
             ++decoded;
           }
         },

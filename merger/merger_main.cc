@@ -106,7 +106,7 @@ class MergerService {
       // Every map decoded since the last round (one per agent, its newest)
       // and every sample refused meanwhile.
       PendingMaps::Batch pending = pending_.Take();
-      std::vector<HybridMap> batch = std::move(pending.maps);
+      std::vector<PreparedAgentMap> batch = std::move(pending.maps);
       std::vector<AlignmentReport> reports;
       for (const PendingMaps::Refused& r : pending.refused) {
         spdlog::warn("agent {} revision {}: rejected: {}", r.agent_id, r.revision, r.reason);

@@ -4,12 +4,12 @@
 
 namespace fleetmap {
 
-void PendingMaps::Put(HybridMap map) {
+void PendingMaps::Put(PreparedAgentMap map) {
   const std::lock_guard lock(mutex_);
-  auto [it, inserted] = maps_.try_emplace(map.agent_id);
+  auto [it, inserted] = maps_.try_emplace(map.map.agent_id);
   if (!inserted) {
     ++overtaken_;
-    if (it->second.revision >= map.revision) return;  // the pending one is newer
+    if (it->second.map.revision >= map.map.revision) return;  // the pending one is newer
   }
   it->second = std::move(map);
 }
@@ -21,7 +21,7 @@ void PendingMaps::Refuse(Refused refused) {
 
 PendingMaps::Batch PendingMaps::Take() {
   Batch batch;
-  std::map<std::string, HybridMap> maps;
+  std::map<std::string, PreparedAgentMap> maps;
   {
     const std::lock_guard lock(mutex_);
     batch.refused = std::exchange(refused_, {});

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "core/map/hybrid_map.h"
+#include "merger/fleet_merger.h"
 
 namespace fleetmap {
 
@@ -33,13 +33,13 @@ class PendingMaps {
     std::string reason;  // names the field and the value
   };
   struct Batch {
-    std::vector<HybridMap> maps;   // in agent id order
-    std::vector<Refused> refused;  // in the order they were refused
-    std::size_t overtaken = 0;     // maps replaced or dropped since the last Take
+    std::vector<PreparedAgentMap> maps;  // in agent id order
+    std::vector<Refused> refused;        // in the order they were refused
+    std::size_t overtaken = 0;           // maps replaced or dropped since the last Take
   };
 
   // Keeps map unless the agent's pending map has a revision >= its own.
-  void Put(HybridMap map);
+  void Put(PreparedAgentMap map);
   void Refuse(Refused refused);
   // Everything pending; empty when nothing is.
   Batch Take();
@@ -54,7 +54,7 @@ class PendingMaps {
  private:
   mutable std::mutex mutex_;
   std::condition_variable taken_;
-  std::map<std::string, HybridMap> maps_;
+  std::map<std::string, PreparedAgentMap> maps_;
   std::vector<Refused> refused_;
   std::size_t overtaken_ = 0;
 };

@@ -24,15 +24,15 @@ std::string_view CheckOutcomeName(CheckOutcome outcome) {
   return "unknown";
 }
 
-CheckStageResult RunCheckStage(
-    const HybridMap& user, const HybridMap& prior, std::span<const MatchCandidate> candidates,
-    const MatchingOptions& options,
-    std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> user_table) {
+CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
+                               std::span<const MatchCandidate> candidates,
+                               const MatchingOptions& options, CheckStageTables tables) {
   CheckStageResult result;
   if (candidates.empty()) return result;
-  if (user_table == nullptr) user_table = VisibilityMismatchEvaluator::CompileUser(user.visibility);
-  VisibilityMismatchEvaluator evaluator(std::move(user_table), user.visibility, prior.visibility,
-                                        options.h_threshold);
+  if (tables.user == nullptr)
+    tables.user = VisibilityMismatchEvaluator::CompileUser(user.visibility);
+  VisibilityMismatchEvaluator evaluator(std::move(tables.user), user.visibility, prior.visibility,
+                                        options.h_threshold, std::move(tables.prior));
   const std::size_t n = std::min<std::size_t>(candidates.size(), options.max_list_size);
   const bool best = options.selection == MatchingOptions::Selection::kBestVisibility;
   for (std::size_t i = 0; i < n; ++i) {

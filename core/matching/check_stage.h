@@ -32,6 +32,15 @@ struct CandidateCheck {
   CheckOutcome outcome = CheckOutcome::kNotChecked;
 };
 
+// The two sides of the check stage's evaluator, made before: the user map's
+// (VisibilityMismatchEvaluator::CompileUser(user.visibility)) and the prior
+// map's (CompilePrior(prior.visibility)); either may be null, and is then
+// made where it is needed.
+struct CheckStageTables {
+  std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> user;
+  std::shared_ptr<const VisibilityMismatchEvaluator::PriorTable> prior;
+};
+
 struct CheckStageResult {
   std::vector<CandidateCheck> checks;   // in the order tried
   std::optional<std::size_t> accepted;  // index into checks
@@ -44,12 +53,10 @@ struct CheckStageResult {
 // candidate with V_ratio <= v_threshold is accepted, or, with
 // Selection::kBestVisibility, the passing one with the lowest V_ratio. See
 // MatchingOptions::accept_first_without_overlap for maps that do not overlap.
-// user_table: the user map's side of the evaluator made before
-// (VisibilityMismatchEvaluator::CompileUser(user.visibility)), or null.
-CheckStageResult RunCheckStage(
-    const HybridMap& user, const HybridMap& prior, std::span<const MatchCandidate> candidates,
-    const MatchingOptions& options,
-    std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> user_table = nullptr);
+// tables: the sides of the evaluator made before, or null (made here).
+CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
+                               std::span<const MatchCandidate> candidates,
+                               const MatchingOptions& options, CheckStageTables tables = {});
 
 }  // namespace fleetmap
 

@@ -50,12 +50,11 @@ Result<MatchResult> Prepare(const HybridMap& user, const HybridMap& prior,
 // Judges result.candidates (non-empty) with the check stage, or takes the
 // first with the check stage off, and fills the verdict.
 void Decide(const HybridMap& user, const HybridMap& prior, const MatchingOptions& options,
-            MatchResult& result,
-            std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> user_table = nullptr) {
+            MatchResult& result, CheckStageTables tables) {
   std::ostringstream reason;
   if (options.check_stage) {
     CheckStageResult check =
-        RunCheckStage(user, prior, result.candidates, options, std::move(user_table));
+        RunCheckStage(user, prior, result.candidates, options, std::move(tables));
     result.tried = std::move(check.checks);
     if (check.accepted) {
       const CandidateCheck& accepted = result.tried[*check.accepted];
@@ -77,7 +76,11 @@ void Decide(const HybridMap& user, const HybridMap& prior, const MatchingOptions
              << ")";
     }
   } else {
-    VisibilityMismatchEvaluator evaluator(user.visibility, prior.visibility, options.h_threshold);
+    if (tables.user == nullptr) {
+      tables.user = VisibilityMismatchEvaluator::CompileUser(user.visibility);
+    }
+    VisibilityMismatchEvaluator evaluator(std::move(tables.user), user.visibility, prior.visibility,
+                                          options.h_threshold, std::move(tables.prior));
     CandidateCheck first;
     first.mismatch =
         evaluator.Evaluate(result.candidates[0].user_from_prior, result.candidates[0].associations);
@@ -106,7 +109,7 @@ int MinimumReliablePairs(const MatchingOptions& options) {
 }  // namespace
 
 Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
-                              const MatchingOptions& options) {
+                              const MatchingOptions& options, CheckStageTables tables) {
   Result<MatchResult> prepared = Prepare(user, prior, options);
   if (!prepared) return prepared;
   MatchResult& result = *prepared;
@@ -124,14 +127,13 @@ Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
     result.reason = reason.str();
     return result;
   }
-  Decide(user, prior, options, result);
+  Decide(user, prior, options, result, std::move(tables));
   return result;
 }
 
-Result<MatchResult> VerifyMatch(
-    const HybridMap& user, const HybridMap& prior, std::span<const Association> earlier,
-    const MatchingOptions& options,
-    std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> user_table) {
+Result<MatchResult> VerifyMatch(const HybridMap& user, const HybridMap& prior,
+                                std::span<const Association> earlier,
+                                const MatchingOptions& options, CheckStageTables tables) {
   Result<MatchResult> prepared = Prepare(user, prior, options);
   if (!prepared) return prepared;
   MatchResult& result = *prepared;
@@ -167,7 +169,7 @@ Result<MatchResult> VerifyMatch(
     return result;
   }
   result.candidates.push_back(std::move(*candidate));
-  Decide(user, prior, options, result, std::move(user_table));
+  Decide(user, prior, options, result, std::move(tables));
   result.reason = "re-verified the earlier associations: " + result.reason;
   return result;
 }

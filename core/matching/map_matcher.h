@@ -48,8 +48,9 @@ struct MatchResult {
 // classical method produces its ordered list, then the check stage (3.3.2),
 // if enabled, picks the first candidate whose visibility agrees. Fails only
 // for invalid options or maps of different hex sizes.
+// tables: as RunCheckStage's.
 Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
-                              const MatchingOptions& options);
+                              const MatchingOptions& options, CheckStageTables tables = {});
 
 // Re-checks an earlier match on newer revisions of the maps, at the cost of
 // one check-stage evaluation instead of a search (the merger's fast path,
@@ -62,11 +63,11 @@ Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
 // method) remain or they no longer fit within association_distance_m. It
 // neither looks for a better candidate nor tests ambiguity: a full MatchMaps
 // does that.
-// user_table: as RunCheckStage's (the merger keeps the reference map's).
-Result<MatchResult> VerifyMatch(
-    const HybridMap& user, const HybridMap& prior, std::span<const Association> earlier,
-    const MatchingOptions& options,
-    std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> user_table = nullptr);
+// tables: as RunCheckStage's (the merger keeps the reference map's user
+// table, and its decoding thread makes each agent map's prior table).
+Result<MatchResult> VerifyMatch(const HybridMap& user, const HybridMap& prior,
+                                std::span<const Association> earlier,
+                                const MatchingOptions& options, CheckStageTables tables = {});
 
 }  // namespace fleetmap
 

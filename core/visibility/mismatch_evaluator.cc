@@ -456,14 +456,25 @@ void VisibilityMismatchEvaluator::AllowAvx2([[maybe_unused]] bool allowed) {
 #endif
 }
 
+namespace {
+
+// A table of either side with its Table part filled for map.
+template <typename T>
+std::shared_ptr<T> NewTable(const VisibilityMap& map) {
+  auto table = std::make_shared<T>();
+  table->num_cells = map.num_cells();
+  table->hex_side_m = map.hex_side_m();
+  table->column = ColumnsOf(map);
+  table->stride = RoundUpToLanes(table->column.size());
+  return table;
+}
+
+}  // namespace
+
 std::shared_ptr<const VisibilityMismatchEvaluator::UserTable>
 VisibilityMismatchEvaluator::CompileUser(const VisibilityMap& user) {
-  auto table = std::make_shared<UserTable>();
+  auto table = NewTable<UserTable>(user);
   UserTable& t = *table;
-  t.num_cells = user.num_cells();
-  t.hex_side_m = user.hex_side_m();
-  t.column = ColumnsOf(user);
-  t.stride = RoundUpToLanes(t.column.size());
   t.h.assign((user.num_cells() + 1) * t.stride, kNoEvidence);  // + row -1
   std::int64_t q_min = 0, q_max = -1, r_min = 0, r_max = -1;
   for (std::size_t i = 0; i < user.num_cells(); ++i) {
@@ -509,33 +520,42 @@ VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& us
                                                          double h_threshold)
     : VisibilityMismatchEvaluator(CompileUser(user), user, prior, h_threshold) {}
 
+std::shared_ptr<const VisibilityMismatchEvaluator::PriorTable>
+VisibilityMismatchEvaluator::CompilePrior(const VisibilityMap& prior) {
+  auto table = NewTable<PriorTable>(prior);
+  PriorTable& t = *table;
+  t.x.reserve(prior.num_cells());
+  t.y.reserve(prior.num_cells());
+  t.seen.assign(prior.num_cells() * t.stride, 0.0);
+  t.not_seen.assign(prior.num_cells() * t.stride, 0.0);
+  t.h.resize(prior.num_cells() * t.stride);
+  for (const VisibilityMap::Cell& cell : prior.cells()) {
+    // The same centres TransformVisibilityMap moves.
+    const Eigen::Vector2d centre = prior.grid().CellCenter(cell.cell);
+    t.x.push_back(centre.x());
+    t.y.push_back(centre.y());
+  }
+  ForEachColumn(prior, t.column, false, [&](std::size_t i, int column, const TxCounters& c) {
+    t.seen[i * t.stride + column] = c.seen;
+    t.not_seen[i * t.stride + column] = c.not_seen;
+  });
+  FixedHexRatios(t.seen.data(), t.not_seen.data(), t.seen.size(), t.h.data());
+  return table;
+}
+
 VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(
     std::shared_ptr<const UserTable> user_table, const VisibilityMap& user,
-    const VisibilityMap& prior, double h_threshold)
-    : user_(user), threshold_(h_threshold), table_(std::move(user_table)) {
+    const VisibilityMap& prior, double h_threshold, std::shared_ptr<const PriorTable> prior_table)
+    : user_(user),
+      threshold_(h_threshold),
+      table_(std::move(user_table)),
+      prior_(prior_table != nullptr ? std::move(prior_table) : CompilePrior(prior)) {
   FLEETMAP_CHECK(user.hex_side_m() == prior.hex_side_m(), "maps of different hex sizes");
   FLEETMAP_CHECK(table_ != nullptr && table_->num_cells == user.num_cells() &&
                      table_->hex_side_m == user.hex_side_m(),
                  "the user table is not the user map's");
-
-  prior_column_ = ColumnsOf(prior);
-  prior_stride_ = RoundUpToLanes(prior_column_.size());
-  prior_x_.reserve(prior.num_cells());
-  prior_y_.reserve(prior.num_cells());
-  prior_seen_.assign(prior.num_cells() * prior_stride_, 0.0);
-  prior_not_seen_.assign(prior.num_cells() * prior_stride_, 0.0);
-  prior_h_.resize(prior.num_cells() * prior_stride_);
-  for (const VisibilityMap::Cell& cell : prior.cells()) {
-    // The same centres TransformVisibilityMap moves.
-    const Eigen::Vector2d centre = prior.grid().CellCenter(cell.cell);
-    prior_x_.push_back(centre.x());
-    prior_y_.push_back(centre.y());
-  }
-  ForEachColumn(prior, prior_column_, false, [&](std::size_t i, int column, const TxCounters& t) {
-    prior_seen_[i * prior_stride_ + column] = t.seen;
-    prior_not_seen_[i * prior_stride_ + column] = t.not_seen;
-  });
-  FixedHexRatios(prior_seen_.data(), prior_not_seen_.data(), prior_seen_.size(), prior_h_.data());
+  FLEETMAP_CHECK(prior_->num_cells == prior.num_cells() && prior_->hex_side_m == prior.hex_side_m(),
+                 "the prior table is not the prior map's");
   rows_.resize(prior.num_cells());
   landed_.resize(user.num_cells() + 1);
   shared_.resize(prior.num_cells() + 1);
@@ -552,8 +572,8 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
   prior_cols.clear();
   for (const Association& a : associations) {
     const auto u = table_->column.find(a.user_id);
-    const auto p = prior_column_.find(a.prior_id);
-    if (u == table_->column.end() || p == prior_column_.end()) continue;
+    const auto p = prior_->column.find(a.prior_id);
+    if (u == table_->column.end() || p == prior_->column.end()) continue;
     user_cols.push_back(u->second);
     prior_cols.push_back(p->second);
   }
@@ -565,10 +585,10 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
 
   // Pass 1 (step 2): move every prior hexagon centre onto the fixed grid.
   const CellMover mover(user_.grid(), user_from_prior);
-  const std::size_t num_prior = prior_x_.size();
+  const std::size_t num_prior = prior_->x.size();
   if (table_->dense) {
-    const DenseLanding landing{.x = prior_x_.data(),
-                               .y = prior_y_.data(),
+    const DenseLanding landing{.x = prior_->x.data(),
+                               .y = prior_->y.data(),
                                .n = num_prior,
                                .q0 = table_->q0,
                                .r0 = table_->r0,
@@ -594,7 +614,7 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
   } else {
     for (std::size_t i = 0; i < num_prior; ++i) {
       const auto row =
-          static_cast<std::int32_t>(user_.IndexOf(CellKey(mover.Land(prior_x_[i], prior_y_[i]))));
+          static_cast<std::int32_t>(user_.IndexOf(CellKey(mover.Land(prior_->x[i], prior_->y[i]))));
       rows[i] = row;
       ++landed[row + 1];
     }
@@ -607,8 +627,8 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
                           .landed = landed_.data(),
                           .user_h = table_->h.data() + table_->stride,
                           .user_stride = table_->stride,
-                          .prior_h = prior_h_.data(),
-                          .prior_stride = prior_stride_,
+                          .prior_h = prior_->h.data(),
+                          .prior_stride = prior_->stride,
                           .user_plan = &user_plan_,
                           .prior_plan = &prior_plan_,
                           .threshold = &threshold_};
@@ -623,7 +643,7 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
     std::fill(scratch_.slots.begin(), scratch_.slots.end(), Slot{});
     scratch_.epoch = 1;
   }
-  const std::size_t stride = prior_stride_;
+  const std::size_t stride = prior_->stride;
   scratch_.collided.clear();
   scratch_.targets.resize(num_shared);
   for (std::size_t s = 0; s < num_shared; ++s) {
@@ -637,8 +657,8 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
   }
   scratch_.seen.assign(scratch_.collided.size() * stride, 0.0);
   scratch_.not_seen.assign(scratch_.collided.size() * stride, 0.0);
-  const AccumulatedRows rows_to_add{.seen = prior_seen_.data(),
-                                    .not_seen = prior_not_seen_.data(),
+  const AccumulatedRows rows_to_add{.seen = prior_->seen.data(),
+                                    .not_seen = prior_->not_seen.data(),
                                     .stride = stride,
                                     .sources = shared_.data(),
                                     .targets = scratch_.targets.data(),

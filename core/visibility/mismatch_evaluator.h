@@ -52,14 +52,17 @@ class VisibilityMismatchEvaluator {
   // equal size. Made once, it serves every evaluator of that map against
   // other prior maps (the merger re-verifies every agent's new revision
   // against the same reference map).
-  struct UserTable {
+  // What both sides' tables begin with: the map they are of (by its size),
+  // its transmitters' columns, and the row length.
+  struct Table {
     std::size_t num_cells = 0;
     double hex_side_m = 0.0;
-    // Fixed-point H ratio per (cell, transmitter column), rows of stride
-    // columns (a multiple of kLanes; unused ones kNoEvidence), after a row
-    // -1 of kNoEvidence.
     absl::flat_hash_map<TransmitterId, int> column;
-    std::size_t stride = 0;
+    std::size_t stride = 0;  // columns per row, a multiple of kLanes
+  };
+  struct UserTable : Table {
+    // Fixed-point H ratio per (cell, transmitter column), rows of stride
+    // columns (unused ones kNoEvidence), after a row -1 of kNoEvidence.
     std::vector<FixedRatio> h;
     // Dense index over the map's axial bounding box, when compact.
     bool dense = false;
@@ -68,13 +71,30 @@ class VisibilityMismatchEvaluator {
   };
   static std::shared_ptr<const UserTable> CompileUser(const VisibilityMap& user);
 
+  // The prior map's side (its cell centres, its counters and fixed-point H
+  // ratios per transmitter column): a function of the prior map alone, the
+  // other half of what the constructor builds. The merger makes it on its
+  // decoding thread for every agent map it decodes, so that its merging
+  // thread re-verifies the map without building it (docs/merger.md).
+  struct PriorTable : Table {
+    // Cell centres (as TransformVisibilityMap moves them), then W_Y, W_N and
+    // the fixed-point H ratio per (cell, transmitter column), each in rows
+    // of stride columns (unused ones 0, 0 and kNoEvidence).
+    std::vector<double> x, y;
+    std::vector<double> seen, not_seen;
+    std::vector<FixedRatio> h;
+  };
+  static std::shared_ptr<const PriorTable> CompilePrior(const VisibilityMap& prior);
+
   VisibilityMismatchEvaluator(const VisibilityMap& user, const VisibilityMap& prior,
                               double h_threshold);
-  // With user's table made before (CompileUser(user), the same map unchanged
-  // since: checked by its cell count and hex size only).
+  // With tables made before: user's (CompileUser(user)) and, unless null,
+  // prior's (CompilePrior(prior)), of the same maps unchanged since (checked
+  // by their cell counts and hex sizes only).
   VisibilityMismatchEvaluator(std::shared_ptr<const UserTable> user_table,
                               const VisibilityMap& user, const VisibilityMap& prior,
-                              double h_threshold);
+                              double h_threshold,
+                              std::shared_ptr<const PriorTable> prior_table = nullptr);
 
   VisibilityMismatch Evaluate(const Rigid2d& user_from_prior,
                               std::span<const Association> associations);
@@ -117,16 +137,8 @@ class VisibilityMismatchEvaluator {
   const VisibilityMap& user_;
   FixedThreshold threshold_;
 
-  std::shared_ptr<const UserTable> table_;  // the user side
-
-  // Prior side: cell centres, then W_Y, W_N and the fixed-point H ratio per
-  // (cell, transmitter column), each in rows of prior_stride_ columns
-  // (unused ones 0, 0 and kNoEvidence).
-  absl::flat_hash_map<TransmitterId, int> prior_column_;
-  std::size_t prior_stride_ = 0;
-  std::vector<double> prior_x_, prior_y_;
-  std::vector<double> prior_seen_, prior_not_seen_;
-  std::vector<FixedRatio> prior_h_;
+  std::shared_ptr<const UserTable> table_;   // the user side
+  std::shared_ptr<const PriorTable> prior_;  // the prior side
 
   // The user row each prior hexagon lands in (-1: none), and per user row
   // + 1 how many land there.

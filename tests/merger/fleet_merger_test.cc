@@ -338,6 +338,50 @@ TEST_F(FleetMergerTest, AFastUpdateKeepsNoCounterUnderAGlobalIdThatIsGone) {
   }
 }
 
+// The service's decoding thread makes each map's prior table
+// (PrepareAgentMap); a merger given them decides, reports and sums exactly
+// as one that makes them itself, on the fast path, the full match and
+// settling. With SubmitInput::kAny, which may reorder a map's cells, the
+// tables are dropped, and the result is the same too.
+TEST_F(FleetMergerTest, PreparedMapsGiveTheResultOfPlainOnes) {
+  const auto decoded = [](HybridMap map) {
+    Result<HybridMap> canonical = FromProto(ToProto(map));  // as dds::FromIdl makes it
+    EXPECT_TRUE(canonical.has_value());
+    return std::move(*canonical);
+  };
+  const auto prepared = [&](std::vector<HybridMap> maps, bool decode) {
+    std::vector<PreparedAgentMap> out;
+    for (HybridMap& m : maps) out.push_back(PrepareAgentMap(decode ? decoded(std::move(m)) : m));
+    return out;
+  };
+  const auto plain = [&](std::vector<HybridMap> maps) {
+    for (HybridMap& m : maps) m = decoded(std::move(m));
+    return maps;
+  };
+  const std::vector<std::pair<std::vector<HybridMap>, SubmitMode>> steps = {
+      {{View(0, 1, 0.5), View(1, 1, 0.5)}, SubmitMode::kCanonical},
+      {{View(2, 1, 0.6)}, SubmitMode::kFast},  // a new agent: the full match
+      {{View(1, 2, 0.8)}, SubmitMode::kFast},
+      {{View(0, 2, 0.9), View(2, 2, 1.0)}, SubmitMode::kFast},
+  };
+  FleetMerger with_tables(options_), without(options_), any_input(options_);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const auto& [maps, mode] = steps[k];
+    const auto a = with_tables.Submit(prepared(maps, true), mode, SubmitInput::kDecoded);
+    const auto b = without.Submit(plain(maps), mode, SubmitInput::kDecoded);
+    // Tables of the maps in the order they were made, not canonical.
+    const auto c = any_input.Submit(prepared(maps, false), mode, SubmitInput::kAny);
+    EXPECT_EQ(a, b) << "step " << k;
+    EXPECT_EQ(a, c) << "step " << k;
+    EXPECT_EQ(with_tables.provisional(), mode == SubmitMode::kFast && k >= 2) << "step " << k;
+    EXPECT_TRUE(Content(with_tables.merged()) == Content(without.merged())) << "step " << k;
+    EXPECT_TRUE(Content(with_tables.merged()) == Content(any_input.merged())) << "step " << k;
+  }
+  EXPECT_EQ(with_tables.placement().size(), 3u);
+  EXPECT_EQ(with_tables.Settle(), without.Settle());
+  EXPECT_TRUE(Content(with_tables.merged()) == Content(without.merged()));
+}
+
 TEST_F(FleetMergerTest, FastUpdatesFallBackToTheFullMatchWhenTheyDoNotApply) {
   options_.matching.accept_first_without_overlap = false;
   FleetMerger merger(options_);

@@ -7,13 +7,14 @@
 namespace fleetmap {
 namespace {
 
-HybridMap Map(const std::string& agent, std::uint64_t revision) {
+// A map as the decoding thread hands it over, with its prior table.
+PreparedAgentMap Map(const std::string& agent, std::uint64_t revision) {
   HybridMap map;
   map.agent_id = agent;
   map.revision = revision;
   map.visibility = VisibilityMap(1.0);
   map.visibility.Add({0, 0}, 1, static_cast<double>(revision), 0.0);
-  return map;
+  return PrepareAgentMap(std::move(map));
 }
 
 TEST(PendingMapsTest, KeepsEachAgentsHighestRevisionAndEveryRefusal) {
@@ -30,11 +31,13 @@ TEST(PendingMapsTest, KeepsEachAgentsHighestRevisionAndEveryRefusal) {
 
   PendingMaps::Batch batch = pending.Take();
   ASSERT_EQ(batch.maps.size(), 2u);
-  EXPECT_EQ(batch.maps[0].agent_id, "a");
-  EXPECT_EQ(batch.maps[0].revision, 1u);
-  EXPECT_EQ(batch.maps[1].agent_id, "b");
-  EXPECT_EQ(batch.maps[1].revision, 5u);
-  EXPECT_EQ(batch.maps[1].visibility.Counter({0, 0}, 1)->seen, 5.0);  // the map itself kept
+  EXPECT_EQ(batch.maps[0].map.agent_id, "a");
+  EXPECT_EQ(batch.maps[0].map.revision, 1u);
+  EXPECT_EQ(batch.maps[1].map.agent_id, "b");
+  EXPECT_EQ(batch.maps[1].map.revision, 5u);
+  EXPECT_EQ(batch.maps[1].map.visibility.Counter({0, 0}, 1)->seen, 5.0);  // the map itself kept
+  ASSERT_NE(batch.maps[1].prior_table, nullptr);                          // and its table with it
+  EXPECT_EQ(batch.maps[1].prior_table->num_cells, 1u);
   EXPECT_EQ(batch.overtaken, 3u);
   ASSERT_EQ(batch.refused.size(), 2u);
   EXPECT_EQ(batch.refused[0].agent_id, "c");
@@ -47,7 +50,7 @@ TEST(PendingMapsTest, KeepsEachAgentsHighestRevisionAndEveryRefusal) {
   pending.Put(Map("b", 2));
   batch = pending.Take();
   ASSERT_EQ(batch.maps.size(), 1u);
-  EXPECT_EQ(batch.maps[0].revision, 2u);
+  EXPECT_EQ(batch.maps[0].map.revision, 2u);
   EXPECT_EQ(batch.overtaken, 0u);
 }
 
@@ -73,7 +76,7 @@ TEST(PendingMapsTest, APutFromAnotherThreadIsTakenWhole) {
   });
   std::uint64_t last_odd = 0, last_even = 0;
   while (last_odd < kRevisions - 1 || last_even < kRevisions) {
-    for (const HybridMap& map : pending.Take().maps) {
+    for (const auto& [map, table] : pending.Take().maps) {
       std::uint64_t& last = map.agent_id == "odd" ? last_odd : last_even;
       EXPECT_GT(map.revision, last);  // each agent's revisions only grow
       EXPECT_EQ(map.visibility.Counter({0, 0}, 1)->seen, static_cast<double>(map.revision));

@@ -59,8 +59,8 @@ TEST(VisibilityMismatchEvaluatorTest, EqualsReferenceTransformThenCompare) {
 
 // One user table serves evaluators against several prior maps (the
 // merger's reference map against each agent's new revision), with the
-// results of evaluators that made their own; a table of another map is
-// refused.
+// results of evaluators that made their own, also with the prior map's
+// table made before; a table of another map is refused.
 TEST(VisibilityMismatchEvaluatorTest, AUserTableServesEveryPriorMapOfItsUser) {
   std::mt19937 rng(7);
   const VisibilityMap user = testing::RandomVisibilityMap(rng, 1.0, 500, {0, 1, 2, 3, 4}, true);
@@ -70,17 +70,24 @@ TEST(VisibilityMismatchEvaluatorTest, AUserTableServesEveryPriorMapOfItsUser) {
         testing::RandomVisibilityMap(rng, 1.0, 300 + 20 * trial, {10, 11, 12, 13}, trial % 2 == 0);
     VisibilityMismatchEvaluator shared(table, user, prior, 0.3);
     VisibilityMismatchEvaluator own(user, prior, 0.3);
+    // Both sides made before, as the merger makes them on two threads.
+    VisibilityMismatchEvaluator both(table, user, prior, 0.3,
+                                     VisibilityMismatchEvaluator::CompilePrior(prior));
     for (int k = 0; k < 3; ++k) {
       const Rigid2d user_from_prior = testing::RandomRigid(rng, 3.0);
       const std::vector<Association> pairs{{0, 10}, {1, 11}, {4, 13}};
       const std::string label = "trial " + std::to_string(trial) + " k " + std::to_string(k);
-      EXPECT_EQ(shared.Evaluate(user_from_prior, pairs), own.Evaluate(user_from_prior, pairs))
-          << label;
+      const VisibilityMismatch expected = own.Evaluate(user_from_prior, pairs);
+      EXPECT_EQ(shared.Evaluate(user_from_prior, pairs), expected) << label;
+      EXPECT_EQ(both.Evaluate(user_from_prior, pairs), expected) << label;
       ExpectEqualsReference(shared, user, prior, user_from_prior, pairs, 0.3, label);
     }
   }
   const VisibilityMap other = testing::RandomVisibilityMap(rng, 1.0, 499, {0, 1}, true);
   EXPECT_DEATH(VisibilityMismatchEvaluator(table, other, other, 0.3), "not the user map's");
+  EXPECT_DEATH(VisibilityMismatchEvaluator(table, user, other, 0.3,
+                                           VisibilityMismatchEvaluator::CompilePrior(user)),
+               "not the prior map's");
 }
 
 // More pairs than one vector of lanes holds (8), a user transmitter in two
