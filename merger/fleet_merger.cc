@@ -279,6 +279,14 @@ std::vector<AlignmentReport> FleetMerger::Submit(std::vector<PreparedAgentMap> m
       continue;
     }
     const std::string id = map.agent_id;
+    // The map a kept share of the sum was made of, kept until the sum no
+    // longer holds that share (Fuse takes it out as it was made).
+    if (const auto it = agents_.find(id); it != agents_.end() && !retired_.contains(id)) {
+      const auto share = contributions_.find(id);
+      if (share != contributions_.end() && share->second.revision == it->second.revision) {
+        retired_.emplace(id, std::move(it->second));
+      }
+    }
     agents_[id] = std::move(map);
     if (prior_table != nullptr) {
       prior_tables_[id] = std::move(prior_table);
@@ -296,6 +304,7 @@ std::vector<AlignmentReport> FleetMerger::Submit(std::vector<PreparedAgentMap> m
     provisional_ = false;
   }
   prior_tables_.clear();
+  retired_.clear();
   std::vector<AlignmentReport> changed = ChangedReports(before, stored);
   out.insert(out.end(), changed.begin(), changed.end());
   return out;
@@ -559,11 +568,14 @@ void FleetMerger::Fuse(std::vector<Placement> placed,
             [](const Transmitter& a, const Transmitter& b) { return a.id < b.id; });
 
   // 4. Visibility: the sum of the placed maps in the global frame.
-  // Each agent's share (its map moved and renamed) is kept between rebuilds
-  // and made again only when its revision, transform or renaming changed.
-  // Incrementally (same agents placed as before), the changed shares are
-  // taken out of the previous sum and put back in; otherwise every share is
-  // added in placement order, which makes the sum reproducible.
+  // Each agent's share is its map moved and renamed (VisibilityMap::Moved),
+  // added into the sum without being built; what it was made of (revision,
+  // transform, renaming) is kept between rebuilds. Incrementally (same
+  // agents placed as before), a share whose revision, transform or renaming
+  // changed is taken out of the previous sum as it was made (from the map
+  // its revision names: the stored one, or the one this Submit replaced,
+  // retired_) and the new one put in; otherwise every share is added in
+  // placement order, which makes the sum reproducible.
   std::vector<std::pair<std::string, std::uint64_t>> placement;
   for (const Placement& p : placed) placement.emplace_back(p.id, p.map->revision);
   bool same_agents = placement.size() == placement_.size();
@@ -571,51 +583,50 @@ void FleetMerger::Fuse(std::vector<Placement> placed,
     same_agents = placement[p].first == placement_[p].first;
   }
   const bool provisional = incremental;
+  // The map a kept share was made of, or null when it is not at hand.
+  const auto source_of = [&](const std::string& id, const Contribution& c) -> const HybridMap* {
+    if (const auto it = agents_.find(id); it != agents_.end() && it->second.revision == c.revision)
+      return &it->second;
+    if (const auto it = retired_.find(id);
+        it != retired_.end() && it->second.revision == c.revision)
+      return &it->second;
+    return nullptr;
+  };
   incremental = incremental && same_agents;
+  for (std::size_t p = 0; incremental && p < placed.size(); ++p) {
+    const auto cached = contributions_.find(placed[p].id);
+    incremental = cached != contributions_.end() && source_of(placed[p].id, cached->second);
+  }
   if (incremental) merged.visibility = std::move(merged_.visibility);
   std::map<std::string, Contribution> contributions;
   for (std::size_t p = 0; p < placed.size(); ++p) {
     std::vector<std::pair<TransmitterId, TransmitterId>> renaming;
     for (const auto& [local, node] : node_of[p]) renaming.emplace_back(local, global_of_node[node]);
     std::sort(renaming.begin(), renaming.end());
+    Contribution share{placed[p].map->revision, placed[p].global_from_agent, std::move(renaming),
+                       /*moved=*/p != 0};
     const auto cached = contributions_.find(placed[p].id);
-    const bool reuse =
-        cached != contributions_.end() && cached->second.revision == placed[p].map->revision &&
-        SameTransform(cached->second.global_from_agent, placed[p].global_from_agent) &&
-        cached->second.renaming == renaming;
-    Contribution share;
-    if (reuse) {
-      share = std::move(cached->second);
-      if (!incremental) merged.visibility.AddMap(share.visibility);  // a sum made afresh
-    } else {
-      const absl::flat_hash_map<TransmitterId, TransmitterId> rename(renaming.begin(),
-                                                                     renaming.end());
-      const VisibilityMap& source = placed[p].map->visibility;
-      // Incrementally the old share is replaced in the sum by the new one in
-      // one pass (ReplaceMap); the new share is written into the memory of
-      // the share replaced before (spare_share_), and the old one's memory
-      // becomes the spare. Otherwise the new share is written into the old
-      // one's memory (contributions_ is replaced below).
-      const bool replace = incremental && cached != contributions_.end();
-      VisibilityMap storage(source.hex_side_m());
-      if (replace) {
-        storage = std::move(spare_share_);
-      } else if (cached != contributions_.end()) {
-        storage = std::move(cached->second.visibility);
-      }
-      if (p == 0) {
-        RenameTransmittersInto(source, rename, &storage);
+    const bool same = cached != contributions_.end() && cached->second.revision == share.revision &&
+                      SameTransform(cached->second.global_from_agent, share.global_from_agent) &&
+                      cached->second.renaming == share.renaming &&
+                      cached->second.moved == share.moved;
+    if (!incremental || !same) {
+      // The anchor's cells stay where they are (its transform is the identity).
+      const absl::flat_hash_map<TransmitterId, TransmitterId> rename(share.renaming.begin(),
+                                                                     share.renaming.end());
+      const VisibilityMap::Moved part{&placed[p].map->visibility,
+                                      share.moved ? &share.global_from_agent : nullptr, &rename};
+      if (incremental) {
+        const Contribution& old = cached->second;
+        const absl::flat_hash_map<TransmitterId, TransmitterId> old_rename(old.renaming.begin(),
+                                                                           old.renaming.end());
+        const VisibilityMap::Moved old_part{&source_of(placed[p].id, old)->visibility,
+                                            old.moved ? &old.global_from_agent : nullptr,
+                                            &old_rename};
+        merged.visibility.ReplaceMoved(old_part, part);
       } else {
-        TransformAndRenameInto(source, placed[p].global_from_agent, rename, &storage);
+        merged.visibility.AddMoved(part);  // a sum made afresh
       }
-      if (replace) {
-        merged.visibility.ReplaceMap(cached->second.visibility, storage);
-        spare_share_ = std::move(cached->second.visibility);
-      } else {
-        merged.visibility.AddMap(storage);
-      }
-      share = Contribution{placed[p].map->revision, placed[p].global_from_agent, renaming,
-                           std::move(storage)};
     }
     contributions.emplace(placed[p].id, std::move(share));
     merged.creation_time_unix_ns =

@@ -226,21 +226,22 @@ class FleetMerger {
   // brought one.
   CheckStageTables TablesFor(const HybridMap& agent, const HybridMap& reference);
 
-  // A placed agent's share of the merged counters: its map moved into the
-  // global frame and renamed to global transmitter ids.
+  // What a placed agent's share of the merged counters is made of: its map
+  // (the revision named) moved into the global frame (unless it is the
+  // anchor's, whose cells stay) and renamed to global transmitter ids.
   struct Contribution {
     std::uint64_t revision = 0;
     Rigid2d global_from_agent;
     std::vector<std::pair<TransmitterId, TransmitterId>> renaming;  // local -> global
-    VisibilityMap visibility{1.0};
+    bool moved = true;
   };
 
   MergerOptions options_;
   std::map<std::string, HybridMap> agents_;
   std::map<std::string, Contribution> contributions_;  // latest valid map per agent
-  // The memory of the share replaced last on the fast path (Fuse), reused
-  // for the next share made; holds no counters that count.
-  VisibilityMap spare_share_{1.0};
+  // During a Submit: the maps it replaced that a share of the sum was made
+  // of (Fuse takes the share out as it was made).
+  std::map<std::string, HybridMap> retired_;
   // ReferenceTable's: per reference agent, the revision its table is of.
   std::map<std::string,
            std::pair<std::uint64_t, std::shared_ptr<const VisibilityMismatchEvaluator::UserTable>>>

@@ -163,17 +163,20 @@ void VisibilityMap::SubtractMap(const VisibilityMap& other) {
 void VisibilityMap::SubtractCellAt(HexCell cell, std::span<const TxCounters> sorted) {
   const auto found = index_.find(CellKey(cell));
   FLEETMAP_CHECK(found != index_.end(), "SubtractMap: a cell that was never added");
-  SubtractCell(found, sorted, /*remove_empty=*/true);
+  Counters& counters = cells_[found->second].counters;
+  SubtractCounters(counters, sorted, /*required=*/true);
+  if (counters.empty()) RemoveCell(found);
 }
 
-void VisibilityMap::SubtractCell(IndexIterator found, std::span<const TxCounters> sorted,
-                                 bool remove_empty) {
-  Counters& counters = cells_[found->second].counters;
+void VisibilityMap::SubtractCounters(Counters& counters, std::span<const TxCounters> sorted,
+                                     bool required) {
   auto a = counters.begin();
   for (const TxCounters& t : sorted) {
     while (a != counters.end() && a->id < t.id) ++a;
-    FLEETMAP_CHECK(a != counters.end() && a->id == t.id,
-                   "SubtractMap: a counter that was never added");
+    if (a == counters.end() || a->id != t.id) {
+      FLEETMAP_CHECK(!required, "SubtractMap: a counter that was never added");
+      continue;
+    }
     // Rounding may leave -0.5 ulp where the exact difference is 0.
     a->seen = std::max(0.0, a->seen - t.seen);
     a->not_seen = std::max(0.0, a->not_seen - t.not_seen);
@@ -182,8 +185,9 @@ void VisibilityMap::SubtractCell(IndexIterator found, std::span<const TxCounters
       std::remove_if(counters.begin(), counters.end(),
                      [](const TxCounters& c) { return c.seen <= 0.0 && c.not_seen <= 0.0; }),
       counters.end());
-  if (!counters.empty() || !remove_empty) return;
-  // Remove the cell: the last cell takes its slot.
+}
+
+void VisibilityMap::RemoveCell(IndexIterator found) {
   const std::uint32_t slot = found->second;
   index_.erase(found);
   if (slot + 1 != cells_.size()) {
@@ -193,44 +197,186 @@ void VisibilityMap::SubtractCell(IndexIterator found, std::span<const TxCounters
   cells_.pop_back();
 }
 
-void VisibilityMap::ReplaceMap(const VisibilityMap& old_part, const VisibilityMap& new_part) {
-  FLEETMAP_CHECK(old_part.hex_side_m() == hex_side_m() && new_part.hex_side_m() == hex_side_m(),
-                 "maps of different hex sizes");
-  FLEETMAP_CHECK(&old_part != &new_part && &old_part != this && &new_part != this,
-                 "ReplaceMap: the parts must be distinct maps other than this one");
-  // Every cell's counters get their subtraction before their addition, as
-  // in SubtractMap then AddMap: a cell of new_part is added alone only where
-  // old_part lacks it or has it before the current place (already
-  // subtracted); where old_part has it further on, the old cells up to it
-  // are subtracted first.
-  const std::size_t n_old = old_part.cells_.size();
-  const std::size_t n_new = new_part.cells_.size();
-  std::size_t i = 0;
-  for (std::size_t j = 0; j < n_new;) {
-    if (j + kPrefetchAhead < n_new) Prefetch(new_part.cells_[j + kPrefetchAhead].cell);
-    const Cell& added = new_part.cells_[j];
-    if (i < n_old && old_part.cells_[i].cell == added.cell) {
-      const auto found = index_.find(CellKey(added.cell));
-      FLEETMAP_CHECK(found != index_.end(), "ReplaceMap: a cell that was never added");
-      // Not removed when emptied: the addition refills it (a cell of a map
-      // holds counters).
-      SubtractCell(found, old_part.cells_[i].counters, /*remove_empty=*/false);
-      AddValidCountersTo(cells_[found->second].counters, added.counters);
+namespace {
+
+// A cell's counters renamed through new_from_old (ids not in it dropped) and
+// sorted by id; null new_from_old: the counters as they are. Neighbouring
+// cells mostly hold the same transmitters: the renaming of a cell's id list
+// (which counters survive, in which order) is kept and reused while the next
+// cell's ids are the same, instead of one hash look-up per counter and a
+// sort per cell.
+class Renamer {
+ public:
+  explicit Renamer(const absl::flat_hash_map<TransmitterId, TransmitterId>* new_from_old)
+      : new_from_old_(new_from_old) {}
+
+  // Valid until the next call.
+  std::span<const TxCounters> operator()(const VisibilityMap::Cell& cell) {
+    if (new_from_old_ == nullptr) return cell.counters;
+    const bool same = have_pattern_ && cell.counters.size() == pattern_ids_.size() &&
+                      std::equal(cell.counters.begin(), cell.counters.end(), pattern_ids_.begin(),
+                                 [](const TxCounters& t, TransmitterId id) { return t.id == id; });
+    if (!same) {
+      pattern_ids_.clear();
+      picks_.clear();
+      for (std::uint32_t k = 0; k < cell.counters.size(); ++k) {
+        pattern_ids_.push_back(cell.counters[k].id);
+        const auto it = new_from_old_->find(cell.counters[k].id);
+        if (it != new_from_old_->end()) picks_.push_back({it->second, k});
+      }
+      std::sort(picks_.begin(), picks_.end(),
+                [](const Pick& x, const Pick& y) { return x.id < y.id; });
+      for (std::size_t k = 1; k < picks_.size(); ++k) {
+        FLEETMAP_CHECK(picks_[k - 1].id != picks_[k].id, "transmitter renaming is not injective");
+      }
+      have_pattern_ = true;
+    }
+    counters_.resize(picks_.size());  // filled in place (see AddCellRecords)
+    for (std::size_t i = 0; i < picks_.size(); ++i) {
+      const TxCounters& t = cell.counters[picks_[i].from];
+      counters_[i].id = picks_[i].id;
+      counters_[i].seen = t.seen;
+      counters_[i].not_seen = t.not_seen;
+    }
+    return counters_;
+  }
+
+ private:
+  struct Pick {
+    TransmitterId id;    // renamed
+    std::uint32_t from;  // index into the source cell's counters
+  };
+  const absl::flat_hash_map<TransmitterId, TransmitterId>* new_from_old_;
+  absl::InlinedVector<TransmitterId, VisibilityMap::kInlineCounters> pattern_ids_;
+  absl::InlinedVector<Pick, VisibilityMap::kInlineCounters> picks_;
+  bool have_pattern_ = false;
+  VisibilityMap::Counters counters_;
+};
+
+// Calls f(index of the source cell, its renamed counters) for every cell of
+// source with a counter left after renaming.
+template <typename F>
+void ForEachRenamedCell(const VisibilityMap& source,
+                        const absl::flat_hash_map<TransmitterId, TransmitterId>* new_from_old,
+                        F f) {
+  Renamer rename(new_from_old);
+  for (std::size_t i = 0; i < source.num_cells(); ++i) {
+    const std::span<const TxCounters> counters = rename(source.cells()[i]);
+    if (!counters.empty()) f(i, counters);
+  }
+}
+
+// The order ReplaceMoved walks two source maps in: (q, r), the order of
+// canonical maps (map files, DDS samples).
+bool Before(HexCell a, HexCell b) { return a.q < b.q || (a.q == b.q && a.r < b.r); }
+
+}  // namespace
+
+std::vector<HexCell> VisibilityMap::Landings(const Moved& part) const {
+  FLEETMAP_CHECK(part.source != nullptr && part.source != this, "a moved part of a map is itself");
+  FLEETMAP_CHECK(part.source->hex_side_m() == hex_side_m(), "maps of different hex sizes");
+  const VisibilityMap& source = *part.source;
+  std::vector<HexCell> landed(source.cells_.size());
+  if (part.target_from_source == nullptr) {
+    for (std::size_t i = 0; i < landed.size(); ++i) landed[i] = source.cells_[i].cell;
+    return landed;
+  }
+  const CellMover mover(grid_, *part.target_from_source);
+  for (std::size_t i = 0; i < landed.size(); ++i) {
+    landed[i] = mover.Land(grid_.CellCenter(source.cells_[i].cell));
+  }
+  return landed;
+}
+
+void VisibilityMap::AddMoved(const Moved& part) {
+  const std::vector<HexCell> landed = Landings(part);
+  if (cells_.empty()) Reserve(landed.size());
+  ForEachRenamedCell(*part.source, part.new_from_old,
+                     [&](std::size_t i, std::span<const TxCounters> counters) {
+                       if (i + kPrefetchAhead < landed.size()) Prefetch(landed[i + kPrefetchAhead]);
+                       AddValidCounters(landed[i], counters);
+                     });
+}
+
+void VisibilityMap::SubtractMovedKeepingCells(const Moved& part,
+                                              std::vector<std::uint64_t>* emptied) {
+  const std::vector<HexCell> landed = Landings(part);
+  ForEachRenamedCell(*part.source, part.new_from_old,
+                     [&](std::size_t i, std::span<const TxCounters> counters) {
+                       if (i + kPrefetchAhead < landed.size()) Prefetch(landed[i + kPrefetchAhead]);
+                       SubtractLanded(landed[i], counters, emptied);
+                     });
+}
+
+void VisibilityMap::RemoveIfEmpty(std::span<const std::uint64_t> keys) {
+  for (const std::uint64_t key : keys) {
+    const auto found = index_.find(key);
+    if (found != index_.end() && cells_[found->second].counters.empty()) RemoveCell(found);
+  }
+}
+
+void VisibilityMap::SubtractMoved(const Moved& part) {
+  std::vector<std::uint64_t> emptied;
+  SubtractMovedKeepingCells(part, &emptied);
+  RemoveIfEmpty(emptied);
+}
+
+void VisibilityMap::SubtractLanded(HexCell landed, std::span<const TxCounters> counters,
+                                   std::vector<std::uint64_t>* emptied) {
+  const std::uint64_t key = CellKey(landed);
+  const auto found = index_.find(key);
+  if (found == index_.end()) return;  // rounding took it to zero before
+  Counters& cell = cells_[found->second].counters;
+  if (cell.empty()) return;
+  SubtractCounters(cell, counters, /*required=*/false);
+  if (cell.empty()) emptied->push_back(key);
+}
+
+void VisibilityMap::ReplaceMoved(const Moved& old_part, const Moved& new_part) {
+  // The two sources are walked together in (q, r) order: a cell both hold
+  // (an agent's revisions share most cells) that lands in the same hexagon
+  // under both moves is one look-up here, its old counters subtracted and
+  // its new ones added; the others are subtracted or added alone. Sources
+  // in another order give the same sum, with fewer cells paired.
+  const std::vector<HexCell> old_landed = Landings(old_part), new_landed = Landings(new_part);
+  const VisibilityMap::CellStore& old_cells = old_part.source->cells_;
+  const VisibilityMap::CellStore& new_cells = new_part.source->cells_;
+  const std::size_t n_old = old_cells.size(), n_new = new_cells.size();
+  Renamer old_names(old_part.new_from_old), new_names(new_part.new_from_old);
+  std::vector<std::uint64_t> emptied;
+  const auto add = [this](HexCell landed, std::span<const TxCounters> counters) {
+    if (!counters.empty()) AddValidCounters(landed, counters);
+  };
+  std::size_t i = 0, j = 0;
+  while (i < n_old || j < n_new) {
+    if (j + kPrefetchAhead < n_new) Prefetch(new_landed[j + kPrefetchAhead]);
+    if (j == n_new || (i < n_old && Before(old_cells[i].cell, new_cells[j].cell))) {
+      SubtractLanded(old_landed[i], old_names(old_cells[i]), &emptied);
       ++i;
+      continue;
+    }
+    if (i == n_old || Before(new_cells[j].cell, old_cells[i].cell)) {
+      add(new_landed[j], new_names(new_cells[j]));
       ++j;
       continue;
     }
-    const std::int64_t k = old_part.IndexOf(CellKey(added.cell));
-    if (k > static_cast<std::int64_t>(i)) {
-      for (; i < static_cast<std::size_t>(k); ++i) {
-        SubtractCellAt(old_part.cells_[i].cell, old_part.cells_[i].counters);
-      }
-      continue;  // now aligned
+    const std::span<const TxCounters> old_counters = old_names(old_cells[i]);
+    const std::span<const TxCounters> new_counters = new_names(new_cells[j]);
+    const auto found =
+        old_landed[i] == new_landed[j] ? index_.find(CellKey(new_landed[j])) : index_.end();
+    if (found != index_.end()) {
+      Counters& cell = cells_[found->second].counters;
+      if (!cell.empty()) SubtractCounters(cell, old_counters, /*required=*/false);
+      if (!new_counters.empty()) AddValidCountersTo(cell, new_counters);
+      if (cell.empty()) emptied.push_back(found->first);
+    } else {
+      SubtractLanded(old_landed[i], old_counters, &emptied);
+      add(new_landed[j], new_counters);
     }
-    AddValidCounters(added.cell, added.counters);
+    ++i;
     ++j;
   }
-  for (; i < n_old; ++i) SubtractCellAt(old_part.cells_[i].cell, old_part.cells_[i].counters);
+  RemoveIfEmpty(emptied);
 }
 
 template <typename Move>
@@ -244,51 +390,10 @@ void VisibilityMap::MoveCells(const VisibilityMap& source, Move move,
   target->cells_.clear();  // capacity kept
   target->index_.clear();
   target->Reserve(source.num_cells());
-  if (new_from_old == nullptr) {
-    for (const Cell& cell : source.cells_) target->AddValidCounters(move(cell.cell), cell.counters);
-    return;
-  }
-  // Neighbouring cells mostly hold the same transmitters: the renaming of a
-  // cell's id list (which source counters survive, in which order) is kept
-  // and reused while the next cell's ids are the same, instead of one hash
-  // look-up per counter and a sort per cell.
-  absl::InlinedVector<TransmitterId, kInlineCounters> pattern_ids;
-  struct Pick {
-    TransmitterId id;    // renamed
-    std::uint32_t from;  // index into the source cell's counters
-  };
-  absl::InlinedVector<Pick, kInlineCounters> picks;
-  bool have_pattern = false;
-  Counters counters;
-  for (const Cell& cell : source.cells_) {
-    const bool same = have_pattern && cell.counters.size() == pattern_ids.size() &&
-                      std::equal(cell.counters.begin(), cell.counters.end(), pattern_ids.begin(),
-                                 [](const TxCounters& c, TransmitterId id) { return c.id == id; });
-    if (!same) {
-      pattern_ids.clear();
-      picks.clear();
-      for (std::uint32_t k = 0; k < cell.counters.size(); ++k) {
-        pattern_ids.push_back(cell.counters[k].id);
-        const auto it = new_from_old->find(cell.counters[k].id);
-        if (it != new_from_old->end()) picks.push_back({it->second, k});
-      }
-      std::sort(picks.begin(), picks.end(),
-                [](const Pick& x, const Pick& y) { return x.id < y.id; });
-      for (std::size_t k = 1; k < picks.size(); ++k) {
-        FLEETMAP_CHECK(picks[k - 1].id != picks[k].id, "transmitter renaming is not injective");
-      }
-      have_pattern = true;
-    }
-    if (picks.empty()) continue;
-    counters.resize(picks.size());  // filled in place (see AddCellRecords)
-    for (std::size_t i = 0; i < picks.size(); ++i) {
-      const TxCounters& t = cell.counters[picks[i].from];
-      counters[i].id = picks[i].id;
-      counters[i].seen = t.seen;
-      counters[i].not_seen = t.not_seen;
-    }
-    target->AddValidCounters(move(cell.cell), counters);
-  }
+  ForEachRenamedCell(source, new_from_old,
+                     [&](std::size_t i, std::span<const TxCounters> counters) {
+                       target->AddValidCounters(move(source.cells_[i].cell), counters);
+                     });
 }
 
 VisibilityMap VisibilityMap::RenameTransmitters(

@@ -105,14 +105,35 @@ class VisibilityMap {
   // a in the last bits: for provisional sums (the merger's fast path); a sum
   // that must be reproducible is made afresh with AddMap.
   void SubtractMap(const VisibilityMap& other);
-  // SubtractMap(old_part) followed by AddMap(new_part), with the same
-  // counters bit for bit (each cell's subtraction comes before its addition;
-  // only the order of the cells in cells() may differ), in one pass: a cell
-  // that both parts list at the same place in their order is looked up once,
-  // not twice. For the merger's fast path, which replaces an agent's share
-  // of the sum with the share of its next revision, mostly the same cells in
-  // the same order. old_part must not be new_part or this map.
-  void ReplaceMap(const VisibilityMap& old_part, const VisibilityMap& new_part);
+  // An operand of AddMoved, SubtractMoved and ReplaceMoved: the map that
+  // TransformAndRename(*source, *target_from_source, *new_from_old) builds
+  // (source.RenameTransmitters(*new_from_old) when target_from_source is
+  // null), without building it. The merger's shares of its sum are these:
+  // built, a share was another map of the agent map's size written and read
+  // again on every update (docs/merger.md).
+  struct Moved {
+    const VisibilityMap* source = nullptr;
+    const Rigid2d* target_from_source = nullptr;  // null: every cell stays where it is
+    const absl::flat_hash_map<TransmitterId, TransmitterId>* new_from_old = nullptr;
+  };
+  // Adds the moved map: each source cell's renamed counters to the hexagon
+  // its centre lands in (3.3.2, eqs. 3.15, 3.16), one source cell after the
+  // other in source order. Where several land in one hexagon they are added
+  // one by one, not summed first as TransformAndRename sums them: the same
+  // sum up to rounding, and a pure function of the maps.
+  void AddMoved(const Moved& part);
+  // Takes back an earlier AddMoved(part) of the same maps: subtracts each
+  // source cell's counters from its landing hexagon, clamps what rounding
+  // leaves below zero to zero and drops counters left at (0, 0). Subtracting
+  // one by one what was added one by one can take a counter to zero before
+  // its last part (rounding), so a counter or cell already gone is skipped,
+  // not an error. Cells left without counters are removed. For provisional
+  // sums (the merger's fast path): a sum that must be reproducible is made
+  // afresh with AddMoved.
+  void SubtractMoved(const Moved& part);
+  // SubtractMoved(old_part) then AddMoved(new_part), except that a cell the
+  // subtraction empties and the addition refills keeps its place.
+  void ReplaceMoved(const Moved& old_part, const Moved& new_part);
 
   // A copy with transmitter ids renamed through new_from_old (which must be
   // injective on the ids present); ids not in it are dropped.
@@ -152,13 +173,27 @@ class VisibilityMap {
   void AddValidCounters(HexCell cell, std::span<const TxCounters> sorted);
   // The work of AddValidCounters on a cell's counters (empty for a new cell).
   static void AddValidCountersTo(Counters& counters, std::span<const TxCounters> sorted);
-  // SubtractMap's work on one cell, found at `found` in index_: subtracts the
-  // (sorted, present) counters, clamps at zero and drops counters left at
-  // (0, 0); removes the cell if it is left empty and remove_empty is set.
-  using IndexIterator = absl::flat_hash_map<std::uint64_t, std::uint32_t>::iterator;
-  void SubtractCell(IndexIterator found, std::span<const TxCounters> sorted, bool remove_empty);
-  // SubtractCell for the cell, which must be in this map.
+  // Subtracts the sorted counters from counters, clamps at zero and drops
+  // counters left at (0, 0). A counter of sorted that counters lacks is an
+  // error when required, else skipped.
+  static void SubtractCounters(Counters& counters, std::span<const TxCounters> sorted,
+                               bool required);
+  // SubtractMap's work on one cell, which must be in this map with every
+  // counter of sorted; removes the cell if it is left empty.
   void SubtractCellAt(HexCell cell, std::span<const TxCounters> sorted);
+  // Removes the cell at `found` in index_: the last cell takes its slot.
+  using IndexIterator = absl::flat_hash_map<std::uint64_t, std::uint32_t>::iterator;
+  void RemoveCell(IndexIterator found);
+  // SubtractMoved's subtraction, leaving emptied cells in place and their
+  // keys in *emptied; then the ones still empty removed by RemoveIfEmpty.
+  void SubtractMovedKeepingCells(const Moved& part, std::vector<std::uint64_t>* emptied);
+  void RemoveIfEmpty(std::span<const std::uint64_t> keys);
+  // Subtracts counters from the cell `landed`, as SubtractMoved does (what
+  // is gone is skipped); an emptied cell stays, its key added to *emptied.
+  void SubtractLanded(HexCell landed, std::span<const TxCounters> counters,
+                      std::vector<std::uint64_t>* emptied);
+  // The hexagon of this map's grid each cell of part.source lands in.
+  std::vector<HexCell> Landings(const Moved& part) const;
 
   HexGrid grid_;
   CellStore cells_;

@@ -1,7 +1,9 @@
 #include "core/visibility/visibility_map.h"
 
 #include <algorithm>
+#include <map>
 #include <numbers>
+#include <optional>
 #include <random>
 
 #include <gmock/gmock.h>
@@ -76,68 +78,115 @@ TEST(VisibilityMapTest, SubtractMapClampsRoundingAndDropsEmptyCounters) {
   EXPECT_TRUE(sum.Counter({0, 0}, 2).has_value());
 }
 
-// ReplaceMap(old, new) must leave the counters SubtractMap(old) then
-// AddMap(new) leave, bit for bit, whatever the order of the parts' cells:
-// counters with fractions (sums round), cells of the new part in the old
-// part's order, moved ahead or back, new cells, dropped cells, cells the
-// old part alone filled (emptied, then refilled or removed), new ids.
-TEST(VisibilityMapTest, ReplaceMapEqualsSubtractThenAddBitForBit) {
-  std::mt19937 rng(31);
-  std::uniform_real_distribution<double> value(0.0, 3.0);
-  for (int trial = 0; trial < 20; ++trial) {
-    const VisibilityMap others = testing::RandomVisibilityMap(rng, 1.0, 150, {1, 2, 3}, true);
-    std::vector<HexCell> cells;
-    for (int q = -8; q <= 8; ++q) {
-      for (int r = -8; r <= 8; ++r) cells.push_back({q, r});
+// A map of quarter counts (sums and differences of them are exact).
+VisibilityMap QuarterCounts(std::mt19937& rng, int cells, const std::vector<TransmitterId>& ids) {
+  // From 1/4: a counter at (0, 0) would be dropped by a subtraction that
+  // leaves it there (it carries no evidence), and the sums compared differ.
+  std::uniform_int_distribution<int> quarters(1, 40), coordinate(-12, 12);
+  VisibilityMap map(1.0);
+  for (int i = 0; i < cells; ++i) {
+    const HexCell cell{coordinate(rng), coordinate(rng)};
+    for (const TransmitterId id : ids) {
+      if (quarters(rng) % 3 == 0) continue;
+      map.Add(cell, id, quarters(rng) / 4.0, quarters(rng) / 4.0);
     }
-    std::shuffle(cells.begin(), cells.end(), rng);
-    cells.resize(120);
-    VisibilityMap old_part(1.0);
-    for (const HexCell c : cells) {
-      old_part.Add(c, 1, value(rng), value(rng));
-      if (c.q % 2 == 0) old_part.Add(c, 3, value(rng), 0.0);
-    }
-    // The new part: mostly the old cells in the old order with new values,
-    // some dropped, some new ones in between, a stretch moved later and
-    // one moved earlier, and a new id here and there.
-    std::vector<HexCell> order;
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      if (i % 9 == 4) continue;         // dropped
-      if (i >= 30 && i < 40) continue;  // moved to the end
-      order.push_back(cells[i]);
-      if (i % 7 == 0) order.push_back({cells[i].q + 20, cells[i].r});  // new cell
-    }
-    for (std::size_t i = 30; i < 40; ++i) order.push_back(cells[i]);
-    std::swap(order[5], order[60]);
-    VisibilityMap new_part(1.0);
-    for (const HexCell c : order) {
-      new_part.Add(c, 1, value(rng), value(rng));
-      if (c.q % 2 == 0 || c.r % 3 == 0) new_part.Add(c, 3, value(rng), value(rng));
-      if (c.r % 5 == 0) new_part.Add(c, 4, value(rng), 0.0);
-    }
-    VisibilityMap sequential(1.0);
-    sequential.AddMap(others);
-    sequential.AddMap(old_part);
-    VisibilityMap replaced = sequential;
-    sequential.SubtractMap(old_part);
-    sequential.AddMap(new_part);
-    replaced.ReplaceMap(old_part, new_part);
-    ASSERT_EQ(replaced.num_cells(), sequential.num_cells()) << "trial " << trial;
-    for (const auto& cell : sequential.cells()) {
-      const auto* r = replaced.Find(cell.cell);
-      ASSERT_NE(r, nullptr) << "trial " << trial;
-      ASSERT_EQ(r->counters.size(), cell.counters.size()) << "trial " << trial;
-      for (std::size_t k = 0; k < cell.counters.size(); ++k) {
-        // Exact: the same operations in the same order.
-        EXPECT_EQ(r->counters[k], cell.counters[k]) << "trial " << trial;
-      }
-    }
-    // Taking the new part back leaves what the others hold, in both.
-    replaced.ReplaceMap(new_part, old_part);
-    sequential.SubtractMap(new_part);
-    sequential.AddMap(old_part);
-    EXPECT_TRUE(replaced == sequential) << "trial " << trial;
   }
+  return map;
+}
+
+// A moved part stands for the map TransformAndRename (or
+// RenameTransmitters) would build: adding it, replacing it by another and
+// taking it back give the sums of those maps. With quarter counts every
+// sum is exact, so the results must be equal, cell for cell.
+TEST(VisibilityMapTest, MovedPartsAddReplaceAndSubtractAsTheMapsTheyStandFor) {
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 10; ++trial) {
+    const VisibilityMap base = QuarterCounts(rng, 150, {1, 2, 3, 4});
+    const VisibilityMap a = QuarterCounts(rng, 200, {1, 2, 3, 5});
+    const VisibilityMap b = QuarterCounts(rng, 220, {1, 2, 3});
+    const Rigid2d ta = testing::RandomRigid(rng, 6.0), tb = testing::RandomRigid(rng, 6.0);
+    // a's 3 is dropped, its 5 becomes 3; b's 2 becomes 4.
+    const absl::flat_hash_map<TransmitterId, TransmitterId> ra{{1, 1}, {2, 2}, {5, 3}};
+    const absl::flat_hash_map<TransmitterId, TransmitterId> rb{{1, 1}, {2, 4}, {3, 2}};
+    const bool stay = trial % 3 == 0;  // a's cells where they are (the anchor's share)
+    const VisibilityMap::Moved old_part{&a, stay ? nullptr : &ta, &ra};
+    const VisibilityMap::Moved new_part{&b, &tb, &rb};
+    const VisibilityMap a_built = stay ? a.RenameTransmitters(ra) : TransformAndRename(a, ta, ra);
+    const VisibilityMap b_built = TransformAndRename(b, tb, rb);
+    const std::string label = "trial " + std::to_string(trial);
+
+    VisibilityMap moved(1.0), built(1.0);
+    moved.AddMap(base);
+    built.AddMap(base);
+    moved.AddMoved(old_part);
+    built.AddMap(a_built);
+    EXPECT_TRUE(moved == built) << label;
+    moved.ReplaceMoved(old_part, new_part);
+    built.SubtractMap(a_built);
+    built.AddMap(b_built);
+    EXPECT_TRUE(moved == built) << label;
+    // The agent's next revision: most cells of b again, in (q, r) order as
+    // decoded maps hold them (paired with b's where they land alike), some
+    // counters changed, cells added and dropped.
+    VisibilityMap b_sorted(1.0), b_next(1.0);
+    std::vector<const VisibilityMap::Cell*> cells;
+    for (const VisibilityMap::Cell& cell : b.cells()) cells.push_back(&cell);
+    std::sort(cells.begin(), cells.end(), [](const auto* x, const auto* y) {
+      return x->cell.q < y->cell.q || (x->cell.q == y->cell.q && x->cell.r < y->cell.r);
+    });
+    std::uniform_int_distribution<int> quarters(1, 40);
+    for (std::size_t k = 0; k < cells.size(); ++k) {
+      b_sorted.AddCounters(cells[k]->cell, cells[k]->counters);
+      if (k % 10 == 3) continue;  // dropped
+      for (const TxCounters& c : cells[k]->counters) {
+        b_next.Add(cells[k]->cell, c.id, k % 4 == 0 ? quarters(rng) / 4.0 : c.seen, c.not_seen);
+      }
+      if (k % 7 == 0) b_next.Add({cells[k]->cell.q, 40}, 1, 1.0, 0.5);  // added
+    }
+    const VisibilityMap::Moved sorted_part{&b_sorted, &tb, &rb};
+    const VisibilityMap::Moved next_part{&b_next, &tb, &rb};
+    moved.ReplaceMoved(new_part, sorted_part);  // the same counters, another order
+    EXPECT_TRUE(moved == built) << label;
+    moved.ReplaceMoved(sorted_part, next_part);
+    built.SubtractMap(b_built);
+    built.AddMap(TransformAndRename(b_next, tb, rb));
+    EXPECT_TRUE(moved == built) << label;
+    moved.SubtractMoved(next_part);
+    EXPECT_TRUE(moved == base) << label;  // cells only the parts had are gone
+  }
+}
+
+// Subtracting one by one what was added one by one: where two cells land
+// in one hexagon, rounding can take a counter to zero before its last part
+// is subtracted (1 + 1e-17 is 1). That part is skipped, not an error, and
+// the cell goes.
+TEST(VisibilityMapTest, SubtractMovedSkipsWhatRoundingAlreadyTookAway) {
+  const HexGrid grid(1.0);
+  const Rigid2d turn(0.5, Eigen::Vector2d(0.3, 0.1));
+  const CellMover mover(grid, turn);
+  // Two cells that land together.
+  std::optional<std::pair<HexCell, HexCell>> pair;
+  std::map<std::uint64_t, HexCell> first_at;
+  for (int q = -6; q <= 6 && !pair; ++q) {
+    for (int r = -6; r <= 6 && !pair; ++r) {
+      const HexCell landed = mover.Land(grid.CellCenter({q, r}));
+      const auto [it, fresh] = first_at.try_emplace(CellKey(landed), HexCell{q, r});
+      if (!fresh) pair.emplace(it->second, HexCell{q, r});
+    }
+  }
+  ASSERT_TRUE(pair.has_value());
+  VisibilityMap source(1.0);
+  source.Add(pair->first, 7, 1.0, 0.0);
+  source.Add(pair->second, 7, 1e-17, 0.0);
+  source.Add(pair->second, 8, 2.0, 0.0);  // keeps the cell after 7 went
+  const absl::flat_hash_map<TransmitterId, TransmitterId> same{{7, 7}, {8, 8}};
+  const VisibilityMap::Moved part{&source, &turn, &same};
+  VisibilityMap sum(1.0);
+  sum.AddMoved(part);
+  ASSERT_EQ(sum.num_cells(), 1u);
+  EXPECT_EQ(sum.Counter(sum.cells().front().cell, 7)->seen, 1.0);
+  sum.SubtractMoved(part);
+  EXPECT_TRUE(sum.empty());
 }
 
 TEST(VisibilityMapDeathTest, SubtractMapRefusesWhatWasNeverAdded) {
