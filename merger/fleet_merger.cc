@@ -603,30 +603,40 @@ void FleetMerger::Fuse(std::vector<Placement> placed,
     std::vector<std::pair<TransmitterId, TransmitterId>> renaming;
     for (const auto& [local, node] : node_of[p]) renaming.emplace_back(local, global_of_node[node]);
     std::sort(renaming.begin(), renaming.end());
-    Contribution share{placed[p].map->revision, placed[p].global_from_agent, std::move(renaming),
-                       /*moved=*/p != 0};
+    Contribution share{placed[p].map->revision,
+                       placed[p].global_from_agent,
+                       std::move(renaming),
+                       /*moved=*/p != 0,
+                       {}};
     const auto cached = contributions_.find(placed[p].id);
-    const bool same = cached != contributions_.end() && cached->second.revision == share.revision &&
-                      SameTransform(cached->second.global_from_agent, share.global_from_agent) &&
-                      cached->second.renaming == share.renaming &&
-                      cached->second.moved == share.moved;
-    if (!incremental || !same) {
-      // The anchor's cells stay where they are (its transform is the identity).
-      const absl::flat_hash_map<TransmitterId, TransmitterId> rename(share.renaming.begin(),
-                                                                     share.renaming.end());
-      const VisibilityMap::Moved part{&placed[p].map->visibility,
-                                      share.moved ? &share.global_from_agent : nullptr, &rename};
-      if (incremental) {
-        const Contribution& old = cached->second;
-        const absl::flat_hash_map<TransmitterId, TransmitterId> old_rename(old.renaming.begin(),
-                                                                           old.renaming.end());
-        const VisibilityMap::Moved old_part{&source_of(placed[p].id, old)->visibility,
-                                            old.moved ? &old.global_from_agent : nullptr,
-                                            &old_rename};
-        merged.visibility.ReplaceMoved(old_part, part);
-      } else {
-        merged.visibility.AddMoved(part);  // a sum made afresh
-      }
+    // The same map moved alike lands where it landed: its landings are kept.
+    const bool lands_alike =
+        cached != contributions_.end() && cached->second.revision == share.revision &&
+        SameTransform(cached->second.global_from_agent, share.global_from_agent) &&
+        cached->second.moved == share.moved &&
+        cached->second.landed.size() == placed[p].map->visibility.num_cells();
+    const bool same = lands_alike && cached->second.renaming == share.renaming;
+    // The anchor's cells stay where they are (its transform is the identity).
+    const absl::flat_hash_map<TransmitterId, TransmitterId> rename(share.renaming.begin(),
+                                                                   share.renaming.end());
+    VisibilityMap::Moved part{&placed[p].map->visibility,
+                              share.moved ? &share.global_from_agent : nullptr, &rename};
+    if (lands_alike) {
+      share.landed = std::move(cached->second.landed);
+    } else {
+      share.landed = merged.visibility.Landings(part);
+    }
+    part.landed = &share.landed;
+    if (!incremental) {
+      merged.visibility.AddMoved(part);  // a sum made afresh
+    } else if (!same) {
+      const Contribution& old = cached->second;
+      const absl::flat_hash_map<TransmitterId, TransmitterId> old_rename(old.renaming.begin(),
+                                                                         old.renaming.end());
+      const VisibilityMap::Moved old_part{&source_of(placed[p].id, old)->visibility,
+                                          old.moved ? &old.global_from_agent : nullptr, &old_rename,
+                                          lands_alike ? &share.landed : &old.landed};
+      merged.visibility.ReplaceMoved(old_part, part);
     }
     contributions.emplace(placed[p].id, std::move(share));
     merged.creation_time_unix_ns =

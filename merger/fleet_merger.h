@@ -234,6 +234,9 @@ class FleetMerger {
     Rigid2d global_from_agent;
     std::vector<std::pair<TransmitterId, TransmitterId>> renaming;  // local -> global
     bool moved = true;
+    // Where its map's cells land (VisibilityMap::Landings): 8 bytes a cell,
+    // kept while the revision and the transform stay.
+    std::vector<HexCell> landed;
   };
 
   MergerOptions options_;

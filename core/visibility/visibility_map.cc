@@ -273,8 +273,8 @@ bool Before(HexCell a, HexCell b) { return a.q < b.q || (a.q == b.q && a.r < b.r
 }  // namespace
 
 std::vector<HexCell> VisibilityMap::Landings(const Moved& part) const {
-  FLEETMAP_CHECK(part.source != nullptr && part.source != this, "a moved part of a map is itself");
-  FLEETMAP_CHECK(part.source->hex_side_m() == hex_side_m(), "maps of different hex sizes");
+  FLEETMAP_CHECK(part.source != nullptr && part.source->hex_side_m() == hex_side_m(),
+                 "maps of different hex sizes");
   const VisibilityMap& source = *part.source;
   std::vector<HexCell> landed(source.cells_.size());
   if (part.target_from_source == nullptr) {
@@ -288,8 +288,21 @@ std::vector<HexCell> VisibilityMap::Landings(const Moved& part) const {
   return landed;
 }
 
+std::span<const HexCell> VisibilityMap::LandingsOf(const Moved& part,
+                                                   std::vector<HexCell>& scratch) const {
+  FLEETMAP_CHECK(part.source != nullptr && part.source != this, "a moved part of a map is itself");
+  if (part.landed != nullptr) {
+    FLEETMAP_CHECK(part.landed->size() == part.source->num_cells(),
+                   "the landings are not the source map's");
+    return *part.landed;
+  }
+  scratch = Landings(part);
+  return scratch;
+}
+
 void VisibilityMap::AddMoved(const Moved& part) {
-  const std::vector<HexCell> landed = Landings(part);
+  std::vector<HexCell> scratch;
+  const std::span<const HexCell> landed = LandingsOf(part, scratch);
   if (cells_.empty()) Reserve(landed.size());
   ForEachRenamedCell(*part.source, part.new_from_old,
                      [&](std::size_t i, std::span<const TxCounters> counters) {
@@ -300,7 +313,8 @@ void VisibilityMap::AddMoved(const Moved& part) {
 
 void VisibilityMap::SubtractMovedKeepingCells(const Moved& part,
                                               std::vector<std::uint64_t>* emptied) {
-  const std::vector<HexCell> landed = Landings(part);
+  std::vector<HexCell> scratch;
+  const std::span<const HexCell> landed = LandingsOf(part, scratch);
   ForEachRenamedCell(*part.source, part.new_from_old,
                      [&](std::size_t i, std::span<const TxCounters> counters) {
                        if (i + kPrefetchAhead < landed.size()) Prefetch(landed[i + kPrefetchAhead]);
@@ -338,7 +352,9 @@ void VisibilityMap::ReplaceMoved(const Moved& old_part, const Moved& new_part) {
   // under both moves is one look-up here, its old counters subtracted and
   // its new ones added; the others are subtracted or added alone. Sources
   // in another order give the same sum, with fewer cells paired.
-  const std::vector<HexCell> old_landed = Landings(old_part), new_landed = Landings(new_part);
+  std::vector<HexCell> old_scratch, new_scratch;
+  const std::span<const HexCell> old_landed = LandingsOf(old_part, old_scratch);
+  const std::span<const HexCell> new_landed = LandingsOf(new_part, new_scratch);
   const VisibilityMap::CellStore& old_cells = old_part.source->cells_;
   const VisibilityMap::CellStore& new_cells = new_part.source->cells_;
   const std::size_t n_old = old_cells.size(), n_new = new_cells.size();

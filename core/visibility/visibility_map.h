@@ -115,7 +115,13 @@ class VisibilityMap {
     const VisibilityMap* source = nullptr;
     const Rigid2d* target_from_source = nullptr;  // null: every cell stays where it is
     const absl::flat_hash_map<TransmitterId, TransmitterId>* new_from_old = nullptr;
+    // Landings(*this) made before (a share whose map and transform did not
+    // change lands where it landed), or null: made where needed.
+    const std::vector<HexCell>* landed = nullptr;
   };
+  // The hexagon of this map's grid each cell of part.source lands in, in
+  // source order (part.landed ignored).
+  std::vector<HexCell> Landings(const Moved& part) const;
   // Adds the moved map: each source cell's renamed counters to the hexagon
   // its centre lands in (3.3.2, eqs. 3.15, 3.16), one source cell after the
   // other in source order. Where several land in one hexagon they are added
@@ -192,8 +198,8 @@ class VisibilityMap {
   // is gone is skipped); an emptied cell stays, its key added to *emptied.
   void SubtractLanded(HexCell landed, std::span<const TxCounters> counters,
                       std::vector<std::uint64_t>* emptied);
-  // The hexagon of this map's grid each cell of part.source lands in.
-  std::vector<HexCell> Landings(const Moved& part) const;
+  // part.landed, or Landings(part) made into scratch.
+  std::span<const HexCell> LandingsOf(const Moved& part, std::vector<HexCell>& scratch) const;
 
   HexGrid grid_;
   CellStore cells_;
