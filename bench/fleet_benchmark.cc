@@ -354,11 +354,12 @@ void BM_DecodeAgentMap(benchmark::State& state) {
 }
 
 void LatencyArgs(benchmark::internal::Benchmark* b) {
-  // Cases that take minutes with the current merger (its cost per update
-  // grows with agents x cells, docs/BENCHMARKS.md) are left out.
   for (const int agents : {1, 5, 20, 50}) b->Args({1000, agents});
-  for (const int agents : {1, 5, 20}) b->Args({10000, agents});
+  for (const int agents : {1, 5, 20, 50}) b->Args({10000, agents});
+  // 10^5-cell maps (20 MB samples): 1 and 5 agents; 20 and 50 would take
+  // minutes to align before anything is timed (one full match each).
   b->Args({100000, 1});
+  b->Args({100000, 5});
 }
 
 BENCHMARK(BM_EncodeAgentMap)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
@@ -375,6 +376,7 @@ BENCHMARK(BM_Throughput)
     ->Args({10000, 20, 100})
     ->Args({10000, 20, 200})
     ->Args({10000, 20, 300})  // above the target: how much headroom
+    ->Args({100000, 5, 20})   // 20 MB samples: the merger's capacity there
     ->UseManualTime()
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
