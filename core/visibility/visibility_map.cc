@@ -396,34 +396,22 @@ void VisibilityMap::ReplaceMoved(const Moved& old_part, const Moved& new_part) {
 }
 
 template <typename Move>
-void VisibilityMap::MoveCells(const VisibilityMap& source, Move move,
-                              const absl::flat_hash_map<TransmitterId, TransmitterId>* new_from_old,
-                              VisibilityMap* target) {
-  FLEETMAP_CHECK(target != &source, "MoveCells: target is the source");
-  if (target->hex_side_m() != source.hex_side_m()) {
-    *target = VisibilityMap(source.hex_side_m());
-  }
-  target->cells_.clear();  // capacity kept
-  target->index_.clear();
-  target->Reserve(source.num_cells());
+VisibilityMap VisibilityMap::MoveCells(
+    const VisibilityMap& source, Move move,
+    const absl::flat_hash_map<TransmitterId, TransmitterId>* new_from_old) {
+  VisibilityMap target(source.hex_side_m());
+  target.Reserve(source.num_cells());
   ForEachRenamedCell(source, new_from_old,
                      [&](std::size_t i, std::span<const TxCounters> counters) {
-                       target->AddValidCounters(move(source.cells_[i].cell), counters);
+                       target.AddValidCounters(move(source.cells_[i].cell), counters);
                      });
+  return target;
 }
 
 VisibilityMap VisibilityMap::RenameTransmitters(
     const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old) const {
-  VisibilityMap target(hex_side_m());
-  RenameTransmittersInto(*this, new_from_old, &target);
-  return target;
-}
-
-void RenameTransmittersInto(const VisibilityMap& source,
-                            const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old,
-                            VisibilityMap* target) {
-  VisibilityMap::MoveCells(
-      source, [](HexCell cell) { return cell; }, &new_from_old, target);
+  return MoveCells(
+      *this, [](HexCell cell) { return cell; }, &new_from_old);
 }
 
 bool operator==(const VisibilityMap& a, const VisibilityMap& b) {
@@ -439,28 +427,17 @@ VisibilityMap TransformVisibilityMap(const VisibilityMap& source,
                                      const Rigid2d& target_from_source) {
   const HexGrid& grid = source.grid();
   const CellMover mover(grid, target_from_source);
-  VisibilityMap target(source.hex_side_m());
-  VisibilityMap::MoveCells(
-      source, [&](HexCell cell) { return mover.Land(grid.CellCenter(cell)); }, nullptr, &target);
-  return target;
+  return VisibilityMap::MoveCells(
+      source, [&](HexCell cell) { return mover.Land(grid.CellCenter(cell)); }, nullptr);
 }
 
 VisibilityMap TransformAndRename(
     const VisibilityMap& source, const Rigid2d& target_from_source,
     const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old) {
-  VisibilityMap target(source.hex_side_m());
-  TransformAndRenameInto(source, target_from_source, new_from_old, &target);
-  return target;
-}
-
-void TransformAndRenameInto(const VisibilityMap& source, const Rigid2d& target_from_source,
-                            const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old,
-                            VisibilityMap* target) {
   const HexGrid& grid = source.grid();
   const CellMover mover(grid, target_from_source);
-  VisibilityMap::MoveCells(
-      source, [&](HexCell cell) { return mover.Land(grid.CellCenter(cell)); }, &new_from_old,
-      target);
+  return VisibilityMap::MoveCells(
+      source, [&](HexCell cell) { return mover.Land(grid.CellCenter(cell)); }, &new_from_old);
 }
 
 }  // namespace fleetmap

@@ -149,23 +149,20 @@ class VisibilityMap {
   friend bool operator==(const VisibilityMap& a, const VisibilityMap& b);
 
  private:
-  friend void TransformAndRenameInto(
+  friend VisibilityMap TransformAndRename(
       const VisibilityMap& source, const Rigid2d& target_from_source,
-      const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old, VisibilityMap* target);
-  friend void RenameTransmittersInto(
-      const VisibilityMap& source,
-      const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old, VisibilityMap* target);
+      const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old);
   friend VisibilityMap TransformVisibilityMap(const VisibilityMap& source,
                                               const Rigid2d& target_from_source);
 
-  // *target (not source) cleared, its storage kept, and filled with every
-  // cell of source at move(cell), its counters renamed through new_from_old
-  // (ids not in it dropped; null: kept as they are); cells landing in one
-  // hexagon are accumulated. Defined and used in visibility_map.cc only.
+  // A map of source's hex size with every cell of source at move(cell), its
+  // counters renamed through new_from_old (ids not in it dropped; null: kept
+  // as they are); cells landing in one hexagon are accumulated. Defined and
+  // used in visibility_map.cc only.
   template <typename Move>
-  static void MoveCells(const VisibilityMap& source, Move move,
-                        const absl::flat_hash_map<TransmitterId, TransmitterId>* new_from_old,
-                        VisibilityMap* target);
+  static VisibilityMap MoveCells(
+      const VisibilityMap& source, Move move,
+      const absl::flat_hash_map<TransmitterId, TransmitterId>* new_from_old);
 
   Cell& FindOrCreate(HexCell cell);
   // Asks the CPU to fetch this map's cell, if it has it: AddMap and
@@ -219,19 +216,6 @@ VisibilityMap TransformVisibilityMap(const VisibilityMap& source,
 VisibilityMap TransformAndRename(
     const VisibilityMap& source, const Rigid2d& target_from_source,
     const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old);
-
-// The same as `*target = TransformAndRename(...)` and
-// `*target = source.RenameTransmitters(...)` (equal maps, cells in the same
-// order), written into *target's storage: its cells are dropped, but the
-// memory they held is reused. For the merger's shares, which are remade on
-// every update: a fresh 4 MB map per update of a 10^4-cell map costs a page
-// fault per 4 KiB on first touch. target must not be &source.
-void TransformAndRenameInto(const VisibilityMap& source, const Rigid2d& target_from_source,
-                            const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old,
-                            VisibilityMap* target);
-void RenameTransmittersInto(const VisibilityMap& source,
-                            const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old,
-                            VisibilityMap* target);
 
 }  // namespace fleetmap
 

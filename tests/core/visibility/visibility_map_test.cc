@@ -273,11 +273,10 @@ TEST(VisibilityMapTest, RenameTransmittersMapsAndDrops) {
   EXPECT_EQ(renamed.Find({0, 1}), nullptr);  // id 3 dropped, the cell with it
 }
 
-// TransformAndRenameInto reuses a renaming while neighbouring cells hold the
-// same transmitters: cells whose lists change, repeat, lose every id or land
-// in one hexagon must come out as counter-by-counter Add would make them,
-// also when the target held another map of another hex size before.
-TEST(VisibilityMapTest, TransformAndRenameIntoEqualsCounterByCounterAdds) {
+// TransformAndRename reuses a renaming while neighbouring cells hold the same
+// transmitters: cells whose lists change, repeat, lose every id or land in
+// one hexagon must come out as counter-by-counter Add would make them.
+TEST(VisibilityMapTest, TransformAndRenameEqualsCounterByCounterAdds) {
   std::mt19937 rng(11);
   VisibilityMap source(1.0);
   std::uniform_real_distribution<double> count(0.0, 5.0);
@@ -301,14 +300,17 @@ TEST(VisibilityMapTest, TransformAndRenameIntoEqualsCounterByCounterAdds) {
     }
   }
   ASSERT_LT(expected.num_cells(), 90u);  // some landed together
-  VisibilityMap target = testing::RandomVisibilityMap(rng, 0.5, 50, {7, 8}, true);
-  TransformAndRenameInto(source, moved, rename, &target);
+  const VisibilityMap target = TransformAndRename(source, moved, rename);
   EXPECT_EQ(target.hex_side_m(), 1.0);
   EXPECT_EQ(target, expected);
-  EXPECT_EQ(target, TransformAndRename(source, moved, rename));
-  RenameTransmittersInto(source, rename, &target);
-  EXPECT_EQ(target, source.RenameTransmitters(rename));
   EXPECT_EQ(target.Totals().count(4), 0u);  // id 4 dropped everywhere
+  VisibilityMap renamed(1.0);
+  for (const VisibilityMap::Cell& cell : source.cells()) {
+    for (const TxCounters& t : cell.counters) {
+      if (rename.contains(t.id)) renamed.Add(cell.cell, rename.at(t.id), t.seen, t.not_seen);
+    }
+  }
+  EXPECT_EQ(source.RenameTransmitters(rename), renamed);
 }
 
 // 10^5 cells with 32 transmitters each (eq. 3.2 for a large map) fit
