@@ -5,7 +5,9 @@ wrote for each variant: the "all" rows of loopy BP SLAM (K = 30, prior 0.5)
 and of the same alternating with shadow matching (patent method 2200, one
 turn; with --smoother, shadow matching and smoothing), and their position
 errors against the raw fixes; the open cells' rate is also split into those
-above an obstacle (a truly occupied cell below them) and the others. A mapper a directory has no run of is left
+above an obstacle (a truly occupied cell below them) and the others, and
+into those in line of sight of a receiver (a true signal path crossed them
+before any obstacle) and the rest. A mapper a directory has no run of is left
 out; a LABEL given twice (two directories of one scene) prints each mapper
 once.
 
@@ -20,6 +22,20 @@ ALTERNATING = SLAM + ", alternating with shadow matching (method 2200), 1 turn"
 SMOOTHED = SLAM + ", alternating with shadow matching and smoothing (method 2200), 1 turn"
 MAPPERS = [("SLAM", SLAM), ("SLAM + shadow matching, 1 turn", ALTERNATING),
            ("SLAM + shadow matching and smoothing, 1 turn", SMOOTHED)]
+
+
+def open_split(a, prefix):
+    """'x % of n / y % of m': the open cells counted under PREFIX_observed and
+    PREFIX_right, and the other open cells; '–' where the CSV has no such
+    column."""
+    if not a.get(prefix + "_observed"):
+        return "–"
+    part_n = int(a[prefix + "_observed"])
+    part_right = int(a[prefix + "_right"])
+    rest_n = int(a["open_observed"]) - part_n
+    rest_right = int(a["open_right"]) - part_right
+    return (f"{100 * part_right / max(part_n, 1):.1f} % of {part_n} / "
+            f"{100 * rest_right / max(rest_n, 1):.1f} % of {rest_n}")
 
 
 def row(label, mapper, run, directory):
@@ -39,16 +55,11 @@ def row(label, mapper, run, directory):
         sys.exit(f"{d / 'positions.csv'}: no row of {run!r}")
     open_right = int(a["open_right"]) / int(a["open_observed"])
     occupied_right = int(a["occupied_right"]) / int(a["occupied_observed"])
-    # Open cells above an obstacle and the others (columns since 2026-12-17).
-    split = "–"
-    if a.get("open_above_obstacle_observed"):
-        above_n = int(a["open_above_obstacle_observed"])
-        above_right = int(a["open_above_obstacle_right"])
-        other_n = int(a["open_observed"]) - above_n
-        other_right = int(a["open_right"]) - above_right
-        split = (f"{100 * above_right / max(above_n, 1):.1f} % of {above_n} / "
-                 f"{100 * other_right / max(other_n, 1):.1f} % of {other_n}")
-    return (f"| {label} | {mapper} | {100 * open_right:.1f} % | {split} | "
+    # Open cells above an obstacle and the others (columns since 2026-12-17),
+    # and in line of sight of a receiver and the rest (since that evening).
+    split = open_split(a, "open_above_obstacle")
+    sight = open_split(a, "open_in_sight")
+    return (f"| {label} | {mapper} | {100 * open_right:.1f} % | {split} | {sight} | "
             f"{100 * occupied_right:.1f} % | "
             f"{float(a['auc']):.3f} | {raw:.2f} m | "
             f"{float(corrected['mean_horizontal_error_m']):.2f} m "
@@ -57,8 +68,9 @@ def row(label, mapper, run, directory):
 
 def main():
     print("| scene | mapper | open right (≥ 95 %) | open right: above obstacles / elsewhere "
+          "| open right: in line of sight / reached only through an obstacle "
           "| occupied right (≥ 80 %) | AUC | raw fixes | corrected (≥ 30 % less) |")
-    print("|---|---|---:|---:|---:|---:|---:|---:|")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
     printed = set()
     for arg in sys.argv[1:]:
         label, _, directory = arg.partition("=")

@@ -186,6 +186,8 @@ int RunGnssEval(const EvalArgs& args) {
   const std::vector<SimulatedLog> simulated = SimulateGnss(*scene);
   const VoxelGrid grid = SceneGrid(*scene);
   const absl::flat_hash_set<std::int64_t> occupied = TrueOccupiedCells(*scene, grid);
+  const double mask_deg = SnrReadingOptions{}.elevation_mask_deg;
+  const absl::flat_hash_set<std::int64_t> in_sight = LineOfSightCells(*scene, grid, mask_deg);
   std::vector<ReceiverLog> logs;
   std::vector<Eigen::Vector3d> truth;
   for (const SimulatedLog& s : simulated) {
@@ -230,7 +232,7 @@ int RunGnssEval(const EvalArgs& args) {
     run.result.bp = AsBpResult(map);
     run.result.num_readings = static_cast<std::size_t>(map.num_readings());
     run.iterative = false;
-    run.accuracy = EvaluateOccupancy(grid, run.result.bp, occupied);
+    run.accuracy = EvaluateOccupancy(grid, run.result.bp, occupied, &in_sight);
     std::cerr << fmt::format("{}: {} readings ({:.1f} s)\n", run.name, map.num_readings(),
                              seconds());
     runs.push_back(std::move(run));
@@ -253,7 +255,7 @@ int RunGnssEval(const EvalArgs& args) {
     options.bp.on_iteration = progress(run.name);
     run.result = RunGnssMapper(logs, origin, grid, options);
     std::cerr << "\n";
-    run.accuracy = EvaluateOccupancy(grid, run.result.bp, occupied);
+    run.accuracy = EvaluateOccupancy(grid, run.result.bp, occupied, &in_sight);
     runs.push_back(std::move(run));
   }
   // The hot-started SLAM map: the pictures and the last shadow matching.
@@ -285,7 +287,7 @@ int RunGnssEval(const EvalArgs& args) {
                       args.smoother ? " and smoothing" : "", turn + 1),
           std::move(r.filtered[turn]));
     }
-    run.accuracy = EvaluateOccupancy(grid, run.result.bp, occupied);
+    run.accuracy = EvaluateOccupancy(grid, run.result.bp, occupied, &in_sight);
     runs.push_back(std::move(run));
   }
   const Run& hot = runs[hot_index];
@@ -301,6 +303,8 @@ int RunGnssEval(const EvalArgs& args) {
                   grid.origin() + grid.cell_m() * Eigen::Vector3d(grid.nx(), grid.ny(), grid.nz()),
                   grid.cell_m());
   const absl::flat_hash_set<std::int64_t> lattice_occupied = TrueOccupiedCells(*scene, lattice);
+  const absl::flat_hash_set<std::int64_t> lattice_in_sight =
+      LineOfSightCells(*scene, lattice, mask_deg);
   const auto on_lattice = [&](const SparseOccupancyMap& m) {
     const VoxelKey o = LatticeOffset(lattice);
     std::vector<std::pair<std::int64_t, double>> cells;
@@ -367,7 +371,7 @@ int RunGnssEval(const EvalArgs& args) {
     sum.result.bp = on_lattice(*fused);
     sum.result.num_readings = readings;
     sum.iterative = false;
-    sum.accuracy = EvaluateOccupancy(lattice, sum.result.bp, lattice_occupied);
+    sum.accuracy = EvaluateOccupancy(lattice, sum.result.bp, lattice_occupied, &lattice_in_sight);
     merger_runs.push_back(std::move(sum));
     Run jr;
     jr.name = fmt::format("merger, joint loopy BP mode: SLAM over all receivers' readings, K = {}",
@@ -377,7 +381,7 @@ int RunGnssEval(const EvalArgs& args) {
     jr.result.bp.converged = joint_run->converged;
     jr.result.bp.residual = joint_run->residual;
     jr.result.num_readings = joint_run->readings;
-    jr.accuracy = EvaluateOccupancy(lattice, jr.result.bp, lattice_occupied);
+    jr.accuracy = EvaluateOccupancy(lattice, jr.result.bp, lattice_occupied, &lattice_in_sight);
     merger_runs.push_back(std::move(jr));
     std::cerr << fmt::format("merger modes ({:.1f} s)\n", seconds());
   }
@@ -389,7 +393,8 @@ int RunGnssEval(const EvalArgs& args) {
       grid.nx(), grid.ny(), grid.nz(), grid.cell_m(), scene->map_height_m, args.scene);
   std::string csv =
       "run,layer,height_from_m,open_observed,open_right,occupied_observed,"
-      "occupied_right,auc,near_half,open_above_obstacle_observed,open_above_obstacle_right\n";
+      "occupied_right,auc,near_half,open_above_obstacle_observed,open_above_obstacle_right,"
+      "open_in_sight_observed,open_in_sight_right\n";
   const auto table = [&](const Run& run) {
     const std::string how =
         run.iterative
@@ -411,19 +416,25 @@ int RunGnssEval(const EvalArgs& args) {
                         height, a.open_observed, 100.0 * a.OpenRate(), a.occupied_observed,
                         100.0 * a.OccupiedRate(), a.auc,
                         observed ? 100.0 * double(a.near_half) / double(observed) : 0.0);
-      csv += fmt::format("{},{},{},{},{},{},{},{:.4f},{},{},{}\n", CsvField(run.name), layer,
+      csv += fmt::format("{},{},{},{},{},{},{},{:.4f},{},{},{},{},{}\n", CsvField(run.name), layer,
                          a.layer < 0 ? -1.0 : a.layer * grid.cell_m(), a.open_observed,
                          a.open_right, a.occupied_observed, a.occupied_right, a.auc, a.near_half,
-                         a.open_above_obstacle_observed, a.open_above_obstacle_right);
+                         a.open_above_obstacle_observed, a.open_above_obstacle_right,
+                         a.open_in_sight_observed, a.open_in_sight_right);
     }
     // Where the open cells lie in the plane: over an obstacle (a true
     // occupied cell below them in their column) or not.
     const LayerAccuracy& all = run.accuracy.back();
     md += fmt::format(
         "\nOpen cells above an obstacle (a truly occupied cell below them): {} observed, "
-        "{:.1f}% right; the other open cells: {} observed, {:.1f}% right.\n\n",
+        "{:.1f}% right; the other open cells: {} observed, {:.1f}% right. Open cells in line of "
+        "sight of a receiver (a true signal path crossed them before any obstacle, so a reading "
+        "could show them empty): {} observed, {:.1f}% right; the rest, reached only through an "
+        "obstacle: {} observed, {:.1f}% right.\n\n",
         all.open_above_obstacle_observed, 100.0 * all.OpenAboveObstacleRate(),
-        all.open_observed - all.open_above_obstacle_observed, 100.0 * all.OpenElsewhereRate());
+        all.open_observed - all.open_above_obstacle_observed, 100.0 * all.OpenElsewhereRate(),
+        all.open_in_sight_observed, 100.0 * all.OpenInSightRate(),
+        all.open_observed - all.open_in_sight_observed, 100.0 * all.OpenOutOfSightRate());
   };
   for (const Run& run : runs) table(run);
   md += fmt::format(

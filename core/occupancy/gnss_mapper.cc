@@ -198,8 +198,10 @@ double Auc(std::vector<std::pair<double, bool>> scored) {
 
 }  // namespace
 
-std::vector<LayerAccuracy> EvaluateOccupancy(const VoxelGrid& grid, const LoopyBpResult& bp,
-                                             const absl::flat_hash_set<std::int64_t>& occupied) {
+std::vector<LayerAccuracy> EvaluateOccupancy(
+    const VoxelGrid& grid, const LoopyBpResult& bp,
+    const absl::flat_hash_set<std::int64_t>& occupied,
+    const absl::flat_hash_set<std::int64_t>* line_of_sight) {
   std::vector<LayerAccuracy> layers(static_cast<std::size_t>(grid.nz()));
   std::vector<std::vector<std::pair<double, bool>>> scored(layers.size());
   LayerAccuracy total;
@@ -214,6 +216,7 @@ std::vector<LayerAccuracy> EvaluateOccupancy(const VoxelGrid& grid, const LoopyB
     for (int below = 0; !truth && !above_obstacle && below < z; ++below) {
       above_obstacle = occupied.contains(grid.Index(c.x(), c.y(), below));
     }
+    const bool in_sight = line_of_sight != nullptr && line_of_sight->contains(bp.cells[i]);
     for (LayerAccuracy* a : {&layers[static_cast<std::size_t>(z)], &total}) {
       a->near_half += std::abs(p - 0.5) < LayerAccuracy::kNearHalf;
       if (truth) {
@@ -224,6 +227,8 @@ std::vector<LayerAccuracy> EvaluateOccupancy(const VoxelGrid& grid, const LoopyB
         a->open_right += p < 0.5;
         a->open_above_obstacle_observed += above_obstacle;
         a->open_above_obstacle_right += above_obstacle && p < 0.5;
+        a->open_in_sight_observed += in_sight;
+        a->open_in_sight_right += in_sight && p < 0.5;
       }
     }
     scored[static_cast<std::size_t>(z)].emplace_back(p, truth);

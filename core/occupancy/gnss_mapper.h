@@ -136,6 +136,10 @@ struct LayerAccuracy {
   // below them in their column (the air over roofs and trees, which every
   // ray a building blocks on its way up also crosses after the roof).
   std::int64_t open_above_obstacle_observed = 0, open_above_obstacle_right = 0;
+  // Of the open cells, those in line of sight of a receiver (when
+  // EvaluateOccupancy is given LineOfSightCells): some true signal path
+  // crossed them before any obstacle, so a reading could show them empty.
+  std::int64_t open_in_sight_observed = 0, open_in_sight_right = 0;
   double auc = 0.5;  // area under the ROC curve of P against the truth (0.5 if one class is empty)
   double OpenRate() const {
     return open_observed ? double(open_right) / double(open_observed) : 0.0;
@@ -148,14 +152,26 @@ struct LayerAccuracy {
                ? double(open_above_obstacle_right) / double(open_above_obstacle_observed)
                : 0.0;
   }
+  double OpenInSightRate() const {
+    return open_in_sight_observed ? double(open_in_sight_right) / double(open_in_sight_observed)
+                                  : 0.0;
+  }
+  double OpenOutOfSightRate() const {
+    const std::int64_t n = open_observed - open_in_sight_observed;
+    return n ? double(open_right - open_in_sight_right) / double(n) : 0.0;
+  }
   double OpenElsewhereRate() const {
     const std::int64_t n = open_observed - open_above_obstacle_observed;
     return n ? double(open_right - open_above_obstacle_right) / double(n) : 0.0;
   }
 };
 // One entry per layer with observed cells (ascending z), then the total.
-std::vector<LayerAccuracy> EvaluateOccupancy(const VoxelGrid& grid, const LoopyBpResult& bp,
-                                             const absl::flat_hash_set<std::int64_t>& occupied);
+// With line_of_sight (LineOfSightCells of the scene on this grid), the
+// open_in_sight counts too.
+std::vector<LayerAccuracy> EvaluateOccupancy(
+    const VoxelGrid& grid, const LoopyBpResult& bp,
+    const absl::flat_hash_set<std::int64_t>& occupied,
+    const absl::flat_hash_set<std::int64_t>* line_of_sight = nullptr);
 
 // Mean horizontal distance between estimates and the truth.
 double MeanHorizontalError(const std::vector<Eigen::Vector3d>& estimates,

@@ -282,6 +282,42 @@ absl::flat_hash_set<std::int64_t> TrueOccupiedCells(const GnssScene& scene, cons
   return occupied;
 }
 
+namespace {
+
+// The times (seconds from the start) of a receiver's epochs: every
+// epoch_period_s until its path is done.
+std::vector<double> EpochTimes(const SceneReceiver& receiver, double epoch_period_s) {
+  std::vector<double> times;
+  const double duration = receiver.PathLength() / receiver.speed_m_per_s;
+  for (double t = 0.0; t <= duration + 1e-9; t += epoch_period_s) times.push_back(t);
+  return times;
+}
+
+}  // namespace
+
+absl::flat_hash_set<std::int64_t> LineOfSightCells(const GnssScene& scene, const VoxelGrid& grid,
+                                                   double elevation_mask_deg) {
+  const absl::flat_hash_set<std::int64_t> occupied = TrueOccupiedCells(scene, grid);
+  absl::flat_hash_set<std::int64_t> in_sight;
+  std::vector<std::int64_t> cells;
+  for (const SceneReceiver& receiver : scene.receivers) {
+    for (const double t : EpochTimes(receiver, scene.epoch_period_s)) {
+      const Eigen::Vector3d truth = receiver.PositionAt(t);
+      for (const SceneSatellite& sat : scene.satellites) {
+        const double el = sat.ElevationAt(t);
+        if (el < elevation_mask_deg || el <= 0.0) continue;
+        cells.clear();
+        grid.TraceRay(truth, SatelliteDirection(el, sat.AzimuthAt(t)), cells);
+        for (const std::int64_t c : cells) {
+          if (occupied.contains(c)) break;
+          in_sight.insert(c);
+        }
+      }
+    }
+  }
+  return in_sight;
+}
+
 std::vector<SimulatedLog> SimulateGnss(const GnssScene& scene) {
   const VoxelGrid grid = SceneGrid(scene);
   const absl::flat_hash_set<std::int64_t> occupied = TrueOccupiedCells(scene, grid);
@@ -299,8 +335,7 @@ std::vector<SimulatedLog> SimulateGnss(const GnssScene& scene) {
   for (const SceneReceiver& receiver : scene.receivers) {
     SimulatedLog log;
     log.receiver_id = receiver.id;
-    const double duration = receiver.PathLength() / receiver.speed_m_per_s;
-    for (double t = 0.0; t <= duration + 1e-9; t += scene.epoch_period_s) {
+    for (const double t : EpochTimes(receiver, scene.epoch_period_s)) {
       const Eigen::Vector3d truth = receiver.PositionAt(t);
       gnss::GnssEpoch epoch;
       epoch.SetUnixTime(scene.start_unix_time_s + t);

@@ -90,6 +90,17 @@ VoxelGrid SceneGrid(const GnssScene& scene);
 // Ground truth: the cells whose centre is occupied.
 absl::flat_hash_set<std::int64_t> TrueOccupiedCells(const GnssScene& scene, const VoxelGrid& grid);
 
+// Cells that a true signal path crossed in line of sight: for every epoch of
+// SimulateGnss (each receiver's true position) and every satellite at or
+// above elevation_mask_deg, the cells of the ray from the true position
+// towards the satellite up to, not including, its first truly occupied cell
+// (TrueOccupiedCells on this grid). An open cell outside it was reached
+// only through an obstacle: the air over a roof, seen from the street,
+// which no reading can show to be empty (the patent's FIG. 13 "NLOS
+// artifacts" above a building). For evaluation only; mappers never see it.
+absl::flat_hash_set<std::int64_t> LineOfSightCells(const GnssScene& scene, const VoxelGrid& grid,
+                                                   double elevation_mask_deg);
+
 // One receiver's simulated log: the epochs as a receiver would report them
 // (fix as WGS-84 latitude, longitude and ellipsoidal height, HDOP,
 // satellites above 0 degrees with elevation, azimuth and SNR rounded to whole

@@ -115,6 +115,32 @@ TEST_F(GnssSceneTest, TruthAndGridCoverTheBuildings) {
   EXPECT_FALSE(scene->Occupied({10, 50, 21}));
 }
 
+// The zenith satellite's rays clear the street's air all the way up; the
+// eastern one's end at the eastern building's wall, so the air over its roof
+// is crossed by no line of sight (only by rays the building already blocked).
+TEST_F(GnssSceneTest, LineOfSightCellsEndAtTheFirstObstacle) {
+  const auto scene = ReadGnssSceneFile(Write(kScene));
+  ASSERT_TRUE(scene) << scene.error();
+  const VoxelGrid grid = SceneGrid(*scene);
+  const auto cell = [&](double x, double y, double z) {
+    const Eigen::Vector3i c = grid.CellOf({x, y, z});
+    return grid.Index(c.x(), c.y(), c.z());
+  };
+  const auto occupied = TrueOccupiedCells(*scene, grid);
+  const auto in_sight = LineOfSightCells(*scene, grid, 10.0);
+  EXPECT_TRUE(in_sight.contains(cell(0, 50, 10)));   // over the walker
+  EXPECT_TRUE(in_sight.contains(cell(3, 50, 3.2)));  // the eastern ray before the wall
+  EXPECT_FALSE(occupied.contains(cell(10, 50, 23)));
+  EXPECT_FALSE(in_sight.contains(cell(10, 50, 23)));   // the air over the eastern roof
+  EXPECT_FALSE(in_sight.contains(cell(-3, 50, 3.2)));  // west: no satellite there
+  for (const std::int64_t c : in_sight) EXPECT_FALSE(occupied.contains(c)) << c;
+  // Above the eastern satellite's elevation only the zenith rays count.
+  const auto high = LineOfSightCells(*scene, grid, 40.0);
+  EXPECT_TRUE(high.contains(cell(0, 50, 10)));
+  EXPECT_FALSE(high.contains(cell(3, 50, 3.2)));
+  EXPECT_LT(high.size(), in_sight.size());
+}
+
 TEST_F(GnssSceneTest, EveryValidationRuleNamesTheField) {
   const std::string base = kScene;
   const auto replaced = [&](const std::string& from, const std::string& to) {
@@ -165,7 +191,8 @@ TEST(GnssMapperTest, EvaluatesLayersAndAuc) {
   bp.cells = {0, 1, 2, 3};
   bp.p_occupied = {0.9, 0.2, 0.54, 0.46};
   const absl::flat_hash_set<std::int64_t> occupied{0, 3};
-  const std::vector<LayerAccuracy> a = EvaluateOccupancy(grid, bp, occupied);
+  const absl::flat_hash_set<std::int64_t> in_sight{1};
+  const std::vector<LayerAccuracy> a = EvaluateOccupancy(grid, bp, occupied, &in_sight);
   ASSERT_EQ(a.size(), 3u);
   EXPECT_EQ(a[0].layer, 0);
   EXPECT_EQ(a[0].open_right, 1);  // cell 1 at 0.2
@@ -182,6 +209,11 @@ TEST(GnssMapperTest, EvaluatesLayersAndAuc) {
   EXPECT_EQ(a[2].open_above_obstacle_observed, 1);
   EXPECT_DOUBLE_EQ(a[2].OpenAboveObstacleRate(), 0.0);
   EXPECT_DOUBLE_EQ(a[2].OpenElsewhereRate(), 1.0);
+  // Cell 1 is in line of sight (and right), cell 2 is not (and wrong).
+  EXPECT_EQ(a[2].open_in_sight_observed, 1);
+  EXPECT_DOUBLE_EQ(a[2].OpenInSightRate(), 1.0);
+  EXPECT_DOUBLE_EQ(a[2].OpenOutOfSightRate(), 0.0);
+  EXPECT_EQ(EvaluateOccupancy(grid, bp, occupied)[2].open_in_sight_observed, 0);
   EXPECT_DOUBLE_EQ(a[1].auc, 0.0);
   EXPECT_EQ(a[2].layer, -1);
   EXPECT_EQ(a[2].open_observed + a[2].occupied_observed, 4);
