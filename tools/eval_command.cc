@@ -113,14 +113,17 @@ std::string Csv(const std::vector<TableRow>& rows) {
 std::string EvidenceBoundTable(const std::vector<TableRow>& rows) {
   std::string out =
       "| Configuration | Hexagon side | Success rate | Wrong merges accepted | Plain method right, "
-      "evidence ambiguous | Evidence bound | Total |\n"
-      "|---|---:|---:|---:|---:|---:|---:|\n";
+      "evidence ambiguous | Evidence bound | Evidence bound, unassociated transmitters' "
+      "visibility counted | Total |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  const auto rate = [](int n, int total) { return total == 0 ? 0.0 : 100.0 * n / total; };
   for (const TableRow& r : rows) {
     if (!r.check_stage) continue;
-    out += fmt::format("| {} | {:g} m | {:.2f}% | {} | {} | {}/{} ({:.2f}%) | {} |\n", r.label,
-                       r.hex_side_m, 100.0 * r.success_rate(), r.wrong_merges, r.ambiguous_right,
-                       r.evidence_bound, r.total(),
-                       r.total() == 0 ? 0.0 : 100.0 * r.evidence_bound / r.total(), r.total());
+    out += fmt::format(
+        "| {} | {:g} m | {:.2f}% | {} | {} | {}/{} ({:.2f}%) | {}/{} ({:.2f}%) | {} |\n", r.label,
+        r.hex_side_m, 100.0 * r.success_rate(), r.wrong_merges, r.ambiguous_right, r.evidence_bound,
+        r.total(), rate(r.evidence_bound, r.total()), r.evidence_bound_unassociated, r.total(),
+        rate(r.evidence_bound_unassociated, r.total()), r.total());
   }
   return out;
 }
@@ -128,13 +131,13 @@ std::string EvidenceBoundTable(const std::vector<TableRow>& rows) {
 std::string EvidenceBoundCsv(const std::vector<TableRow>& rows) {
   std::string out =
       "method,hex_side_m,successful,total,success_rate,wrong_merges,ambiguous_right,"
-      "evidence_bound,evidence_bound_rate\n";
+      "evidence_bound,evidence_bound_rate,evidence_bound_unassociated\n";
   for (const TableRow& r : rows) {
     if (!r.check_stage) continue;
-    out +=
-        fmt::format("\"{}\",{:g},{},{},{:.4f},{},{},{},{:.4f}\n", r.label, r.hex_side_m,
-                    r.successful, r.total(), r.success_rate(), r.wrong_merges, r.ambiguous_right,
-                    r.evidence_bound, r.total() == 0 ? 0.0 : double(r.evidence_bound) / r.total());
+    out += fmt::format(
+        "\"{}\",{:g},{},{},{:.4f},{},{},{},{:.4f},{}\n", r.label, r.hex_side_m, r.successful,
+        r.total(), r.success_rate(), r.wrong_merges, r.ambiguous_right, r.evidence_bound,
+        r.total() == 0 ? 0.0 : double(r.evidence_bound) / r.total(), r.evidence_bound_unassociated);
   }
   return out;
 }

@@ -5,9 +5,12 @@
 #include <random>
 #include <set>
 
+#include <absl/container/flat_hash_set.h>
 #include <fmt/format.h>
 
 #include "core/visibility/mismatch_evaluator.h"
+#include "core/visibility/visibility_map.h"
+#include "core/visibility/visibility_metric.h"
 
 namespace fleetmap {
 
@@ -69,15 +72,42 @@ std::vector<EvaluationMap> BuildEvaluationMaps(
   return maps;
 }
 
-bool EvidenceSeparatesRight(std::span<const CandidateEvidence> candidates) {
+bool EvidenceSeparatesRight(std::span<const CandidateEvidence> candidates,
+                            bool count_unassociated) {
+  const auto disagreement = [count_unassociated](const CandidateEvidence& c) {
+    return c.marked + (count_unassociated ? c.unassociated_seen : 0);
+  };
   for (const CandidateEvidence& r : candidates) {
     if (!r.right) continue;
-    const bool separated = std::all_of(candidates.begin(), candidates.end(), [&r](const auto& w) {
-      return w.right || w.associations < r.associations || w.marked > r.marked;
+    const bool separated = std::all_of(candidates.begin(), candidates.end(), [&](const auto& w) {
+      return w.right || w.associations < r.associations || disagreement(w) > disagreement(r);
     });
     if (separated) return true;
   }
   return false;
+}
+
+int UnassociatedSeenHexagons(const VisibilityMap& user, const VisibilityMap& prior_in_user,
+                             std::span<const Association> associations, double h_threshold) {
+  absl::flat_hash_set<TransmitterId> user_paired, prior_paired;
+  for (const Association& a : associations) {
+    user_paired.insert(a.user_id);
+    prior_paired.insert(a.prior_id);
+  }
+  const auto sees_unpaired = [h_threshold](const VisibilityMap::Cell& cell,
+                                           const absl::flat_hash_set<TransmitterId>& paired) {
+    return std::any_of(cell.counters.begin(), cell.counters.end(), [&](const TxCounters& t) {
+      return !paired.contains(t.id) && t.seen + t.not_seen > 0.0 &&
+             HexRatio(t.seen, t.not_seen) >= 1.0 - h_threshold;
+    });
+  };
+  int hexagons = 0;
+  for (const VisibilityMap::Cell& cell : user.cells()) {
+    const VisibilityMap::Cell* other = prior_in_user.Find(cell.cell);
+    if (other == nullptr) continue;
+    hexagons += sees_unpaired(cell, user_paired) || sees_unpaired(*other, prior_paired);
+  }
+  return hexagons;
 }
 
 namespace {
@@ -102,7 +132,10 @@ std::vector<CandidateEvidence> CandidatesEvidence(const EvaluationMap& user_map,
         EvaluateMerge(user, user_map.world_from_map, prior, prior_map.world_from_map,
                       c.user_from_prior, c.associations, truth, options.particle_grid_m);
     out.push_back({e.outcome == MatchOutcome::kSuccess, static_cast<int>(c.associations.size()),
-                   evaluator.Evaluate(c.user_from_prior, c.associations).n_marked});
+                   evaluator.Evaluate(c.user_from_prior, c.associations).n_marked,
+                   UnassociatedSeenHexagons(
+                       user.visibility, TransformVisibilityMap(prior.visibility, c.user_from_prior),
+                       c.associations, options.matching.h_threshold)});
   }
   return out;
 }
@@ -180,12 +213,18 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
       if (!options.evidence_bound || e_plain.outcome == MatchOutcome::kExcluded) continue;
       if (e_plain.outcome == MatchOutcome::kFailure) {
         ++check_row.evidence_bound;
-      } else if (EvidenceSeparatesRight(
-                     CandidatesEvidence(maps[i], maps[j], h, *r_plain, options, truth))) {
+        ++check_row.evidence_bound_unassociated;
+        continue;
+      }
+      const std::vector<CandidateEvidence> evidence =
+          CandidatesEvidence(maps[i], maps[j], h, *r_plain, options, truth);
+      if (EvidenceSeparatesRight(evidence)) {
         ++check_row.evidence_bound;
       } else {
         ++check_row.ambiguous_right;
       }
+      check_row.evidence_bound_unassociated +=
+          EvidenceSeparatesRight(evidence, /*count_unassociated=*/true);
     }
   }
   return {plain_row, check_row};

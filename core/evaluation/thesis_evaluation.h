@@ -8,11 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "core/common/association.h"
 #include "core/evaluation/match_evaluation.h"
 #include "core/matching/matching_options.h"
 #include "core/scenario/scenario_geometry.h"
 #include "core/simulation/measurement_simulator.h"
 #include "core/slam/channel_slam.h"
+#include "core/visibility/visibility_map.h"
 
 namespace fleetmap {
 
@@ -73,7 +75,20 @@ struct CandidateEvidence {
   bool right = false;
   int associations = 0;
   int marked = 0;
+  // UnassociatedSeenHexagons of the candidate: evidence the check stage does
+  // not use (the bound is computed with and without it).
+  int unassociated_seen = 0;
 };
+
+// Hexagons present in the user map and in the prior map moved into the user
+// frame (prior_in_user) where a transmitter that the associations leave
+// unassociated is seen in one of the two maps (H_ratio >= 1 - h_threshold,
+// eq. 3.12): that map saw it there, and the other map was there and holds no
+// transmitter the candidate pairs with it. A disagreement of visibility that
+// eq. 3.14, which compares associated pairs only, cannot see. Ours, not the
+// thesis' (docs/evaluation.md, "Evidence bound").
+int UnassociatedSeenHexagons(const VisibilityMap& user, const VisibilityMap& prior_in_user,
+                             std::span<const Association> associations, double h_threshold);
 
 // Whether the maps' evidence tells some right candidate r from every wrong
 // one: each wrong candidate that associates at least as many transmitters as
@@ -83,7 +98,10 @@ struct CandidateEvidence {
 // that accepted the right one would accept the wrong one in the same
 // situation (a symmetric layout's rotations, maps without overlap). Ours, not
 // the thesis' (docs/evaluation.md, "Evidence bound").
-bool EvidenceSeparatesRight(std::span<const CandidateEvidence> candidates);
+// With count_unassociated, a candidate's disagreement is marked +
+// unassociated_seen instead of marked (a hexagon can hold both kinds).
+bool EvidenceSeparatesRight(std::span<const CandidateEvidence> candidates,
+                            bool count_unassociated = false);
 
 struct MethodConfig {
   MatchingMethod method = MatchingMethod::kStandard;
@@ -111,6 +129,9 @@ struct TableRow {
   // does not can only be rejected, which 4.2 counts as a failure.
   int evidence_bound = 0;
   int ambiguous_right = 0;  // plain method right, evidence ambiguous
+  // The bound when the visibility of unassociated transmitters counts as
+  // evidence too (UnassociatedSeenHexagons).
+  int evidence_bound_unassociated = 0;
   // Failure reasons by kind ("wrong association", "not associated: duplicated",
   // "combined transmitter off", "check stage lost a right merge"), counted
   // once per failed pair and kind.

@@ -505,12 +505,14 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
   std::getline(bound, line);
   EXPECT_EQ(line,
             "method,hex_side_m,successful,total,success_rate,wrong_merges,ambiguous_right,"
-            "evidence_bound,evidence_bound_rate");
+            "evidence_bound,evidence_bound_rate,evidence_bound_unassociated");
   rows = 0;
   while (std::getline(bound, line)) {
     const std::vector<std::string> f = FieldsAfterQuotedName(line);
-    ASSERT_EQ(f.size(), 8u) << line;
+    ASSERT_EQ(f.size(), 9u) << line;
     EXPECT_EQ(std::stoi(f[5]) + std::stoi(f[6]), std::stoi(f[2])) << line;
+    // Counting more evidence can move a pair either way, within the pairs.
+    EXPECT_LE(std::stoi(f[8]), std::stoi(f[2])) << line;
     ++rows;
   }
   EXPECT_EQ(rows, 13);
