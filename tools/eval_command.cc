@@ -108,21 +108,30 @@ std::string Csv(const std::vector<TableRow>& rows) {
   return out;
 }
 
+// "m (lo–hi)" of the values, the median of an even count the lower middle
+// one; "–" for none.
+std::string MedianAndRange(std::vector<int> values) {
+  if (values.empty()) return "–";
+  std::sort(values.begin(), values.end());
+  return fmt::format("{} ({}–{})", values[(values.size() - 1) / 2], values.front(), values.back());
+}
+
 // The evidence bound of every check-stage row: the most successes a method
 // that never merges wrongly could reach on what the maps hold.
 std::string EvidenceBoundTable(const std::vector<TableRow>& rows) {
   std::string out =
       "| Configuration | Hexagon side | Success rate | Wrong merges accepted | Plain method right, "
-      "evidence ambiguous | Evidence bound | Evidence bound, unassociated transmitters' "
-      "visibility counted | Total |\n"
-      "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+      "evidence ambiguous | Hexagons a right candidate compared there: median (range) | "
+      "Evidence bound | Evidence bound, unassociated transmitters' visibility counted | Total |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   const auto rate = [](int n, int total) { return total == 0 ? 0.0 : 100.0 * n / total; };
   for (const TableRow& r : rows) {
     if (!r.check_stage) continue;
     out += fmt::format(
-        "| {} | {:g} m | {:.2f}% | {} | {} | {}/{} ({:.2f}%) | {}/{} ({:.2f}%) | {} |\n", r.label,
-        r.hex_side_m, 100.0 * r.success_rate(), r.wrong_merges, r.ambiguous_right, r.evidence_bound,
-        r.total(), rate(r.evidence_bound, r.total()), r.evidence_bound_unassociated, r.total(),
+        "| {} | {:g} m | {:.2f}% | {} | {} | {} | {}/{} ({:.2f}%) | {}/{} ({:.2f}%) | {} |\n",
+        r.label, r.hex_side_m, 100.0 * r.success_rate(), r.wrong_merges, r.ambiguous_right,
+        MedianAndRange(r.ambiguous_right_compared), r.evidence_bound, r.total(),
+        rate(r.evidence_bound, r.total()), r.evidence_bound_unassociated, r.total(),
         rate(r.evidence_bound_unassociated, r.total()), r.total());
   }
   return out;

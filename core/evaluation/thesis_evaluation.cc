@@ -131,11 +131,13 @@ std::vector<CandidateEvidence> CandidatesEvidence(const EvaluationMap& user_map,
     const MatchEvaluation e =
         EvaluateMerge(user, user_map.world_from_map, prior, prior_map.world_from_map,
                       c.user_from_prior, c.associations, truth, options.particle_grid_m);
+    const VisibilityMismatch mismatch = evaluator.Evaluate(c.user_from_prior, c.associations);
     out.push_back({e.outcome == MatchOutcome::kSuccess, static_cast<int>(c.associations.size()),
-                   evaluator.Evaluate(c.user_from_prior, c.associations).n_marked,
+                   mismatch.n_marked,
                    UnassociatedSeenHexagons(
                        user.visibility, TransformVisibilityMap(prior.visibility, c.user_from_prior),
-                       c.associations, options.matching.h_threshold)});
+                       c.associations, options.matching.h_threshold),
+                   mismatch.n_common});
   }
   return out;
 }
@@ -222,6 +224,11 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
         ++check_row.evidence_bound;
       } else {
         ++check_row.ambiguous_right;
+        int compared = 0;
+        for (const CandidateEvidence& c : evidence) {
+          if (c.right) compared = std::max(compared, c.compared);
+        }
+        check_row.ambiguous_right_compared.push_back(compared);
       }
       check_row.evidence_bound_unassociated +=
           EvidenceSeparatesRight(evidence, /*count_unassociated=*/true);

@@ -78,6 +78,7 @@ struct CandidateEvidence {
   // UnassociatedSeenHexagons of the candidate: evidence the check stage does
   // not use (the bound is computed with and without it).
   int unassociated_seen = 0;
+  int compared = 0;  // N_hex,common of its visibility check (eq. 3.11)
 };
 
 // Hexagons present in the user map and in the prior map moved into the user
@@ -132,6 +133,9 @@ struct TableRow {
   // The bound when the visibility of unassociated transmitters counts as
   // evidence too (UnassociatedSeenHexagons).
   int evidence_bound_unassociated = 0;
+  // Per ambiguous pair (ambiguous_right), the most hexagons a right candidate
+  // compared: how much visibility evidence the maps had to tell it apart.
+  std::vector<int> ambiguous_right_compared;
   // Failure reasons by kind ("wrong association", "not associated: duplicated",
   // "combined transmitter off", "check stage lost a right merge"), counted
   // once per failed pair and kind.

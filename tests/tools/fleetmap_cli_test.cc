@@ -516,6 +516,25 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
     ++rows;
   }
   EXPECT_EQ(rows, 13);
+  // The Markdown table says, per row, how many hexagons the right candidates
+  // of the ambiguous pairs compared: "median (lo–hi)", or "–" for none.
+  std::ifstream bound_md(out / "evidence_bound.md");
+  int md_rows = 0;
+  while (std::getline(bound_md, line)) {
+    if (!line.starts_with("| Rotation") && !line.starts_with("| Standard")) continue;
+    std::vector<std::string> cells;
+    for (std::size_t from = 1, to; (to = line.find(" |", from)) != std::string::npos;
+         from = to + 2) {
+      cells.push_back(line.substr(from + 1, to - from - 1));
+    }
+    ASSERT_EQ(cells.size(), 9u) << line;
+    EXPECT_EQ(cells[4] == "0", cells[5] == "–") << line;
+    if (cells[4] != "0") {
+      EXPECT_THAT(cells[5], ::testing::MatchesRegex("[0-9]+ \\([0-9]+–[0-9]+\\)"));
+    }
+    ++md_rows;
+  }
+  EXPECT_EQ(md_rows, 13);
 }
 
 }  // namespace
