@@ -94,11 +94,14 @@ int UnassociatedSeenHexagons(const VisibilityMap& user, const VisibilityMap& pri
     user_paired.insert(a.user_id);
     prior_paired.insert(a.prior_id);
   }
-  const auto sees_unpaired = [h_threshold](const VisibilityMap::Cell& cell,
-                                           const absl::flat_hash_set<TransmitterId>& paired) {
+  // Seen: H_ratio in fixed point at or above 1 - H_threshold, the
+  // complement of the check stage's "informative" (FixedThreshold).
+  const FixedThreshold threshold(h_threshold);
+  const auto sees_unpaired = [&threshold](const VisibilityMap::Cell& cell,
+                                          const absl::flat_hash_set<TransmitterId>& paired) {
     return std::any_of(cell.counters.begin(), cell.counters.end(), [&](const TxCounters& t) {
-      return !paired.contains(t.id) && t.seen + t.not_seen > 0.0 &&
-             HexRatio(t.seen, t.not_seen) >= 1.0 - h_threshold;
+      const FixedRatio h = FixedHexRatio(t.seen, t.not_seen);
+      return !paired.contains(t.id) && h != kNoEvidence && h >= threshold.informative_below;
     });
   };
   int hexagons = 0;
