@@ -156,6 +156,9 @@ Result<MergerOptions> MergerOptionsFromProto(const proto::MergerConfig& config,
   if (config.has_merger_id()) o.merger_id = config.merger_id();
   if (config.has_anchor_agent_id()) o.anchor_agent_id = config.anchor_agent_id();
   if (config.has_hex_side_m()) o.hex_side_m = config.hex_side_m();
+  if (Status s = CheckEnums(config.matching()); !s) {
+    return std::unexpected(source + ": matching." + s.error());
+  }
   o.matching = ApplyProto(config.matching(), MatchingOptions{});
   o.particle_grid_m = o.matching.particle_grid_m;
   if (config.has_max_cells()) o.max_cells = config.max_cells();

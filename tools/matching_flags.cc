@@ -35,6 +35,15 @@ void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags) {
   cmd.add_option("--min-informative", flags.values.min_informative_cells,
                  "informative hexagons (a transmitter not seen) needed to judge a candidate")
       ->default_str(std::to_string(defaults.min_informative_cells));
+  cmd.add_option("--min-common-fraction", flags.values.min_common_fraction,
+                 "compared hexagons needed, as a share of the smaller map's hexagons [0, 1]")
+      ->default_str(std::to_string(defaults.min_common_fraction));
+  cmd.add_option("--mismatch-test", flags.mismatch_test,
+                 "how a compared hexagon is marked: h-threshold (eq. 3.14) or bayes-factor")
+      ->check(CLI::IsMember({"h-threshold", "bayes-factor"}));
+  cmd.add_option("--bayes-factor", flags.values.bayes_factor,
+                 "bayes-factor test: the factor that marks a hexagon (> 1)")
+      ->default_str(std::to_string(defaults.bayes_factor));
   cmd.add_flag("--no-check", flags.no_check, "take the first candidate (no check stage)");
 }
 
@@ -60,6 +69,13 @@ Result<MatchingOptions> ResolveMatchingOptions(const MatchingFlags& flags, const
   if (given("--v-threshold")) options.v_threshold = v.v_threshold;
   if (given("--min-common")) options.min_common_cells = v.min_common_cells;
   if (given("--min-informative")) options.min_informative_cells = v.min_informative_cells;
+  if (given("--min-common-fraction")) options.min_common_fraction = v.min_common_fraction;
+  if (given("--mismatch-test")) {
+    options.mismatch_test = flags.mismatch_test == "bayes-factor"
+                                ? MatchingOptions::MismatchTest::kBayesFactor
+                                : MatchingOptions::MismatchTest::kHThreshold;
+  }
+  if (given("--bayes-factor")) options.bayes_factor = v.bayes_factor;
   if (flags.no_check) options.check_stage = false;
   if (Status valid = options.Validate(); !valid) return Error(valid.error());
   return options;

@@ -14,12 +14,14 @@ namespace fleetmap::tools {
 struct MatchingFlags {
   std::string config_path;
   std::string method;
+  std::string mismatch_test;
   bool no_check = false;
   MatchingOptions values;  // flag values; applied only where a flag is given
 };
 
 // Adds --config, --method, --nt, --reliable-std, --distance, --rotation-step,
-// --list-size, --h-threshold, --v-threshold, --min-common and --no-check.
+// --list-size, --h-threshold, --v-threshold, --min-common, --min-informative,
+// --min-common-fraction, --mismatch-test, --bayes-factor and --no-check.
 void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags);
 
 // Defaults, then the --config file, then the flags given; validated.

@@ -8,7 +8,7 @@
 #include <absl/container/flat_hash_set.h>
 #include <fmt/format.h>
 
-#include "core/visibility/mismatch_evaluator.h"
+#include "core/matching/check_stage.h"
 #include "core/visibility/visibility_map.h"
 #include "core/visibility/visibility_metric.h"
 
@@ -124,8 +124,7 @@ std::vector<CandidateEvidence> CandidatesEvidence(const EvaluationMap& user_map,
                                                   const EvaluationTruth& truth) {
   const HybridMap& user = user_map.per_hex[h];
   const HybridMap& prior = prior_map.per_hex[h];
-  VisibilityMismatchEvaluator evaluator(user.visibility, prior.visibility,
-                                        options.matching.h_threshold);
+  MismatchMeter meter(user, prior, options.matching);
   const std::size_t n = std::min<std::size_t>(
       plain.candidates.size(), static_cast<std::size_t>(options.matching.max_list_size));
   std::vector<CandidateEvidence> out;
@@ -134,7 +133,7 @@ std::vector<CandidateEvidence> CandidatesEvidence(const EvaluationMap& user_map,
     const MatchEvaluation e =
         EvaluateMerge(user, user_map.world_from_map, prior, prior_map.world_from_map,
                       c.user_from_prior, c.associations, truth, options.particle_grid_m);
-    const VisibilityMismatch mismatch = evaluator.Evaluate(c.user_from_prior, c.associations);
+    const VisibilityMismatch mismatch = meter.Evaluate(c.user_from_prior, c.associations);
     out.push_back({e.outcome == MatchOutcome::kSuccess, static_cast<int>(c.associations.size()),
                    mismatch.n_marked,
                    UnassociatedSeenHexagons(

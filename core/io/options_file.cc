@@ -17,6 +17,14 @@ MatchingOptions ApplyProto(const proto::MatchingOptions& m, MatchingOptions o) {
   if (m.has_check_stage()) o.check_stage = m.check_stage();
   if (m.has_min_common_cells()) o.min_common_cells = m.min_common_cells();
   if (m.has_min_informative_cells()) o.min_informative_cells = m.min_informative_cells();
+  if (m.has_min_common_fraction()) o.min_common_fraction = m.min_common_fraction();
+  if (m.has_mismatch_test() && m.mismatch_test() == proto::MISMATCH_TEST_BAYES_FACTOR) {
+    o.mismatch_test = MatchingOptions::MismatchTest::kBayesFactor;
+  }
+  if (m.has_mismatch_test() && m.mismatch_test() == proto::MISMATCH_TEST_H_THRESHOLD) {
+    o.mismatch_test = MatchingOptions::MismatchTest::kHThreshold;
+  }
+  if (m.has_bayes_factor()) o.bayes_factor = m.bayes_factor();
   if (m.has_accept_first_without_overlap()) {
     o.accept_first_without_overlap = m.accept_first_without_overlap();
   }
@@ -45,6 +53,11 @@ proto::MatchingOptions ToProto(const MatchingOptions& o) {
   m.set_check_stage(o.check_stage);
   m.set_min_common_cells(o.min_common_cells);
   m.set_min_informative_cells(o.min_informative_cells);
+  m.set_min_common_fraction(o.min_common_fraction);
+  m.set_mismatch_test(o.mismatch_test == MatchingOptions::MismatchTest::kBayesFactor
+                          ? proto::MISMATCH_TEST_BAYES_FACTOR
+                          : proto::MISMATCH_TEST_H_THRESHOLD);
+  m.set_bayes_factor(o.bayes_factor);
   m.set_accept_first_without_overlap(o.accept_first_without_overlap);
   m.set_candidate_pool_size(o.candidate_pool_size);
   m.set_particle_grid_m(o.particle_grid_m);
@@ -54,19 +67,25 @@ proto::MatchingOptions ToProto(const MatchingOptions& o) {
   return m;
 }
 
+Status CheckEnums(const proto::MatchingOptions& message) {
+  if (!proto::MatchingMethod_IsValid(message.method())) {
+    return Error("method: value " + std::to_string(message.method()) + " is not a MatchingMethod");
+  }
+  if (message.has_selection() && !proto::CandidateSelection_IsValid(message.selection())) {
+    return Error("selection: value " + std::to_string(message.selection()) +
+                 " is not a CandidateSelection");
+  }
+  if (message.has_mismatch_test() && !proto::MismatchTest_IsValid(message.mismatch_test())) {
+    return Error("mismatch_test: value " + std::to_string(message.mismatch_test()) +
+                 " is not a MismatchTest");
+  }
+  return {};
+}
+
 Result<MatchingOptions> ReadMatchingOptionsFile(const std::filesystem::path& path) {
   proto::MatchingOptions message;
   if (Status s = ReadTextProtoFile(path, message); !s) return Error(s.error());
-  if (message.method() != proto::MATCHING_METHOD_UNSPECIFIED &&
-      message.method() != proto::MATCHING_METHOD_STANDARD &&
-      message.method() != proto::MATCHING_METHOD_ROTATION) {
-    return Error(path.string() + ": method: value " + std::to_string(message.method()) +
-                 " is not a MatchingMethod");
-  }
-  if (message.has_selection() && !proto::CandidateSelection_IsValid(message.selection())) {
-    return Error(path.string() + ": selection: value " + std::to_string(message.selection()) +
-                 " is not a CandidateSelection");
-  }
+  if (Status s = CheckEnums(message); !s) return Error(path.string() + ": " + s.error());
   MatchingOptions options = ApplyProto(message, MatchingOptions{});
   if (Status s = options.Validate(); !s) return Error(path.string() + ": " + s.error());
   return options;

@@ -13,6 +13,10 @@ namespace fleetmap {
 MatchingOptions ApplyProto(const proto::MatchingOptions& message, MatchingOptions base);
 proto::MatchingOptions ToProto(const MatchingOptions& options);
 
+// Ok, or a message naming the enum field of message whose number is not a
+// value of its enum (text format accepts numbers for proto3's open enums).
+Status CheckEnums(const proto::MatchingOptions& message);
+
 // Reads a text-format fleetmap.proto.MatchingOptions (config/matching.txtpb),
 // over the defaults, and validates it. Unknown keys, bad syntax and invalid
 // values are errors naming the file, the field and the value.

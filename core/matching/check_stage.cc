@@ -24,22 +24,39 @@ std::string_view CheckOutcomeName(CheckOutcome outcome) {
   return "unknown";
 }
 
+MismatchMeter::MismatchMeter(const HybridMap& user, const HybridMap& prior,
+                             const MatchingOptions& options, CheckStageTables tables)
+    : user_(user.visibility),
+      prior_(prior.visibility),
+      h_threshold_(options.h_threshold),
+      bayes_factor_(options.bayes_factor) {
+  if (options.mismatch_test == MatchingOptions::MismatchTest::kBayesFactor) return;
+  if (tables.user == nullptr) tables.user = VisibilityMismatchEvaluator::CompileUser(user_);
+  evaluator_.emplace(std::move(tables.user), user_, prior_, h_threshold_, std::move(tables.prior));
+}
+
+VisibilityMismatch MismatchMeter::Evaluate(const Rigid2d& user_from_prior,
+                                           std::span<const Association> associations) {
+  if (evaluator_) return evaluator_->Evaluate(user_from_prior, associations);
+  return ComputeVisibilityMismatchByTest(user_, TransformVisibilityMap(prior_, user_from_prior),
+                                         associations, h_threshold_, bayes_factor_);
+}
+
 CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
                                std::span<const MatchCandidate> candidates,
                                const MatchingOptions& options, CheckStageTables tables) {
   CheckStageResult result;
   if (candidates.empty()) return result;
-  if (tables.user == nullptr)
-    tables.user = VisibilityMismatchEvaluator::CompileUser(user.visibility);
-  VisibilityMismatchEvaluator evaluator(std::move(tables.user), user.visibility, prior.visibility,
-                                        options.h_threshold, std::move(tables.prior));
+  MismatchMeter meter(user, prior, options, std::move(tables));
   const std::size_t n = std::min<std::size_t>(candidates.size(), options.max_list_size);
   const bool best = options.selection == MatchingOptions::Selection::kBestVisibility;
+  const int min_common =
+      options.MinCommonCells(user.visibility.num_cells(), prior.visibility.num_cells());
   for (std::size_t i = 0; i < n; ++i) {
     CandidateCheck check;
     check.candidate_index = i;
-    check.mismatch = evaluator.Evaluate(candidates[i].user_from_prior, candidates[i].associations);
-    if (check.mismatch.n_common < options.min_common_cells ||
+    check.mismatch = meter.Evaluate(candidates[i].user_from_prior, candidates[i].associations);
+    if (check.mismatch.n_common < min_common ||
         check.mismatch.n_informative < options.min_informative_cells) {
       check.outcome = (i == 0 && options.accept_first_without_overlap)
                           ? CheckOutcome::kAcceptedWithoutOverlap

@@ -41,6 +41,28 @@ struct CheckStageTables {
   std::shared_ptr<const VisibilityMismatchEvaluator::PriorTable> prior;
 };
 
+// The visibility mismatch (3.2) of candidate transforms of one pair of maps,
+// by the rule options.mismatch_test names: eq. 3.14 on the fused evaluator
+// (VisibilityMismatchEvaluator), or the statistical test on the direct metric
+// (ComputeVisibilityMismatchByTest on the prior map moved per candidate).
+// Every caller that judges candidates (the check stage, the first candidate
+// with the check stage off, the evaluation's evidence) measures with it, so
+// that all use the same rule. Holds references to both maps.
+class MismatchMeter {
+ public:
+  MismatchMeter(const HybridMap& user, const HybridMap& prior, const MatchingOptions& options,
+                CheckStageTables tables = {});
+  VisibilityMismatch Evaluate(const Rigid2d& user_from_prior,
+                              std::span<const Association> associations);
+
+ private:
+  const VisibilityMap& user_;
+  const VisibilityMap& prior_;
+  double h_threshold_;
+  double bayes_factor_;
+  std::optional<VisibilityMismatchEvaluator> evaluator_;  // eq. 3.14 only
+};
+
 struct CheckStageResult {
   std::vector<CandidateCheck> checks;   // in the order tried
   std::optional<std::size_t> accepted;  // index into checks

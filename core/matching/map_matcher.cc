@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "core/matching/check_stage.h"
 #include "core/matching/point_association.h"
 #include "core/matching/rotation_matcher.h"
 #include "core/matching/standard_matcher.h"
@@ -62,7 +63,9 @@ void Decide(const HybridMap& user, const HybridMap& prior, const MatchingOptions
       result.mismatch = accepted.mismatch;
       if (accepted.outcome == CheckOutcome::kAcceptedWithoutOverlap) {
         reason << "candidate 1 accepted without a visibility check: the maps share fewer than "
-               << options.min_common_cells << " comparable hexagons ("
+               << options.MinCommonCells(user.visibility.num_cells(),
+                                         prior.visibility.num_cells())
+               << " comparable hexagons ("
                << options.min_informative_cells << " informative) under it";
       } else {
         reason << "candidate " << accepted.candidate_index + 1 << " of " << result.candidates.size()
@@ -76,14 +79,10 @@ void Decide(const HybridMap& user, const HybridMap& prior, const MatchingOptions
              << ")";
     }
   } else {
-    if (tables.user == nullptr) {
-      tables.user = VisibilityMismatchEvaluator::CompileUser(user.visibility);
-    }
-    VisibilityMismatchEvaluator evaluator(std::move(tables.user), user.visibility, prior.visibility,
-                                          options.h_threshold, std::move(tables.prior));
+    MismatchMeter meter(user, prior, options, std::move(tables));
     CandidateCheck first;
     first.mismatch =
-        evaluator.Evaluate(result.candidates[0].user_from_prior, result.candidates[0].associations);
+        meter.Evaluate(result.candidates[0].user_from_prior, result.candidates[0].associations);
     result.tried.push_back(first);
     result.accepted_candidate = 0;
     result.mismatch = first.mismatch;

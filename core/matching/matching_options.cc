@@ -1,5 +1,6 @@
 #include "core/matching/matching_options.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -23,6 +24,14 @@ std::string_view MatchingMethodName(MatchingMethod method) {
       return "rotation";
   }
   return "unknown";
+}
+
+int MatchingOptions::MinCommonCells(std::size_t user_cells, std::size_t prior_cells) const {
+  const double smaller = static_cast<double>(std::min(user_cells, prior_cells));
+  // The product is rounded up, less a tolerance for its rounding: 0.1 * 30
+  // needs 3 hexagons, not 4.
+  const int grown = static_cast<int>(std::ceil(min_common_fraction * smaller - 1e-9));
+  return std::max(min_common_cells, grown);
 }
 
 Status MatchingOptions::Validate() const {
@@ -50,6 +59,13 @@ Status MatchingOptions::Validate() const {
   }
   if (min_common_cells < 1) {
     return Error(Violation("min_common_cells", min_common_cells, "must be >= 1"));
+  }
+  if (!std::isfinite(min_common_fraction) || min_common_fraction < 0.0 ||
+      min_common_fraction > 1.0) {
+    return Error(Violation("min_common_fraction", min_common_fraction, "is outside [0, 1]"));
+  }
+  if (!std::isfinite(bayes_factor) || bayes_factor <= 1.0) {
+    return Error(Violation("bayes_factor", bayes_factor, "must be finite and > 1"));
   }
   if (candidate_pool_size < max_list_size) {
     return Error(Violation("candidate_pool_size", candidate_pool_size,

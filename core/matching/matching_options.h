@@ -1,6 +1,7 @@
 #ifndef FLEETMAP_CORE_MATCHING_MATCHING_OPTIONS_H_
 #define FLEETMAP_CORE_MATCHING_MATCHING_OPTIONS_H_
 
+#include <cstddef>
 #include <string_view>
 
 #include "core/common/result.h"
@@ -51,6 +52,12 @@ struct MatchingOptions {
   // this cannot be judged either: agreement where every transmitter is seen
   // everywhere says nothing about a symmetric layout. 0: the thesis' rule.
   int min_informative_cells = 0;
+  // ... and fewer compared hexagons than this fraction of the smaller map's
+  // hexagons (rounded up) cannot be judged either: a minimum overlap that
+  // grows with the maps (an idea of issue 3, measured in
+  // docs/evaluation.md). A handful of agreeing hexagons says little about two
+  // maps of hundreds. 0: off (the thesis' rule); in [0, 1].
+  double min_common_fraction = 0.0;
   // Thesis 3.3: with no overlap "it is still possible to trust in the match
   // estimated by the original map matching method": the first candidate is
   // accepted when it has no overlap. Later candidates without overlap are
@@ -63,12 +70,31 @@ struct MatchingOptions {
   // earlier in the list), if it passes.
   enum class Selection { kFirstPassing, kBestVisibility };
   Selection selection = Selection::kFirstPassing;
+  // How a compared hexagon is marked. kHThreshold: eq. 3.14, |H_u - H_p| >=
+  // h_threshold for some pair (the thesis). kBayesFactor: a statistical test
+  // on the counters instead (an idea of issue 3, measured in
+  // docs/evaluation.md): some pair's Bayes factor for "the maps see the
+  // transmitter with different probabilities" against "with the same" is at
+  // least bayes_factor (LogVisibilityBayesFactor,
+  // core/visibility/visibility_metric.h). The test runs on the direct metric
+  // (the prior map moved per candidate), not the fused evaluator: slower for
+  // large maps.
+  enum class MismatchTest { kHThreshold, kBayesFactor };
+  MismatchTest mismatch_test = MismatchTest::kHThreshold;
+  // kBayesFactor: the factor that marks a pair, > 1 (2: one visit seen
+  // against one not seen; 6: two against two).
+  double bayes_factor = 3.0;
   // Standard method: raw associations kept by the search (best cost first)
   // before extension and de-duplication; must be >= max_list_size.
   int candidate_pool_size = 2000;
   // Combination: particles of merged clouds within one square cell of this
   // side are merged into one (grid resampling, 2.2.3), metres.
   double particle_grid_m = 0.1;
+
+  // The compared hexagons a candidate needs to be judged between maps of
+  // user_cells and prior_cells hexagons: min_common_cells, raised by
+  // min_common_fraction.
+  int MinCommonCells(std::size_t user_cells, std::size_t prior_cells) const;
 
   // Ok, or a message naming the field, its value and the rule it breaks.
   Status Validate() const;

@@ -104,6 +104,12 @@ struct HexagonComparison {
     marked |= takes_part & (difference >= threshold.marked_from);
     informative |= takes_part & (std::min(user, prior) < threshold.informative_below);
   }
+  // The same hexagon judged by a statistical test on the counters instead of
+  // the fixed H_threshold of eq. 3.14 (ComputeVisibilityMismatchByTest):
+  // taking part and informative as above, marked when the pair's Bayes
+  // factor reaches bayes_factor.
+  void AddPairByTest(const TxCounters* user, const TxCounters* prior,
+                     const FixedThreshold& threshold, double bayes_factor);
   // Adds this hexagon to N_common and N_marked.
   void CountInto(VisibilityMismatch& mismatch) const {
     if (!compared) return;
@@ -128,6 +134,31 @@ VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
                                              const VisibilityMap& prior_in_user,
                                              std::span<const Association> associations,
                                              double h_threshold);
+
+// A statistical test on the counters (an idea of issue 3; ours, not the
+// thesis'): how much more likely the counters of one transmitter in one
+// hexagon of two maps are if the two maps see it with different
+// probabilities than if with the same one. Each map's counters (W_Y, W_N) are
+// taken as Bernoulli trials of its visibility probability p, with Jeffreys'
+// prior Beta(1/2, 1/2) on p; with B the Beta function,
+//   BF = B(a1 + 1/2, b1 + 1/2) B(a2 + 1/2, b2 + 1/2)
+//        / (B(a1 + a2 + 1/2, b1 + b2 + 1/2) B(1/2, 1/2)),
+// a = W_Y, b = W_N (weighted counters, real-valued). Unlike H_ratio's fixed
+// threshold it weighs how often each map was there: one visit seen against
+// one not seen gives BF = 2, two against two 6, five against five 252, ten
+// seen against one not seen 11; agreement lowers it (one seen against one
+// seen: 2/3). Returns log BF; both maps must hold counters (W_Y + W_N > 0).
+double LogVisibilityBayesFactor(const TxCounters& user, const TxCounters& prior);
+
+// ComputeVisibilityMismatch with a pair marked when its Bayes factor
+// (LogVisibilityBayesFactor) is at least bayes_factor (> 1), instead of
+// |H_u - H_p| >= h_threshold; h_threshold still decides which hexagons are
+// informative. What the check stage computes with
+// MatchingOptions::mismatch_test = kBayesFactor.
+VisibilityMismatch ComputeVisibilityMismatchByTest(const VisibilityMap& user,
+                                                   const VisibilityMap& prior_in_user,
+                                                   std::span<const Association> associations,
+                                                   double h_threshold, double bayes_factor);
 
 }  // namespace fleetmap
 

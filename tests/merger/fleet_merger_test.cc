@@ -417,6 +417,12 @@ TEST(MergerOptionsTest, ValidatesEveryField) {
   ASSERT_FALSE(r2);
   EXPECT_THAT(r2.error(), ::testing::StartsWith("m.txtpb: matching."));
   config.mutable_matching()->clear_nt();
+  // An enum number that names no value is an error, not the default.
+  config.mutable_matching()->set_mismatch_test(static_cast<proto::MismatchTest>(9));
+  const auto bad_enum = MergerOptionsFromProto(config, "m.txtpb");
+  ASSERT_FALSE(bad_enum);
+  EXPECT_EQ(bad_enum.error(), "m.txtpb: matching.mismatch_test: value 9 is not a MismatchTest");
+  config.mutable_matching()->clear_mismatch_test();
   config.set_snapshot_period_s(0.0);
   EXPECT_FALSE(MergerOptionsFromProto(config, "m.txtpb"));
   config.set_snapshot_period_s(2.0);

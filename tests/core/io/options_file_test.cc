@@ -6,6 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/io/text_proto.h"
+
 namespace fleetmap {
 namespace {
 
@@ -15,6 +17,16 @@ TEST(OptionsFileTest, ShippedDefaultsFileEqualsTheBuiltInDefaults) {
   const auto options = ReadMatchingOptionsFile(FLEETMAP_SOURCE_DIR "/config/matching.txtpb");
   ASSERT_TRUE(options) << options.error();
   EXPECT_EQ(ToProto(*options).SerializeAsString(), ToProto(MatchingOptions{}).SerializeAsString());
+  // ... and writes every field out.
+  proto::MatchingOptions message;
+  ASSERT_TRUE(ReadTextProtoFile(FLEETMAP_SOURCE_DIR "/config/matching.txtpb", message));
+  const google::protobuf::Descriptor* descriptor = message.GetDescriptor();
+  for (int i = 0; i < descriptor->field_count(); ++i) {
+    const google::protobuf::FieldDescriptor* field = descriptor->field(i);
+    if (field->has_presence()) {
+      EXPECT_TRUE(message.GetReflection()->HasField(message, field)) << field->name();
+    }
+  }
 }
 
 class OptionsFileErrorTest : public ::testing::Test {
@@ -63,6 +75,22 @@ TEST_F(OptionsFileErrorTest, SelectionIsReadAndUnknownValuesAreRejected) {
   const auto bad = ReadMatchingOptionsFile(Write("selection: 7\n"));
   ASSERT_FALSE(bad);
   EXPECT_THAT(bad.error(), HasSubstr("selection: value 7 is not a CandidateSelection"));
+}
+
+TEST_F(OptionsFileErrorTest, MismatchTestIsReadAndUnknownValuesAreRejected) {
+  const auto r =
+      ReadMatchingOptionsFile(Write("mismatch_test: MISMATCH_TEST_BAYES_FACTOR\nbayes_factor: 6\n"));
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_EQ(r->mismatch_test, MatchingOptions::MismatchTest::kBayesFactor);
+  EXPECT_EQ(r->bayes_factor, 6.0);
+  const auto back = ApplyProto(ToProto(*r), MatchingOptions{});
+  EXPECT_EQ(back.mismatch_test, MatchingOptions::MismatchTest::kBayesFactor);
+  const auto bad = ReadMatchingOptionsFile(Write("mismatch_test: 5\n"));
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), HasSubstr("mismatch_test: value 5 is not a MismatchTest"));
+  const auto low = ReadMatchingOptionsFile(Write("bayes_factor: 1\n"));
+  ASSERT_FALSE(low);
+  EXPECT_THAT(low.error(), HasSubstr("MatchingOptions.bayes_factor: value 1 must be finite and > 1"));
 }
 
 TEST_F(OptionsFileErrorTest, MissingFileIsAnError) {

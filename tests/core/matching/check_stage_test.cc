@@ -78,6 +78,59 @@ TEST_F(CheckStageTest, MinimumOverlapTurnsSmallOverlapsIntoNoOverlap) {
   EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedNoOverlap);
 }
 
+TEST_F(CheckStageTest, MinimumOverlapGrowsWithTheSmallerMap) {
+  // Both maps have 20 hexagons and the true candidate compares all 20; the
+  // minimum is the fraction of 20, rounded up, and never below
+  // min_common_cells.
+  EXPECT_EQ(options_.MinCommonCells(20, 50), 1);
+  options_.min_common_fraction = 0.1;
+  EXPECT_EQ(options_.MinCommonCells(20, 50), 2);
+  EXPECT_EQ(options_.MinCommonCells(30, 30), 3);
+  EXPECT_EQ(options_.MinCommonCells(31, 300), 4);
+  options_.min_common_cells = 5;
+  EXPECT_EQ(options_.MinCommonCells(30, 30), 5);
+  options_.min_common_cells = 1;
+  options_.accept_first_without_overlap = false;
+  const std::vector<MatchCandidate> list{Candidate(Rigid2d::Identity())};
+  options_.min_common_fraction = 1.0;
+  EXPECT_EQ(RunCheckStage(user_, prior_, list, options_).checks[0].outcome,
+            CheckOutcome::kAccepted);
+  // A larger prior map does not raise the minimum; a user map with one
+  // hexagon more than the candidate compares does.
+  for (int q = 20; q < 40; ++q) prior_.visibility.Add({q, 0}, 5, 3, 0);
+  EXPECT_EQ(RunCheckStage(user_, prior_, list, options_).checks[0].outcome,
+            CheckOutcome::kAccepted);
+  user_.visibility.Add({30, 5}, 0, 1, 0);
+  EXPECT_EQ(RunCheckStage(user_, prior_, list, options_).checks[0].outcome,
+            CheckOutcome::kRejectedNoOverlap);
+  options_.min_common_fraction = 20.0 / 21.0;
+  EXPECT_EQ(RunCheckStage(user_, prior_, list, options_).checks[0].outcome,
+            CheckOutcome::kAccepted);
+}
+
+TEST_F(CheckStageTest, BayesFactorTestMarksOnlyWellSupportedDisagreement) {
+  // The row shift puts the user's seen row (2 visits) on the prior's not
+  // seen row (3 visits) and back: BF 10 in every hexagon,
+  // and eq. 3.14 marks them all too.
+  const std::vector<MatchCandidate> list{Candidate(RowShift())};
+  options_.mismatch_test = MatchingOptions::MismatchTest::kBayesFactor;
+  options_.bayes_factor = 8.0;
+  CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  ASSERT_EQ(r.checks.size(), 1u);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedMismatch);
+  EXPECT_EQ(r.checks[0].mismatch,
+            ComputeVisibilityMismatchByTest(user_.visibility,
+                                            TransformVisibilityMap(prior_.visibility, RowShift()),
+                                            list[0].associations, options_.h_threshold, 8.0));
+  EXPECT_EQ(*r.checks[0].mismatch.v_ratio(), 1.0);
+  // Demanding more evidence than the counters hold, nothing is marked.
+  options_.bayes_factor = 12.0;
+  r = RunCheckStage(user_, prior_, list, options_);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kAccepted);
+  EXPECT_EQ(r.checks[0].mismatch.n_marked, 0);
+  EXPECT_EQ(r.checks[0].mismatch.n_common, 10);  // the shifted rows that land on the user's
+}
+
 TEST_F(CheckStageTest, ThresholdDecidesBetweenAcceptAndReject) {
   // Half the common cells mismatch under a candidate that maps the prior's
   // seen row onto both rows: compare V_ratio 0.5 with thresholds around it.

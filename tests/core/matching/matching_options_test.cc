@@ -47,6 +47,11 @@ INSTANTIATE_TEST_SUITE_P(
         Rule{"v_threshold", [](MatchingOptions& o) { o.v_threshold = -0.1; }},
         Rule{"v_threshold", [](MatchingOptions& o) { o.v_threshold = 1.1; }},
         Rule{"min_common_cells", [](MatchingOptions& o) { o.min_common_cells = 0; }},
+        Rule{"min_common_fraction", [](MatchingOptions& o) { o.min_common_fraction = -0.1; }},
+        Rule{"min_common_fraction", [](MatchingOptions& o) { o.min_common_fraction = 1.5; }},
+        Rule{"min_common_fraction", [](MatchingOptions& o) { o.min_common_fraction = NAN; }},
+        Rule{"bayes_factor", [](MatchingOptions& o) { o.bayes_factor = 1.0; }},
+        Rule{"bayes_factor", [](MatchingOptions& o) { o.bayes_factor = INFINITY; }},
         Rule{"candidate_pool_size", [](MatchingOptions& o) { o.candidate_pool_size = 10; }},
         Rule{"particle_grid_m", [](MatchingOptions& o) { o.particle_grid_m = 0; }}),
     [](const auto& param_info) {

@@ -1,5 +1,6 @@
 #include "core/visibility/visibility_metric.h"
 
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -59,6 +60,47 @@ TEST_F(VisibilityMismatchTest, ThresholdIsStrictAsInEquation314) {
   EXPECT_EQ(ComputeVisibilityMismatch(user_, prior_, pairs_, 0.5).n_marked, 1);
   // The comparison is in fixed point (FixedRatio, resolution 1/65534).
   EXPECT_EQ(ComputeVisibilityMismatch(user_, prior_, pairs_, 0.50002).n_marked, 0);
+}
+
+TEST(VisibilityBayesFactorTest, WeighsHowOftenEachMapWasThere) {
+  const auto bf = [](double a1, double b1, double a2, double b2) {
+    return std::exp(LogVisibilityBayesFactor({0, a1, b1}, {0, a2, b2}));
+  };
+  // Closed forms with Jeffreys' prior: B(3/2, 1/2)^2 / (B(3/2, 3/2) B(1/2, 1/2)) = 2.
+  EXPECT_NEAR(bf(1, 0, 0, 1), 2.0, 1e-12);
+  EXPECT_NEAR(bf(2, 0, 0, 2), 6.0, 1e-12);
+  EXPECT_NEAR(bf(5, 0, 0, 5), 252.0, 1e-9);
+  EXPECT_NEAR(bf(1, 0, 1, 0), 2.0 / 3.0, 1e-12);
+  // Symmetric in the maps and in seen / not seen.
+  EXPECT_NEAR(bf(3, 1, 0.5, 2), bf(0.5, 2, 3, 1), 1e-12);
+  EXPECT_NEAR(bf(3, 1, 0.5, 2), bf(1, 3, 2, 0.5), 1e-12);
+  // Where eq. 3.14 marks alike (|H_u - H_p| = 0.4 and 0.5), the test tells
+  // weak from strong disagreement.
+  EXPECT_NEAR(bf(2, 0, 1, 1), 1.2, 1e-12);
+  EXPECT_GT(bf(4, 0, 0, 4), 20.0);
+}
+
+TEST_F(VisibilityMismatchTest, TheTestMarksByBayesFactorAndCountsLikeTheThreshold) {
+  // (0,0): one visit seen against one not seen (BF 2); (1,0): two against
+  // two (BF 6); (2,0): agreement; (3,0): not seen in the prior only.
+  user_.Add({0, 0}, 1, 1, 0);
+  prior_.Add({0, 0}, 11, 0, 1);
+  user_.Add({1, 0}, 1, 2, 0);
+  prior_.Add({1, 0}, 11, 0, 2);
+  user_.Add({2, 0}, 1, 1, 0);
+  prior_.Add({2, 0}, 11, 1, 0);
+  user_.Add({3, 0}, 1, 1, 0);
+  prior_.Add({3, 0}, 12, 0, 1);  // pair 2 has no user counters: takes no part
+  const VisibilityMismatch h = ComputeVisibilityMismatch(user_, prior_, pairs_, 0.4);
+  EXPECT_EQ(h.n_common, 3);
+  EXPECT_EQ(h.n_marked, 2);
+  for (const auto& [factor, marked] : {std::pair{1.5, 2}, {1.9, 2}, {2.1, 1}, {5.9, 1}, {6.1, 0}}) {
+    const VisibilityMismatch t =
+        ComputeVisibilityMismatchByTest(user_, prior_, pairs_, 0.4, factor);
+    EXPECT_EQ(t.n_common, h.n_common) << factor;
+    EXPECT_EQ(t.n_informative, h.n_informative) << factor;
+    EXPECT_EQ(t.n_marked, marked) << factor;
+  }
 }
 
 TEST(FixedRatioTest, RoundsToTheNearestStepAndKeepsTheEnds) {
