@@ -357,10 +357,7 @@ const MatchResult& FleetMerger::PairMatch(const HybridMap& agent, const HybridMa
     for (const CandidateCheck& c : result.tried) {
       if (c.outcome != CheckOutcome::kPassedNotBest) continue;
       const Rigid2d& other = result.candidates[c.candidate_index].user_from_prior;
-      double farthest = 0.0;
-      for (const Transmitter& t : agent.transmitters) {
-        farthest = std::max(farthest, (accepted * t.position - other * t.position).norm());
-      }
+      const double farthest = FarthestDisplacement(accepted, other, agent.transmitters);
       if (farthest > options_.ambiguity_distance_m) {
         result.verdict = MatchVerdict::kRejected;
         result.reason = fmt::format(

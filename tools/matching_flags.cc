@@ -44,6 +44,10 @@ void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags) {
   cmd.add_option("--bayes-factor", flags.values.bayes_factor,
                  "bayes-factor test: the factor that marks a hexagon (> 1)")
       ->default_str(std::to_string(defaults.bayes_factor));
+  cmd.add_option("--outsupported-distance", flags.values.outsupported_distance_m,
+                 "> 0: never accept a candidate that another listed candidate, placing the "
+                 "prior this far (m) elsewhere, out-associates")
+      ->default_str(std::to_string(defaults.outsupported_distance_m));
   cmd.add_flag("--no-check", flags.no_check, "take the first candidate (no check stage)");
 }
 
@@ -76,6 +80,9 @@ Result<MatchingOptions> ResolveMatchingOptions(const MatchingFlags& flags, const
                                 : MatchingOptions::MismatchTest::kHThreshold;
   }
   if (given("--bayes-factor")) options.bayes_factor = v.bayes_factor;
+  if (given("--outsupported-distance")) {
+    options.outsupported_distance_m = v.outsupported_distance_m;
+  }
   if (flags.no_check) options.check_stage = false;
   if (Status valid = options.Validate(); !valid) return Error(valid.error());
   return options;

@@ -20,6 +20,8 @@ std::string_view CheckOutcomeName(CheckOutcome outcome) {
       return "not_checked";
     case CheckOutcome::kPassedNotBest:
       return "passed_not_best";
+    case CheckOutcome::kRejectedOutsupported:
+      return "rejected_outsupported";
   }
   return "unknown";
 }
@@ -42,6 +44,21 @@ VisibilityMismatch MismatchMeter::Evaluate(const Rigid2d& user_from_prior,
                                          associations, h_threshold_, bayes_factor_);
 }
 
+std::vector<bool> Outsupported(std::span<const MatchCandidate> candidates,
+                               std::span<const Transmitter> prior_transmitters,
+                               double distance_m) {
+  std::vector<bool> out(candidates.size(), false);
+  if (distance_m <= 0.0) return out;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    for (std::size_t j = 0; j < candidates.size() && !out[i]; ++j) {
+      out[i] = candidates[j].associations.size() > candidates[i].associations.size() &&
+               FarthestDisplacement(candidates[i].user_from_prior, candidates[j].user_from_prior,
+                                    prior_transmitters) > distance_m;
+    }
+  }
+  return out;
+}
+
 CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
                                std::span<const MatchCandidate> candidates,
                                const MatchingOptions& options, CheckStageTables tables) {
@@ -52,11 +69,15 @@ CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
   const bool best = options.selection == MatchingOptions::Selection::kBestVisibility;
   const int min_common =
       options.MinCommonCells(user.visibility.num_cells(), prior.visibility.num_cells());
+  const std::vector<bool> outsupported = Outsupported(
+      candidates.first(n), prior.transmitters, options.outsupported_distance_m);
   for (std::size_t i = 0; i < n; ++i) {
     CandidateCheck check;
     check.candidate_index = i;
     check.mismatch = meter.Evaluate(candidates[i].user_from_prior, candidates[i].associations);
-    if (check.mismatch.n_common < min_common ||
+    if (outsupported[i]) {
+      check.outcome = CheckOutcome::kRejectedOutsupported;
+    } else if (check.mismatch.n_common < min_common ||
         check.mismatch.n_informative < options.min_informative_cells) {
       check.outcome = (i == 0 && options.accept_first_without_overlap)
                           ? CheckOutcome::kAcceptedWithoutOverlap

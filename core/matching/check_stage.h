@@ -22,6 +22,7 @@ enum class CheckOutcome {
   kRejectedNoOverlap,       // later candidate, nothing to judge it by
   kNotChecked,              // check stage disabled: taken as the method gave it
   kPassedNotBest,           // passed, but another candidate agreed better (kBestVisibility)
+  kRejectedOutsupported,    // another candidate elsewhere associates more (outsupported_distance_m)
 };
 
 std::string_view CheckOutcomeName(CheckOutcome outcome);
@@ -76,6 +77,12 @@ struct CheckStageResult {
 // Selection::kBestVisibility, the passing one with the lowest V_ratio. See
 // MatchingOptions::accept_first_without_overlap for maps that do not overlap.
 // tables: the sides of the evaluator made before, or null (made here).
+// Per candidate: whether another one of the list associates more
+// transmitters and places prior_transmitters more than distance_m elsewhere
+// (MatchingOptions::outsupported_distance_m); all false for distance_m <= 0.
+std::vector<bool> Outsupported(std::span<const MatchCandidate> candidates,
+                               std::span<const Transmitter> prior_transmitters, double distance_m);
+
 CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
                                std::span<const MatchCandidate> candidates,
                                const MatchingOptions& options, CheckStageTables tables = {});

@@ -70,6 +70,15 @@ struct MatchingOptions {
   // earlier in the list), if it passes.
   enum class Selection { kFirstPassing, kBestVisibility };
   Selection selection = Selection::kFirstPassing;
+  // A candidate is *outsupported* when another candidate among the first
+  // max_list_size of the method's list associates more transmitters and puts
+  // the prior map's transmitters more than this far from where the candidate
+  // puts them (FarthestDisplacement), metres. With a value > 0 the check
+  // stage never accepts an outsupported candidate (ours, not the thesis':
+  // docs/method.md): a second placement that explains more of the prior
+  // map's transmitters is evidence against the first that visibility over a
+  // few hexagons cannot outweigh. 0: off (the thesis' rule).
+  double outsupported_distance_m = 0.0;
   // How a compared hexagon is marked. kHThreshold: eq. 3.14, |H_u - H_p| >=
   // h_threshold for some pair (the thesis). kBayesFactor: a statistical test
   // on the counters instead (an idea of issue 3, measured in

@@ -131,6 +131,33 @@ TEST_F(CheckStageTest, BayesFactorTestMarksOnlyWellSupportedDisagreement) {
   EXPECT_EQ(r.checks[0].mismatch.n_common, 10);  // the shifted rows that land on the user's
 }
 
+// The identity passes with one association; a candidate that puts the prior
+// 3 m away associates two. With outsupported_distance_m on, the identity is
+// outsupported (rejected although its visibility agrees) unless the other
+// candidate lies within the distance; the other is never outsupported.
+TEST_F(CheckStageTest, OutsupportedCandidatesAreNotAccepted) {
+  Transmitter t;
+  t.position = Eigen::Vector2d(1.0, 1.0);
+  prior_.transmitters = {t};
+  MatchCandidate better = Candidate(Rigid2d(0.0, Eigen::Vector2d(3.0, 0.0)));
+  better.associations = {{0, 5}, {1, 6}};
+  const std::vector<MatchCandidate> list{Candidate(Rigid2d::Identity()), better};
+  EXPECT_EQ(Outsupported(list, prior_.transmitters, 0.0), (std::vector<bool>{false, false}));
+  EXPECT_EQ(Outsupported(list, prior_.transmitters, 2.9), (std::vector<bool>{true, false}));
+  EXPECT_EQ(Outsupported(list, prior_.transmitters, 3.1), (std::vector<bool>{false, false}));
+  EXPECT_EQ(*RunCheckStage(user_, prior_, list, options_).accepted, 0u);
+  options_.outsupported_distance_m = 2.0;
+  const CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  ASSERT_EQ(r.checks.size(), 2u);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedOutsupported);
+  EXPECT_EQ(r.checks[0].mismatch.n_marked, 0);  // it agreed, and is still not taken
+  EXPECT_NE(r.checks[1].outcome, CheckOutcome::kRejectedOutsupported);
+  EXPECT_EQ(CheckOutcomeName(CheckOutcome::kRejectedOutsupported), "rejected_outsupported");
+  // Only the candidates the check stage may try count.
+  options_.max_list_size = 1;
+  EXPECT_EQ(*RunCheckStage(user_, prior_, list, options_).accepted, 0u);
+}
+
 TEST_F(CheckStageTest, ThresholdDecidesBetweenAcceptAndReject) {
   // Half the common cells mismatch under a candidate that maps the prior's
   // seen row onto both rows: compare V_ratio 0.5 with thresholds around it.

@@ -51,6 +51,8 @@ INSTANTIATE_TEST_SUITE_P(
         Rule{"min_common_fraction", [](MatchingOptions& o) { o.min_common_fraction = 1.5; }},
         Rule{"min_common_fraction", [](MatchingOptions& o) { o.min_common_fraction = NAN; }},
         Rule{"bayes_factor", [](MatchingOptions& o) { o.bayes_factor = 1.0; }},
+        Rule{"outsupported_distance_m",
+             [](MatchingOptions& o) { o.outsupported_distance_m = -1.0; }},
         Rule{"bayes_factor", [](MatchingOptions& o) { o.bayes_factor = INFINITY; }},
         Rule{"candidate_pool_size", [](MatchingOptions& o) { o.candidate_pool_size = 10; }},
         Rule{"particle_grid_m", [](MatchingOptions& o) { o.particle_grid_m = 0; }}),
