@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Measures the ideas of issue 3 that are matching options (a minimum overlap
 # that grows with the maps, a statistical test on the counters instead of
-# eq. 3.14's fixed H_threshold) with the thesis' protocol (fleetmap eval) on
+# eq. 3.14's fixed H_threshold, and the outsupported rule) with the thesis'
+# protocol (fleetmap eval) on
 # the symmetric room, seeds 1-3, against the shipped strict and informative
 # options; writes the check-stage rows at 1 m to docs/evaluation/ideas.md and
 # .csv. Two runs at a time, ~20 s each; about 6 minutes on 2 cores.
+# The informative options include outsupported_distance_m 2 since 2026-12-17.
 #   scripts/run-eval-ideas.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,7 +23,9 @@ settings=(
   "strict, Bayes factor 1.5|strict|--mismatch-test bayes-factor --bayes-factor 1.5"
   "strict, Bayes factor 3|strict|--mismatch-test bayes-factor --bayes-factor 3"
   "strict, Bayes factor 6|strict|--mismatch-test bayes-factor --bayes-factor 6"
+  "strict, outsupported_distance_m 2|strict|--outsupported-distance 2"
   "informative (config/matching-informative.txtpb, the merger's)|informative|"
+  "informative without outsupported_distance_m (until 2026-12-17)|informative|--outsupported-distance 0"
   "informative, min_common_fraction 0.5|informative|--min-common-fraction 0.5"
   "informative, Bayes factor 1.5|informative|--mismatch-test bayes-factor --bayes-factor 1.5"
   "informative, Bayes factor 3|informative|--mismatch-test bayes-factor --bayes-factor 3"
@@ -49,7 +53,7 @@ import csv, sys
 tmp, labels, day = sys.argv[1], open(sys.argv[2]).read().splitlines(), sys.argv[3]
 rows = {"Standard, NT = 3 + Check stage": "NT = 3", "Standard, NT = 4 + Check stage": "NT = 4"}
 md = [
-    "# Ideas of issue 3 measured: growing minimum overlap, statistical test",
+    "# Ideas of issue 3 measured: growing minimum overlap, statistical test, outsupported rule",
     "",
     f"Regenerate with `scripts/run-eval-ideas.sh` ({day}; `fleetmap eval` on the symmetric room,",
     "seeds 1-3, the check-stage rows at 1 m). Each cell: success rate (4.2) and, in brackets,",

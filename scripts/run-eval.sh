@@ -2,7 +2,11 @@
 # Regenerates the evaluation results in docs/evaluation/: the thesis' protocol
 # (fleetmap eval) on the symmetric room, once with the default matching
 # options (thesis-faithful), and with config/matching-strict.txtpb,
-# matching-strict-best.txtpb and matching-informative.txtpb (seeds 1, 2 and 3).
+# matching-strict-best.txtpb and matching-informative.txtpb (seeds 1, 2 and 3);
+# and on the office floor (config/scenarios/office_floor.txtpb, no symmetry)
+# with the strict and the informative options, and the informative ones
+# without the outsupported rule (outsupported_distance_m 0, as shipped until
+# 2026-12-17). About 4 minutes on one core.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh build >/dev/null
@@ -16,3 +20,10 @@ for seed in 2 3; do
   build/tools/fleetmap eval --seed "$seed" --config config/matching-informative.txtpb \
     -o "docs/evaluation/informative-seed$seed"
 done
+office=config/scenarios/office_floor.txtpb
+build/tools/fleetmap eval --scenario "$office" --seed 1 --config config/matching-strict.txtpb \
+  -o docs/evaluation/office-strict
+build/tools/fleetmap eval --scenario "$office" --seed 1 --config config/matching-informative.txtpb \
+  -o docs/evaluation/office-informative
+build/tools/fleetmap eval --scenario "$office" --seed 1 --config config/matching-informative.txtpb \
+  --outsupported-distance 0 -o docs/evaluation/office-informative-no-outsupported

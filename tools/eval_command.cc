@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <set>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -57,7 +58,7 @@ std::string MarkdownTable(const std::vector<TableRow>& rows, bool with_hex) {
   std::string out = with_hex ? "| NT | Hexagon side | " : "| Map matching method | ";
   out +=
       "Successful | Unsuccessful | Total | Success rate | Wrong merges accepted | "
-      "Excluded | Thesis |\n";
+      "Excluded | Thesis (its room, Fig. 4.1) |\n";
   out += with_hex ? "|---:|---:|" : "|---|";
   out += "---:|---:|---:|---:|---:|---:|---:|\n";
   for (const TableRow& r : rows) {
@@ -134,6 +135,31 @@ std::string EvidenceBoundTable(const std::vector<TableRow>& rows) {
         rate(r.evidence_bound, r.total()), r.evidence_bound_unassociated, r.total(),
         rate(r.evidence_bound_unassociated, r.total()), r.total());
   }
+  return out;
+}
+
+// Every wrong merge a check-stage row accepted: the pairs a fleet must never
+// merge, to look at one by one (fleetmap slam and fleetmap match rebuild
+// them).
+std::string WrongMergesTable(const std::vector<TableRow>& rows) {
+  std::string out =
+      "| Configuration | Hexagon side | User map | Prior map | Candidate taken | "
+      "Rotation error | Largest transmitter displacement | Why it failed |\n"
+      "|---|---:|---|---|---:|---:|---:|---|\n";
+  int listed = 0;
+  std::set<std::string> seen;  // Table 4.2 repeats Table 4.1's rows at 1 m
+  for (const TableRow& r : rows) {
+    if (!r.check_stage || !seen.insert(fmt::format("{}|{:g}", r.label, r.hex_side_m)).second) {
+      continue;
+    }
+    for (const TableRow::WrongMerge& w : r.wrong_merge_pairs) {
+      out += fmt::format("| {} | {:g} m | {} | {} | {} | {:.1f}° | {:.1f} m | {} |\n", r.label,
+                         r.hex_side_m, w.user, w.prior, w.rank, w.rotation_error_deg,
+                         w.placement_error_m, w.reasons);
+      ++listed;
+    }
+  }
+  if (listed == 0) out += "| none | | | | | | | |\n";
   return out;
 }
 
@@ -267,7 +293,7 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_option(
       "-o,--out", args->out_dir,
       "write the tables (table_4_1, table_4_2, failure_reasons, evidence_bound, fig_4_7, fig_4_8 "
-      "as .md and .csv) and the pictures fig_4_7.png and fig_4_8.png into this "
+      "as .md and .csv, wrong_merges.md) and the pictures fig_4_7.png and fig_4_8.png into this "
       "directory");
   AddMatchingFlags(*cmd, args->matching);
   cmd->callback([args, cmd, &exit_code] {
@@ -377,6 +403,7 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
     all.insert(all.end(), table_42.begin(), table_42.end());
     const std::string reasons = ReasonsTable(all);
     const std::string bound = EvidenceBoundTable(all);
+    const std::string wrong = WrongMergesTable(all);
     std::cout << header << "Table 4.1 (hexagon side 1 m)\n\n"
               << t41 << "\nTable 4.2 (standard method "
               << "with the check stage)\n\n"
@@ -395,6 +422,7 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
                                        {"failure_reasons.md", header + reasons},
                                        {"evidence_bound.md", header + bound},
                                        {"evidence_bound.csv", EvidenceBoundCsv(all)},
+                                       {"wrong_merges.md", header + wrong},
                                        {"fig_4_7.md", header + sweep},
                                        {"fig_4_7.csv", sweep_csv},
                                        {"fig_4_8.md", header + fig48},

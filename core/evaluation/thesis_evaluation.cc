@@ -1,6 +1,7 @@
 #include "core/evaluation/thesis_evaluation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <random>
 #include <set>
@@ -9,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "core/matching/check_stage.h"
+#include "core/matching/match_candidate.h"
 #include "core/visibility/visibility_map.h"
 #include "core/visibility/visibility_metric.h"
 
@@ -168,7 +170,8 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
       return "check stage lost a right merge";
     return "";
   };
-  const auto count = [&kind_of](TableRow& row, const MatchEvaluation& e, const MatchResult& r) {
+  const auto count = [&kind_of, &maps, h](TableRow& row, const MatchEvaluation& e,
+                                          const MatchResult& r, std::size_t i, std::size_t j) {
     if (r.verdict == MatchVerdict::kMerged) {
       row.accepted_first += *r.accepted_candidate == 0;
       row.accepted_without_overlap +=
@@ -194,6 +197,22 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
         break;
     }
     row.wrong_merges += e.wrong_merge;
+    if (e.wrong_merge) {
+      // The true user_from_prior: user_from_world * world_from_prior.
+      const Rigid2d truth_transform = maps[i].world_from_map.inverse() * maps[j].world_from_map;
+      std::string reasons;
+      for (const std::string& reason : e.reasons) {
+        if (reason.find("exempt") != std::string::npos) continue;  // input errors
+        reasons += (reasons.empty() ? "" : "; ") + reason;
+      }
+      const double turn = NormalizeAngle(r.user_from_prior.angle() - truth_transform.angle());
+      row.wrong_merge_pairs.push_back(
+          {maps[i].name, maps[j].name, *r.accepted_candidate + 1,
+           std::abs(turn) * 180.0 / std::numbers::pi,
+           FarthestDisplacement(r.user_from_prior, truth_transform,
+                                maps[j].per_hex[h].transmitters),
+           reasons});
+    }
   };
   for (std::size_t i = 0; i < maps.size(); ++i) {
     for (std::size_t j = i + 1; j < maps.size(); ++j) {
@@ -212,8 +231,8 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
       const MatchEvaluation e_check =
           EvaluateMatch(user, maps[i].world_from_map, prior, maps[j].world_from_map, *r_check,
                         &e_plain, truth, options.particle_grid_m);
-      count(plain_row, e_plain, *r_plain);
-      count(check_row, e_check, *r_check);
+      count(plain_row, e_plain, *r_plain, i, j);
+      count(check_row, e_check, *r_check, i, j);
       if (!options.evidence_bound || e_plain.outcome == MatchOutcome::kExcluded) continue;
       if (e_plain.outcome == MatchOutcome::kFailure) {
         ++check_row.evidence_bound;

@@ -140,6 +140,18 @@ struct TableRow {
   // "combined transmitter off", "check stage lost a right merge"), counted
   // once per failed pair and kind.
   std::map<std::string, int> failure_reasons;
+  // Every accepted wrong merge (wrong_merges of them), in pair order: which
+  // maps, the candidate taken (1-based rank in the method's list), how far
+  // its transform puts the prior map from the truth, and why it failed (the
+  // reasons that are not exempt).
+  struct WrongMerge {
+    std::string user, prior;
+    std::size_t rank = 0;
+    double rotation_error_deg = 0.0;
+    double placement_error_m = 0.0;  // largest over the prior's transmitters
+    std::string reasons;
+  };
+  std::vector<WrongMerge> wrong_merge_pairs;
   int total() const { return successful + unsuccessful; }
   double success_rate() const { return total() == 0 ? 0.0 : double(successful) / total(); }
 };

@@ -467,7 +467,8 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
   EXPECT_THAT(r.out, HasSubstr("3 maps (2 tracks and the true map), 3 pairs"));
   for (const char* name : {"table_4_1.md", "table_4_2.md", "table_4_1.csv", "table_4_2.csv",
                            "failure_reasons.md", "evidence_bound.md", "evidence_bound.csv",
-                           "fig_4_7.md", "fig_4_7.csv", "fig_4_8.md", "fig_4_8.csv"}) {
+                           "fig_4_7.md", "fig_4_7.csv", "fig_4_8.md", "fig_4_8.csv",
+                           "wrong_merges.md"}) {
     EXPECT_TRUE(std::filesystem::exists(out / name)) << name;
   }
   for (const char* name : {"fig_4_7.png", "fig_4_8.png"}) {
@@ -535,6 +536,27 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
     ++md_rows;
   }
   EXPECT_EQ(md_rows, 13);
+  // wrong_merges.md lists every wrong merge of the check-stage rows once:
+  // Table 4.1's at 1 m and Table 4.2's at 2 m and 0.5 m.
+  int wrong = 0;
+  for (const char* table : {"table_4_1.csv", "table_4_2.csv"}) {
+    std::ifstream in(out / table);
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      const std::vector<std::string> f = FieldsAfterQuotedName(line);
+      if (f[1] == "true" && (std::string(table) == "table_4_1.csv" || f[0] != "1")) {
+        wrong += std::stoi(f[6]);
+      }
+    }
+  }
+  std::ifstream wrong_md(out / "wrong_merges.md");
+  int listed = 0;
+  while (std::getline(wrong_md, line)) {
+    if (!line.starts_with("| Rotation") && !line.starts_with("| Standard")) continue;
+    EXPECT_THAT(line, ::testing::MatchesRegex(".*\\| [0-9]+ \\| [0-9.]+° \\| [0-9.]+ m \\| .*"));
+    ++listed;
+  }
+  EXPECT_EQ(listed, wrong);
 }
 
 }  // namespace
