@@ -46,7 +46,12 @@ EvaluationMap BuildTrackMap(const ScenarioGeometry& geometry, const ScenarioTrac
   // The filter frame starts at the first true position, heading as the world.
   const Rigid2d world_from_filter(0.0, run.truth.front().position);
   EvaluationMap map;
-  map.name = fmt::format("track {:02d} {}", track.id, track.name);
+  // "track 01 bottom line"; a name that already starts with the number (the
+  // shipped scenarios' "01 bottom line") is not numbered twice.
+  const std::string number = fmt::format("{:02d}", track.id);
+  map.name = track.name.starts_with(number + " ") ? "track " + track.name
+             : track.name.empty()                 ? "track " + number
+                                                  : "track " + number + " " + track.name;
   for (const HybridMap& m :
        slam.Maps(fmt::format("track{:02d}", track.id), options.particle_grid_m)) {
     map.per_hex.push_back(TransformHybridMap(m, track_run.stored_from_filter));

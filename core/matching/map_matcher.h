@@ -61,7 +61,8 @@ Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
 // mismatch mean what MatchMaps' do. kNotEnoughReliableTransmitters when fewer
 // than the method's minimum of reliable pairs (nt, or 2 for the rotation
 // method) remain or they no longer fit within association_distance_m. It
-// neither looks for a better candidate nor tests ambiguity: a full MatchMaps
+// neither looks for a better candidate nor tests ambiguity, and with one
+// candidate none is outsupported (outsupported_distance_m): a full MatchMaps
 // does that.
 // tables: as RunCheckStage's (the merger keeps the reference map's user
 // table, and its decoding thread makes each agent map's prior table).
