@@ -17,6 +17,7 @@ fleetmap_test(core_test
   core/common/malloc_tuning_test.cc
   core/evaluation/evidence_bound_test.cc
   core/evaluation/match_evaluation_test.cc
+  core/evaluation/office_floor_test.cc
   core/gnss/gnss_logger_test.cc
   core/gnss/nmea_gpsd_test.cc
   core/gnss/nmea_test.cc

@@ -211,12 +211,11 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
         reasons += (reasons.empty() ? "" : "; ") + reason;
       }
       const double turn = NormalizeAngle(r.user_from_prior.angle() - truth_transform.angle());
-      row.wrong_merge_pairs.push_back(
-          {maps[i].name, maps[j].name, *r.accepted_candidate + 1,
-           std::abs(turn) * 180.0 / std::numbers::pi,
-           FarthestDisplacement(r.user_from_prior, truth_transform,
-                                maps[j].per_hex[h].transmitters),
-           reasons});
+      row.wrong_merge_pairs.push_back({maps[i].name, maps[j].name, *r.accepted_candidate + 1,
+                                       std::abs(turn) * 180.0 / std::numbers::pi,
+                                       FarthestDisplacement(r.user_from_prior, truth_transform,
+                                                            maps[j].per_hex[h].transmitters),
+                                       reasons});
     }
   };
   for (std::size_t i = 0; i < maps.size(); ++i) {

@@ -45,8 +45,7 @@ VisibilityMismatch MismatchMeter::Evaluate(const Rigid2d& user_from_prior,
 }
 
 std::vector<bool> Outsupported(std::span<const MatchCandidate> candidates,
-                               std::span<const Transmitter> prior_transmitters,
-                               double distance_m) {
+                               std::span<const Transmitter> prior_transmitters, double distance_m) {
   std::vector<bool> out(candidates.size(), false);
   if (distance_m <= 0.0) return out;
   for (std::size_t i = 0; i < candidates.size(); ++i) {
@@ -69,8 +68,8 @@ CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
   const bool best = options.selection == MatchingOptions::Selection::kBestVisibility;
   const int min_common =
       options.MinCommonCells(user.visibility.num_cells(), prior.visibility.num_cells());
-  const std::vector<bool> outsupported = Outsupported(
-      candidates.first(n), prior.transmitters, options.outsupported_distance_m);
+  const std::vector<bool> outsupported =
+      Outsupported(candidates.first(n), prior.transmitters, options.outsupported_distance_m);
   for (std::size_t i = 0; i < n; ++i) {
     CandidateCheck check;
     check.candidate_index = i;
@@ -78,7 +77,7 @@ CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
     if (outsupported[i]) {
       check.outcome = CheckOutcome::kRejectedOutsupported;
     } else if (check.mismatch.n_common < min_common ||
-        check.mismatch.n_informative < options.min_informative_cells) {
+               check.mismatch.n_informative < options.min_informative_cells) {
       check.outcome = (i == 0 && options.accept_first_without_overlap)
                           ? CheckOutcome::kAcceptedWithoutOverlap
                           : CheckOutcome::kRejectedNoOverlap;

@@ -63,10 +63,9 @@ void Decide(const HybridMap& user, const HybridMap& prior, const MatchingOptions
       result.mismatch = accepted.mismatch;
       if (accepted.outcome == CheckOutcome::kAcceptedWithoutOverlap) {
         reason << "candidate 1 accepted without a visibility check: the maps share fewer than "
-               << options.MinCommonCells(user.visibility.num_cells(),
-                                         prior.visibility.num_cells())
-               << " comparable hexagons ("
-               << options.min_informative_cells << " informative) under it";
+               << options.MinCommonCells(user.visibility.num_cells(), prior.visibility.num_cells())
+               << " comparable hexagons (" << options.min_informative_cells
+               << " informative) under it";
       } else {
         reason << "candidate " << accepted.candidate_index + 1 << " of " << result.candidates.size()
                << " passed the check stage (V_ratio " << *accepted.mismatch.v_ratio()

@@ -65,8 +65,8 @@ Status MatchingOptions::Validate() const {
     return Error(Violation("min_common_fraction", min_common_fraction, "is outside [0, 1]"));
   }
   if (!std::isfinite(outsupported_distance_m) || outsupported_distance_m < 0.0) {
-    return Error(Violation("outsupported_distance_m", outsupported_distance_m,
-                           "must be finite and >= 0"));
+    return Error(
+        Violation("outsupported_distance_m", outsupported_distance_m, "must be finite and >= 0"));
   }
   if (!std::isfinite(bayes_factor) || bayes_factor <= 1.0) {
     return Error(Violation("bayes_factor", bayes_factor, "must be finite and > 1"));

@@ -465,10 +465,10 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("map  3/3: truth"));
   EXPECT_THAT(r.out, HasSubstr("3 maps (2 tracks and the true map), 3 pairs"));
-  for (const char* name : {"table_4_1.md", "table_4_2.md", "table_4_1.csv", "table_4_2.csv",
-                           "failure_reasons.md", "evidence_bound.md", "evidence_bound.csv",
-                           "fig_4_7.md", "fig_4_7.csv", "fig_4_8.md", "fig_4_8.csv",
-                           "wrong_merges.md"}) {
+  for (const char* name :
+       {"table_4_1.md", "table_4_2.md", "table_4_1.csv", "table_4_2.csv", "failure_reasons.md",
+        "evidence_bound.md", "evidence_bound.csv", "fig_4_7.md", "fig_4_7.csv", "fig_4_8.md",
+        "fig_4_8.csv", "wrong_merges.md"}) {
     EXPECT_TRUE(std::filesystem::exists(out / name)) << name;
   }
   for (const char* name : {"fig_4_7.png", "fig_4_8.png"}) {

@@ -78,8 +78,8 @@ TEST_F(OptionsFileErrorTest, SelectionIsReadAndUnknownValuesAreRejected) {
 }
 
 TEST_F(OptionsFileErrorTest, MismatchTestIsReadAndUnknownValuesAreRejected) {
-  const auto r =
-      ReadMatchingOptionsFile(Write("mismatch_test: MISMATCH_TEST_BAYES_FACTOR\nbayes_factor: 6\n"));
+  const auto r = ReadMatchingOptionsFile(
+      Write("mismatch_test: MISMATCH_TEST_BAYES_FACTOR\nbayes_factor: 6\n"));
   ASSERT_TRUE(r) << r.error();
   EXPECT_EQ(r->mismatch_test, MatchingOptions::MismatchTest::kBayesFactor);
   EXPECT_EQ(r->bayes_factor, 6.0);
@@ -90,7 +90,8 @@ TEST_F(OptionsFileErrorTest, MismatchTestIsReadAndUnknownValuesAreRejected) {
   EXPECT_THAT(bad.error(), HasSubstr("mismatch_test: value 5 is not a MismatchTest"));
   const auto low = ReadMatchingOptionsFile(Write("bayes_factor: 1\n"));
   ASSERT_FALSE(low);
-  EXPECT_THAT(low.error(), HasSubstr("MatchingOptions.bayes_factor: value 1 must be finite and > 1"));
+  EXPECT_THAT(low.error(),
+              HasSubstr("MatchingOptions.bayes_factor: value 1 must be finite and > 1"));
 }
 
 TEST_F(OptionsFileErrorTest, MissingFileIsAnError) {
