@@ -8,7 +8,15 @@ cd "$(dirname "$0")/.."
 jobs=${FLEETMAP_JOBS:-2}
 
 echo "== build and test (RelWithDebInfo, build/) $(date +%T)"
-scripts/build.sh build
+plain_flags=()
+if [ -n "${CI:-}" ]; then
+  # On CI (a fresh clone nobody debugs) line tables only: -g1 instead of -g
+  # generates the same code and cuts this build's compile and link time, and
+  # CI must stay within 30 minutes on a 2-core machine.
+  plain_flags=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG"
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG")
+fi
+scripts/build.sh build "${plain_flags[@]}"
 ctest --test-dir build -j "$jobs" --output-on-failure --timeout 300
 
 if [ "${1:-}" != "--no-asan" ]; then
