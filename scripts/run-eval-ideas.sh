@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Measures the ideas of issue 3 that are matching options (a minimum overlap
 # that grows with the maps, a statistical test on the counters instead of
-# eq. 3.14's fixed H_threshold, and the outsupported rule) with the thesis'
-# protocol (fleetmap eval) on
-# the symmetric room, seeds 1-3, against the shipped strict and informative
-# options; writes the check-stage rows at 1 m to docs/evaluation/ideas.md and
-# .csv. Two runs at a time, ~20 s each; about 6 minutes on 2 cores.
+# eq. 3.14's fixed H_threshold, the outsupported rule, and a shift tolerance
+# of the mismatch) with the thesis' protocol (fleetmap eval) on the
+# symmetric room and, for the shift tolerance, the office floor, seeds 1-3,
+# against the shipped strict and informative options; writes the check-stage
+# rows at 1 m to docs/evaluation/ideas.md and .csv. Two runs at a time,
+# ~20-40 s each; about 18 minutes on 2 cores.
 # The informative options include outsupported_distance_m 2 since 2026-12-17.
 #   scripts/run-eval-ideas.sh
 set -euo pipefail
@@ -13,73 +14,98 @@ cd "$(dirname "$0")/.."
 scripts/build.sh build >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-# label|--config base|extra flags
+# label|--config base|scene (room: symmetric_room, office: office_floor)|extra flags
 settings=(
-  "strict (config/matching-strict.txtpb)|strict|"
-  "strict, min_common_fraction 0.3|strict|--min-common-fraction 0.3"
-  "strict, min_common_fraction 0.5|strict|--min-common-fraction 0.5"
-  "strict, min_common_fraction 0.7|strict|--min-common-fraction 0.7"
-  "strict, min_common_fraction 0.9|strict|--min-common-fraction 0.9"
-  "strict, Bayes factor 1.5|strict|--mismatch-test bayes-factor --bayes-factor 1.5"
-  "strict, Bayes factor 3|strict|--mismatch-test bayes-factor --bayes-factor 3"
-  "strict, Bayes factor 6|strict|--mismatch-test bayes-factor --bayes-factor 6"
-  "strict, outsupported_distance_m 2|strict|--outsupported-distance 2"
-  "informative (config/matching-informative.txtpb, the merger's)|informative|"
-  "informative without outsupported_distance_m (until 2026-12-17)|informative|--outsupported-distance 0"
-  "informative, min_common_fraction 0.5|informative|--min-common-fraction 0.5"
-  "informative, Bayes factor 1.5|informative|--mismatch-test bayes-factor --bayes-factor 1.5"
-  "informative, Bayes factor 3|informative|--mismatch-test bayes-factor --bayes-factor 3"
+  "strict (config/matching-strict.txtpb)|strict|room|"
+  "strict, min_common_fraction 0.3|strict|room|--min-common-fraction 0.3"
+  "strict, min_common_fraction 0.5|strict|room|--min-common-fraction 0.5"
+  "strict, min_common_fraction 0.7|strict|room|--min-common-fraction 0.7"
+  "strict, min_common_fraction 0.9|strict|room|--min-common-fraction 0.9"
+  "strict, Bayes factor 1.5|strict|room|--mismatch-test bayes-factor --bayes-factor 1.5"
+  "strict, Bayes factor 3|strict|room|--mismatch-test bayes-factor --bayes-factor 3"
+  "strict, Bayes factor 6|strict|room|--mismatch-test bayes-factor --bayes-factor 6"
+  "strict, outsupported_distance_m 2|strict|room|--outsupported-distance 2"
+  "informative (config/matching-informative.txtpb, the merger's)|informative|room|"
+  "informative without outsupported_distance_m (until 2026-12-17)|informative|room|--outsupported-distance 0"
+  "informative, min_common_fraction 0.5|informative|room|--min-common-fraction 0.5"
+  "informative, Bayes factor 1.5|informative|room|--mismatch-test bayes-factor --bayes-factor 1.5"
+  "informative, Bayes factor 3|informative|room|--mismatch-test bayes-factor --bayes-factor 3"
+  "strict, mismatch_tolerance_rings 1|strict|room|--mismatch-tolerance 1"
+  "informative, mismatch_tolerance_rings 1|informative|room|--mismatch-tolerance 1"
+  "informative, mismatch_tolerance_rings 1, v_threshold 0|informative|room|--mismatch-tolerance 1 --v-threshold 0"
+  "strict (config/matching-strict.txtpb)|strict|office|"
+  "strict, mismatch_tolerance_rings 1|strict|office|--mismatch-tolerance 1"
+  "informative (config/matching-informative.txtpb, the merger's)|informative|office|"
+  "informative, mismatch_tolerance_rings 1|informative|office|--mismatch-tolerance 1"
+  "informative, mismatch_tolerance_rings 1, v_threshold 0|informative|office|--mismatch-tolerance 1 --v-threshold 0"
 )
 jobs=()
 for i in "${!settings[@]}"; do
-  IFS='|' read -r _ base flags <<< "${settings[$i]}"
+  IFS='|' read -r _ base scene flags <<< "${settings[$i]}"
   for seed in 1 2 3; do
-    jobs+=("$i $seed $base $flags")
+    jobs+=("$i $seed $base $scene $flags")
   done
 done
 total=${#jobs[@]}
 printf '%s\n' "${jobs[@]}" | xargs -P2 -d '\n' -n1 sh -c '
   set -- $1
-  i=$1; seed=$2; base=$3; shift 3
+  i=$1; seed=$2; base=$3; scene=$4; shift 4
+  case $scene in
+    room) scenario=config/scenarios/symmetric_room.txtpb ;;
+    office) scenario=config/scenarios/office_floor.txtpb ;;
+    *) echo "unknown scene $scene" >&2; exit 255 ;;
+  esac
   out="$0/s$i-seed$seed"
-  build/tools/fleetmap eval --seed "$seed" --config "config/matching-$base.txtpb" "$@" \
+  build/tools/fleetmap eval --scenario "$scenario" --seed "$seed" \
+    --config "config/matching-$base.txtpb" "$@" \
     -o "$out" > "$out.log" 2>&1 || { echo "run $i seed $seed failed: $out.log" >&2; cat "$out.log" >&2; exit 255; }
   echo "ideas: setting $i, seed $seed done" >&2
 ' "$tmp"
 labels="$tmp/labels.txt"
-for s in "${settings[@]}"; do echo "${s%%|*}"; done > "$labels"
+for s in "${settings[@]}"; do
+  IFS='|' read -r label _ scene _ <<< "$s"
+  echo "$scene|$label"
+done > "$labels"
 python3 - "$tmp" "$labels" "$(date -u +%F)" <<'PY'
 import csv, sys
 tmp, labels, day = sys.argv[1], open(sys.argv[2]).read().splitlines(), sys.argv[3]
 rows = {"Standard, NT = 3 + Check stage": "NT = 3", "Standard, NT = 4 + Check stage": "NT = 4"}
+scenes = {"room": "The symmetric room (config/scenarios/symmetric_room.txtpb), 105 pairs",
+          "office": "The office floor (config/scenarios/office_floor.txtpb), 78 pairs "
+                    "(fewer at NT = 3 and 4, where the plain method cannot match every pair: 77 and 63 on seed 1)"}
 md = [
-    "# Ideas of issue 3 measured: growing minimum overlap, statistical test, outsupported rule",
+    "# Ideas of issue 3 measured: growing minimum overlap, statistical test, outsupported rule, shift tolerance",
     "",
-    f"Regenerate with `scripts/run-eval-ideas.sh` ({day}; `fleetmap eval` on the symmetric room,",
-    "seeds 1-3, the check-stage rows at 1 m). Each cell: success rate (4.2) and, in brackets,",
-    "wrong merges accepted, of 105 pairs. \"All rows\" adds the wrong merges of every check-stage",
-    "row at 1 m (rotation, NT = 2, 3, 4) of the three seeds. Thesis: NT = 3 78.43 %, NT = 4 84.04 %.",
+    f"Regenerate with `scripts/run-eval-ideas.sh` ({day}; `fleetmap eval`, seeds 1-3, the",
+    "check-stage rows at 1 m). Each cell: success rate (4.2) and, in brackets, wrong merges",
+    "accepted. \"All rows\" adds the wrong merges of every check-stage row at 1 m (rotation,",
+    "NT = 2, 3, 4) of the three seeds. Thesis (its room): NT = 3 78.43 %, NT = 4 84.04 %.",
     "See [../evaluation.md](../evaluation.md).",
-    "",
-    "| Setting | NT = 3, seed 1 | seed 2 | seed 3 | NT = 4, seed 1 | seed 2 | seed 3 | All rows: wrong merges |",
-    "|---|---:|---:|---:|---:|---:|---:|---:|",
 ]
-out = [["setting", "seed", "method", "success_rate", "wrong_merges"]]
-for i, label in enumerate(labels):
-    cells = {}
-    wrong_all = 0
-    for seed in (1, 2, 3):
-        with open(f"{tmp}/s{i}-seed{seed}/table_4_1.csv") as f:
-            for r in csv.DictReader(f):
-                if r["check_stage"] != "true":
-                    continue
-                wrong_all += int(r["wrong_merges"])
-                out.append([label, seed, r["method"], r["success_rate"], r["wrong_merges"]])
-                if r["method"] in rows:
-                    cells[(rows[r["method"]], seed)] = (
-                        f"{100 * float(r['success_rate']):.2f} % ({r['wrong_merges']})")
-    md.append(f"| {label} | " + " | ".join(cells[(m, s)] for m in ("NT = 3", "NT = 4")
-                                         for s in (1, 2, 3)) + f" | {wrong_all} |")
+out = [["scene", "setting", "seed", "method", "success_rate", "wrong_merges"]]
+entries = [line.split("|", 1) for line in labels]
+for scene, title in scenes.items():
+    md += ["", f"## {title}", "",
+           "| Setting | NT = 3, seed 1 | seed 2 | seed 3 | NT = 4, seed 1 | seed 2 | seed 3 | All rows: wrong merges |",
+           "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for i, (where, label) in enumerate(entries):
+        if where != scene:
+            continue
+        cells = {}
+        wrong_all = 0
+        for seed in (1, 2, 3):
+            with open(f"{tmp}/s{i}-seed{seed}/table_4_1.csv") as f:
+                for r in csv.DictReader(f):
+                    if r["check_stage"] != "true":
+                        continue
+                    wrong_all += int(r["wrong_merges"])
+                    out.append([scene, label, seed, r["method"], r["success_rate"],
+                                r["wrong_merges"]])
+                    if r["method"] in rows:
+                        cells[(rows[r["method"]], seed)] = (
+                            f"{100 * float(r['success_rate']):.2f} % ({r['wrong_merges']})")
+        md.append(f"| {label} | " + " | ".join(cells[(m, s)] for m in ("NT = 3", "NT = 4")
+                                             for s in (1, 2, 3)) + f" | {wrong_all} |")
 open("docs/evaluation/ideas.md.tmp", "w").write("\n".join(md) + "\n")
 with open("docs/evaluation/ideas.csv.tmp", "w", newline="") as f:
     csv.writer(f).writerows(out)

@@ -48,6 +48,10 @@ void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags) {
                  "> 0: never accept a candidate that another listed candidate, placing the "
                  "prior this far (m) elsewhere, out-associates")
       ->default_str(std::to_string(defaults.outsupported_distance_m));
+  cmd.add_option("--mismatch-tolerance", flags.values.mismatch_tolerance_rings,
+                 "a hexagon is marked only if the disagreement holds against the other map's "
+                 "hexagons within this many rings (0..3)")
+      ->default_str(std::to_string(defaults.mismatch_tolerance_rings));
   cmd.add_flag("--no-check", flags.no_check, "take the first candidate (no check stage)");
 }
 
@@ -82,6 +86,9 @@ Result<MatchingOptions> ResolveMatchingOptions(const MatchingFlags& flags, const
   if (given("--bayes-factor")) options.bayes_factor = v.bayes_factor;
   if (given("--outsupported-distance")) {
     options.outsupported_distance_m = v.outsupported_distance_m;
+  }
+  if (given("--mismatch-tolerance")) {
+    options.mismatch_tolerance_rings = v.mismatch_tolerance_rings;
   }
   if (flags.no_check) options.check_stage = false;
   if (Status valid = options.Validate(); !valid) return Error(valid.error());

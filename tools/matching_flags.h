@@ -21,8 +21,8 @@ struct MatchingFlags {
 
 // Adds --config, --method, --nt, --reliable-std, --distance, --rotation-step,
 // --list-size, --h-threshold, --v-threshold, --min-common, --min-informative,
-// --min-common-fraction, --mismatch-test, --bayes-factor, --outsupported-distance
-// and --no-check.
+// --min-common-fraction, --mismatch-test, --bayes-factor, --outsupported-distance,
+// --mismatch-tolerance and --no-check.
 void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags);
 
 // Defaults, then the --config file, then the flags given; validated.

@@ -26,6 +26,7 @@ MatchingOptions ApplyProto(const proto::MatchingOptions& m, MatchingOptions o) {
   }
   if (m.has_bayes_factor()) o.bayes_factor = m.bayes_factor();
   if (m.has_outsupported_distance_m()) o.outsupported_distance_m = m.outsupported_distance_m();
+  if (m.has_mismatch_tolerance_rings()) o.mismatch_tolerance_rings = m.mismatch_tolerance_rings();
   if (m.has_accept_first_without_overlap()) {
     o.accept_first_without_overlap = m.accept_first_without_overlap();
   }
@@ -60,6 +61,7 @@ proto::MatchingOptions ToProto(const MatchingOptions& o) {
                           : proto::MISMATCH_TEST_H_THRESHOLD);
   m.set_bayes_factor(o.bayes_factor);
   m.set_outsupported_distance_m(o.outsupported_distance_m);
+  m.set_mismatch_tolerance_rings(o.mismatch_tolerance_rings);
   m.set_accept_first_without_overlap(o.accept_first_without_overlap);
   m.set_candidate_pool_size(o.candidate_pool_size);
   m.set_particle_grid_m(o.particle_grid_m);

@@ -28,20 +28,23 @@ std::string_view CheckOutcomeName(CheckOutcome outcome) {
 
 MismatchMeter::MismatchMeter(const HybridMap& user, const HybridMap& prior,
                              const MatchingOptions& options, CheckStageTables tables)
-    : user_(user.visibility),
-      prior_(prior.visibility),
-      h_threshold_(options.h_threshold),
-      bayes_factor_(options.bayes_factor) {
-  if (options.mismatch_test == MatchingOptions::MismatchTest::kBayesFactor) return;
+    : user_(user.visibility), prior_(prior.visibility) {
+  rule_.h_threshold = options.h_threshold;
+  rule_.tolerance_rings = options.mismatch_tolerance_rings;
+  if (options.mismatch_test == MatchingOptions::MismatchTest::kBayesFactor) {
+    rule_.bayes_factor = options.bayes_factor;
+  }
+  if (rule_.bayes_factor || rule_.tolerance_rings > 0) return;
   if (tables.user == nullptr) tables.user = VisibilityMismatchEvaluator::CompileUser(user_);
-  evaluator_.emplace(std::move(tables.user), user_, prior_, h_threshold_, std::move(tables.prior));
+  evaluator_.emplace(std::move(tables.user), user_, prior_, rule_.h_threshold,
+                     std::move(tables.prior));
 }
 
 VisibilityMismatch MismatchMeter::Evaluate(const Rigid2d& user_from_prior,
                                            std::span<const Association> associations) {
   if (evaluator_) return evaluator_->Evaluate(user_from_prior, associations);
-  return ComputeVisibilityMismatchByTest(user_, TransformVisibilityMap(prior_, user_from_prior),
-                                         associations, h_threshold_, bayes_factor_);
+  return ComputeVisibilityMismatch(user_, TransformVisibilityMap(prior_, user_from_prior),
+                                   associations, rule_);
 }
 
 std::vector<bool> Outsupported(std::span<const MatchCandidate> candidates,

@@ -43,9 +43,11 @@ struct CheckStageTables {
 };
 
 // The visibility mismatch (3.2) of candidate transforms of one pair of maps,
-// by the rule options.mismatch_test names: eq. 3.14 on the fused evaluator
-// (VisibilityMismatchEvaluator), or the statistical test on the direct metric
-// (ComputeVisibilityMismatchByTest on the prior map moved per candidate).
+// by the rule the options name: eq. 3.14 on the fused evaluator
+// (VisibilityMismatchEvaluator), or, with the statistical test
+// (mismatch_test) or a shift tolerance (mismatch_tolerance_rings), the direct
+// metric (ComputeVisibilityMismatch by a MismatchRule, on the prior map moved
+// per candidate).
 // Every caller that judges candidates (the check stage, the first candidate
 // with the check stage off, the evaluation's evidence) measures with it, so
 // that all use the same rule. Holds references to both maps.
@@ -59,9 +61,8 @@ class MismatchMeter {
  private:
   const VisibilityMap& user_;
   const VisibilityMap& prior_;
-  double h_threshold_;
-  double bayes_factor_;
-  std::optional<VisibilityMismatchEvaluator> evaluator_;  // eq. 3.14 only
+  MismatchRule rule_;
+  std::optional<VisibilityMismatchEvaluator> evaluator_;  // eq. 3.14 without tolerance only
 };
 
 struct CheckStageResult {

@@ -71,6 +71,10 @@ Status MatchingOptions::Validate() const {
   if (!std::isfinite(bayes_factor) || bayes_factor <= 1.0) {
     return Error(Violation("bayes_factor", bayes_factor, "must be finite and > 1"));
   }
+  if (mismatch_tolerance_rings < 0 || mismatch_tolerance_rings > 3) {
+    return Error(
+        Violation("mismatch_tolerance_rings", mismatch_tolerance_rings, "is outside [0, 3]"));
+  }
   if (candidate_pool_size < max_list_size) {
     return Error(Violation("candidate_pool_size", candidate_pool_size,
                            "must be >= max_list_size (" + std::to_string(max_list_size) + ")"));

@@ -93,6 +93,14 @@ struct MatchingOptions {
   // kBayesFactor: the factor that marks a pair, > 1 (2: one visit seen
   // against one not seen; 6: two against two).
   double bayes_factor = 3.0;
+  // A shift tolerance of the mismatch (MismatchRule::tolerance_rings,
+  // core/visibility/visibility_metric.h; ours, not the thesis'): a pair marks
+  // a hexagon only if it also disagrees with the other map's counters in
+  // every hexagon within this many rings, so that a SLAM map placed a
+  // hexagon off, or a visibility border inside a hexagon, does not mark the
+  // right candidate. 0: eq. 3.14 as it stands; at most 3. Like kBayesFactor
+  // it runs on the direct metric.
+  int mismatch_tolerance_rings = 0;
   // Standard method: raw associations kept by the search (best cost first)
   // before extension and de-duplication; must be >= max_list_size.
   int candidate_pool_size = 2000;

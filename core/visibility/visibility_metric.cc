@@ -7,8 +7,8 @@ namespace fleetmap {
 namespace {
 
 // The comparison of every prior hexagon that lands on a user hexagon, one
-// associated pair at a time (add_pair(hexagon, user counters, prior
-// counters), either may be nullptr).
+// associated pair at a time (add_pair(hexagon, cell, association, user
+// counters, prior counters), either counter may be nullptr).
 template <typename AddPair>
 VisibilityMismatch Compare(const VisibilityMap& user, const VisibilityMap& prior_in_user,
                            std::span<const Association> associations, AddPair add_pair) {
@@ -19,7 +19,7 @@ VisibilityMismatch Compare(const VisibilityMap& user, const VisibilityMap& prior
     for (const Association& a : associations) {
       const auto u = user.Counter(cell.cell, a.user_id);
       const auto p = prior_in_user.Counter(cell.cell, a.prior_id);
-      add_pair(hexagon, u ? &*u : nullptr, p ? &*p : nullptr);
+      add_pair(hexagon, cell.cell, a, u ? &*u : nullptr, p ? &*p : nullptr);
     }
     hexagon.CountInto(result);
   }
@@ -30,18 +30,6 @@ VisibilityMismatch Compare(const VisibilityMap& user, const VisibilityMap& prior
 double LogBeta(double x, double y) { return std::lgamma(x) + std::lgamma(y) - std::lgamma(x + y); }
 
 }  // namespace
-
-void HexagonComparison::AddPairByTest(const TxCounters* user, const TxCounters* prior,
-                                      const FixedThreshold& threshold, double bayes_factor) {
-  const bool was_marked = marked;
-  AddPair(user, prior, threshold);
-  marked = was_marked;
-  const bool takes_part = user != nullptr && prior != nullptr &&
-                          user->seen + user->not_seen > 0.0 && prior->seen + prior->not_seen > 0.0;
-  if (takes_part && LogVisibilityBayesFactor(*user, *prior) >= std::log(bayes_factor)) {
-    marked = true;
-  }
-}
 
 double LogVisibilityBayesFactor(const TxCounters& user, const TxCounters& prior) {
   const double a1 = user.seen + 0.5, b1 = user.not_seen + 0.5;
@@ -55,21 +43,63 @@ VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
                                              std::span<const Association> associations,
                                              double h_threshold) {
   const FixedThreshold threshold(h_threshold);
-  return Compare(user, prior_in_user, associations,
-                 [&threshold](HexagonComparison& hexagon, const TxCounters* u,
-                              const TxCounters* p) { hexagon.AddPair(u, p, threshold); });
+  return Compare(
+      user, prior_in_user, associations,
+      [&threshold](HexagonComparison& hexagon, HexCell, const Association&, const TxCounters* u,
+                   const TxCounters* p) { hexagon.AddPair(u, p, threshold); });
+}
+
+VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
+                                             const VisibilityMap& prior_in_user,
+                                             std::span<const Association> associations,
+                                             const MismatchRule& rule) {
+  const FixedThreshold threshold(rule.h_threshold);
+  const double log_factor = rule.bayes_factor ? std::log(*rule.bayes_factor) : 0.0;
+  // Whether counters u and p (both with evidence) disagree.
+  const auto disagree = [&](const TxCounters& u, const TxCounters& p) {
+    if (rule.bayes_factor) return LogVisibilityBayesFactor(u, p) >= log_factor;
+    const int u_h = FixedHexRatio(u.seen, u.not_seen), p_h = FixedHexRatio(p.seen, p.not_seen);
+    return std::abs(u_h - p_h) >= threshold.marked_from;
+  };
+  const auto evidence = [](const VisibilityMap& map, HexCell cell,
+                           TransmitterId id) -> std::optional<TxCounters> {
+    auto c = map.Counter(cell, id);
+    if (c && c->seen + c->not_seen <= 0.0) c.reset();
+    return c;
+  };
+  const int k = rule.tolerance_rings;
+  return Compare(
+      user, prior_in_user, associations,
+      [&](HexagonComparison& hexagon, HexCell cell, const Association& a, const TxCounters* u,
+          const TxCounters* p) {
+        const FixedRatio u_h = u ? FixedHexRatio(u->seen, u->not_seen) : kNoEvidence;
+        const FixedRatio p_h = p ? FixedHexRatio(p->seen, p->not_seen) : kNoEvidence;
+        const bool takes_part = u_h != kNoEvidence && p_h != kNoEvidence;
+        bool pair_marked = takes_part && disagree(*u, *p);
+        // Every hexagon within k rings, the others' counters against ours.
+        for (int dq = -k; dq <= k && pair_marked; ++dq) {
+          for (int dr = std::max(-k, -dq - k); dr <= std::min(k, -dq + k); ++dr) {
+            if (dq == 0 && dr == 0) continue;
+            const HexCell near{cell.q + dq, cell.r + dr};
+            const auto u_near = evidence(user, near, a.user_id);
+            const auto p_near = evidence(prior_in_user, near, a.prior_id);
+            if ((u_near && !disagree(*u_near, *p)) || (p_near && !disagree(*u, *p_near))) {
+              pair_marked = false;
+              break;
+            }
+          }
+        }
+        hexagon.AddJudgedPair(u_h, p_h, threshold, pair_marked);
+      });
 }
 
 VisibilityMismatch ComputeVisibilityMismatchByTest(const VisibilityMap& user,
                                                    const VisibilityMap& prior_in_user,
                                                    std::span<const Association> associations,
                                                    double h_threshold, double bayes_factor) {
-  const FixedThreshold threshold(h_threshold);
-  return Compare(user, prior_in_user, associations,
-                 [&threshold, bayes_factor](HexagonComparison& hexagon, const TxCounters* u,
-                                            const TxCounters* p) {
-                   hexagon.AddPairByTest(u, p, threshold, bayes_factor);
-                 });
+  return ComputeVisibilityMismatch(
+      user, prior_in_user, associations,
+      MismatchRule{.h_threshold = h_threshold, .bayes_factor = bayes_factor, .tolerance_rings = 0});
 }
 
 }  // namespace fleetmap

@@ -96,20 +96,20 @@ struct HexagonComparison {
   }
   // The rule itself, on fixed-point ratios (kNoEvidence takes no part).
   void AddPair(FixedRatio user, FixedRatio prior, const FixedThreshold& threshold) {
-    // Bitwise, without branches: this runs for every pair of every common
-    // hexagon of every candidate.
-    const bool takes_part = (user != kNoEvidence) & (prior != kNoEvidence);
     const int difference = user > prior ? user - prior : prior - user;
+    AddJudgedPair(user, prior, threshold, difference >= threshold.marked_from);
+  }
+  // A pair whose disagreement another rule judged (pair_marked): it takes
+  // part and is informative as by eq. 3.14's rule, and marks the hexagon
+  // when it takes part and pair_marked. Bitwise, without branches: this runs
+  // for every pair of every common hexagon of every candidate.
+  void AddJudgedPair(FixedRatio user, FixedRatio prior, const FixedThreshold& threshold,
+                     bool pair_marked) {
+    const bool takes_part = (user != kNoEvidence) & (prior != kNoEvidence);
     compared |= takes_part;
-    marked |= takes_part & (difference >= threshold.marked_from);
+    marked |= takes_part & pair_marked;
     informative |= takes_part & (std::min(user, prior) < threshold.informative_below);
   }
-  // The same hexagon judged by a statistical test on the counters instead of
-  // the fixed H_threshold of eq. 3.14 (ComputeVisibilityMismatchByTest):
-  // taking part and informative as above, marked when the pair's Bayes
-  // factor reaches bayes_factor.
-  void AddPairByTest(const TxCounters* user, const TxCounters* prior,
-                     const FixedThreshold& threshold, double bayes_factor);
   // Adds this hexagon to N_common and N_marked.
   void CountInto(VisibilityMismatch& mismatch) const {
     if (!compared) return;
@@ -150,11 +150,36 @@ VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
 // seen: 2/3). Returns log BF; both maps must hold counters (W_Y + W_N > 0).
 double LogVisibilityBayesFactor(const TxCounters& user, const TxCounters& prior);
 
+// How the direct metric marks a compared hexagon: a pair disagrees when
+// |H_u - H_p| >= h_threshold (eq. 3.14) or, with bayes_factor set (> 1), when
+// its Bayes factor (LogVisibilityBayesFactor) is at least bayes_factor;
+// h_threshold always decides which hexagons are informative.
+//
+// tolerance_rings (ours, not the thesis': docs/method.md): a SLAM map's
+// hexagons sit where its filter believed the user was, 0.3-1.5 m off on our
+// maps, and a visibility border crosses hexagons; so with tolerance_rings = k
+// > 0 a pair marks hexagon c only if it disagrees there and the disagreement
+// survives a shift of either map by up to k hexagons: the prior's counters at
+// c disagree with the user's at every hexagon within k rings of c that holds
+// evidence for the pair, and the user's counters at c with the prior's at
+// every such hexagon. 0: eq. 3.14 as it stands.
+struct MismatchRule {
+  double h_threshold = 0.4;
+  std::optional<double> bayes_factor;
+  int tolerance_rings = 0;
+};
+
+// ComputeVisibilityMismatch by a MismatchRule: what the check stage computes
+// when MatchingOptions ask for the Bayes-factor test or a shift tolerance.
+VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
+                                             const VisibilityMap& prior_in_user,
+                                             std::span<const Association> associations,
+                                             const MismatchRule& rule);
+
 // ComputeVisibilityMismatch with a pair marked when its Bayes factor
 // (LogVisibilityBayesFactor) is at least bayes_factor (> 1), instead of
 // |H_u - H_p| >= h_threshold; h_threshold still decides which hexagons are
-// informative. What the check stage computes with
-// MatchingOptions::mismatch_test = kBayesFactor.
+// informative (the MismatchRule {h_threshold, bayes_factor}).
 VisibilityMismatch ComputeVisibilityMismatchByTest(const VisibilityMap& user,
                                                    const VisibilityMap& prior_in_user,
                                                    std::span<const Association> associations,

@@ -94,6 +94,17 @@ TEST_F(OptionsFileErrorTest, MismatchTestIsReadAndUnknownValuesAreRejected) {
               HasSubstr("MatchingOptions.bayes_factor: value 1 must be finite and > 1"));
 }
 
+TEST_F(OptionsFileErrorTest, MismatchToleranceIsReadAndChecked) {
+  const auto r = ReadMatchingOptionsFile(Write("mismatch_tolerance_rings: 2\n"));
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_EQ(r->mismatch_tolerance_rings, 2);
+  EXPECT_EQ(ApplyProto(ToProto(*r), MatchingOptions{}).mismatch_tolerance_rings, 2);
+  const auto bad = ReadMatchingOptionsFile(Write("mismatch_tolerance_rings: 5\n"));
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(),
+              HasSubstr("MatchingOptions.mismatch_tolerance_rings: value 5 is outside [0, 3]"));
+}
+
 TEST_F(OptionsFileErrorTest, MissingFileIsAnError) {
   EXPECT_THAT(ReadMatchingOptionsFile("/nonexistent/matching.txtpb").error(),
               HasSubstr("/nonexistent/matching.txtpb: cannot open"));

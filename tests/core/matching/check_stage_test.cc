@@ -131,6 +131,29 @@ TEST_F(CheckStageTest, BayesFactorTestMarksOnlyWellSupportedDisagreement) {
   EXPECT_EQ(r.checks[0].mismatch.n_common, 10);  // the shifted rows that land on the user's
 }
 
+// With a shift tolerance of one ring the row shift is forgiven: every
+// not-seen hexagon of the user's it lands the prior's seen row on has the
+// user's seen row as a neighbour. The tolerance cannot tell a map placed a
+// hexagon off from a candidate one hexagon wrong (docs/evaluation.md).
+TEST_F(CheckStageTest, ToleranceForgivesAShiftOfOneRowOnTheDirectMetric) {
+  const std::vector<MatchCandidate> list{Candidate(RowShift())};
+  options_.mismatch_tolerance_rings = 1;
+  const CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  ASSERT_EQ(r.checks.size(), 1u);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kAccepted);
+  EXPECT_EQ(r.checks[0].mismatch,
+            ComputeVisibilityMismatch(user_.visibility,
+                                      TransformVisibilityMap(prior_.visibility, RowShift()),
+                                      list[0].associations,
+                                      MismatchRule{.h_threshold = options_.h_threshold,
+                                                   .bayes_factor = std::nullopt,
+                                                   .tolerance_rings = 1}));
+  EXPECT_EQ(r.checks[0].mismatch.n_common, 10);
+  EXPECT_EQ(r.checks[0].mismatch.n_marked, 0);
+  options_.mismatch_tolerance_rings = 0;
+  EXPECT_EQ(RunCheckStage(user_, prior_, list, options_).checks[0].mismatch.n_marked, 10);
+}
+
 // The identity passes with one association; a candidate that puts the prior
 // 3 m away associates two. With outsupported_distance_m on, the identity is
 // outsupported (rejected although its visibility agrees) unless the other

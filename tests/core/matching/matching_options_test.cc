@@ -54,6 +54,10 @@ INSTANTIATE_TEST_SUITE_P(
         Rule{"outsupported_distance_m",
              [](MatchingOptions& o) { o.outsupported_distance_m = -1.0; }},
         Rule{"bayes_factor", [](MatchingOptions& o) { o.bayes_factor = INFINITY; }},
+        Rule{"mismatch_tolerance_rings",
+             [](MatchingOptions& o) { o.mismatch_tolerance_rings = -1; }},
+        Rule{"mismatch_tolerance_rings",
+             [](MatchingOptions& o) { o.mismatch_tolerance_rings = 4; }},
         Rule{"candidate_pool_size", [](MatchingOptions& o) { o.candidate_pool_size = 10; }},
         Rule{"particle_grid_m", [](MatchingOptions& o) { o.particle_grid_m = 0; }}),
     [](const auto& param_info) {

@@ -103,6 +103,57 @@ TEST_F(VisibilityMismatchTest, TheTestMarksByBayesFactorAndCountsLikeTheThreshol
   }
 }
 
+// A visibility border one hexagon off: the user sees transmitter 1 in
+// (0..2, 0), the prior sees its partner 11 in (0..1, 0) only, so (2, 0)
+// disagrees by eq. 3.14 while the prior's neighbour (1, 0) agrees with the
+// user there; (5, 0) disagrees in the middle of a region where every
+// neighbour disagrees too.
+TEST_F(VisibilityMismatchTest, ToleranceForgivesADisagreementThatAShiftOfOneHexagonExplains) {
+  for (int q = 0; q <= 2; ++q) user_.Add({q, 0}, 1, 2, 0);
+  for (int q = 0; q <= 1; ++q) prior_.Add({q, 0}, 11, 2, 0);
+  prior_.Add({2, 0}, 11, 0, 2);
+  for (int q = 4; q <= 6; ++q) user_.Add({q, 0}, 1, 0, 2);
+  for (int q = 4; q <= 6; ++q) prior_.Add({q, 0}, 11, 2, 0);
+  const VisibilityMismatch plain = ComputeVisibilityMismatch(user_, prior_, pairs_, 0.4);
+  EXPECT_EQ(plain.n_common, 6);
+  EXPECT_EQ(plain.n_marked, 4);  // (2, 0), (4, 0), (5, 0), (6, 0)
+  // The rule without tolerance is eq. 3.14.
+  EXPECT_EQ(
+      ComputeVisibilityMismatch(
+          user_, prior_, pairs_,
+          MismatchRule{.h_threshold = 0.4, .bayes_factor = std::nullopt, .tolerance_rings = 0}),
+      plain);
+  const VisibilityMismatch one = ComputeVisibilityMismatch(
+      user_, prior_, pairs_,
+      MismatchRule{.h_threshold = 0.4, .bayes_factor = std::nullopt, .tolerance_rings = 1});
+  EXPECT_EQ(one.n_common, plain.n_common);
+  EXPECT_EQ(one.n_informative, plain.n_informative);
+  // (2, 0): the prior's (1, 0) and the user's (1, 0) agree with the other
+  // map's (2, 0); (4, 0), (5, 0), (6, 0) disagree with every neighbour.
+  EXPECT_EQ(one.n_marked, 3);
+  // Two rings reach across the gap at (3, 0): the user's (2, 0) sees what
+  // the prior's (4, 0) sees, so (4, 0) is forgiven as well.
+  const VisibilityMismatch two = ComputeVisibilityMismatch(
+      user_, prior_, pairs_,
+      MismatchRule{.h_threshold = 0.4, .bayes_factor = std::nullopt, .tolerance_rings = 2});
+  EXPECT_EQ(two.n_marked, 2);
+}
+
+// The shift tolerance also works with the Bayes-factor test: what is
+// forgiven is a neighbour the test finds in agreement.
+TEST_F(VisibilityMismatchTest, ToleranceAppliesTheSameTestToTheNeighbours) {
+  user_.Add({0, 0}, 1, 2, 0);
+  prior_.Add({0, 0}, 11, 0, 2);  // BF 6
+  prior_.Add({1, 0}, 11, 1, 1);  // against the user's (0, 0): BF < 2
+  const MismatchRule test{.h_threshold = 0.4, .bayes_factor = 3.0, .tolerance_rings = 0};
+  EXPECT_EQ(ComputeVisibilityMismatch(user_, prior_, pairs_, test).n_marked, 1);
+  MismatchRule tolerant = test;
+  tolerant.tolerance_rings = 1;
+  EXPECT_EQ(ComputeVisibilityMismatch(user_, prior_, pairs_, tolerant).n_marked, 0);
+  tolerant.bayes_factor = 1.1;  // the neighbour now disagrees too
+  EXPECT_EQ(ComputeVisibilityMismatch(user_, prior_, pairs_, tolerant).n_marked, 1);
+}
+
 TEST(FixedRatioTest, RoundsToTheNearestStepAndKeepsTheEnds) {
   EXPECT_EQ(ToFixedRatio(0.0), 0);
   EXPECT_EQ(ToFixedRatio(1.0), kFixedRatioOne);
