@@ -121,9 +121,10 @@ Status MergerOptions::Validate() const {
     return std::unexpected(
         fmt::format("settle_after_s: value {} must be finite and >= 0", settle_after_s));
   }
-  if (reject_ambiguous && matching.selection != MatchingOptions::Selection::kBestVisibility) {
+  if (reject_ambiguous && matching.selection == MatchingOptions::Selection::kFirstPassing) {
     return std::unexpected(std::string(
-        "reject_ambiguous: needs every candidate checked (matching.selection best visibility)"));
+        "reject_ambiguous: needs every candidate checked (matching.selection best visibility "
+        "or separated)"));
   }
   if (Status s = matching.Validate(); !s) return std::unexpected("matching." + s.error());
   const occupancy::JointOccupancyOptions& j = joint_occupancy;
@@ -188,7 +189,11 @@ Result<MergerOptions> MergerOptionsFromProto(const proto::MergerConfig& config,
     if (j.has_max_iterations()) to.bp.max_iterations = j.max_iterations();
     if (j.has_warm_start()) to.warm_start = j.warm_start();
   }
-  if (o.reject_ambiguous) o.matching.selection = MatchingOptions::Selection::kBestVisibility;
+  // Separated selection is itself a test of ambiguity (no candidate
+  // elsewhere scores close); any other selection is made best visibility.
+  if (o.reject_ambiguous && o.matching.selection != MatchingOptions::Selection::kSeparated) {
+    o.matching.selection = MatchingOptions::Selection::kBestVisibility;
+  }
   if (Status s = o.Validate(); !s) return std::unexpected(source + ": " + s.error());
   return o;
 }

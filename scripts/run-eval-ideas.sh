@@ -3,10 +3,11 @@
 # that grows with the maps, a statistical test on the counters instead of
 # eq. 3.14's fixed H_threshold, the outsupported rule, and a shift tolerance
 # of the mismatch) with the thesis' protocol (fleetmap eval) on the
-# symmetric room and, for the shift tolerance, the office floor, seeds 1-3,
-# against the shipped strict and informative options; writes the check-stage
-# rows at 1 m to docs/evaluation/ideas.md and .csv. Two runs at a time,
-# ~20-40 s each; about 18 minutes on 2 cores.
+# symmetric room and, for the shift tolerance and the separated selection,
+# the office floor and its long tours, seeds 1-3, against the shipped strict
+# and informative options; writes the check-stage rows at 1 m to
+# docs/evaluation/ideas.md and .csv. Two runs at a time, ~20-40 s each;
+# about 22 minutes on 2 cores.
 # The informative options include outsupported_distance_m 2 since 2026-12-17.
 #   scripts/run-eval-ideas.sh
 set -euo pipefail
@@ -38,6 +39,11 @@ settings=(
   "informative (config/matching-informative.txtpb, the merger's)|informative|office|"
   "informative, mismatch_tolerance_rings 1|informative|office|--mismatch-tolerance 1"
   "informative, mismatch_tolerance_rings 1, v_threshold 0|informative|office|--mismatch-tolerance 1 --v-threshold 0"
+  "separated (config/matching-separated.txtpb)|separated|room|"
+  "separated (config/matching-separated.txtpb)|separated|office|"
+  "strict (config/matching-strict.txtpb)|strict|tours|"
+  "informative (config/matching-informative.txtpb, the merger's)|informative|tours|"
+  "separated (config/matching-separated.txtpb)|separated|tours|"
 )
 jobs=()
 for i in "${!settings[@]}"; do
@@ -53,6 +59,7 @@ printf '%s\n' "${jobs[@]}" | xargs -P2 -d '\n' -n1 sh -c '
   case $scene in
     room) scenario=config/scenarios/symmetric_room.txtpb ;;
     office) scenario=config/scenarios/office_floor.txtpb ;;
+    tours) scenario=config/scenarios/office_tours.txtpb ;;
     *) echo "unknown scene $scene" >&2; exit 255 ;;
   esac
   out="$0/s$i-seed$seed"
@@ -72,28 +79,40 @@ tmp, labels, day = sys.argv[1], open(sys.argv[2]).read().splitlines(), sys.argv[
 rows = {"Standard, NT = 3 + Check stage": "NT = 3", "Standard, NT = 4 + Check stage": "NT = 4"}
 scenes = {"room": "The symmetric room (config/scenarios/symmetric_room.txtpb), 105 pairs",
           "office": "The office floor (config/scenarios/office_floor.txtpb), 78 pairs "
-                    "(fewer at NT = 3 and 4, where the plain method cannot match every pair: 77 and 63 on seed 1)"}
+                    "(fewer at NT = 3 and 4, where the plain method cannot match every pair: 77 and 63 on seed 1)",
+          "tours": "The office floor walked in six long tours (config/scenarios/office_tours.txtpb), 21 pairs"}
 md = [
-    "# Ideas of issue 3 measured: growing minimum overlap, statistical test, outsupported rule, shift tolerance",
+    "# Ideas of issue 3 measured: growing minimum overlap, statistical test, outsupported rule, shift tolerance, separated selection",
     "",
     f"Regenerate with `scripts/run-eval-ideas.sh` ({day}; `fleetmap eval`, seeds 1-3, the",
     "check-stage rows at 1 m). Each cell: success rate (4.2) and, in brackets, wrong merges",
     "accepted. \"All rows\" adds the wrong merges of every check-stage row at 1 m (rotation,",
-    "NT = 2, 3, 4) of the three seeds. Thesis (its room): NT = 3 78.43 %, NT = 4 84.04 %.",
+    "NT = 2, 3, 4) of the three seeds, and \"placed wrong\" those of them turned more than 10°",
+    "or with a transmitter displaced more than 2 m (the rest are placed right and fail 4.2 on",
+    "an association: a confused or duplicated transmitter; `wrong_merges.md` of each run).",
+    "Thesis (its room): NT = 3 78.43 %, NT = 4 84.04 %.",
     "See [../evaluation.md](../evaluation.md).",
 ]
 out = [["scene", "setting", "seed", "method", "success_rate", "wrong_merges"]]
 entries = [line.split("|", 1) for line in labels]
 for scene, title in scenes.items():
     md += ["", f"## {title}", "",
-           "| Setting | NT = 3, seed 1 | seed 2 | seed 3 | NT = 4, seed 1 | seed 2 | seed 3 | All rows: wrong merges |",
-           "|---|---:|---:|---:|---:|---:|---:|---:|"]
+           "| Setting | NT = 3, seed 1 | seed 2 | seed 3 | NT = 4, seed 1 | seed 2 | seed 3 | All rows: wrong merges | placed wrong |",
+           "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for i, (where, label) in enumerate(entries):
         if where != scene:
             continue
         cells = {}
         wrong_all = 0
+        placed_wrong = 0
         for seed in (1, 2, 3):
+            seen = set()
+            for line in open(f"{tmp}/s{i}-seed{seed}/wrong_merges.md"):
+                f = [x.strip() for x in line.split("|")]
+                if len(f) < 9 or f[2] != "1 m" or "Check stage" not in f[1] or line in seen:
+                    continue
+                seen.add(line)
+                placed_wrong += float(f[6].rstrip("°")) > 10 or float(f[7].rstrip(" m")) > 2
             with open(f"{tmp}/s{i}-seed{seed}/table_4_1.csv") as f:
                 for r in csv.DictReader(f):
                     if r["check_stage"] != "true":
@@ -105,7 +124,7 @@ for scene, title in scenes.items():
                         cells[(rows[r["method"]], seed)] = (
                             f"{100 * float(r['success_rate']):.2f} % ({r['wrong_merges']})")
         md.append(f"| {label} | " + " | ".join(cells[(m, s)] for m in ("NT = 3", "NT = 4")
-                                             for s in (1, 2, 3)) + f" | {wrong_all} |")
+                                             for s in (1, 2, 3)) + f" | {wrong_all} | {placed_wrong} |")
 open("docs/evaluation/ideas.md.tmp", "w").write("\n".join(md) + "\n")
 with open("docs/evaluation/ideas.csv.tmp", "w", newline="") as f:
     csv.writer(f).writerows(out)

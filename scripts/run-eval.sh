@@ -6,7 +6,9 @@
 # and on the office floor (config/scenarios/office_floor.txtpb, no symmetry)
 # with the strict and the informative options, and the informative ones
 # without the outsupported rule (outsupported_distance_m 0, as shipped until
-# 2026-12-17). About 4 minutes on one core.
+# 2026-12-17); and on that floor walked in long tours
+# (config/scenarios/office_tours.txtpb) with the informative options and the
+# separated selection. About 5 minutes on one core.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh build >/dev/null
@@ -27,3 +29,11 @@ build/tools/fleetmap eval --scenario "$office" --seed 1 --config config/matching
   -o docs/evaluation/office-informative
 build/tools/fleetmap eval --scenario "$office" --seed 1 --config config/matching-informative.txtpb \
   --outsupported-distance 0 -o docs/evaluation/office-informative-no-outsupported
+# The same floor walked in long tours (config/scenarios/office_tours.txtpb):
+# the informative rule and the separated selection (docs/evaluation.md,
+# "Long walks").
+tours=config/scenarios/office_tours.txtpb
+build/tools/fleetmap eval --scenario "$tours" --seed 1 --config config/matching-informative.txtpb \
+  -o docs/evaluation/tours-informative
+build/tools/fleetmap eval --scenario "$tours" --seed 1 --config config/matching-separated.txtpb \
+  -o docs/evaluation/tours-separated

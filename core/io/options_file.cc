@@ -38,6 +38,13 @@ MatchingOptions ApplyProto(const proto::MatchingOptions& m, MatchingOptions o) {
   if (m.has_selection() && m.selection() == proto::CANDIDATE_SELECTION_FIRST_PASSING) {
     o.selection = MatchingOptions::Selection::kFirstPassing;
   }
+  if (m.has_selection() && m.selection() == proto::CANDIDATE_SELECTION_SEPARATED) {
+    o.selection = MatchingOptions::Selection::kSeparated;
+  }
+  if (m.has_separation_marked_weight()) o.separation_marked_weight = m.separation_marked_weight();
+  if (m.has_separation_min_score()) o.separation_min_score = m.separation_min_score();
+  if (m.has_separation_margin()) o.separation_margin = m.separation_margin();
+  if (m.has_separation_distance_m()) o.separation_distance_m = m.separation_distance_m();
   return o;
 }
 
@@ -65,9 +72,21 @@ proto::MatchingOptions ToProto(const MatchingOptions& o) {
   m.set_accept_first_without_overlap(o.accept_first_without_overlap);
   m.set_candidate_pool_size(o.candidate_pool_size);
   m.set_particle_grid_m(o.particle_grid_m);
-  m.set_selection(o.selection == MatchingOptions::Selection::kBestVisibility
-                      ? proto::CANDIDATE_SELECTION_BEST_VISIBILITY
-                      : proto::CANDIDATE_SELECTION_FIRST_PASSING);
+  switch (o.selection) {
+    case MatchingOptions::Selection::kFirstPassing:
+      m.set_selection(proto::CANDIDATE_SELECTION_FIRST_PASSING);
+      break;
+    case MatchingOptions::Selection::kBestVisibility:
+      m.set_selection(proto::CANDIDATE_SELECTION_BEST_VISIBILITY);
+      break;
+    case MatchingOptions::Selection::kSeparated:
+      m.set_selection(proto::CANDIDATE_SELECTION_SEPARATED);
+      break;
+  }
+  m.set_separation_marked_weight(o.separation_marked_weight);
+  m.set_separation_min_score(o.separation_min_score);
+  m.set_separation_margin(o.separation_margin);
+  m.set_separation_distance_m(o.separation_distance_m);
   return m;
 }
 

@@ -22,6 +22,10 @@ std::string_view CheckOutcomeName(CheckOutcome outcome) {
       return "passed_not_best";
     case CheckOutcome::kRejectedOutsupported:
       return "rejected_outsupported";
+    case CheckOutcome::kNotChosen:
+      return "not_chosen";
+    case CheckOutcome::kRejectedNotSeparated:
+      return "rejected_not_separated";
   }
   return "unknown";
 }
@@ -61,6 +65,43 @@ std::vector<bool> Outsupported(std::span<const MatchCandidate> candidates,
   return out;
 }
 
+namespace {
+
+// Selection::kSeparated over the checked candidates (all of the list): the
+// highest score N_informative - w * N_marked is accepted if it passed the
+// rules, reaches separation_min_score and leads every candidate elsewhere
+// that associates as many transmitters by separation_margin.
+void ChooseSeparated(std::span<const MatchCandidate> candidates,
+                     std::span<const Transmitter> prior_transmitters,
+                     const MatchingOptions& options, CheckStageResult& result) {
+  const auto score = [&options](const CandidateCheck& c) {
+    return c.mismatch.n_informative - options.separation_marked_weight * c.mismatch.n_marked;
+  };
+  std::optional<std::size_t> chosen;
+  for (std::size_t k = 0; k < result.checks.size(); ++k) {
+    if (!chosen || score(result.checks[k]) > score(result.checks[*chosen])) chosen = k;
+  }
+  if (!chosen) return;
+  for (CandidateCheck& c : result.checks) {
+    if (c.outcome == CheckOutcome::kAccepted) c.outcome = CheckOutcome::kNotChosen;
+  }
+  CandidateCheck& top = result.checks[*chosen];
+  if (top.outcome != CheckOutcome::kNotChosen) return;  // it failed a rule: nothing accepted
+  const MatchCandidate& mine = candidates[top.candidate_index];
+  bool clear = score(top) >= options.separation_min_score;
+  for (std::size_t k = 0; k < result.checks.size() && clear; ++k) {
+    const MatchCandidate& other = candidates[result.checks[k].candidate_index];
+    clear = k == *chosen || other.associations.size() < mine.associations.size() ||
+            FarthestDisplacement(mine.user_from_prior, other.user_from_prior, prior_transmitters) <=
+                options.separation_distance_m ||
+            score(result.checks[k]) <= score(top) - options.separation_margin;
+  }
+  top.outcome = clear ? CheckOutcome::kAccepted : CheckOutcome::kRejectedNotSeparated;
+  if (clear) result.accepted = *chosen;
+}
+
+}  // namespace
+
 CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
                                std::span<const MatchCandidate> candidates,
                                const MatchingOptions& options, CheckStageTables tables) {
@@ -69,6 +110,7 @@ CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
   MismatchMeter meter(user, prior, options, std::move(tables));
   const std::size_t n = std::min<std::size_t>(candidates.size(), options.max_list_size);
   const bool best = options.selection == MatchingOptions::Selection::kBestVisibility;
+  const bool separated = options.selection == MatchingOptions::Selection::kSeparated;
   const int min_common =
       options.MinCommonCells(user.visibility.num_cells(), prior.visibility.num_cells());
   const std::vector<bool> outsupported =
@@ -91,10 +133,14 @@ CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
     }
     result.checks.push_back(check);
     if (check.outcome == CheckOutcome::kAcceptedWithoutOverlap ||
-        (!best && check.outcome == CheckOutcome::kAccepted)) {
+        (!best && !separated && check.outcome == CheckOutcome::kAccepted)) {
       result.accepted = result.checks.size() - 1;
       return result;
     }
+  }
+  if (separated) {
+    ChooseSeparated(candidates, prior.transmitters, options, result);
+    return result;
   }
   if (best) {
     // The passing candidate with the lowest V_ratio; ties to the earlier.

@@ -23,6 +23,8 @@ enum class CheckOutcome {
   kNotChecked,              // check stage disabled: taken as the method gave it
   kPassedNotBest,           // passed, but another candidate agreed better (kBestVisibility)
   kRejectedOutsupported,    // another candidate elsewhere associates more (outsupported_distance_m)
+  kNotChosen,               // passed, but another candidate scored higher (kSeparated)
+  kRejectedNotSeparated,    // scored highest, but not clear of a candidate elsewhere (kSeparated)
 };
 
 std::string_view CheckOutcomeName(CheckOutcome outcome);
@@ -77,6 +79,9 @@ struct CheckStageResult {
 // candidate with V_ratio <= v_threshold is accepted, or, with
 // Selection::kBestVisibility, the passing one with the lowest V_ratio. See
 // MatchingOptions::accept_first_without_overlap for maps that do not overlap.
+// With Selection::kSeparated every listed candidate is checked and the one
+// with the highest separation score is accepted if it passes and is clear of
+// every candidate elsewhere (MatchingOptions::selection).
 // tables: the sides of the evaluator made before, or null (made here).
 // Per candidate: whether another one of the list associates more
 // transmitters and places prior_transmitters more than distance_m elsewhere

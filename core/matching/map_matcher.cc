@@ -71,7 +71,21 @@ void Decide(const HybridMap& user, const HybridMap& prior, const MatchingOptions
                << " passed the check stage (V_ratio " << *accepted.mismatch.v_ratio()
                << " <= " << options.v_threshold << " over " << accepted.mismatch.n_common
                << " common hexagons)";
+        if (options.selection == MatchingOptions::Selection::kSeparated) {
+          reason << ", scored highest (" << accepted.mismatch.n_informative << " informative, "
+                 << accepted.mismatch.n_marked << " marked) and leads every candidate elsewhere by "
+                 << options.separation_margin << " or more";
+        }
       }
+    } else if (const auto top = std::ranges::find(result.tried, CheckOutcome::kRejectedNotSeparated,
+                                                  &CandidateCheck::outcome);
+               top != result.tried.end()) {
+      reason << "candidate " << top->candidate_index + 1 << " of " << result.candidates.size()
+             << " scored highest (" << top->mismatch.n_informative << " informative, "
+             << top->mismatch.n_marked << " marked hexagons) but is not separated (least score "
+             << options.separation_min_score << ", a lead of " << options.separation_margin
+             << " over every candidate more than " << options.separation_distance_m
+             << " m elsewhere)";
     } else {
       reason << "none of the " << result.tried.size()
              << " candidates tried passed the check stage (V_threshold " << options.v_threshold

@@ -71,6 +71,20 @@ Status MatchingOptions::Validate() const {
   if (!std::isfinite(bayes_factor) || bayes_factor <= 1.0) {
     return Error(Violation("bayes_factor", bayes_factor, "must be finite and > 1"));
   }
+  if (!std::isfinite(separation_marked_weight) || separation_marked_weight < 0.0) {
+    return Error(
+        Violation("separation_marked_weight", separation_marked_weight, "must be finite and >= 0"));
+  }
+  if (!std::isfinite(separation_min_score)) {
+    return Error(Violation("separation_min_score", separation_min_score, "must be finite"));
+  }
+  if (!std::isfinite(separation_margin) || separation_margin < 0.0) {
+    return Error(Violation("separation_margin", separation_margin, "must be finite and >= 0"));
+  }
+  if (!positive(separation_distance_m)) {
+    return Error(
+        Violation("separation_distance_m", separation_distance_m, "must be finite and > 0"));
+  }
   if (mismatch_tolerance_rings < 0 || mismatch_tolerance_rings > 3) {
     return Error(
         Violation("mismatch_tolerance_rings", mismatch_tolerance_rings, "is outside [0, 3]"));

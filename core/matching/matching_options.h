@@ -68,8 +68,31 @@ struct MatchingOptions {
   // all max_list_size candidates and takes the one with the lowest V_ratio
   // among those with at least min_common_cells compared hexagons (ties: the
   // earlier in the list), if it passes.
-  enum class Selection { kFirstPassing, kBestVisibility };
+  //
+  // kSeparated (ours, not the thesis': docs/method.md) judges candidates by
+  // how far their visibility evidence sets them apart instead of by an
+  // absolute V_threshold alone: each of the first max_list_size candidates
+  // gets the score N_informative - separation_marked_weight * N_marked; the
+  // one with the highest score (ties: the earlier) is accepted if its score
+  // is at least separation_min_score, it passes the rules above (overlap,
+  // informative hexagons, V_ratio <= v_threshold, not outsupported), and
+  // every other candidate that puts the prior map more than
+  // separation_distance_m elsewhere (FarthestDisplacement) and associates at
+  // least as many transmitters scores at least separation_margin less. Why:
+  // two SLAM maps placed right still disagree in a quarter or more of their
+  // common hexagons (docs/evaluation.md, long walks), so no V_threshold both keeps
+  // the right candidate and refuses the wrong ones; the difference between
+  // them is what tells.
+  enum class Selection { kFirstPassing, kBestVisibility, kSeparated };
   Selection selection = Selection::kFirstPassing;
+  // kSeparated: the weight of a marked hexagon against an informative one,
+  // the least score accepted, the lead over every candidate elsewhere, and
+  // how far (m) a candidate must place the prior from the chosen one to
+  // count as elsewhere.
+  double separation_marked_weight = 3.0;
+  double separation_min_score = 3.0;
+  double separation_margin = 5.0;
+  double separation_distance_m = 2.0;
   // A candidate is *outsupported* when another candidate among the first
   // max_list_size of the method's list associates more transmitters and puts
   // the prior map's transmitters more than this far from where the candidate

@@ -438,5 +438,23 @@ TEST(MergerOptionsTest, ValidatesEveryField) {
   EXPECT_EQ(ok->settle_after_s, 0.0);
 }
 
+// reject_ambiguous (the default) needs every candidate checked: any
+// selection becomes best visibility, except separated, which is kept.
+TEST(MergerOptionsTest, RejectAmbiguousKeepsTheSeparatedSelection) {
+  proto::MergerConfig config;
+  config.mutable_matching()->set_selection(proto::CANDIDATE_SELECTION_FIRST_PASSING);
+  const auto first = MergerOptionsFromProto(config, "m.txtpb");
+  ASSERT_TRUE(first) << first.error();
+  ASSERT_TRUE(first->reject_ambiguous);
+  EXPECT_EQ(first->matching.selection, MatchingOptions::Selection::kBestVisibility);
+  config.mutable_matching()->set_selection(proto::CANDIDATE_SELECTION_SEPARATED);
+  const auto separated = MergerOptionsFromProto(config, "m.txtpb");
+  ASSERT_TRUE(separated) << separated.error();
+  EXPECT_EQ(separated->matching.selection, MatchingOptions::Selection::kSeparated);
+  MergerOptions direct = *separated;
+  direct.matching.selection = MatchingOptions::Selection::kFirstPassing;
+  EXPECT_FALSE(direct.Validate());
+}
+
 }  // namespace
 }  // namespace fleetmap

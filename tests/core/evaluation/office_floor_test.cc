@@ -66,5 +66,56 @@ TEST(OfficeFloorTest, TheOutsupportedRuleRefusesTheWronglyTurnedMerge) {
   }
 }
 
+// The office floor walked in long tours (config/scenarios/office_tours.txtpb,
+// docs/evaluation.md "Long walks"): tours 1 and 3 of seed 1 at 1 m share 16
+// hexagons under the truth, a quarter of them marked. The informative rule's
+// V_threshold 0.1 rejects every candidate; the separated selection merges
+// the right one.
+TEST(OfficeToursTest, TheSeparatedSelectionMergesWhatTheAbsoluteThresholdRejects) {
+  const auto floor = ReadScenarioFile(FLEETMAP_SOURCE_DIR "/config/scenarios/office_floor.txtpb");
+  const auto tours = ReadScenarioFile(FLEETMAP_SOURCE_DIR "/config/scenarios/office_tours.txtpb");
+  ASSERT_TRUE(floor) << floor.error();
+  ASSERT_TRUE(tours) << tours.error();
+  // The same floor: walls, obstacles and transmitters equal.
+  ASSERT_EQ(tours->segments.size(), floor->segments.size());
+  for (std::size_t i = 0; i < floor->segments.size(); ++i) {
+    EXPECT_EQ(tours->segments[i].a, floor->segments[i].a) << i;
+    EXPECT_EQ(tours->segments[i].b, floor->segments[i].b) << i;
+    EXPECT_EQ(tours->segments[i].reflecting, floor->segments[i].reflecting) << i;
+  }
+  EXPECT_EQ(tours->obstacles, floor->obstacles);
+  ASSERT_EQ(tours->transmitters.size(), floor->transmitters.size());
+  for (std::size_t i = 0; i < floor->transmitters.size(); ++i) {
+    EXPECT_EQ(tours->transmitters[i].position, floor->transmitters[i].position) << i;
+  }
+
+  const auto informative =
+      ReadMatchingOptionsFile(FLEETMAP_SOURCE_DIR "/config/matching-informative.txtpb");
+  const auto separated =
+      ReadMatchingOptionsFile(FLEETMAP_SOURCE_DIR "/config/matching-separated.txtpb");
+  ASSERT_TRUE(informative) << informative.error();
+  ASSERT_TRUE(separated) << separated.error();
+  const ScenarioGeometry geometry(*tours);
+  const ThesisEvaluationOptions options;
+  const EvaluationMap user = BuildTrackMap(geometry, *tours->FindTrack(1), options);
+  const EvaluationMap prior = BuildTrackMap(geometry, *tours->FindTrack(3), options);
+  ASSERT_EQ(user.per_hex.size(), 3u);
+  ASSERT_EQ(prior.per_hex.size(), 3u);
+  const Rigid2d truth = user.world_from_map.inverse() * prior.world_from_map;
+
+  const auto absolute = MatchMaps(user.per_hex[1], prior.per_hex[1], *informative);
+  ASSERT_TRUE(absolute) << absolute.error();
+  EXPECT_EQ(absolute->verdict, MatchVerdict::kRejected) << absolute->reason;
+
+  const auto relative = MatchMaps(user.per_hex[1], prior.per_hex[1], *separated);
+  ASSERT_TRUE(relative) << relative.error();
+  ASSERT_EQ(relative->verdict, MatchVerdict::kMerged) << relative->reason;
+  EXPECT_LT(std::abs(NormalizeAngle(relative->user_from_prior.angle() - truth.angle())) * 180.0 /
+                std::numbers::pi,
+            2.0);
+  EXPECT_LT((relative->user_from_prior.translation() - truth.translation()).norm(), 1.0);
+  EXPECT_GT(*relative->mismatch.v_ratio(), 0.1);  // above the absolute threshold
+}
+
 }  // namespace
 }  // namespace fleetmap

@@ -105,6 +105,25 @@ TEST_F(OptionsFileErrorTest, MismatchToleranceIsReadAndChecked) {
               HasSubstr("MatchingOptions.mismatch_tolerance_rings: value 5 is outside [0, 3]"));
 }
 
+TEST_F(OptionsFileErrorTest, SeparatedSelectionAndItsFieldsAreRead) {
+  const auto r = ReadMatchingOptionsFile(
+      Write("selection: CANDIDATE_SELECTION_SEPARATED\nseparation_marked_weight: 2\n"
+            "separation_min_score: 4\nseparation_margin: 6\nseparation_distance_m: 1.5\n"));
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_EQ(r->selection, MatchingOptions::Selection::kSeparated);
+  EXPECT_EQ(r->separation_marked_weight, 2.0);
+  EXPECT_EQ(r->separation_min_score, 4.0);
+  EXPECT_EQ(r->separation_margin, 6.0);
+  EXPECT_EQ(r->separation_distance_m, 1.5);
+  const MatchingOptions back = ApplyProto(ToProto(*r), MatchingOptions{});
+  EXPECT_EQ(back.selection, MatchingOptions::Selection::kSeparated);
+  EXPECT_EQ(back.separation_margin, 6.0);
+  const auto bad = ReadMatchingOptionsFile(Write("separation_distance_m: -1\n"));
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(),
+              HasSubstr("MatchingOptions.separation_distance_m: value -1 must be finite and > 0"));
+}
+
 TEST_F(OptionsFileErrorTest, MissingFileIsAnError) {
   EXPECT_THAT(ReadMatchingOptionsFile("/nonexistent/matching.txtpb").error(),
               HasSubstr("/nonexistent/matching.txtpb: cannot open"));

@@ -226,6 +226,81 @@ TEST_F(CheckStageTest, BestVisibilityTakesTheLowestPassingRatio) {
   EXPECT_FALSE(RunCheckStage(user_, prior_, one, options_).accepted.has_value());
 }
 
+// Separated selection. Scores with weight 3: the identity compares 20
+// hexagons, 10 informative, none marked (10); the row shift 10 informative,
+// all marked (-20); a candidate far away compares nothing (0).
+class SeparatedSelectionTest : public CheckStageTest {
+ protected:
+  void SetUp() override {
+    CheckStageTest::SetUp();
+    Transmitter t;
+    t.position = Eigen::Vector2d(1.0, 1.0);
+    prior_.transmitters = {t};
+    options_.selection = MatchingOptions::Selection::kSeparated;
+    options_.v_threshold = 1.0;
+    options_.accept_first_without_overlap = false;
+    options_.separation_marked_weight = 3.0;
+    options_.separation_min_score = 3.0;
+    options_.separation_margin = 5.0;
+    options_.separation_distance_m = 2.0;
+  }
+};
+
+TEST_F(SeparatedSelectionTest, TheHighestScoreIsAcceptedWhenItLeadsEveryCandidateElsewhere) {
+  const std::vector<MatchCandidate> list{Candidate(RowShift()), Candidate(Rigid2d::Identity()),
+                                         Candidate(FarAway())};
+  const CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  ASSERT_EQ(r.checks.size(), 3u);
+  ASSERT_TRUE(r.accepted);
+  EXPECT_EQ(*r.accepted, 1u);
+  EXPECT_EQ(r.checks[1].outcome, CheckOutcome::kAccepted);
+  // The row shift passes V_threshold 1 but scores lower.
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kNotChosen);
+  EXPECT_EQ(r.checks[2].outcome, CheckOutcome::kRejectedNoOverlap);
+  EXPECT_EQ(CheckOutcomeName(CheckOutcome::kNotChosen), "not_chosen");
+}
+
+TEST_F(SeparatedSelectionTest, ACandidateElsewhereWithinTheMarginRejectsTheBest) {
+  const std::vector<MatchCandidate> list{Candidate(Rigid2d::Identity()), Candidate(FarAway())};
+  options_.separation_margin = 11.0;  // the far candidate's 0 is within 11 of 10
+  CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedNotSeparated);
+  EXPECT_EQ(CheckOutcomeName(CheckOutcome::kRejectedNotSeparated), "rejected_not_separated");
+  // A competitor that associates fewer transmitters does not count...
+  MatchCandidate fewer = Candidate(FarAway());
+  fewer.associations.clear();
+  r = RunCheckStage(user_, prior_, std::vector<MatchCandidate>{list[0], fewer}, options_);
+  ASSERT_TRUE(r.accepted);
+  EXPECT_EQ(*r.accepted, 0u);
+  // ...nor one that places the prior within separation_distance_m (one
+  // hexagon along q, 1.73 m: the user's seen row, 9 of 10 informative
+  // hexagons compared, nothing marked: score 9).
+  const MatchCandidate near = Candidate(Rigid2d(0.0, user_.visibility.grid().CellCenter({1, 0})));
+  r = RunCheckStage(user_, prior_, std::vector<MatchCandidate>{list[0], near}, options_);
+  ASSERT_TRUE(r.accepted);
+  EXPECT_EQ(*r.accepted, 0u);
+  EXPECT_EQ(r.checks[1].outcome, CheckOutcome::kNotChosen);
+  options_.separation_distance_m = 1.0;
+  EXPECT_FALSE(
+      RunCheckStage(user_, prior_, std::vector<MatchCandidate>{list[0], near}, options_).accepted);
+}
+
+TEST_F(SeparatedSelectionTest, TheBestMustReachTheMinimumScoreAndPassTheRules) {
+  const std::vector<MatchCandidate> list{Candidate(Rigid2d::Identity())};
+  options_.separation_min_score = 10.0;
+  EXPECT_TRUE(RunCheckStage(user_, prior_, list, options_).accepted);
+  options_.separation_min_score = 10.5;
+  CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedNotSeparated);
+  options_.separation_min_score = 3.0;
+  options_.min_informative_cells = 11;  // a rule it fails: nothing is accepted
+  r = RunCheckStage(user_, prior_, list, options_);
+  EXPECT_FALSE(r.accepted);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedNoOverlap);
+}
+
 TEST_F(CheckStageTest, InformativeHexagonsAreThoseWhereATransmitterIsNotSeen) {
   const std::vector<MatchCandidate> list{Candidate(Rigid2d::Identity())};
   // Rows 0 (seen) and 1 (not seen) are compared; only row 1 can refute a

@@ -58,6 +58,11 @@ INSTANTIATE_TEST_SUITE_P(
              [](MatchingOptions& o) { o.mismatch_tolerance_rings = -1; }},
         Rule{"mismatch_tolerance_rings",
              [](MatchingOptions& o) { o.mismatch_tolerance_rings = 4; }},
+        Rule{"separation_marked_weight",
+             [](MatchingOptions& o) { o.separation_marked_weight = -1.0; }},
+        Rule{"separation_min_score", [](MatchingOptions& o) { o.separation_min_score = NAN; }},
+        Rule{"separation_margin", [](MatchingOptions& o) { o.separation_margin = -0.5; }},
+        Rule{"separation_distance_m", [](MatchingOptions& o) { o.separation_distance_m = 0.0; }},
         Rule{"candidate_pool_size", [](MatchingOptions& o) { o.candidate_pool_size = 10; }},
         Rule{"particle_grid_m", [](MatchingOptions& o) { o.particle_grid_m = 0; }}),
     [](const auto& param_info) {
