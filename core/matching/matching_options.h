@@ -82,7 +82,9 @@ struct MatchingOptions {
   // two SLAM maps placed right still disagree in a quarter or more of their
   // common hexagons (docs/evaluation.md, long walks), so no V_threshold both keeps
   // the right candidate and refuses the wrong ones; the difference between
-  // them is what tells.
+  // them is what tells. Under both kBestVisibility and kSeparated,
+  // accept_first_without_overlap still accepts a first candidate without
+  // overlap at once (the shipped configs that use them set it false).
   enum class Selection { kFirstPassing, kBestVisibility, kSeparated };
   Selection selection = Selection::kFirstPassing;
   // kSeparated: the weight of a marked hexagon against an informative one,
