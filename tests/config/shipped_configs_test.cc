@@ -84,16 +84,6 @@ TEST(ShippedConfigsTest, EveryConfigFileLoads) {
       EXPECT_NE(localhost.find("<Peer address=\"127.0.0.1\"/>"), std::string::npos);
       const Status s = dds::CheckDdsConfig(localhost, domain++, relative);
       EXPECT_TRUE(s) << s.error();
-    } else if (relative.starts_with("cyclonedds-") && path.extension() == ".xml") {
-      // Deployment variants are never started here (they name real
-      // interfaces): everything but their network block is checked by
-      // Cyclone with the loopback network block in its place.
-      std::string xml = Slurp(path);
-      const std::string block = NetworkBlock(xml);
-      ASSERT_FALSE(block.empty()) << "no <!-- network:begin/end --> block";
-      xml.replace(xml.find(block), block.size(), NetworkBlock(localhost));
-      const Status s = dds::CheckDdsConfig(xml, domain++, relative);
-      EXPECT_TRUE(s) << s.error();
     } else {
       ADD_FAILURE() << "no loader for config/" << relative;
       continue;
@@ -101,6 +91,26 @@ TEST(ShippedConfigsTest, EveryConfigFileLoads) {
     ++loaded;
   }
   EXPECT_GE(loaded, 10);
+}
+
+// The LAN variant lives in docs/dds.md, not in config/ (it names a real
+// interface and allows multicast): everything but its network block is
+// checked by Cyclone with the loopback network block in its place.
+TEST(ShippedConfigsTest, TheDocumentedLanVariantParses) {
+  const std::string doc = Slurp(FLEETMAP_SOURCE_DIR "/docs/dds.md");
+  const auto begin = doc.find("<!-- lan-config:begin -->\n```xml\n");
+  const auto end = doc.find("```\n<!-- lan-config:end -->");
+  ASSERT_NE(begin, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  const auto start = doc.find("<?xml", begin);
+  std::string xml = doc.substr(start, end - start);
+  const std::string block = NetworkBlock(xml);
+  ASSERT_FALSE(block.empty()) << "no <!-- network:begin/end --> block";
+  EXPECT_NE(block.find("<AllowMulticast>spdp</AllowMulticast>"), std::string::npos);
+  const std::string localhost = Slurp(FLEETMAP_SOURCE_DIR "/config/cyclonedds-localhost.xml");
+  xml.replace(xml.find(block), block.size(), NetworkBlock(localhost));
+  const Status s = dds::CheckDdsConfig(xml, 198, "docs/dds.md (LAN variant)");
+  EXPECT_TRUE(s) << s.error();
 }
 
 TEST(ShippedConfigsTest, CycloneRejectsAnUnknownElement) {
