@@ -148,6 +148,10 @@ Status MergerOptions::Validate() const {
     return std::unexpected(
         fmt::format("joint_occupancy.max_iterations: value {} must be >= 1", j.bp.max_iterations));
   }
+  if (!(j.bp.damping >= 0.0 && j.bp.damping < 1.0)) {
+    return std::unexpected(
+        fmt::format("joint_occupancy.damping: value {} must be in [0, 1)", j.bp.damping));
+  }
   return {};
 }
 
@@ -188,6 +192,7 @@ Result<MergerOptions> MergerOptionsFromProto(const proto::MergerConfig& config,
     if (j.has_residual_threshold()) to.bp.residual_threshold = j.residual_threshold();
     if (j.has_max_iterations()) to.bp.max_iterations = j.max_iterations();
     if (j.has_warm_start()) to.warm_start = j.warm_start();
+    if (j.has_damping()) to.bp.damping = j.damping();
   }
   // Separated selection is itself a test of ambiguity (no candidate
   // elsewhere scores close); any other selection is made best visibility.

@@ -166,6 +166,7 @@ struct EvalArgs {
   int iterations = 60;
   double prior = 0.5;
   double residual_threshold = 1e-3;
+  double damping = occupancy::LoopyBpOptions{}.damping;
   double log_odds_prior = 0.2;
   int alternating_turns = 1;
   bool smoother = false;
@@ -223,6 +224,7 @@ int RunGnssEval(const EvalArgs& args) {
   base.bp.max_iterations = args.iterations;
   base.bp.prior_occupied = args.prior;
   base.bp.residual_threshold = args.residual_threshold;
+  base.bp.damping = args.damping;
   base.log_odds.prior_occupied = args.log_odds_prior;
   {
     Run run;
@@ -531,6 +533,7 @@ struct MapArgs {
   double map_height_m = 30.0;
   int particles = 30;
   int iterations = 60;
+  double damping = occupancy::LoopyBpOptions{}.damping;
   double prior = 0.5;
   double uere_m = 5.0;
   std::optional<double> uere_all_m;
@@ -589,6 +592,7 @@ int RunGnssMap(const MapArgs& args) {
 
   options.particles_per_fix = args.particles;
   options.bp.max_iterations = args.iterations;
+  options.bp.damping = args.damping;
   options.bp.prior_occupied = args.prior;
   options.covariance.uere_m = args.uere_m;
   if (args.uere_all_m) {
@@ -796,6 +800,15 @@ void AddAlternatingTurnsOption(CLI::App& cmd, int& turns, bool& smoother) {
                "over the particle filter's moments) instead of taking the filtered ones");
 }
 
+// --damping of every subcommand that runs loopy BP.
+void AddDampingOption(CLI::App& cmd, double& damping) {
+  cmd.add_option("--damping", damping,
+                 "rho: each factor-to-cell message is (1 - rho) the new one plus rho the old "
+                 "one (the paper used 0.4; docs/gnss.md)")
+      ->check(CLI::Range(0.0, 0.99))
+      ->capture_default_str();
+}
+
 // --format and --provider of every subcommand that reads a log.
 void AddLogFormatOptions(CLI::App& cmd, std::string& format, std::string& provider) {
   cmd.add_option("--format", format, "auto (from the first 4 KiB), nmea, gnsslogger")
@@ -875,6 +888,7 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
                    "R_th: stop when the mean belief residual falls below it (0: never)")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
+  AddDampingOption(*eval, eval_args->damping);
   eval->add_option("--log-odds-prior", eval_args->log_odds_prior,
                    "p0 of the log-odds map's inverse sensor model")
       ->check(CLI::Range(1e-6, 1.0 - 1e-6))
@@ -905,6 +919,7 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
   map->add_option("--iterations", map_args->iterations, "loopy BP iterations at most")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
+  AddDampingOption(*map, map_args->damping);
   map->add_option("--prior", map_args->prior, "P(m = 1) where the log-odds map says nothing")
       ->check(CLI::Range(1e-6, 1.0 - 1e-6))
       ->capture_default_str();

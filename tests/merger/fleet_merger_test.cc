@@ -431,11 +431,17 @@ TEST(MergerOptionsTest, ValidatesEveryField) {
   ASSERT_FALSE(r3);
   EXPECT_EQ(r3.error(), "m.txtpb: settle_after_s: value -0.1 must be finite and >= 0");
   config.set_settle_after_s(0.0);  // canonical only
+  config.mutable_joint_occupancy()->set_damping(1.0);
+  const auto r4 = MergerOptionsFromProto(config, "m.txtpb");
+  ASSERT_FALSE(r4);
+  EXPECT_EQ(r4.error(), "m.txtpb: joint_occupancy.damping: value 1 must be in [0, 1)");
+  config.mutable_joint_occupancy()->set_damping(0.4);  // the paper's rho
   const auto ok = MergerOptionsFromProto(config, "m.txtpb");
   ASSERT_TRUE(ok) << ok.error();
   EXPECT_EQ(ok->hex_side_m, 0.5);
   EXPECT_EQ(ok->snapshot_period_s, 2.0);
   EXPECT_EQ(ok->settle_after_s, 0.0);
+  EXPECT_EQ(ok->joint_occupancy.bp.damping, 0.4);
 }
 
 // reject_ambiguous (the default) needs every candidate checked: any

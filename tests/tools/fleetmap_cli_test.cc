@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -81,6 +82,20 @@ TEST_F(FleetmapCliTest, GnssEvalWritesAccuracyTablesAndRejectsBadScenes) {
   const auto b = RunCommand({kCli, "gnss", "eval", bad.string()});
   EXPECT_EQ(b.exit_code, 1);
   EXPECT_NE(b.err.find("bad.txtpb"), std::string::npos) << b.err;
+
+  // --damping reaches loopy BP (three iterations end elsewhere), and a
+  // value outside [0, 0.99] is refused.
+  const auto damped = RunCommand({kCli, "gnss", "eval", scene, "--iterations", "3", "--particles",
+                                  "4", "--damping", "0.9", "-o", (dir_ / "damped").string()});
+  ASSERT_EQ(damped.exit_code, 0) << damped.err;
+  const auto slurp = [](const std::filesystem::path& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_NE(slurp(dir_ / "damped" / "accuracy.csv"), slurp(dir_ / "eval" / "accuracy.csv"));
+  const auto refused = RunCommand({kCli, "gnss", "eval", scene, "--damping", "1"});
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_NE(refused.err.find("--damping"), std::string::npos) << refused.err;
 }
 
 // An NMEA sentence with its checksum.
