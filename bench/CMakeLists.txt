@@ -18,9 +18,17 @@ add_library(fleetmap_service_benchmark_main OBJECT service_benchmark_main.cc)
 target_link_libraries(fleetmap_service_benchmark_main PRIVATE fleetmap_core benchmark::benchmark)
 fleetmap_warnings(fleetmap_service_benchmark_main)
 
+# The shipped config and the maps of the merger benchmarks.
+add_library(fleetmap_bench_merger_setup STATIC merger_setup.cc)
+target_link_libraries(fleetmap_bench_merger_setup PUBLIC fleetmap_core)
+target_compile_definitions(fleetmap_bench_merger_setup PRIVATE
+  FLEETMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+fleetmap_warnings(fleetmap_bench_merger_setup)
+
 add_executable(fleet_benchmark fleet_benchmark.cc)
 target_link_libraries(fleet_benchmark PRIVATE fleetmap_service_benchmark_main fleetmap_merger_dds
-                                              fleetmap_process benchmark::benchmark)
+                                              fleetmap_process fleetmap_bench_merger_setup
+                                              benchmark::benchmark)
 target_compile_definitions(fleet_benchmark PRIVATE
   FLEETMAP_MERGER_BIN="$<TARGET_FILE:fleetmap-merger>")
 add_dependencies(fleet_benchmark fleetmap-merger)
@@ -28,7 +36,7 @@ fleetmap_warnings(fleet_benchmark)
 
 add_executable(merger_benchmark merger_benchmark.cc)
 target_link_libraries(merger_benchmark PRIVATE fleetmap_service_benchmark_main fleetmap_merger
-                                               benchmark::benchmark)
+                                               fleetmap_bench_merger_setup benchmark::benchmark)
 fleetmap_warnings(merger_benchmark)
 
 # OctoMap (Debian's liboctomap-dev, found at the top level) as the baseline

@@ -36,7 +36,6 @@
 #include <iterator>
 #include <limits>
 #include <memory>
-#include <random>
 #include <set>
 #include <sstream>
 #include <string>
@@ -45,7 +44,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "core/simulation/synthetic_maps.h"
+#include "bench/merger_setup.h"
+#include "core/io/text_proto.h"
 #include "merger/merger_messages.h"
 #include "tools/process/child_process.h"
 #include "transport/topics.h"
@@ -77,8 +77,8 @@ struct Fleet {
   }
 };
 
-// The world: a disc of about `cells` hexagons of side 1 m with 16
-// transmitters; agent a sees all of it from its own random frame.
+// The world (bench::WorldViews): a disc of about `cells` hexagons of side
+// 1 m with 16 transmitters; agent a sees all of it from its own random frame.
 std::unique_ptr<Fleet> StartFleet(benchmark::State& state, int cells, int agents) {
   static int run = 0;
   auto fleet = std::make_unique<Fleet>();
@@ -86,7 +86,13 @@ std::unique_ptr<Fleet> StartFleet(benchmark::State& state, int cells, int agents
   fleet->dir = std::filesystem::temp_directory_path() / partition;
   std::filesystem::create_directories(fleet->dir);
   const auto config = fleet->dir / "merger.txtpb";
-  std::ofstream(config) << "anchor_agent_id: \"agent00\"\nmax_cells: 10000000\n";
+  // The shipped config/merger.txtpb (since 2026-12-18; before, the built-in
+  // defaults), agent00 as the anchor and room for 10^5-cell maps of 50
+  // agents; domain and partition come from the command line.
+  proto::MergerConfig merger_config = bench::ShippedMergerConfig();
+  merger_config.set_anchor_agent_id("agent00");
+  merger_config.set_max_cells(10000000);
+  std::ofstream(config) << PrintTextProto(merger_config);
   // FLEETMAP_BENCH_MERGER_LOG=debug logs the merger's time per batch (and
   // keeps its log).
   const char* log_level = std::getenv("FLEETMAP_BENCH_MERGER_LOG");
@@ -113,14 +119,7 @@ std::unique_ptr<Fleet> StartFleet(benchmark::State& state, int cells, int agents
       return nullptr;
     }
   }
-  std::mt19937 rng(3);
-  const double radius = std::sqrt(cells * 2.598 / 3.14159);  // hexagon area 2.598 m^2
-  const HybridMap world = RandomWorldMap(rng, 16, radius, radius / 4, radius, 1.0);
-  for (int a = 0; a < agents; ++a) {
-    char id[16];
-    std::snprintf(id, sizeof id, "agent%02d", a);
-    fleet->maps.push_back(AgentView(world, RandomRigid(rng, 100.0), id, 1, 1.0));
-  }
+  fleet->maps = bench::WorldViews(cells, agents);
   state.counters["cells"] = static_cast<double>(fleet->maps.front().visibility.num_cells());
   return fleet;
 }
@@ -309,12 +308,7 @@ void BM_Throughput(benchmark::State& state) {
   state.counters["agents"] = agents;
 }
 
-HybridMap OneAgentMap(int cells) {
-  std::mt19937 rng(3);
-  const double radius = std::sqrt(cells * 2.598 / 3.14159);
-  const HybridMap world = RandomWorldMap(rng, 16, radius, radius / 4, radius, 1.0);
-  return AgentView(world, RandomRigid(rng, 100.0), "agent00", 1, 1.0);
-}
+HybridMap OneAgentMap(int cells) { return std::move(bench::WorldViews(cells, 1).front()); }
 
 // Megabytes of the sample's arrays and transmitters: what CDR carries,
 // less its headers and padding.

@@ -11,38 +11,35 @@
 //   BM_Settle/cells/agents: Settle() after one fast update of every agent
 //     (what the service does once maps stop arriving);
 //   BM_MatchPair/cells: one MatchMaps of two such maps with the merger's
-//     default options.
-#include <random>
+//     matching options.
+// The merger runs with the shipped config/merger.txtpb (since 2026-12-18;
+// before, with the built-in defaults), agent00 as the anchor.
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "bench/merger_setup.h"
 #include "core/io/map_file.h"
-#include "core/simulation/synthetic_maps.h"
 #include "merger/fleet_merger.h"
 
 namespace fleetmap {
 namespace {
 
+// The merger's maps in the canonical form FromProto makes, as the service's
+// maps come from DDS (SubmitInput::kDecoded).
 std::vector<HybridMap> Agents(int cells, int agents) {
-  std::mt19937 rng(3);
-  const double radius = std::sqrt(cells * 2.598 / 3.14159);
-  const HybridMap world = RandomWorldMap(rng, 16, radius, radius / 4, radius, 1.0);
   std::vector<HybridMap> maps;
-  for (int a = 0; a < agents; ++a) {
-    char id[16];
-    std::snprintf(id, sizeof id, "agent%02d", a);
-    // In the canonical form FromProto makes, as the service's maps come from
-    // DDS (SubmitInput::kDecoded).
-    maps.push_back(*FromProto(ToProto(AgentView(world, RandomRigid(rng, 100.0), id, 1, 1.0))));
+  for (const HybridMap& m : bench::WorldViews(cells, agents)) {
+    maps.push_back(*FromProto(ToProto(m)));
   }
   return maps;
 }
 
+// The shipped config/merger.txtpb with agent00 as the anchor.
 MergerOptions Options() {
-  proto::MergerConfig config;
+  proto::MergerConfig config = bench::ShippedMergerConfig();
   config.set_anchor_agent_id("agent00");
-  return *MergerOptionsFromProto(config, "bench");
+  return *MergerOptionsFromProto(config, "config/merger.txtpb");
 }
 
 void Submit(benchmark::State& state, bool anchor, SubmitMode mode) {
@@ -101,6 +98,11 @@ void BM_Settle(benchmark::State& state) {
 void BM_MatchPair(benchmark::State& state) {
   const std::vector<HybridMap> maps = Agents(static_cast<int>(state.range(0)), 2);
   const MergerOptions options = Options();
+  const Result<MatchResult> once = MatchMaps(maps[0], maps[1], options.matching);
+  if (!once || once->verdict != MatchVerdict::kMerged) {
+    state.SkipWithError("the two views did not merge");
+    return;
+  }
   for (auto _ : state) benchmark::DoNotOptimize(MatchMaps(maps[0], maps[1], options.matching));
 }
 

@@ -42,6 +42,7 @@ fleetmap_test(core_test
   core/occupancy/voxel_grid_test.cc
   core/scenario/scenario_test.cc
   core/simulation/measurement_simulator_test.cc
+  core/simulation/synthetic_maps_test.cc
   core/slam/channel_slam_test.cc
   core/transform/rigid2d_test.cc
   core/visibility/mismatch_evaluator_test.cc

@@ -32,7 +32,8 @@ HybridMap AgentView(const HybridMap& world, const Rigid2d& agent_from_world, con
 }
 
 HybridMap RandomWorldMap(std::mt19937& rng, int num_transmitters, double extent_m,
-                         double min_separation_m, double walk_radius_m, double hex_side_m) {
+                         double min_separation_m, double walk_radius_m, double hex_side_m,
+                         int num_bounded) {
   HybridMap map;
   map.frame_id = "world";
   map.agent_id = "test";
@@ -65,7 +66,8 @@ HybridMap RandomWorldMap(std::mt19937& rng, int num_transmitters, double extent_
       const Eigen::Vector2d c = grid.CellCenter({q, r});
       if (c.norm() > walk_radius_m) continue;
       for (std::size_t k = 0; k < map.transmitters.size(); ++k) {
-        const bool seen = regions[k].first.dot(c) < regions[k].second;
+        const bool bounded = num_bounded < 0 || static_cast<int>(k) < num_bounded;
+        const bool seen = !bounded || regions[k].first.dot(c) < regions[k].second;
         map.visibility.Add({q, r}, map.transmitters[k].id, seen ? 2.0 : 0.0, seen ? 0.0 : 2.0);
       }
     }

@@ -16,9 +16,12 @@ namespace fleetmap {
 // distances at least min_separation_m) inside a square of half-size extent_m,
 // with visibility counters derived from a per-transmitter visibility region
 // (a half-plane through a random point), sampled over all cells of the walked
-// disc of radius walk_radius_m.
+// disc of radius walk_radius_m. With num_bounded >= 0 only the first
+// num_bounded transmitters have such a region; the others are seen in every
+// cell (the same random draws either way).
 HybridMap RandomWorldMap(std::mt19937& rng, int num_transmitters, double extent_m,
-                         double min_separation_m, double walk_radius_m, double hex_side_m);
+                         double min_separation_m, double walk_radius_m, double hex_side_m,
+                         int num_bounded = -1);
 
 // The world as agent `id` maps it: the first `fraction` of the world's cells
 // (cumulative, like a growing SLAM map), in the agent's own frame.
