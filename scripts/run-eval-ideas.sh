@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Measures the ideas of issue 3 that are matching options (a minimum overlap
 # that grows with the maps, a statistical test on the counters instead of
-# eq. 3.14's fixed H_threshold, the outsupported rule, and a shift tolerance
-# of the mismatch) with the thesis' protocol (fleetmap eval) on the
-# symmetric room and, for the shift tolerance and the separated selection,
-# the office floor and its long tours, seeds 1-3, against the shipped strict
-# and informative options; writes the check-stage rows at 1 m to
-# docs/evaluation/ideas.md and .csv. Two runs at a time, ~20-40 s each;
-# about 22 minutes on 2 cores.
+# eq. 3.14's fixed H_threshold, the outsupported rule, a shift tolerance of
+# the mismatch, and the informative options' V_threshold) with the thesis'
+# protocol (fleetmap eval) on the symmetric room and, for the shift
+# tolerance, the separated selection and V_threshold, the office floor and
+# its long tours, seeds 1-3, against the shipped strict and informative
+# options; writes the check-stage rows at 1 m to docs/evaluation/ideas.md
+# and .csv. Two runs at a time, ~20-40 s each; about 25 minutes on 2 cores.
 # The informative options include outsupported_distance_m 2 since 2026-12-17.
 #   scripts/run-eval-ideas.sh
 set -euo pipefail
@@ -27,6 +27,8 @@ settings=(
   "strict, Bayes factor 6|strict|room|--mismatch-test bayes-factor --bayes-factor 6"
   "strict, outsupported_distance_m 2|strict|room|--outsupported-distance 2"
   "informative (config/matching-informative.txtpb, the merger's)|informative|room|"
+  "informative, v_threshold 0.15|informative|room|--v-threshold 0.15"
+  "informative, v_threshold 0.2 (the thesis')|informative|room|--v-threshold 0.2"
   "informative without outsupported_distance_m (until 2026-12-17)|informative|room|--outsupported-distance 0"
   "informative, min_common_fraction 0.5|informative|room|--min-common-fraction 0.5"
   "informative, Bayes factor 1.5|informative|room|--mismatch-test bayes-factor --bayes-factor 1.5"
@@ -37,12 +39,16 @@ settings=(
   "strict (config/matching-strict.txtpb)|strict|office|"
   "strict, mismatch_tolerance_rings 1|strict|office|--mismatch-tolerance 1"
   "informative (config/matching-informative.txtpb, the merger's)|informative|office|"
+  "informative, v_threshold 0.15|informative|office|--v-threshold 0.15"
+  "informative, v_threshold 0.2 (the thesis')|informative|office|--v-threshold 0.2"
   "informative, mismatch_tolerance_rings 1|informative|office|--mismatch-tolerance 1"
   "informative, mismatch_tolerance_rings 1, v_threshold 0|informative|office|--mismatch-tolerance 1 --v-threshold 0"
   "separated (config/matching-separated.txtpb)|separated|room|"
   "separated (config/matching-separated.txtpb)|separated|office|"
   "strict (config/matching-strict.txtpb)|strict|tours|"
   "informative (config/matching-informative.txtpb, the merger's)|informative|tours|"
+  "informative, v_threshold 0.15|informative|tours|--v-threshold 0.15"
+  "informative, v_threshold 0.2 (the thesis')|informative|tours|--v-threshold 0.2"
   "separated (config/matching-separated.txtpb)|separated|tours|"
 )
 jobs=()
