@@ -32,14 +32,20 @@ MatchingOptions ApplyProto(const proto::MatchingOptions& m, MatchingOptions o) {
   }
   if (m.has_candidate_pool_size()) o.candidate_pool_size = m.candidate_pool_size();
   if (m.has_particle_grid_m()) o.particle_grid_m = m.particle_grid_m();
-  if (m.has_selection() && m.selection() == proto::CANDIDATE_SELECTION_BEST_VISIBILITY) {
-    o.selection = MatchingOptions::Selection::kBestVisibility;
-  }
-  if (m.has_selection() && m.selection() == proto::CANDIDATE_SELECTION_FIRST_PASSING) {
-    o.selection = MatchingOptions::Selection::kFirstPassing;
-  }
-  if (m.has_selection() && m.selection() == proto::CANDIDATE_SELECTION_SEPARATED) {
-    o.selection = MatchingOptions::Selection::kSeparated;
+  if (m.has_selection()) {
+    switch (m.selection()) {
+      case proto::CANDIDATE_SELECTION_FIRST_PASSING:
+        o.selection = MatchingOptions::Selection::kFirstPassing;
+        break;
+      case proto::CANDIDATE_SELECTION_BEST_VISIBILITY:
+        o.selection = MatchingOptions::Selection::kBestVisibility;
+        break;
+      case proto::CANDIDATE_SELECTION_SEPARATED:
+        o.selection = MatchingOptions::Selection::kSeparated;
+        break;
+      default:  // UNSPECIFIED keeps the default; CheckEnums refuses unnamed values
+        break;
+    }
   }
   if (m.has_separation_marked_weight()) o.separation_marked_weight = m.separation_marked_weight();
   if (m.has_separation_min_score()) o.separation_min_score = m.separation_min_score();
