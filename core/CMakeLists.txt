@@ -7,6 +7,7 @@ add_library(fleetmap_core STATIC
   gnss/gnss_logger.cc
   gnss/nmea.cc
   hexgrid/hex_grid.cc
+  hexgrid/hex_overlap.cc
   io/atomic_file.cc
   io/map_file.cc
   io/options_file.cc

@@ -23,6 +23,7 @@ fleetmap_test(core_test
   core/gnss/nmea_test.cc
   core/hexgrid/cell_mover_test.cc
   core/hexgrid/hex_grid_test.cc
+  core/hexgrid/hex_overlap_test.cc
   core/io/map_file_test.cc
   core/io/options_file_test.cc
   core/matching/check_stage_test.cc

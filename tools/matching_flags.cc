@@ -52,6 +52,17 @@ void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags) {
                  "a hexagon is marked only if the disagreement holds against the other map's "
                  "hexagons within this many rings (0..3)")
       ->default_str(std::to_string(defaults.mismatch_tolerance_rings));
+  cmd.add_option("--association-margin", flags.values.association_margin,
+                 "> 0: refuse a candidate with an associated pair that a transmitter of the other "
+                 "map within this factor of the pair's distance could replace (>= 1)")
+      ->default_str(std::to_string(defaults.association_margin));
+  cmd.add_option("--duplicate-distance", flags.values.duplicate_distance_m,
+                 "> 0: refuse a candidate that leaves a transmitter of each map unassociated "
+                 "closer than this (m)")
+      ->default_str(std::to_string(defaults.duplicate_distance_m));
+  cmd.add_flag("--area-weighted-move", flags.values.area_weighted_move,
+               "compare the prior map moved by area (each hexagon the area-weighted mean of the "
+               "prior hexagons over it) instead of by hexagon centre (3.3.2)");
   cmd.add_flag("--no-check", flags.no_check, "take the first candidate (no check stage)");
 }
 
@@ -90,6 +101,9 @@ Result<MatchingOptions> ResolveMatchingOptions(const MatchingFlags& flags, const
   if (given("--mismatch-tolerance")) {
     options.mismatch_tolerance_rings = v.mismatch_tolerance_rings;
   }
+  if (given("--area-weighted-move")) options.area_weighted_move = true;
+  if (given("--association-margin")) options.association_margin = v.association_margin;
+  if (given("--duplicate-distance")) options.duplicate_distance_m = v.duplicate_distance_m;
   if (flags.no_check) options.check_stage = false;
   if (Status valid = options.Validate(); !valid) return Error(valid.error());
   return options;

@@ -27,6 +27,9 @@ MatchingOptions ApplyProto(const proto::MatchingOptions& m, MatchingOptions o) {
   if (m.has_bayes_factor()) o.bayes_factor = m.bayes_factor();
   if (m.has_outsupported_distance_m()) o.outsupported_distance_m = m.outsupported_distance_m();
   if (m.has_mismatch_tolerance_rings()) o.mismatch_tolerance_rings = m.mismatch_tolerance_rings();
+  if (m.has_area_weighted_move()) o.area_weighted_move = m.area_weighted_move();
+  if (m.has_association_margin()) o.association_margin = m.association_margin();
+  if (m.has_duplicate_distance_m()) o.duplicate_distance_m = m.duplicate_distance_m();
   if (m.has_accept_first_without_overlap()) {
     o.accept_first_without_overlap = m.accept_first_without_overlap();
   }
@@ -75,6 +78,9 @@ proto::MatchingOptions ToProto(const MatchingOptions& o) {
   m.set_bayes_factor(o.bayes_factor);
   m.set_outsupported_distance_m(o.outsupported_distance_m);
   m.set_mismatch_tolerance_rings(o.mismatch_tolerance_rings);
+  m.set_area_weighted_move(o.area_weighted_move);
+  m.set_association_margin(o.association_margin);
+  m.set_duplicate_distance_m(o.duplicate_distance_m);
   m.set_accept_first_without_overlap(o.accept_first_without_overlap);
   m.set_candidate_pool_size(o.candidate_pool_size);
   m.set_particle_grid_m(o.particle_grid_m);

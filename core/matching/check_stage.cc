@@ -26,6 +26,8 @@ std::string_view CheckOutcomeName(CheckOutcome outcome) {
       return "not_chosen";
     case CheckOutcome::kRejectedNotSeparated:
       return "rejected_not_separated";
+    case CheckOutcome::kRejectedUnclearAssociation:
+      return "rejected_unclear_association";
   }
   return "unknown";
 }
@@ -38,7 +40,8 @@ MismatchMeter::MismatchMeter(const HybridMap& user, const HybridMap& prior,
   if (options.mismatch_test == MatchingOptions::MismatchTest::kBayesFactor) {
     rule_.bayes_factor = options.bayes_factor;
   }
-  if (rule_.bayes_factor || rule_.tolerance_rings > 0) return;
+  area_weighted_ = options.area_weighted_move;
+  if (rule_.bayes_factor || rule_.tolerance_rings > 0 || area_weighted_) return;
   if (tables.user == nullptr) tables.user = VisibilityMismatchEvaluator::CompileUser(user_);
   evaluator_.emplace(std::move(tables.user), user_, prior_, rule_.h_threshold,
                      std::move(tables.prior));
@@ -47,7 +50,9 @@ MismatchMeter::MismatchMeter(const HybridMap& user, const HybridMap& prior,
 VisibilityMismatch MismatchMeter::Evaluate(const Rigid2d& user_from_prior,
                                            std::span<const Association> associations) {
   if (evaluator_) return evaluator_->Evaluate(user_from_prior, associations);
-  return ComputeVisibilityMismatch(user_, TransformVisibilityMap(prior_, user_from_prior),
+  return ComputeVisibilityMismatch(user_,
+                                   area_weighted_ ? AreaWeightedMove(prior_, user_from_prior)
+                                                  : TransformVisibilityMap(prior_, user_from_prior),
                                    associations, rule_);
 }
 
@@ -63,6 +68,60 @@ std::vector<bool> Outsupported(std::span<const MatchCandidate> candidates,
     }
   }
   return out;
+}
+
+bool UnclearAssociation(const MatchCandidate& candidate,
+                        std::span<const Transmitter> user_transmitters,
+                        std::span<const Transmitter> prior_transmitters, double margin,
+                        double duplicate_distance_m) {
+  if (margin <= 0.0 && duplicate_distance_m <= 0.0) return false;
+  std::vector<Eigen::Vector2d> moved;  // prior transmitters in the user frame
+  moved.reserve(prior_transmitters.size());
+  for (const Transmitter& p : prior_transmitters) {
+    moved.push_back(candidate.user_from_prior * p.position);
+  }
+  // The associations as (user index, prior index).
+  std::vector<std::pair<std::size_t, std::size_t>> pairs;
+  std::vector<bool> user_paired(user_transmitters.size(), false);
+  std::vector<bool> prior_paired(prior_transmitters.size(), false);
+  for (const Association& a : candidate.associations) {
+    const auto u = std::ranges::find(user_transmitters, a.user_id, &Transmitter::id);
+    const auto p = std::ranges::find(prior_transmitters, a.prior_id, &Transmitter::id);
+    if (u == user_transmitters.end() || p == prior_transmitters.end()) continue;
+    const auto ui = static_cast<std::size_t>(u - user_transmitters.begin());
+    const auto pi = static_cast<std::size_t>(p - prior_transmitters.begin());
+    pairs.emplace_back(ui, pi);
+    user_paired[ui] = true;
+    prior_paired[pi] = true;
+  }
+  const auto compatible = [&](std::size_t ui, std::size_t pi) {
+    return KindsCompatible(user_transmitters[ui].kind, prior_transmitters[pi].kind);
+  };
+  const auto distance = [&](std::size_t ui, std::size_t pi) {
+    return (user_transmitters[ui].position - moved[pi]).norm();
+  };
+  if (margin > 0.0) {
+    for (const auto& [ui, pi] : pairs) {
+      const double reach = margin * distance(ui, pi);
+      for (std::size_t j = 0; j < prior_transmitters.size(); ++j) {
+        if (j != pi && compatible(ui, j) && distance(ui, j) < reach) return true;
+      }
+      for (std::size_t i = 0; i < user_transmitters.size(); ++i) {
+        if (i != ui && compatible(i, pi) && distance(i, pi) < reach) return true;
+      }
+    }
+  }
+  if (duplicate_distance_m > 0.0) {
+    for (std::size_t i = 0; i < user_transmitters.size(); ++i) {
+      for (std::size_t j = 0; j < prior_transmitters.size(); ++j) {
+        if (!user_paired[i] && !prior_paired[j] && compatible(i, j) &&
+            distance(i, j) < duplicate_distance_m) {
+          return true;
+        }
+      }
+    }
+  }
+  return false;
 }
 
 namespace {
@@ -121,6 +180,9 @@ CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
     check.mismatch = meter.Evaluate(candidates[i].user_from_prior, candidates[i].associations);
     if (outsupported[i]) {
       check.outcome = CheckOutcome::kRejectedOutsupported;
+    } else if (UnclearAssociation(candidates[i], user.transmitters, prior.transmitters,
+                                  options.association_margin, options.duplicate_distance_m)) {
+      check.outcome = CheckOutcome::kRejectedUnclearAssociation;
     } else if (check.mismatch.n_common < min_common ||
                check.mismatch.n_informative < options.min_informative_cells) {
       check.outcome = (i == 0 && options.accept_first_without_overlap)

@@ -25,6 +25,7 @@ enum class CheckOutcome {
   kRejectedOutsupported,    // another candidate elsewhere associates more (outsupported_distance_m)
   kNotChosen,               // passed, but another candidate scored higher (kSeparated)
   kRejectedNotSeparated,    // scored highest, but not clear of a candidate elsewhere (kSeparated)
+  kRejectedUnclearAssociation,  // an association could be another, or a transmitter held twice
 };
 
 std::string_view CheckOutcomeName(CheckOutcome outcome);
@@ -47,7 +48,8 @@ struct CheckStageTables {
 // The visibility mismatch (3.2) of candidate transforms of one pair of maps,
 // by the rule the options name: eq. 3.14 on the fused evaluator
 // (VisibilityMismatchEvaluator), or, with the statistical test
-// (mismatch_test) or a shift tolerance (mismatch_tolerance_rings), the direct
+// (mismatch_test), a shift tolerance (mismatch_tolerance_rings) or the
+// area-weighted move (area_weighted_move), the direct
 // metric (ComputeVisibilityMismatch by a MismatchRule, on the prior map moved
 // per candidate).
 // Every caller that judges candidates (the check stage, the first candidate
@@ -64,6 +66,7 @@ class MismatchMeter {
   const VisibilityMap& user_;
   const VisibilityMap& prior_;
   MismatchRule rule_;
+  bool area_weighted_ = false;                            // options.area_weighted_move
   std::optional<VisibilityMismatchEvaluator> evaluator_;  // eq. 3.14 without tolerance only
 };
 
@@ -88,6 +91,18 @@ struct CheckStageResult {
 // (MatchingOptions::outsupported_distance_m); all false for distance_m <= 0.
 std::vector<bool> Outsupported(std::span<const MatchCandidate> candidates,
                                std::span<const Transmitter> prior_transmitters, double distance_m);
+
+// Whether the candidate's associations are unclear
+// (MatchingOptions::association_margin, duplicate_distance_m): with margin >
+// 0, some associated pair (u, p), d apart under the candidate's transform,
+// has a transmitter of the other map, of a compatible kind, closer than
+// margin * d to u or to (moved) p; with duplicate_distance_m > 0, some
+// unassociated user transmitter and unassociated prior transmitter of
+// compatible kinds lie closer than that to each other.
+bool UnclearAssociation(const MatchCandidate& candidate,
+                        std::span<const Transmitter> user_transmitters,
+                        std::span<const Transmitter> prior_transmitters, double margin,
+                        double duplicate_distance_m);
 
 CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
                                std::span<const MatchCandidate> candidates,

@@ -85,6 +85,14 @@ Status MatchingOptions::Validate() const {
     return Error(
         Violation("separation_distance_m", separation_distance_m, "must be finite and > 0"));
   }
+  if (!std::isfinite(association_margin) ||
+      (association_margin != 0.0 && association_margin < 1.0)) {
+    return Error(Violation("association_margin", association_margin, "must be 0 (off) or >= 1"));
+  }
+  if (!std::isfinite(duplicate_distance_m) || duplicate_distance_m < 0.0) {
+    return Error(
+        Violation("duplicate_distance_m", duplicate_distance_m, "must be finite and >= 0"));
+  }
   if (mismatch_tolerance_rings < 0 || mismatch_tolerance_rings > 3) {
     return Error(
         Violation("mismatch_tolerance_rings", mismatch_tolerance_rings, "is outside [0, 3]"));

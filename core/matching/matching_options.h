@@ -126,6 +126,27 @@ struct MatchingOptions {
   // right candidate. 0: eq. 3.14 as it stands; at most 3. Like kBayesFactor
   // it runs on the direct metric.
   int mismatch_tolerance_rings = 0;
+  // How the prior map is moved onto the user map's grid to be compared.
+  // false: its hexagon centres are moved and each hexagon's counters go to
+  // the hexagon its centre lands in (3.3.2, the thesis), which moves part of
+  // every visibility border by a hexagon even at the right transform. true
+  // (ours, not the thesis': docs/method.md, "The area-weighted move"): each
+  // compared hexagon gets the area-weighted mean of the prior hexagons that
+  // cover at least half of it (AreaWeightedMove). Only the comparison
+  // changes; the combination (eqs. 3.15, 3.16) still moves by centre. Like
+  // kBayesFactor it runs on the direct metric.
+  bool area_weighted_move = false;
+  // Unclear associations (ours, not the thesis': docs/method.md, "Unclear
+  // associations"): the check stage refuses a candidate under whose
+  // transform some associated pair (u, p), d apart, has a transmitter of the
+  // other map, of a compatible kind, closer than association_margin * d to u
+  // or to p: the pair could as well be another. 0: off (the thesis); else
+  // >= 1.
+  double association_margin = 0.0;
+  // ... or under whose transform an unassociated transmitter of each map, of
+  // compatible kinds, lie closer than this to each other: the combination
+  // would likely hold one transmitter twice. Metres; 0: off (the thesis).
+  double duplicate_distance_m = 0.0;
   // Standard method: raw associations kept by the search (best cost first)
   // before extension and de-duplication; must be >= max_list_size.
   int candidate_pool_size = 2000;

@@ -6,6 +6,7 @@
 
 #include "core/common/result.h"
 #include "core/hexgrid/cell_mover.h"
+#include "core/hexgrid/hex_overlap.h"
 
 namespace fleetmap {
 
@@ -438,6 +439,48 @@ VisibilityMap TransformAndRename(
   const CellMover mover(grid, target_from_source);
   return VisibilityMap::MoveCells(
       source, [&](HexCell cell) { return mover.Land(grid.CellCenter(cell)); }, &new_from_old);
+}
+
+VisibilityMap AreaWeightedMove(const VisibilityMap& source, const Rigid2d& target_from_source,
+                               double min_coverage) {
+  const AreaSharer sharer(source.grid(), target_from_source);
+  // Per target hexagon and transmitter: the weighted counters (sums) and the
+  // covered share of the target (coverage's W_Y).
+  VisibilityMap sums(source.hex_side_m());
+  VisibilityMap coverage(source.hex_side_m());
+  sums.Reserve(2 * source.num_cells());
+  coverage.Reserve(2 * source.num_cells());
+  std::vector<TxCounters> scaled, covered;
+  for (const VisibilityMap::Cell& cell : source.cells()) {
+    for (const AreaShare& share : sharer.Shares(cell.cell)) {
+      scaled.clear();
+      covered.clear();
+      for (const TxCounters& c : cell.counters) {
+        scaled.push_back({c.id, share.fraction * c.seen, share.fraction * c.not_seen});
+        covered.push_back({c.id, share.fraction, 0.0});
+      }
+      sums.AddCounters(share.cell, scaled);
+      coverage.AddCounters(share.cell, covered);
+    }
+  }
+  VisibilityMap out(source.hex_side_m());
+  out.Reserve(sums.num_cells());
+  std::vector<TxCounters> mean;
+  for (const VisibilityMap::Cell& cell : sums.cells()) {
+    // Both maps got the same ids in the same cells, sorted alike.
+    const VisibilityMap::Cell* cover = coverage.Find(cell.cell);
+    FLEETMAP_CHECK(cover != nullptr && cover->counters.size() == cell.counters.size(),
+                   "coverage must follow the sums");
+    mean.clear();
+    for (std::size_t k = 0; k < cell.counters.size(); ++k) {
+      const double share = cover->counters[k].seen;
+      if (share < min_coverage) continue;
+      mean.push_back(
+          {cell.counters[k].id, cell.counters[k].seen / share, cell.counters[k].not_seen / share});
+    }
+    if (!mean.empty()) out.AddCounters(cell.cell, mean);
+  }
+  return out;
 }
 
 }  // namespace fleetmap

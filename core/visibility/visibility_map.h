@@ -217,6 +217,20 @@ VisibilityMap TransformAndRename(
     const VisibilityMap& source, const Rigid2d& target_from_source,
     const absl::flat_hash_map<TransmitterId, TransmitterId>& new_from_old);
 
+// The area-weighted mean of source on the same grid after a rigid move (ours,
+// not the thesis': docs/method.md, "The area-weighted move"). Every source
+// hexagon is moved as a polygon (AreaSharer, core/hexgrid/hex_overlap.h);
+// a target hexagon gets, per transmitter, the mean of the counters of the
+// source hexagons that hold that transmitter, each weighted by the share of
+// the target's area it covers, where together they cover at least
+// min_coverage of it (elsewhere the target gets no counter of that
+// transmitter). It does not preserve counter totals: it says what source saw
+// where, for comparison (the check stage's area_weighted_move), and the
+// combination of 3.3.2 step 4 (eqs. 3.15, 3.16) keeps TransformVisibilityMap.
+// Without a rotation or translation it returns source unchanged.
+VisibilityMap AreaWeightedMove(const VisibilityMap& source, const Rigid2d& target_from_source,
+                               double min_coverage = 0.5);
+
 }  // namespace fleetmap
 
 #endif  // FLEETMAP_CORE_VISIBILITY_VISIBILITY_MAP_H_

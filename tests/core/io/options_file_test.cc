@@ -105,6 +105,32 @@ TEST_F(OptionsFileErrorTest, MismatchToleranceIsReadAndChecked) {
               HasSubstr("MatchingOptions.mismatch_tolerance_rings: value 5 is outside [0, 3]"));
 }
 
+TEST_F(OptionsFileErrorTest, AreaWeightedMoveIsRead) {
+  const auto r = ReadMatchingOptionsFile(Write("area_weighted_move: true\n"));
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_TRUE(r->area_weighted_move);
+  EXPECT_TRUE(ApplyProto(ToProto(*r), MatchingOptions{}).area_weighted_move);
+  EXPECT_FALSE(MatchingOptions{}.area_weighted_move);
+  const auto bad = ReadMatchingOptionsFile(Write("area_weighted_move: maybe\n"));
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), HasSubstr("area_weighted_move"));
+}
+
+TEST_F(OptionsFileErrorTest, UnclearAssociationFieldsAreReadAndChecked) {
+  const auto r =
+      ReadMatchingOptionsFile(Write("association_margin: 1.5\nduplicate_distance_m: 3\n"));
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_EQ(r->association_margin, 1.5);
+  EXPECT_EQ(r->duplicate_distance_m, 3.0);
+  const MatchingOptions back = ApplyProto(ToProto(*r), MatchingOptions{});
+  EXPECT_EQ(back.association_margin, 1.5);
+  EXPECT_EQ(back.duplicate_distance_m, 3.0);
+  const auto bad = ReadMatchingOptionsFile(Write("association_margin: 0.5\n"));
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), HasSubstr("MatchingOptions.association_margin: value 0.5 must be 0 "
+                                     "(off) or >= 1"));
+}
+
 TEST_F(OptionsFileErrorTest, SeparatedSelectionAndItsFieldsAreRead) {
   const auto r = ReadMatchingOptionsFile(
       Write("selection: CANDIDATE_SELECTION_SEPARATED\nseparation_marked_weight: 2\n"

@@ -1,6 +1,12 @@
 #include "core/matching/check_stage.h"
 
+#include <cmath>
+#include <numbers>
+#include <random>
+
 #include <gtest/gtest.h>
+
+#include "core/simulation/synthetic_maps.h"
 
 namespace fleetmap {
 namespace {
@@ -181,6 +187,76 @@ TEST_F(CheckStageTest, OutsupportedCandidatesAreNotAccepted) {
   EXPECT_EQ(*RunCheckStage(user_, prior_, list, options_).accepted, 0u);
 }
 
+Transmitter At(TransmitterId id, double x, double y,
+               TransmitterKind kind = TransmitterKind::kUnknown) {
+  Transmitter t;
+  t.id = id;
+  t.kind = kind;
+  t.position = Eigen::Vector2d(x, y);
+  return t;
+}
+
+// User 0 and 1; prior 5 and 6 paired with them 0.5 m and 0.2 m off, and
+// prior 7 placed near user 0. Margin 1.5: user 0's pair reaches 0.75 m.
+TEST(UnclearAssociationTest, AClosePairOfTheOtherMapOrANearMissMakesItUnclear) {
+  const std::vector<Transmitter> user{At(0, 0, 0), At(1, 10, 0)};
+  const MatchCandidate c{Rigid2d::Identity(), {{0, 5}, {1, 6}}, 0.0, 0.0};
+  std::vector<Transmitter> prior{At(5, 0.5, 0), At(6, 10, 0.2), At(7, 0, 2)};
+  EXPECT_FALSE(UnclearAssociation(c, user, prior, 1.5, 0.0));
+  prior[2] = At(7, 0, 0.6);  // closer to user 0 than 1.5 x 0.5 m: could be its partner
+  EXPECT_TRUE(UnclearAssociation(c, user, prior, 1.5, 0.0));
+  EXPECT_FALSE(UnclearAssociation(c, user, prior, 1.1, 0.0));
+  EXPECT_FALSE(UnclearAssociation(c, user, prior, 0.0, 0.0));  // off
+  // Of a kind that cannot be user 0's (physical against virtual): clear.
+  std::vector<Transmitter> typed_user = user;
+  typed_user[0].kind = TransmitterKind::kPhysical;
+  prior[2].kind = TransmitterKind::kVirtual;
+  EXPECT_FALSE(UnclearAssociation(c, typed_user, prior, 1.5, 0.0));
+  // A user transmitter near prior 6 (the other side of the same test).
+  prior[2] = At(7, 0, 2);
+  std::vector<Transmitter> crowded = user;
+  crowded.push_back(At(2, 10, 0.45));  // 0.25 m from prior 6, whose pair is 0.2 m
+  EXPECT_TRUE(UnclearAssociation(c, crowded, prior, 1.5, 0.0));
+  crowded[2] = At(2, 10, 0.6);
+  EXPECT_FALSE(UnclearAssociation(c, crowded, prior, 1.5, 0.0));
+  // Near misses: user 2 and prior 7 both unassociated, 2 m apart.
+  crowded[2] = At(2, 0, 4);
+  EXPECT_TRUE(UnclearAssociation(c, crowded, prior, 0.0, 3.0));
+  EXPECT_FALSE(UnclearAssociation(c, crowded, prior, 0.0, 1.5));
+  // An associated transmitter near an unassociated one is no near miss.
+  EXPECT_FALSE(UnclearAssociation(c, user, prior, 0.0, 3.0));
+  // The transform moves the prior first: shifted by 3 m the near miss is 5 m.
+  const MatchCandidate shifted{Rigid2d(0.0, Eigen::Vector2d(0.0, -3.0)), c.associations, 0.0, 0.0};
+  EXPECT_FALSE(UnclearAssociation(shifted, crowded, prior, 0.0, 3.0));
+}
+
+// The identity agrees in visibility, but user 0's partner (prior 5, 0.5 m
+// off) could as well be prior 6 (0.6 m off): refused with a margin of 1.5.
+TEST_F(CheckStageTest, UnclearAssociationsAreRefused) {
+  user_.transmitters = {At(0, 0, 0)};
+  prior_.transmitters = {At(5, 0.5, 0), At(6, 0, 0.6)};
+  const std::vector<MatchCandidate> list{Candidate(Rigid2d::Identity())};
+  EXPECT_EQ(*RunCheckStage(user_, prior_, list, options_).accepted, 0u);
+  options_.association_margin = 1.5;
+  CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  ASSERT_EQ(r.checks.size(), 1u);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedUnclearAssociation);
+  EXPECT_EQ(r.checks[0].mismatch.n_marked, 0);  // it agreed, and is still not taken
+  EXPECT_FALSE(r.accepted.has_value());
+  EXPECT_EQ(CheckOutcomeName(CheckOutcome::kRejectedUnclearAssociation),
+            "rejected_unclear_association");
+  // Prior 6 farther off: the candidate is clear again.
+  prior_.transmitters[1] = At(6, 0, 1.0);
+  r = RunCheckStage(user_, prior_, list, options_);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kAccepted);
+  EXPECT_EQ(*r.accepted, 0u);
+  // A near miss refuses it too: prior 6 unassociated, 1 m from unassociated user 1.
+  user_.transmitters.push_back(At(1, 0, 2.0));
+  options_.duplicate_distance_m = 1.5;
+  EXPECT_EQ(RunCheckStage(user_, prior_, list, options_).checks[0].outcome,
+            CheckOutcome::kRejectedUnclearAssociation);
+}
+
 TEST_F(CheckStageTest, ThresholdDecidesBetweenAcceptAndReject) {
   // Half the common cells mismatch under a candidate that maps the prior's
   // seen row onto both rows: compare V_ratio 0.5 with thresholds around it.
@@ -326,6 +402,53 @@ TEST_F(CheckStageTest, InformativeHexagonsAreThoseWhereATransmitterIsNotSeen) {
   EXPECT_EQ(r.checks[0].mismatch.n_common, 10);
   EXPECT_EQ(r.checks[0].mismatch.n_informative, 0);
   EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedNoOverlap);
+}
+
+// Two views of one synthetic world in which all 16 transmitters have a
+// visibility border across the disc (bench::WorldViews' world with every
+// transmitter bounded), each in its own random frame, so each re-binned once
+// from the world's grid. At the right transform, moving the prior by centre
+// (3.3.2) marks the hexagons along the borders (125 of 894, above the
+// merger's V_threshold of 0.1: docs/merger.md). Moving it by area marks a
+// smaller share (112 of 961, measured 2026-12-18), still above 0.1: the
+// views' own borders are jagged by the re-binning from the world, which the
+// move of the prior cannot undo (docs/method.md). A candidate turned by a
+// quarter disagrees almost everywhere either way.
+TEST(CheckStageAreaTest, AreaWeightedMoveMarksASmallerShareOfTheRightAlignment) {
+  std::mt19937 rng(3);
+  const double radius = std::sqrt(1000 * 2.598 / 3.14159);
+  const HybridMap world = RandomWorldMap(rng, 16, radius, radius / 4, radius, 1.0);
+  const Rigid2d a_from_world = RandomRigid(rng, 100.0);
+  const Rigid2d b_from_world = RandomRigid(rng, 100.0);
+  const HybridMap a = AgentView(world, a_from_world, "a", 1, 1.0);
+  const HybridMap b = AgentView(world, b_from_world, "b", 1, 1.0);
+  MatchCandidate right{a_from_world * b_from_world.inverse(), {}, 0.0, 0.0};
+  for (const Transmitter& t : world.transmitters) right.associations.push_back({t.id, t.id});
+  const Eigen::Vector2d center = a_from_world * Eigen::Vector2d::Zero();
+  MatchCandidate turned = right;
+  turned.user_from_prior = Rigid2d(0.0, center) *
+                           Rigid2d(std::numbers::pi / 2, Eigen::Vector2d::Zero()) *
+                           Rigid2d(0.0, -center) * right.user_from_prior;
+  MatchingOptions options;
+  options.accept_first_without_overlap = false;
+  options.v_threshold = 0.1;
+  const std::vector<MatchCandidate> list{turned, right};
+  const CheckStageResult by_centre = RunCheckStage(a, b, list, options);
+  options.area_weighted_move = true;
+  const CheckStageResult by_area = RunCheckStage(a, b, list, options);
+  ASSERT_EQ(by_centre.checks.size(), 2u);
+  ASSERT_EQ(by_area.checks.size(), 2u);
+  const VisibilityMismatch& centre_right = by_centre.checks[1].mismatch;
+  const VisibilityMismatch& area_right = by_area.checks[1].mismatch;
+  EXPECT_GT(*centre_right.v_ratio(), 0.13);
+  EXPECT_LT(*area_right.v_ratio(), 0.9 * *centre_right.v_ratio());
+  EXPECT_GT(*area_right.v_ratio(), 0.1);
+  // Area fills the hexagons no moved centre lands in: more are compared.
+  EXPECT_GT(area_right.n_common, centre_right.n_common);
+  for (const CheckStageResult* r : {&by_centre, &by_area}) {
+    EXPECT_EQ(r->checks[1].outcome, CheckOutcome::kRejectedMismatch);
+    EXPECT_GT(*r->checks[0].mismatch.v_ratio(), 0.9);
+  }
 }
 
 }  // namespace

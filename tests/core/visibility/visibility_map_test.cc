@@ -1,6 +1,7 @@
 #include "core/visibility/visibility_map.h"
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "core/hexgrid/cell_mover.h"
+#include "core/hexgrid/hex_overlap.h"
 #include "tests/testing/test_maps.h"
 
 namespace fleetmap {
@@ -231,6 +233,80 @@ TEST(VisibilityMapTest, RotationBySixtyDegreesAboutACenterIsAGridSymmetry) {
       TransformVisibilityMap(map, Rigid2d(std::numbers::pi / 3, Eigen::Vector2d::Zero()));
   EXPECT_EQ(moved.num_cells(), map.num_cells());  // a bijection: no collisions
   EXPECT_EQ(moved.Totals(), map.Totals());
+}
+
+TEST(VisibilityMapTest, AreaWeightedMoveOfAGridSymmetryIsTheMoveByCentre) {
+  std::mt19937 rng(6);
+  const VisibilityMap map = testing::RandomVisibilityMap(rng, 1.0, 300, {0, 1}, false);
+  EXPECT_EQ(AreaWeightedMove(map, Rigid2d::Identity()), map);
+  for (const Rigid2d& t : {Rigid2d(0.0, map.grid().CellCenter({3, -2})),
+                           Rigid2d(std::numbers::pi / 3, Eigen::Vector2d::Zero())}) {
+    EXPECT_EQ(AreaWeightedMove(map, t), TransformVisibilityMap(map, t));
+  }
+}
+
+// Each output counter is the mean of the source counters over the target,
+// weighted by the covered shares (AreaSharer), where they cover at least
+// min_coverage of it.
+TEST(VisibilityMapTest, AreaWeightedMoveIsTheCoverageWeightedMean) {
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 10; ++trial) {
+    const VisibilityMap map = testing::RandomVisibilityMap(rng, 1.0, 150, {1, 2, 7}, true);
+    const Rigid2d t = testing::RandomRigid(rng, 50.0);
+    const double min_coverage = trial < 5 ? 0.5 : 0.2;
+    const VisibilityMap moved = AreaWeightedMove(map, t, min_coverage);
+    // The expected means, from the shares.
+    std::map<std::pair<HexCell, TransmitterId>, std::array<double, 3>> sums;  // W_Y, W_N, share
+    const AreaSharer sharer(map.grid(), t);
+    for (const auto& cell : map.cells()) {
+      for (const AreaShare& s : sharer.Shares(cell.cell)) {
+        for (const TxCounters& c : cell.counters) {
+          auto& sum = sums[{s.cell, c.id}];
+          sum[0] += s.fraction * c.seen;
+          sum[1] += s.fraction * c.not_seen;
+          sum[2] += s.fraction;
+        }
+      }
+    }
+    std::size_t expected_counters = 0;
+    for (const auto& [key, sum] : sums) {
+      const std::optional<TxCounters> got = moved.Counter(key.first, key.second);
+      if (sum[2] < min_coverage) {
+        EXPECT_FALSE(got.has_value());
+        continue;
+      }
+      ++expected_counters;
+      ASSERT_TRUE(got.has_value());
+      EXPECT_NEAR(got->seen, sum[0] / sum[2], 1e-12);
+      EXPECT_NEAR(got->not_seen, sum[1] / sum[2], 1e-12);
+    }
+    std::size_t counters = 0;
+    for (const auto& cell : moved.cells()) counters += cell.counters.size();
+    EXPECT_EQ(counters, expected_counters);
+  }
+}
+
+// Where every hexagon holds the same counters, the moved map holds them too,
+// in as many hexagons as the move by centre fills, give or take its border.
+TEST(VisibilityMapTest, AreaWeightedMoveKeepsUniformCountersAndTheFootprint) {
+  VisibilityMap map(1.0);
+  for (int q = -12; q <= 12; ++q) {
+    for (int r = -12; r <= 12; ++r) {
+      if (HexGrid::Distance({q, r}, {0, 0}) <= 12) map.Add({q, r}, 3, 4.0, 1.0);
+    }
+  }
+  std::mt19937 rng(4);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Rigid2d t = testing::RandomRigid(rng, 30.0);
+    const VisibilityMap moved = AreaWeightedMove(map, t);
+    for (const auto& cell : moved.cells()) {
+      ASSERT_EQ(cell.counters.size(), 1u);
+      EXPECT_NEAR(cell.counters[0].seen, 4.0, 1e-12);
+      EXPECT_NEAR(cell.counters[0].not_seen, 1.0, 1e-12);
+    }
+    const double by_centre = static_cast<double>(TransformVisibilityMap(map, t).num_cells());
+    EXPECT_NEAR(static_cast<double>(moved.num_cells()), by_centre, 0.1 * by_centre);
+  }
 }
 
 TEST(VisibilityMapTest, AddMapSumsCommonCellsAndCopiesTheRest) {
