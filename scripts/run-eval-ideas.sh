@@ -2,12 +2,13 @@
 # Measures the ideas of issue 3 that are matching options (a minimum overlap
 # that grows with the maps, a statistical test on the counters instead of
 # eq. 3.14's fixed H_threshold, the outsupported rule, a shift tolerance of
-# the mismatch, and the informative options' V_threshold) with the thesis'
-# protocol (fleetmap eval) on the symmetric room and, for the shift
-# tolerance, the separated selection and V_threshold, the office floor and
-# its long tours, seeds 1-3, against the shipped strict and informative
+# the mismatch, the informative options' V_threshold, the area-weighted
+# move of the prior map and the refusal of unclear associations) with the
+# thesis' protocol (fleetmap eval) on the symmetric room and, for the shift
+# tolerance, the separated selection, V_threshold, the area-weighted move
+# and unclear associations, the office floor and its long tours, seeds 1-3, against the shipped strict and informative
 # options; writes the check-stage rows at 1 m to docs/evaluation/ideas.md
-# and .csv. Two runs at a time, ~20-40 s each; about 25 minutes on 2 cores.
+# and .csv. Two runs at a time, ~5-40 s each; about 25 minutes on 2 cores.
 # The informative options include outsupported_distance_m 2 since 2026-12-17.
 #   scripts/run-eval-ideas.sh
 set -euo pipefail
@@ -30,6 +31,11 @@ settings=(
   "informative, v_threshold 0.15|informative|room|--v-threshold 0.15"
   "informative, v_threshold 0.2 (the thesis')|informative|room|--v-threshold 0.2"
   "informative without outsupported_distance_m (until 2026-12-17)|informative|room|--outsupported-distance 0"
+  "informative, area_weighted_move|informative|room|--area-weighted-move"
+  "informative, association_margin 1.5|informative|room|--association-margin 1.5"
+  "informative, duplicate_distance_m 3|informative|room|--duplicate-distance 3"
+  "informative, association_margin 1.5, duplicate_distance_m 3|informative|room|--association-margin 1.5 --duplicate-distance 3"
+  "informative, area_weighted_move, association_margin 1.5, duplicate_distance_m 3|informative|room|--area-weighted-move --association-margin 1.5 --duplicate-distance 3"
   "informative, min_common_fraction 0.5|informative|room|--min-common-fraction 0.5"
   "informative, Bayes factor 1.5|informative|room|--mismatch-test bayes-factor --bayes-factor 1.5"
   "informative, Bayes factor 3|informative|room|--mismatch-test bayes-factor --bayes-factor 3"
@@ -43,12 +49,22 @@ settings=(
   "informative, v_threshold 0.2 (the thesis')|informative|office|--v-threshold 0.2"
   "informative, mismatch_tolerance_rings 1|informative|office|--mismatch-tolerance 1"
   "informative, mismatch_tolerance_rings 1, v_threshold 0|informative|office|--mismatch-tolerance 1 --v-threshold 0"
+  "informative, area_weighted_move|informative|office|--area-weighted-move"
+  "informative, association_margin 1.5|informative|office|--association-margin 1.5"
+  "informative, duplicate_distance_m 3|informative|office|--duplicate-distance 3"
+  "informative, association_margin 1.5, duplicate_distance_m 3|informative|office|--association-margin 1.5 --duplicate-distance 3"
+  "informative, area_weighted_move, association_margin 1.5, duplicate_distance_m 3|informative|office|--area-weighted-move --association-margin 1.5 --duplicate-distance 3"
   "separated (config/matching-separated.txtpb)|separated|room|"
   "separated (config/matching-separated.txtpb)|separated|office|"
   "strict (config/matching-strict.txtpb)|strict|tours|"
   "informative (config/matching-informative.txtpb, the merger's)|informative|tours|"
   "informative, v_threshold 0.15|informative|tours|--v-threshold 0.15"
   "informative, v_threshold 0.2 (the thesis')|informative|tours|--v-threshold 0.2"
+  "informative, area_weighted_move|informative|tours|--area-weighted-move"
+  "informative, association_margin 1.5|informative|tours|--association-margin 1.5"
+  "informative, duplicate_distance_m 3|informative|tours|--duplicate-distance 3"
+  "informative, association_margin 1.5, duplicate_distance_m 3|informative|tours|--association-margin 1.5 --duplicate-distance 3"
+  "informative, area_weighted_move, association_margin 1.5, duplicate_distance_m 3|informative|tours|--area-weighted-move --association-margin 1.5 --duplicate-distance 3"
   "separated (config/matching-separated.txtpb)|separated|tours|"
 )
 jobs=()
@@ -88,7 +104,7 @@ scenes = {"room": "The symmetric room (config/scenarios/symmetric_room.txtpb), 1
                     "(fewer at NT = 3 and 4, where the plain method cannot match every pair: 77 and 63 on seed 1)",
           "tours": "The office floor walked in six long tours (config/scenarios/office_tours.txtpb), 21 pairs"}
 md = [
-    "# Ideas of issue 3 measured: growing minimum overlap, statistical test, outsupported rule, shift tolerance, separated selection",
+    "# Ideas of issue 3 measured: growing minimum overlap, statistical test, outsupported rule, shift tolerance, separated selection, area-weighted move, unclear associations",
     "",
     f"Regenerate with `scripts/run-eval-ideas.sh` ({day}; `fleetmap eval`, seeds 1-3, the",
     "check-stage rows at 1 m). Each cell: success rate (4.2) and, in brackets, wrong merges",
