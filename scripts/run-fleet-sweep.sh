@@ -26,6 +26,10 @@ settings=(
   "shipped config/merger.txtpb, anchor agent02|shipped agent02|office_floor"
   "shipped without outsupported_distance_m, anchor agent02|shipped-no-outsupported agent02|office_floor"
   "strict matching, no informative minimum|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 }|office_floor"
+  "shipped + area_weighted_move|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }"
+  "shipped + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }"
+  "shipped + area_weighted_move|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }|office_floor"
+  "shipped + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }|office_floor"
 )
 {
   echo "# The simulated fleet under several merger settings"
