@@ -95,6 +95,19 @@ void BM_CheckStageTransformThenCompare(benchmark::State& state) {
   SetCounters(state, s);
 }
 
+// One candidate with the prior moved by area (MatchingOptions::
+// area_weighted_move: AreaWeightedMove, then the direct comparison): what
+// the option costs against BM_CheckStageTransformThenCompare.
+void BM_CheckStageAreaWeighted(benchmark::State& state) {
+  const Scenario s(static_cast<int>(state.range(0)));
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const VisibilityMap moved = AreaWeightedMove(s.prior, s.candidates[k++ % s.candidates.size()]);
+    benchmark::DoNotOptimize(ComputeVisibilityMismatch(s.user, moved, s.associations, kHThreshold));
+  }
+  SetCounters(state, s);
+}
+
 // One candidate with the thesis' nested loops (4.3.2): the baseline.
 void BM_CheckStageThesisBaseline(benchmark::State& state) {
   const Scenario s(static_cast<int>(state.range(0)));
@@ -146,6 +159,12 @@ BENCHMARK(BM_CheckStageTransformThenCompare)
     ->Arg(1000)
     ->Arg(10000)
     ->Arg(30000)
+    ->Arg(100000)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CheckStageAreaWeighted)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
     ->Arg(100000)
     ->Unit(benchmark::kMicrosecond);
 // 10^5 cells would take minutes per iteration with the nested loops.
