@@ -152,6 +152,15 @@ Status MergerOptions::Validate() const {
     return std::unexpected(
         fmt::format("joint_occupancy.damping: value {} must be in [0, 1)", j.bp.damping));
   }
+  if (j.prior_top && !(*j.prior_top > 0.0 && *j.prior_top < 1.0)) {
+    return std::unexpected(
+        fmt::format("joint_occupancy.prior_top: value {} must be in (0, 1)", *j.prior_top));
+  }
+  if (!std::isfinite(j.bp.neighbour_coupling) || j.bp.neighbour_coupling < 0.0) {
+    return std::unexpected(
+        fmt::format("joint_occupancy.neighbour_coupling: value {} must be finite and >= 0",
+                    j.bp.neighbour_coupling));
+  }
   return {};
 }
 
@@ -193,6 +202,8 @@ Result<MergerOptions> MergerOptionsFromProto(const proto::MergerConfig& config,
     if (j.has_max_iterations()) to.bp.max_iterations = j.max_iterations();
     if (j.has_warm_start()) to.warm_start = j.warm_start();
     if (j.has_damping()) to.bp.damping = j.damping();
+    if (j.has_prior_top()) to.prior_top = j.prior_top();
+    if (j.has_neighbour_coupling()) to.bp.neighbour_coupling = j.neighbour_coupling();
   }
   // Separated selection is itself a test of ambiguity (no candidate
   // elsewhere scores close); any other selection is made best visibility.

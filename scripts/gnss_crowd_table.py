@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Prints the crowd-and-channel table of docs/evaluation/gnss/crowd-sweep.md
 from the accuracy.csv and positions.csv that `fleetmap gnss eval -o DIR`
-wrote for each variant: the "all" rows of loopy BP SLAM (K = 30, prior 0.5)
+wrote for each variant: the "all" rows of loopy BP SLAM (K = 30, any prior)
 and of the same alternating with shadow matching (patent method 2200, one
 turn; with --smoother, shadow matching and smoothing), and their position
 errors against the raw fixes; the open cells' rate is also split into those
@@ -17,11 +17,24 @@ import csv
 import pathlib
 import sys
 
-SLAM = "loopy BP SLAM, K = 30, prior 0.5"
-ALTERNATING = SLAM + ", alternating with shadow matching (method 2200), 1 turn"
-SMOOTHED = SLAM + ", alternating with shadow matching and smoothing (method 2200), 1 turn"
-MAPPERS = [("SLAM", SLAM), ("SLAM + shadow matching, 1 turn", ALTERNATING),
+# The runs by name: "loopy BP SLAM, K = 30, prior P" and the same with a
+# suffix, where P is the prior as `fleetmap gnss eval` words it ("0.5", or
+# with --prior-top and --coupling "0.5 at the ground falling to 0.48 at the
+# top, neighbours coupled with J = 0.3").
+SLAM = "loopy BP SLAM, K = 30, prior "
+ALTERNATING = ", alternating with shadow matching (method 2200), 1 turn"
+SMOOTHED = ", alternating with shadow matching and smoothing (method 2200), 1 turn"
+MAPPERS = [("SLAM", ""), ("SLAM + shadow matching, 1 turn", ALTERNATING),
            ("SLAM + shadow matching and smoothing, 1 turn", SMOOTHED)]
+
+
+def is_run(name, suffix):
+    """Whether NAME is loopy BP SLAM with K = 30 and SUFFIX (none: plain SLAM)."""
+    if not name.startswith(SLAM):
+        return False
+    if suffix:
+        return name.endswith(suffix)
+    return "alternating" not in name
 
 
 def open_split(a, prefix):
@@ -38,15 +51,16 @@ def open_split(a, prefix):
             f"{100 * rest_right / max(rest_n, 1):.1f} % of {rest_n}")
 
 
-def row(label, mapper, run, directory):
+def row(label, mapper, suffix, directory):
     d = pathlib.Path(directory)
     with open(d / "accuracy.csv", newline="") as f:
-        rows = [r for r in csv.DictReader(f) if r["run"] == run and r["layer"] == "all"]
+        rows = [r for r in csv.DictReader(f) if is_run(r["run"], suffix) and r["layer"] == "all"]
     if not rows:
         return None
     if len(rows) != 1:
-        sys.exit(f"{d / 'accuracy.csv'}: no single 'all' row of {run!r}")
+        sys.exit(f"{d / 'accuracy.csv'}: no single 'all' row of {mapper!r}")
     a = rows[0]
+    run = a["run"]
     with open(d / "positions.csv", newline="") as f:
         positions = {r["positions"]: r for r in csv.DictReader(f)}
     raw = float(positions["raw fixes"]["mean_horizontal_error_m"])
@@ -75,8 +89,8 @@ def main():
     for arg in sys.argv[1:]:
         label, _, directory = arg.partition("=")
         found = False
-        for mapper, run in MAPPERS:
-            line = row(label, mapper, run, directory)
+        for mapper, suffix in MAPPERS:
+            line = row(label, mapper, suffix, directory)
             found = found or line is not None
             if line is not None and (label, mapper) not in printed:
                 printed.add((label, mapper))

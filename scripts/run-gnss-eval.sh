@@ -19,7 +19,7 @@ trap 'rm -f "$exact"' EXIT
 sed 's/fix { hdop: 1.0 uere_m: 5.0 }/fix { hdop: 0.01 uere_m: 5.0 }/' "$scene" > "$exact"
 build/tools/fleetmap gnss eval "$exact" --residual-threshold 0 --particles 5 \
   -o docs/evaluation/gnss/exact-fixes
-sed -i "s|$exact|$scene with HDOP 0.01, from scripts/run-gnss-eval.sh|g" \
+sed -i "s|$exact|$scene (with HDOP 0.01 by scripts/run-gnss-eval.sh)|g" \
   docs/evaluation/gnss/exact-fixes/accuracy.md
 
 # The crowd and the channel (docs/gnss.md, "A crowd, and a channel measured

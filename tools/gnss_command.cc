@@ -168,9 +168,45 @@ struct EvalArgs {
   double residual_threshold = 1e-3;
   double damping = occupancy::LoopyBpOptions{}.damping;
   double log_odds_prior = 0.2;
+  std::optional<double> prior_top;
+  double coupling = 0.0;
   int alternating_turns = 1;
   bool smoother = false;
 };
+
+// The command that makes a run's accuracy.md: the scene and every option
+// that differs from its default (-o left out).
+std::string EvalCommand(const EvalArgs& args) {
+  const EvalArgs d;
+  std::string command = "fleetmap gnss eval " + args.scene;
+  if (args.particles != d.particles) command += fmt::format(" --particles {}", args.particles);
+  if (args.iterations != d.iterations) command += fmt::format(" --iterations {}", args.iterations);
+  if (args.prior != d.prior) command += fmt::format(" --prior {:g}", args.prior);
+  if (args.residual_threshold != d.residual_threshold) {
+    command += fmt::format(" --residual-threshold {:g}", args.residual_threshold);
+  }
+  if (args.damping != d.damping) command += fmt::format(" --damping {:g}", args.damping);
+  if (args.log_odds_prior != d.log_odds_prior) {
+    command += fmt::format(" --log-odds-prior {:g}", args.log_odds_prior);
+  }
+  if (args.prior_top) command += fmt::format(" --prior-top {:g}", *args.prior_top);
+  if (args.coupling != d.coupling) command += fmt::format(" --coupling {:g}", args.coupling);
+  if (args.alternating_turns != d.alternating_turns) {
+    command += fmt::format(" --alternating-turns {}", args.alternating_turns);
+  }
+  if (args.smoother) command += " --smoother";
+  return command;
+}
+
+// "0.5", "0.5 at the ground falling to 0.3 at the top" (--prior-top), and
+// ", neighbours coupled with J = 1" (--coupling).
+std::string PriorText(double prior, const std::optional<double>& prior_top, double coupling) {
+  std::string text =
+      prior_top ? fmt::format("{:g} at the ground falling to {:g} at the top", prior, *prior_top)
+                : fmt::format("{:g}", prior);
+  if (coupling > 0.0) text += fmt::format(", neighbours coupled with J = {:g}", coupling);
+  return text;
+}
 
 // The accuracy tables of one scene (docs/gnss.md).
 int RunGnssEval(const EvalArgs& args) {
@@ -223,6 +259,9 @@ int RunGnssEval(const EvalArgs& args) {
   GnssMapperOptions base;
   base.bp.max_iterations = args.iterations;
   base.bp.prior_occupied = args.prior;
+  base.prior_top = args.prior_top;
+  base.bp.neighbour_coupling = args.coupling;
+  const std::string prior_text = PriorText(args.prior, args.prior_top, args.coupling);
   base.bp.residual_threshold = args.residual_threshold;
   base.bp.damping = args.damping;
   base.log_odds.prior_occupied = args.log_odds_prior;
@@ -249,9 +288,9 @@ int RunGnssEval(const EvalArgs& args) {
     options.hot_start_from_log_odds = mode == 2;
     Run run;
     run.name =
-        mode == 0 ? fmt::format("loopy BP, mapping only (raw fixes), prior {:g}", args.prior)
+        mode == 0 ? fmt::format("loopy BP, mapping only (raw fixes), prior {}", prior_text)
         : mode == 1
-            ? fmt::format("loopy BP SLAM, K = {}, prior {:g}", args.particles, args.prior)
+            ? fmt::format("loopy BP SLAM, K = {}, prior {}", args.particles, prior_text)
             : fmt::format("loopy BP SLAM, K = {}, hot start from the log-odds map", args.particles);
     run.positions = slam;
     options.bp.on_iteration = progress(run.name);
@@ -270,9 +309,9 @@ int RunGnssEval(const EvalArgs& args) {
     options.bp.update_positions = true;
     Run run;
     run.name = fmt::format(
-        "loopy BP SLAM, K = {}, prior {:g}, alternating with shadow matching{} (method 2200), {} "
+        "loopy BP SLAM, K = {}, prior {}, alternating with shadow matching{} (method 2200), {} "
         "turn{}",
-        args.particles, args.prior, args.smoother ? " and smoothing" : "", args.alternating_turns,
+        args.particles, prior_text, args.smoother ? " and smoothing" : "", args.alternating_turns,
         args.alternating_turns == 1 ? "" : "s");
     run.positions = true;
     options.bp.on_iteration = progress(run.name);
@@ -390,9 +429,9 @@ int RunGnssEval(const EvalArgs& args) {
 
   std::string md = fmt::format(
       "Scene `{}` ({}), seed {}: {} receivers, {} epochs, {} SNR readings; grid {} x {} x {} "
-      "cells of {} m up to {} m. Made by `fleetmap gnss eval {}`.\n\n",
+      "cells of {} m up to {} m. Made by `{}`.\n\n",
       scene->name, args.scene, scene->seed, simulated.size(), truth.size(), hot.result.num_readings,
-      grid.nx(), grid.ny(), grid.nz(), grid.cell_m(), scene->map_height_m, args.scene);
+      grid.nx(), grid.ny(), grid.nz(), grid.cell_m(), scene->map_height_m, EvalCommand(args));
   std::string csv =
       "run,layer,height_from_m,open_observed,open_right,occupied_observed,"
       "occupied_right,auc,near_half,open_above_obstacle_observed,open_above_obstacle_right,"
@@ -535,6 +574,8 @@ struct MapArgs {
   int iterations = 60;
   double damping = occupancy::LoopyBpOptions{}.damping;
   double prior = 0.5;
+  std::optional<double> prior_top;
+  double coupling = 0.0;
   double uere_m = 5.0;
   std::optional<double> uere_all_m;
   bool hot_start = true;
@@ -594,6 +635,8 @@ int RunGnssMap(const MapArgs& args) {
   options.bp.max_iterations = args.iterations;
   options.bp.damping = args.damping;
   options.bp.prior_occupied = args.prior;
+  options.prior_top = args.prior_top;
+  options.bp.neighbour_coupling = args.coupling;
   options.covariance.uere_m = args.uere_m;
   if (args.uere_all_m) {
     options.covariance.uere_m = options.covariance.dgps_uere_m = *args.uere_all_m;
@@ -676,7 +719,8 @@ int RunGnssMap(const MapArgs& args) {
       args.uere_all_m
           ? fmt::format("{} m for every fix", *args.uere_all_m)
           : fmt::format("{} m for plain fixes, by quality for RTK and DGPS", args.uere_m),
-      args.prior, how, result.bp.iterations, result.bp.converged ? " (converged)" : "");
+      PriorText(args.prior, args.prior_top, args.coupling), how, result.bp.iterations,
+      result.bp.converged ? " (converged)" : "");
   std::int64_t occupied = 0;
   for (const double p : result.bp.p_occupied) occupied += p >= 0.5;
   md += fmt::format("Observed cells: {}, of them {} with P(occupied) >= 0.5.\n\n",
@@ -801,6 +845,21 @@ void AddAlternatingTurnsOption(CLI::App& cmd, int& turns, bool& smoother) {
 }
 
 // --damping of every subcommand that runs loopy BP.
+void AddPriorTopOption(CLI::App& cmd, std::optional<double>& prior_top) {
+  cmd.add_option("--prior-top", prior_top,
+                 "P(m = 1) at the top of the map: the prior falls linearly with height from "
+                 "--prior to this (beyond the paper; docs/gnss.md)")
+      ->check(CLI::Range(1e-6, 1.0 - 1e-6));
+}
+
+void AddCouplingOption(CLI::App& cmd, double& coupling) {
+  cmd.add_option("--coupling", coupling,
+                 "J of a correlated map prior: a factor exp(J [m_i = m_j]) per pair of face "
+                 "neighbours (0: independent cells, the paper's; docs/gnss.md)")
+      ->check(CLI::Range(0.0, 20.0))
+      ->capture_default_str();
+}
+
 void AddDampingOption(CLI::App& cmd, double& damping) {
   cmd.add_option("--damping", damping,
                  "rho: each factor-to-cell message is (1 - rho) the new one plus rho the old "
@@ -889,6 +948,8 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   AddDampingOption(*eval, eval_args->damping);
+  AddPriorTopOption(*eval, eval_args->prior_top);
+  AddCouplingOption(*eval, eval_args->coupling);
   eval->add_option("--log-odds-prior", eval_args->log_odds_prior,
                    "p0 of the log-odds map's inverse sensor model")
       ->check(CLI::Range(1e-6, 1.0 - 1e-6))
@@ -923,6 +984,8 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
   map->add_option("--prior", map_args->prior, "P(m = 1) where the log-odds map says nothing")
       ->check(CLI::Range(1e-6, 1.0 - 1e-6))
       ->capture_default_str();
+  AddPriorTopOption(*map, map_args->prior_top);
+  AddCouplingOption(*map, map_args->coupling);
   map->add_option(
          "--uere", map_args->uere_m,
          "user-equivalent range error of plain (quality 1) fixes, m: C_t = (HDOP x "

@@ -119,6 +119,26 @@ void TraceFactorRays(const VoxelGrid& grid,
   }
 }
 
+double HeightPrior(const VoxelGrid& grid, std::int64_t cell, double floor, double top) {
+  FLEETMAP_CHECK(floor > 0.0 && floor < 1.0 && top > 0.0 && top < 1.0,
+                 "HeightPrior: the priors must be in (0, 1)");
+  if (grid.nz() == 1) return floor;
+  const double layer = static_cast<double>(grid.Coordinates(cell).z()) / (grid.nz() - 1);
+  return floor + (top - floor) * layer;
+}
+
+void ApplyMapPriors(const VoxelGrid& grid, const std::optional<double>& prior_top,
+                    LoopyBpOptions& bp) {
+  if (bp.neighbour_coupling > 0.0 && bp.neighbour_pairs.empty()) {
+    bp.neighbour_pairs = FaceNeighbourPairs(grid);
+  }
+  if (!prior_top) return;
+  bp.prior_map.reserve(static_cast<std::size_t>(grid.num_cells()) + bp.prior_map.size());
+  for (std::int64_t c = 0; c < grid.num_cells(); ++c) {
+    bp.prior_map.emplace(c, HeightPrior(grid, c, bp.prior_occupied, *prior_top));
+  }
+}
+
 GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOrigin& origin,
                                const VoxelGrid& grid, const GnssMapperOptions& options,
                                const ParticleCentres* centres) {
@@ -159,6 +179,7 @@ GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOr
   }
   TraceFactorRays(grid, particles, directions, factors, options.bp.num_threads);
   LoopyBpOptions bp = options.bp;
+  ApplyMapPriors(grid, options.prior_top, bp);
   if (prior) {
     for (const std::int64_t c : prior->ObservedCells()) {
       bp.prior_map[c] =

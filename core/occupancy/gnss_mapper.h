@@ -44,6 +44,12 @@ struct GnssMapperOptions {
   LogOddsOptions log_odds;
   bool hot_start_from_log_odds = false;
   double hot_start_min = 0.02;
+  // A prior that falls with height, beyond the paper (whose cells all have
+  // bp.prior_occupied; docs/gnss.md "A prior that falls with height"): when
+  // set, every cell's prior is HeightPrior(grid, cell, bp.prior_occupied,
+  // *prior_top). Cells of bp.prior_map keep theirs, and the hot start's
+  // cells take the log-odds map's as before.
+  std::optional<double> prior_top;
   // Fixes are positions of the antenna; the ground is this far below (where
   // a grid is laid out from the fixes).
   double antenna_height_m = 1.5;
@@ -121,6 +127,21 @@ using ParticleCentres = std::map<std::pair<std::size_t, std::size_t>, ParticleCe
 GnssMapperResult RunGnssMapper(const std::vector<ReceiverLog>& logs, const EnuOrigin& origin,
                                const VoxelGrid& grid, const GnssMapperOptions& options,
                                const ParticleCentres* centres = nullptr);
+
+// The prior P(m = 1) of a cell under GnssMapperOptions::prior_top: `floor`
+// in the ground layer, `top` in the top layer, linear in the layer between,
+// floor + (top - floor) iz / (nz - 1) (floor where nz = 1). The ground layer
+// keeps the flat prior on purpose: the receivers stand in it, and how its
+// cells come out hardly depends on the layers above. Both in (0, 1).
+double HeightPrior(const VoxelGrid& grid, std::int64_t cell, double floor, double top);
+
+// The map priors beyond the paper on a grid, into bp: with prior_top, every
+// cell not in bp.prior_map gets HeightPrior(grid, cell, bp.prior_occupied,
+// *prior_top) there; with bp.neighbour_coupling > 0 and no pairs given, the
+// grid's FaceNeighbourPairs. The one place both mappers (RunGnssMapper, the
+// merger's JointOccupancyMapper) set them.
+void ApplyMapPriors(const VoxelGrid& grid, const std::optional<double>& prior_top,
+                    LoopyBpOptions& bp);
 
 // Map quality against the truth over the cells some ray crossed.
 struct LayerAccuracy {

@@ -118,6 +118,7 @@ Result<JointOccupancyRun> JointOccupancyMapper::Run() {
   TraceFactorRays(grid, particles, directions, factors, options_.bp.num_threads);
 
   LoopyBpOptions bp = options_.bp;
+  ApplyMapPriors(grid, options_.prior_top, bp);
   JointOccupancyRun run;
   if (options_.warm_start && last_) {
     // The last result's beliefs, on this run's grid (it grows with the fixes).

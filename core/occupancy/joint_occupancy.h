@@ -63,6 +63,9 @@ struct JointOccupancyOptions {
   double antenna_height_m = 1.5;
   LoopyBpOptions bp;       // SLAM (update_positions) by default
   bool warm_start = true;  // start from the last result's beliefs
+  // The prior falling with height (GnssMapperOptions::prior_top); the
+  // correlated prior is bp.neighbour_coupling.
+  std::optional<double> prior_top;
 };
 
 struct JointOccupancyRun {

@@ -103,6 +103,8 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
   FLEETMAP_CHECK(options.prior_occupied > 0.0 && options.prior_occupied < 1.0,
                  "prior_occupied must be in (0, 1)");
   FLEETMAP_CHECK(options.num_threads >= 0, "num_threads must be >= 0");
+  FLEETMAP_CHECK(std::isfinite(options.neighbour_coupling) && options.neighbour_coupling >= 0.0,
+                 "neighbour_coupling must be finite and >= 0");
   const int threads = options.num_threads > 0 ? options.num_threads : omp_get_max_threads();
   LoopyBpResult result;
   const std::size_t num_epochs = num_particles.size();
@@ -288,6 +290,31 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
     for (std::size_t e = 0; e < num_edges; ++e) U0[e] = start[edge_cell[e]];
   }
 
+  // The correlated prior's pairs (both cells observed, by dense number),
+  // their messages to either cell in log odds, and every cell's log odds of
+  // the last iteration, from which the next messages are computed.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  if (options.neighbour_coupling > 0.0) {
+    const auto number_of = [&](std::int64_t cell) -> std::int64_t {
+      const auto it = std::lower_bound(result.cells.begin(), result.cells.end(), cell);
+      return it == result.cells.end() || *it != cell ? -1 : it - result.cells.begin();
+    };
+    for (const auto& [a, b] : options.neighbour_pairs) {
+      const std::int64_t na = number_of(a), nb = number_of(b);
+      if (na >= 0 && nb >= 0 && na != nb) {
+        pairs.emplace_back(static_cast<std::uint32_t>(na), static_cast<std::uint32_t>(nb));
+      }
+    }
+  }
+  const double coupling_tanh = std::tanh(options.neighbour_coupling / 2.0);
+  std::vector<double> to_first(pairs.size(), 0.0), to_second(pairs.size(), 0.0);
+  std::vector<double> pair_in(pairs.empty() ? 0 : num_cells, 0.0);
+  std::vector<double> last_log_odds(pairs.empty() ? 0 : num_cells);
+  for (std::size_t c = 0; c < last_log_odds.size(); ++c) last_log_odds[c] = prior_log_odds[c];
+  const auto pair_message = [&](double cavity_log_odds) {
+    return 2.0 * std::atanh(coupling_tanh * std::tanh(cavity_log_odds / 2.0));
+  };
+
   std::vector<double> odds(num_cells), belief(num_cells), previous(num_cells, -1.0);
   std::vector<double> change(std::max(num_cells, num_epochs));
   result.particle_weights.resize(num_epochs);
@@ -378,6 +405,20 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
   };
 
   for (int iteration = 0;; ++iteration) {
+    // Step 0: the correlated prior's messages, from the last iteration's log
+    // odds (each without the message it got from the same pair).
+    if (!pairs.empty()) {
+      std::fill(pair_in.begin(), pair_in.end(), 0.0);
+      for (std::size_t p = 0; p < pairs.size(); ++p) {
+        const auto [a, b] = pairs[p];
+        const double fresh_to_second = pair_message(last_log_odds[a] - to_first[p]);
+        const double fresh_to_first = pair_message(last_log_odds[b] - to_second[p]);
+        to_second[p] = (1.0 - rho) * fresh_to_second + rho * to_second[p];
+        to_first[p] = (1.0 - rho) * fresh_to_first + rho * to_first[p];
+        pair_in[a] += to_first[p];
+        pair_in[b] += to_second[p];
+      }
+    }
     // Step 1: beliefs and variable-to-factor messages. A cell's odds are its
     // prior odds times prod_f q_f with q_f = U_{f->i}(1) / U_{f->i}(0); the
     // message to f takes q_f back out: u_{i->f}(0) = q_f / (q_f + odds).
@@ -397,6 +438,10 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
       double log_odds = prior_log_odds[c];
       for (std::size_t block = 0; block < num_blocks; ++block) {
         log_odds += block_sums[block][c].Value();
+      }
+      if (!pairs.empty()) {
+        log_odds += pair_in[c];
+        last_log_odds[c] = log_odds;
       }
       odds[c] = std::exp(log_odds);  // 0 or infinite at the extremes: u0 is then 1 or 0
       belief[c] = 1.0 / (1.0 + std::exp(-log_odds));

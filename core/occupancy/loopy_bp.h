@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -49,6 +50,16 @@ struct LoopyBpOptions {
   // in the paper); prior_map gives a hot start (patent: a prior map).
   double prior_occupied = 0.5;
   absl::flat_hash_map<std::int64_t, double> prior_map;
+  // A spatially correlated map prior, beyond the paper's independent cells
+  // (its eq. 1 allows any p(m); the patent motivates its lattice by "the
+  // spatial correlation of real-world map"): a pairwise factor
+  // exp(J [m_i = m_j]) per pair of neighbouring_pairs whose cells both some
+  // ray crosses, J = neighbour_coupling (0: none, the paper's model). Its
+  // message to m_j in log odds is 2 atanh(tanh(J / 2) tanh(l / 2)), l the
+  // log odds of m_i without that factor's message to it, damped like the
+  // others (docs/gnss.md "A correlated map prior").
+  double neighbour_coupling = 0.0;
+  std::vector<std::pair<std::int64_t, std::int64_t>> neighbour_pairs;
   // A warm start: cells found here start with this belief instead of their
   // prior (their factor-to-cell messages all start at the same share of the
   // evidence, (odds / prior odds)^(1 / degree)); the prior is unchanged, so

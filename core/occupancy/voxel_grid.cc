@@ -108,6 +108,21 @@ std::size_t VoxelGrid::TraceRay(const Eigen::Vector3d& from, const Eigen::Vector
   return cells.size() - before;
 }
 
+std::vector<std::pair<std::int64_t, std::int64_t>> FaceNeighbourPairs(const VoxelGrid& grid) {
+  std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
+  for (int iz = 0; iz < grid.nz(); ++iz) {
+    for (int iy = 0; iy < grid.ny(); ++iy) {
+      for (int ix = 0; ix < grid.nx(); ++ix) {
+        const std::int64_t c = grid.Index(ix, iy, iz);
+        if (ix + 1 < grid.nx()) pairs.emplace_back(c, grid.Index(ix + 1, iy, iz));
+        if (iy + 1 < grid.ny()) pairs.emplace_back(c, grid.Index(ix, iy + 1, iz));
+        if (iz + 1 < grid.nz()) pairs.emplace_back(c, grid.Index(ix, iy, iz + 1));
+      }
+    }
+  }
+  return pairs;
+}
+
 Eigen::Vector3d SatelliteDirection(double elevation_deg, double azimuth_deg) {
   const double el = elevation_deg * std::numbers::pi / 180.0;
   const double az = azimuth_deg * std::numbers::pi / 180.0;

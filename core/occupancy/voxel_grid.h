@@ -2,6 +2,7 @@
 #define FLEETMAP_CORE_OCCUPANCY_VOXEL_GRID_H_
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -47,6 +48,10 @@ class VoxelGrid {
   double cell_m_;
   int nx_, ny_, nz_;
 };
+
+// Every pair of face neighbours of the grid (cells that share a face), each
+// once as (lower index, higher index): 3 n - (nx ny + ny nz + nz nx) pairs.
+std::vector<std::pair<std::int64_t, std::int64_t>> FaceNeighbourPairs(const VoxelGrid& grid);
 
 // Unit vector from the receiver towards a satellite in the local ENU frame.
 Eigen::Vector3d SatelliteDirection(double elevation_deg, double azimuth_deg);

@@ -436,12 +436,25 @@ TEST(MergerOptionsTest, ValidatesEveryField) {
   ASSERT_FALSE(r4);
   EXPECT_EQ(r4.error(), "m.txtpb: joint_occupancy.damping: value 1 must be in [0, 1)");
   config.mutable_joint_occupancy()->set_damping(0.4);  // the paper's rho
+  config.mutable_joint_occupancy()->set_prior_top(1.0);
+  const auto r5 = MergerOptionsFromProto(config, "m.txtpb");
+  ASSERT_FALSE(r5);
+  EXPECT_EQ(r5.error(), "m.txtpb: joint_occupancy.prior_top: value 1 must be in (0, 1)");
+  config.mutable_joint_occupancy()->set_prior_top(0.48);
+  config.mutable_joint_occupancy()->set_neighbour_coupling(-0.5);
+  const auto r6 = MergerOptionsFromProto(config, "m.txtpb");
+  ASSERT_FALSE(r6);
+  EXPECT_EQ(r6.error(),
+            "m.txtpb: joint_occupancy.neighbour_coupling: value -0.5 must be finite and >= 0");
+  config.mutable_joint_occupancy()->set_neighbour_coupling(0.3);
   const auto ok = MergerOptionsFromProto(config, "m.txtpb");
   ASSERT_TRUE(ok) << ok.error();
   EXPECT_EQ(ok->hex_side_m, 0.5);
   EXPECT_EQ(ok->snapshot_period_s, 2.0);
   EXPECT_EQ(ok->settle_after_s, 0.0);
   EXPECT_EQ(ok->joint_occupancy.bp.damping, 0.4);
+  EXPECT_EQ(ok->joint_occupancy.prior_top, 0.48);
+  EXPECT_EQ(ok->joint_occupancy.bp.neighbour_coupling, 0.3);
 }
 
 // reject_ambiguous (the default) needs every candidate checked: any

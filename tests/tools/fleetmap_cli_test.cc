@@ -96,6 +96,25 @@ TEST_F(FleetmapCliTest, GnssEvalWritesAccuracyTablesAndRejectsBadScenes) {
   const auto refused = RunCommand({kCli, "gnss", "eval", scene, "--damping", "1"});
   EXPECT_NE(refused.exit_code, 0);
   EXPECT_NE(refused.err.find("--damping"), std::string::npos) << refused.err;
+
+  // The priors beyond the paper reach loopy BP, are named in the runs and
+  // in the command accuracy.md gives; a prior of 1 is refused.
+  const auto priors =
+      RunCommand({kCli, "gnss", "eval", scene, "--iterations", "3", "--particles", "4",
+                  "--prior-top", "0.3", "--coupling", "0.5", "-o", (dir_ / "priors").string()});
+  ASSERT_EQ(priors.exit_code, 0) << priors.err;
+  const std::string md = slurp(dir_ / "priors" / "accuracy.md");
+  EXPECT_NE(md.find("Made by `fleetmap gnss eval " + scene +
+                    " --particles 4 --iterations 3 --prior-top 0.3 --coupling 0.5`"),
+            std::string::npos)
+      << md.substr(0, 400);
+  EXPECT_NE(md.find("### loopy BP SLAM, K = 4, prior 0.5 at the ground falling to 0.3 at the top, "
+                    "neighbours coupled with J = 0.5\n"),
+            std::string::npos);
+  EXPECT_NE(slurp(dir_ / "priors" / "accuracy.csv"), slurp(dir_ / "eval" / "accuracy.csv"));
+  const auto top_refused = RunCommand({kCli, "gnss", "eval", scene, "--prior-top", "1"});
+  EXPECT_NE(top_refused.exit_code, 0);
+  EXPECT_NE(top_refused.err.find("--prior-top"), std::string::npos) << top_refused.err;
 }
 
 // An NMEA sentence with its checksum.

@@ -220,6 +220,16 @@ TEST(GnssMapperTest, EvaluatesLayersAndAuc) {
   EXPECT_DOUBLE_EQ(a[2].auc, 0.75);  // 3 of the 4 (occupied, open) pairs in order
 }
 
+TEST(GnssMapperTest, TheHeightPriorFallsLinearlyFromTheFloorToTheTop) {
+  const VoxelGrid grid(Eigen::Vector3d(0.0, 0.0, -2.0), 5.0, 3, 2, 4);
+  for (int z = 0; z < 4; ++z) {  // 0.5 in the ground layer, 0.1 in the top one
+    EXPECT_DOUBLE_EQ(HeightPrior(grid, grid.Index(2, 1, z), 0.5, 0.1), 0.5 - 0.4 * z / 3.0);
+  }
+  EXPECT_DOUBLE_EQ(HeightPrior(VoxelGrid(Eigen::Vector3d::Zero(), 1.0, 2, 2, 1), 3, 0.4, 0.1), 0.4);
+  EXPECT_DOUBLE_EQ(HeightPrior(grid, grid.Index(0, 0, 2), 0.3, 0.3), 0.3);
+  EXPECT_DEATH(HeightPrior(grid, 0, 0.5, 1.0), "in \\(0, 1\\)");
+}
+
 TEST(GnssMapperTest, TracesEveryFactorsRaysAsTheGridDoes) {
   const VoxelGrid grid(Eigen::Vector3d::Zero(), 2.0, 20, 20, 5);
   const std::vector<std::vector<Eigen::Vector3d>> particles = {

@@ -1,5 +1,6 @@
 #include "core/occupancy/joint_occupancy.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -69,6 +70,40 @@ TEST_F(JointOccupancyTest, RunsOneLoopyBpOverEveryAgentsReadingsAndWarmStartsThe
     same_side += (flat->map.log_odds[i] > 0.0f) == (again->map.log_odds[i] > 0.0f);
   }
   EXPECT_GE(same_side, 0.95 * static_cast<double>(flat->map.keys.size()));
+}
+
+// The priors beyond the paper reach the joint run: a prior falling to 0.2 at
+// the top lowers the top layer's beliefs (few readings say anything there),
+// and coupled neighbours change the map.
+TEST_F(JointOccupancyTest, ThePriorsBeyondThePaperReachItsLoopyBp) {
+  const auto run = [&](const JointOccupancyOptions& options) {
+    JointOccupancyMapper mapper("merger", options);
+    EXPECT_TRUE(*mapper.Submit(batches_[0]));
+    auto r = mapper.Run();
+    EXPECT_TRUE(r) << r.error();
+    return r->map;
+  };
+  const auto top_layer_mean = [](const SparseOccupancyMap& map) {
+    std::int32_t top = map.keys.front().iz;
+    for (const VoxelKey& k : map.keys) top = std::max(top, k.iz);
+    double sum = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < map.keys.size(); ++i) {
+      if (map.keys[i].iz != top) continue;
+      sum += 1.0 / (1.0 + std::exp(-static_cast<double>(map.log_odds[i])));
+      ++n;
+    }
+    return sum / n;
+  };
+  const SparseOccupancyMap flat = run(Options());
+  JointOccupancyOptions falling = Options();
+  falling.prior_top = 0.2;
+  const SparseOccupancyMap low = run(falling);
+  ASSERT_EQ(low.keys.size(), flat.keys.size());
+  EXPECT_LT(top_layer_mean(low), top_layer_mean(flat) - 0.1);
+  JointOccupancyOptions coupled = Options();
+  coupled.bp.neighbour_coupling = 1.0;
+  EXPECT_NE(run(coupled).log_odds, flat.log_odds);
 }
 
 TEST_F(JointOccupancyTest, BadOrForeignBatchesAreRefusedAndChangeNothing) {

@@ -248,6 +248,53 @@ TEST(LoopyBpTest, AReadingWithMoreThan65535CellsIsHandled) {
   EXPECT_LT(r.Occupancy(kCells - 1), 0.1);
 }
 
+// The correlated prior on a chain of three cells (a tree, so loopy BP is
+// exact) against the marginals by enumeration of the 8 maps: one reading on
+// each cell alone, LOS on cell 1, none either way on cell 2, NLOS on cell 3.
+TEST(LoopyBpTest, TheCorrelatedPriorIsExactOnAChain) {
+  const std::vector<std::pair<double, double>> readings = {{1.0, 0.1}, {1.0, 1.0}, {0.3, 1.0}};
+  std::vector<SnrFactor> factors;
+  for (int c = 0; c < 3; ++c) {
+    factors.push_back({c, readings[c].first, readings[c].second, {}, {}});
+    factors.back().AddRay(std::vector<std::int64_t>{c + 1});
+  }
+  for (const double coupling : {0.0, 0.4, 1.5}) {
+    LoopyBpOptions options;
+    options.update_positions = false;
+    options.neighbour_coupling = coupling;
+    // (3, 4): cell 4 is not observed; (2, 2) is no pair: both are dropped.
+    options.neighbour_pairs = {{1, 2}, {3, 2}, {3, 4}, {2, 2}};
+    options.residual_threshold = 1e-13;
+    options.max_iterations = 500;
+    const LoopyBpResult r = RunLoopyBp({1, 1, 1}, factors, options);
+    ASSERT_TRUE(r.converged) << coupling;
+    EXPECT_EQ(r.cells, (std::vector<std::int64_t>{1, 2, 3}));
+    std::vector<double> marginal(3, 0.0);
+    double total = 0.0;
+    for (int map = 0; map < 8; ++map) {
+      const auto m = [map](int c) { return (map >> c) & 1; };
+      double w = std::exp(coupling * ((m(0) == m(1)) + (m(1) == m(2))));
+      for (int c = 0; c < 3; ++c) w *= m(c) ? readings[c].second : readings[c].first;
+      total += w;
+      for (int c = 0; c < 3; ++c) marginal[c] += m(c) * w;
+    }
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(r.p_occupied[c], marginal[c] / total, 1e-9)
+          << "cell " << c + 1 << ", J " << coupling;
+    }
+    if (coupling == 0.0) {
+      EXPECT_DOUBLE_EQ(r.p_occupied[1], 0.5);  // no evidence, no neighbours
+    } else {
+      // The cell without a reading leans to its neighbours' side: the LOS
+      // cell's evidence (odds 10) outweighs the NLOS one's (3.3).
+      EXPECT_LT(r.p_occupied[1], 0.5);
+    }
+  }
+  LoopyBpOptions bad;
+  bad.neighbour_coupling = -1.0;
+  EXPECT_DEATH(RunLoopyBp({1, 1, 1}, factors, bad), "neighbour_coupling");
+}
+
 TEST(LoopyBpTest, RaysMustMatchTheirCells) {
   SnrFactor f{0, 1.0, 1.0, {1, 2, 3}, {2}};  // the ray ends before the last cell
   EXPECT_DEATH(RunLoopyBp({1}, {f}, LoopyBpOptions{}), "ray ends must ascend");

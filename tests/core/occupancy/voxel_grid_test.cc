@@ -1,6 +1,7 @@
 #include "core/occupancy/voxel_grid.h"
 
 #include <random>
+#include <set>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -56,6 +57,28 @@ TEST(VoxelGridTest, AxisAlignedAndVerticalRays) {
   EXPECT_EQ(g.TraceRay({-3.0, 0.5, 0.5}, {1.0, 0.0, 0.0}, cells), 4u);  // enters from outside
   cells.clear();
   EXPECT_EQ(g.TraceRay({-3.0, 0.5, 0.5}, {-1.0, 0.0, 0.0}, cells), 0u);  // points away
+}
+
+TEST(VoxelGridTest, FaceNeighbourPairsAreEveryPairSharingAFaceOnce) {
+  const VoxelGrid g(Eigen::Vector3d::Zero(), 2.0, 3, 4, 2);
+  const auto pairs = FaceNeighbourPairs(g);
+  // 3 n - (nx ny + ny nz + nz nx) = 72 - (12 + 8 + 6)
+  EXPECT_EQ(pairs.size(), 46u);
+  std::set<std::pair<std::int64_t, std::int64_t>> seen;
+  for (const auto& [a, b] : pairs) {
+    ASSERT_LT(a, b);
+    const Eigen::Vector3i d = g.Coordinates(b) - g.Coordinates(a);
+    EXPECT_EQ(d.cwiseAbs().sum(), 1) << a << " " << b;
+    EXPECT_TRUE(seen.insert({a, b}).second) << a << " " << b;
+  }
+  // and every face: each cell has as many pairs as it has neighbours
+  std::vector<int> degree(static_cast<std::size_t>(g.num_cells()), 0);
+  for (const auto& [a, b] : pairs) {
+    ++degree[static_cast<std::size_t>(a)];
+    ++degree[static_cast<std::size_t>(b)];
+  }
+  EXPECT_EQ(degree[static_cast<std::size_t>(g.Index(0, 0, 0))], 3);
+  EXPECT_EQ(degree[static_cast<std::size_t>(g.Index(1, 1, 0))], 5);
 }
 
 TEST(VoxelGridTest, SatelliteDirectionIsEastNorthUp) {
