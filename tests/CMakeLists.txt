@@ -68,7 +68,8 @@ if(FLEETMAP_BUILD_BENCHMARKS)
   target_link_libraries(bench_baseline_test PRIVATE fleetmap_bench_baselines)
 endif()
 
-fleetmap_test(export_test tools/octomap_export_test.cc tools/chart_test.cc)
+fleetmap_test(export_test tools/octomap_export_test.cc tools/chart_test.cc
+  tools/command_line_test.cc)
 target_link_libraries(export_test PRIVATE fleetmap_tools ${OCTOMAP_LIBRARIES})
 target_include_directories(export_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 

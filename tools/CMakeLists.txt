@@ -9,7 +9,7 @@ add_library(fleetmap_process STATIC process/child_process.cc)
 target_link_libraries(fleetmap_process PUBLIC fleetmap_core PRIVATE fmt::fmt)
 fleetmap_warnings(fleetmap_process)
 
-add_library(fleetmap_tools STATIC report.cc matching_flags.cc match_command.cc inspect_command.cc
+add_library(fleetmap_tools STATIC report.cc command_line.cc matching_flags.cc match_command.cc inspect_command.cc
                                   scenario_command.cc render_command.cc simulate_command.cc eval_command.cc
                                   slam_command.cc fleet_command.cc gnss_command.cc
                                   export/octomap_export.cc)

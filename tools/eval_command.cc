@@ -15,6 +15,7 @@
 #include "core/io/atomic_file.h"
 #include "core/scenario/scenario.h"
 #include "core/visibility/mismatch_evaluator.h"
+#include "tools/command_line.h"
 #include "tools/commands.h"
 #include "tools/matching_flags.h"
 #include "tools/render/chart.h"
@@ -393,10 +394,10 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
     std::cerr << fmt::format("[{:6.1f} s] check-stage timing done\n", elapsed());
     const std::string header = fmt::format(
         "Scenario {}, seed {}, {} maps ({} tracks and the true map), {} pairs; "
-        "V_threshold {}, H_threshold {}, N_list {}.\n\n",
+        "V_threshold {}, H_threshold {}, N_list {}. Made by `{}`.\n\n",
         scenario->name, args->options.seed, maps.size(), maps.size() - 1, pairs,
         args->options.matching.v_threshold, args->options.matching.h_threshold,
-        args->options.matching.max_list_size);
+        args->options.matching.max_list_size, GivenCommandLine(*cmd, {"--out"}));
     const std::string t41 = MarkdownTable(table_41, false);
     const std::string t42 = MarkdownTable(table_42, true);
     std::vector<TableRow> all = table_41;

@@ -26,6 +26,7 @@
 #include "core/scenario/scenario.h"
 #include "core/scenario/scenario_geometry.h"
 #include "merger/merger_messages.h"
+#include "tools/command_line.h"
 #include "tools/commands.h"
 #include "tools/process/child_process.h"
 #include "tools/render/map_renderer.h"
@@ -52,6 +53,7 @@ struct FleetArgs {
   std::string agent_bin = FLEETMAP_AGENT_BIN;
   std::string merger_bin = FLEETMAP_MERGER_BIN;
   double timeout_s = 600.0;
+  std::string command_line;  // for summary.json (GivenCommandLine, -o left out)
 };
 
 // What the fleet tool hears on DDS.
@@ -301,6 +303,7 @@ int RunFleet(const FleetArgs& args) {
   };
   const AgentRun* anchor = truth_of(o.merged->anchor_agent_id);
   nlohmann::json summary;
+  summary["command"] = args.command_line;
   summary["scenario"] = args.scenario;
   summary["anchor"] = o.merged->anchor_agent_id;
   summary["merged_revision"] = o.merged->map.revision;
@@ -426,7 +429,10 @@ void RegisterFleetCommand(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--timeout", args->timeout_s, "seconds before everything is stopped")
       ->capture_default_str();
-  cmd->callback([args, &exit_code] { exit_code = RunFleet(*args); });
+  cmd->callback([cmd, args, &exit_code] {
+    args->command_line = GivenCommandLine(*cmd, {"--out"});
+    exit_code = RunFleet(*args);
+  });
 }
 
 }  // namespace fleetmap::tools

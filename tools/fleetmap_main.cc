@@ -8,7 +8,8 @@ int main(int argc, char** argv) {
   (void)fleetmap::KeepLargeBlocksInHeap();  // as the services do
   CLI::App app{
       "fleetmap: hybrid maps (transmitters + hexagon visibility), map matching with the "
-      "visibility check stage, and map files."};
+      "visibility check stage, and map files.",
+      "fleetmap"};
   app.require_subcommand(1);
   int exit_code = 0;
   fleetmap::tools::RegisterMatchCommand(app, exit_code);

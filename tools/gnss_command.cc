@@ -21,6 +21,7 @@
 #include "core/occupancy/gnss_scene.h"
 #include "core/occupancy/joint_occupancy.h"
 #include "core/occupancy/shadow_matching.h"
+#include "tools/command_line.h"
 #include "tools/commands.h"
 #include "tools/export/octomap_export.h"
 #include "tools/render/occupancy_renderer.h"
@@ -172,31 +173,8 @@ struct EvalArgs {
   double coupling = 0.0;
   int alternating_turns = 1;
   bool smoother = false;
+  std::string command_line;  // for accuracy.md (GivenCommandLine, -o left out)
 };
-
-// The command that makes a run's accuracy.md: the scene and every option
-// that differs from its default (-o left out).
-std::string EvalCommand(const EvalArgs& args) {
-  const EvalArgs d;
-  std::string command = "fleetmap gnss eval " + args.scene;
-  if (args.particles != d.particles) command += fmt::format(" --particles {}", args.particles);
-  if (args.iterations != d.iterations) command += fmt::format(" --iterations {}", args.iterations);
-  if (args.prior != d.prior) command += fmt::format(" --prior {:g}", args.prior);
-  if (args.residual_threshold != d.residual_threshold) {
-    command += fmt::format(" --residual-threshold {:g}", args.residual_threshold);
-  }
-  if (args.damping != d.damping) command += fmt::format(" --damping {:g}", args.damping);
-  if (args.log_odds_prior != d.log_odds_prior) {
-    command += fmt::format(" --log-odds-prior {:g}", args.log_odds_prior);
-  }
-  if (args.prior_top) command += fmt::format(" --prior-top {:g}", *args.prior_top);
-  if (args.coupling != d.coupling) command += fmt::format(" --coupling {:g}", args.coupling);
-  if (args.alternating_turns != d.alternating_turns) {
-    command += fmt::format(" --alternating-turns {}", args.alternating_turns);
-  }
-  if (args.smoother) command += " --smoother";
-  return command;
-}
 
 // "0.5", "0.5 at the ground falling to 0.3 at the top" (--prior-top), and
 // ", neighbours coupled with J = 1" (--coupling).
@@ -372,6 +350,7 @@ int RunGnssEval(const EvalArgs& args) {
     JointOccupancyOptions joint;
     joint.particles_per_fix = args.particles;
     joint.bp = base.bp;
+    joint.prior_top = base.prior_top;
     joint.cell_m = grid.cell_m();
     joint.map_height_m = scene->map_height_m;
     JointOccupancyMapper mapper("merger", joint);
@@ -417,6 +396,12 @@ int RunGnssEval(const EvalArgs& args) {
     Run jr;
     jr.name = fmt::format("merger, joint loopy BP mode: SLAM over all receivers' readings, K = {}",
                           args.particles);
+    // The joint mode is loopy BP and takes every prior option; the title
+    // names them only when one is set, so the default tables keep theirs.
+    const EvalArgs defaults;
+    if (args.prior != defaults.prior || args.prior_top || args.coupling > 0.0) {
+      jr.name += ", prior " + prior_text;
+    }
     jr.result.bp = on_lattice(joint_run->map);
     jr.result.bp.iterations = joint_run->iterations;
     jr.result.bp.converged = joint_run->converged;
@@ -431,7 +416,7 @@ int RunGnssEval(const EvalArgs& args) {
       "Scene `{}` ({}), seed {}: {} receivers, {} epochs, {} SNR readings; grid {} x {} x {} "
       "cells of {} m up to {} m. Made by `{}`.\n\n",
       scene->name, args.scene, scene->seed, simulated.size(), truth.size(), hot.result.num_readings,
-      grid.nx(), grid.ny(), grid.nz(), grid.cell_m(), scene->map_height_m, EvalCommand(args));
+      grid.nx(), grid.ny(), grid.nz(), grid.cell_m(), scene->map_height_m, args.command_line);
   std::string csv =
       "run,layer,height_from_m,open_observed,open_right,occupied_observed,"
       "occupied_right,auc,near_half,open_above_obstacle_observed,open_above_obstacle_right,"
@@ -582,6 +567,7 @@ struct MapArgs {
   int alternating_turns = 0;
   bool smoother = false;
   double acceleration_sigma_mps2 = 0.5;
+  std::string command_line;  // for summary.md (GivenCommandLine, -o left out)
 };
 
 // The mapper on a real log (docs/gnss.md): SLAM by loopy BP, hot-started
@@ -713,14 +699,14 @@ int RunGnssMap(const MapArgs& args) {
   }
   std::string md = fmt::format(
       "Log `{}`: {} epochs with a fix, {} SNR readings; grid {} x {} x {} cells of {} m; K = {}, "
-      "UERE {}, prior {}{}; loopy BP {} iterations{}.\n\n",
+      "UERE {}, prior {}{}; loopy BP {} iterations{}. Made by `{}`.\n\n",
       args.log, result.raw.size(), result.num_readings, grid.nx(), grid.ny(), grid.nz(),
       grid.cell_m(), args.particles,
       args.uere_all_m
           ? fmt::format("{} m for every fix", *args.uere_all_m)
           : fmt::format("{} m for plain fixes, by quality for RTK and DGPS", args.uere_m),
       PriorText(args.prior, args.prior_top, args.coupling), how, result.bp.iterations,
-      result.bp.converged ? " (converged)" : "");
+      result.bp.converged ? " (converged)" : "", args.command_line);
   std::int64_t occupied = 0;
   for (const double p : result.bp.p_occupied) occupied += p >= 0.5;
   md += fmt::format("Observed cells: {}, of them {} with P(occupied) >= 0.5.\n\n",
@@ -955,7 +941,10 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(1e-6, 1.0 - 1e-6))
       ->capture_default_str();
   AddAlternatingTurnsOption(*eval, eval_args->alternating_turns, eval_args->smoother);
-  eval->callback([eval_args, &exit_code] { exit_code = RunGnssEval(*eval_args); });
+  eval->callback([eval, eval_args, &exit_code] {
+    eval_args->command_line = GivenCommandLine(*eval, {"--out"});
+    exit_code = RunGnssEval(*eval_args);
+  });
 
   auto map_args = std::make_shared<MapArgs>();
   CLI::App* map = gnss->add_subcommand(
@@ -1002,7 +991,10 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
                   "more for vehicles)")
       ->check(CLI::Range(0.01, 100.0))
       ->capture_default_str();
-  map->callback([map_args, &exit_code] { exit_code = RunGnssMap(*map_args); });
+  map->callback([map, map_args, &exit_code] {
+    map_args->command_line = GivenCommandLine(*map, {"--out"});
+    exit_code = RunGnssMap(*map_args);
+  });
 }
 
 }  // namespace fleetmap::tools

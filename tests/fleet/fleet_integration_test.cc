@@ -412,6 +412,10 @@ TEST(FleetIntegrationTest, FleetCommandRunsMergesAndStopsEveryProcess) {
   EXPECT_THAT(r.out, HasSubstr("agents merged into merged map revision"));
   const nlohmann::json summary = nlohmann::json::parse(Slurp(dir.path() / "summary.json"));
   ASSERT_EQ(summary["agents"].size(), 3u);
+  // The command line that reproduces the run, --out left out.
+  EXPECT_EQ(summary["command"], "fleetmap fleet --scenario " + std::string(kScenario) +
+                                    " --agents 3 --rate 0 --domain 51 --partition " + partition +
+                                    " --merger-config " + kMergerConfig);
   int merged = 0;
   for (const auto& a : summary["agents"]) {
     EXPECT_NE(a["verdict"], "no report") << a.dump();

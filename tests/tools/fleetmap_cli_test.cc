@@ -112,6 +112,31 @@ TEST_F(FleetmapCliTest, GnssEvalWritesAccuracyTablesAndRejectsBadScenes) {
                     "neighbours coupled with J = 0.5\n"),
             std::string::npos);
   EXPECT_NE(slurp(dir_ / "priors" / "accuracy.csv"), slurp(dir_ / "eval" / "accuracy.csv"));
+  // The merger's joint loopy BP mode takes the prior falling with height
+  // too, and names it; the default run's title names no prior.
+  const auto top = RunCommand({kCli, "gnss", "eval", scene, "--iterations", "3", "--particles", "4",
+                               "--prior-top", "0.3", "-o", (dir_ / "top").string()});
+  ASSERT_EQ(top.exit_code, 0) << top.err;
+  const auto joint_all = [&](const std::filesystem::path& csv_path) {
+    std::ifstream in(csv_path);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("\"merger, joint loopy BP mode", 0) == 0 &&
+          line.find("\",all,") != std::string::npos) {
+        return line;
+      }
+    }
+    return std::string();
+  };
+  const std::string joint_top = joint_all(dir_ / "top" / "accuracy.csv");
+  const std::string joint_flat = joint_all(dir_ / "eval" / "accuracy.csv");
+  EXPECT_NE(joint_top.find("K = 4, prior 0.5 at the ground falling to 0.3 at the top\",all,"),
+            std::string::npos)
+      << joint_top;
+  ASSERT_FALSE(joint_flat.empty());
+  EXPECT_EQ(joint_flat.find("prior"), std::string::npos) << joint_flat;
+  EXPECT_NE(joint_top.substr(joint_top.find("\",all,")),
+            joint_flat.substr(joint_flat.find("\",all,")));
   const auto top_refused = RunCommand({kCli, "gnss", "eval", scene, "--prior-top", "1"});
   EXPECT_NE(top_refused.exit_code, 0);
   EXPECT_NE(top_refused.err.find("--prior-top"), std::string::npos) << top_refused.err;
@@ -499,6 +524,9 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("map  3/3: truth"));
   EXPECT_THAT(r.out, HasSubstr("3 maps (2 tracks and the true map), 3 pairs"));
+  // Every table names the command that made it, -o left out.
+  EXPECT_THAT(Head(out / "table_4_1.md", 1000),
+              HasSubstr("Made by `fleetmap eval --scenario " + scenario.string() + "`."));
   for (const char* name :
        {"table_4_1.md", "table_4_2.md", "table_4_1.csv", "table_4_2.csv", "failure_reasons.md",
         "evidence_bound.md", "evidence_bound.csv", "fig_4_7.md", "fig_4_7.csv", "fig_4_8.md",
