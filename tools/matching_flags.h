@@ -1,7 +1,9 @@
 #ifndef FLEETMAP_TOOLS_MATCHING_FLAGS_H_
 #define FLEETMAP_TOOLS_MATCHING_FLAGS_H_
 
+#include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -17,12 +19,16 @@ struct MatchingFlags {
   std::string mismatch_test;
   bool no_check = false;
   MatchingOptions values;  // flag values; applied only where a flag is given
+  // One per numeric flag: copies its value from `values` into the options
+  // when the flag was given (ResolveMatchingOptions).
+  std::vector<std::function<void(const CLI::App&, const MatchingOptions&, MatchingOptions&)>> apply;
 };
 
 // Adds --config, --method, --nt, --reliable-std, --distance, --rotation-step,
 // --list-size, --h-threshold, --v-threshold, --min-common, --min-informative,
 // --min-common-fraction, --mismatch-test, --bayes-factor, --outsupported-distance,
-// --mismatch-tolerance and --no-check.
+// --mismatch-tolerance, --association-margin, --duplicate-distance,
+// --area-weighted-move and --no-check.
 void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags);
 
 // Defaults, then the --config file, then the flags given; validated.
