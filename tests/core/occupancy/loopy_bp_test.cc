@@ -1,5 +1,6 @@
 #include "core/occupancy/loopy_bp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -293,6 +294,61 @@ TEST(LoopyBpTest, TheCorrelatedPriorIsExactOnAChain) {
   LoopyBpOptions bad;
   bad.neighbour_coupling = -1.0;
   EXPECT_DEATH(RunLoopyBp({1, 1, 1}, factors, bad), "neighbour_coupling");
+}
+
+// On a grid the correlated prior has loops, so loopy BP is no longer exact;
+// with a weak coupling and damping it must still converge, and land near the
+// exact marginals (enumerated over the 2^9 maps of a 3 x 3 grid).
+TEST(LoopyBpTest, TheCorrelatedPriorConvergesNearTheExactMarginalsOnALoopyGrid) {
+  constexpr int kSide = 3;
+  constexpr int kCells = kSide * kSide;
+  // (P(z | m = 0), P(z | m = 1)) per cell: LOS-like, NLOS-like and blank.
+  const std::vector<std::pair<double, double>> readings = {{1.0, 0.2}, {1.0, 1.0}, {0.4, 1.0},
+                                                           {1.0, 1.0}, {1.0, 0.3}, {1.0, 1.0},
+                                                           {0.2, 1.0}, {1.0, 1.0}, {1.0, 0.5}};
+  std::vector<SnrFactor> factors;
+  for (int c = 0; c < kCells; ++c) {
+    factors.push_back({c, readings[c].first, readings[c].second, {}, {}});
+    factors.back().AddRay(std::vector<std::int64_t>{c + 1});
+  }
+  std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
+  for (int y = 0; y < kSide; ++y) {
+    for (int x = 0; x < kSide; ++x) {
+      const int c = y * kSide + x + 1;
+      if (x + 1 < kSide) pairs.emplace_back(c, c + 1);
+      if (y + 1 < kSide) pairs.emplace_back(c, c + kSide);
+    }
+  }
+  const double coupling = 0.5;
+  LoopyBpOptions options;
+  options.update_positions = false;
+  options.neighbour_coupling = coupling;
+  options.neighbour_pairs = pairs;
+  options.residual_threshold = 1e-10;
+  options.max_iterations = 500;
+  const LoopyBpResult r = RunLoopyBp(std::vector<int>(kCells, 1), factors, options);
+  ASSERT_TRUE(r.converged);
+  ASSERT_EQ(r.cells.size(), static_cast<std::size_t>(kCells));
+  std::vector<double> marginal(kCells, 0.0);
+  double total = 0.0;
+  for (int map = 0; map < (1 << kCells); ++map) {
+    const auto m = [map](std::int64_t c) { return (map >> (c - 1)) & 1; };
+    int agreeing = 0;
+    for (const auto& [a, b] : pairs) agreeing += m(a) == m(b);
+    double w = std::exp(coupling * agreeing);
+    for (int c = 0; c < kCells; ++c) w *= m(c + 1) ? readings[c].second : readings[c].first;
+    total += w;
+    for (int c = 0; c < kCells; ++c) marginal[c] += m(c + 1) * w;
+  }
+  double worst = 0.0;
+  for (int c = 0; c < kCells; ++c) {
+    const double exact = marginal[c] / total;
+    worst = std::max(worst, std::abs(r.p_occupied[c] - exact));
+    // Loopy BP over- or under-counts evidence around the loops, but keeps
+    // every cell on the side of 0.5 the exact posterior is on.
+    EXPECT_EQ(r.p_occupied[c] > 0.5, exact > 0.5) << "cell " << c + 1 << ": " << exact;
+  }
+  EXPECT_LT(worst, 0.05);
 }
 
 TEST(LoopyBpTest, RaysMustMatchTheirCells) {
