@@ -12,10 +12,16 @@
 //  - BM_PatentMappingOnly/threads: 3,730 fixes x 33 = 123,000 rays, one per
 //    reading (positions held), a 1,000 x 800 x 30 m grid (192,000 cells):
 //    the patent's 1.23e5 rays and 1.93e5 cells (320 s in MATLAB).
+//  - BM_PatentMappingOnlyWithPriors/threads: the same with both map priors
+//    beyond the paper on (--prior-top 0.48 --coupling 0.5: ApplyMapPriors,
+//    timed, puts a prior on all 192,000 cells and a Potts factor on every
+//    pair of face neighbours some ray reaches), against the row above run in
+//    the same process for the ratio.
 // Counters: trace_s, graph_s (from RunLoopyBp's call to its first beliefs),
 // and edges_per_s_per_core: ray-cell incidences handled per second over all
 // iterations, divided by the threads.
 #include <chrono>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -83,7 +89,12 @@ Problem Make(int nx, int ny, int epochs, int satellites, int particles) {
   return p;
 }
 
-void Run(benchmark::State& state, Problem& p, bool update_positions) {
+struct Priors {
+  std::optional<double> prior_top;
+  double coupling = 0.0;
+};
+
+void Run(benchmark::State& state, Problem& p, bool update_positions, const Priors& priors = {}) {
   const int threads = static_cast<int>(state.range(0));
   LoopyBpOptions options;
   options.max_iterations = 60;
@@ -107,6 +118,12 @@ void Run(benchmark::State& state, Problem& p, bool update_positions) {
     state.ResumeTiming();
     const auto t0 = std::chrono::steady_clock::now();
     TraceFactorRays(p.grid, p.particles, p.directions, p.factors, threads);
+    if (priors.prior_top || priors.coupling > 0.0) {
+      options.prior_map.clear();
+      options.neighbour_pairs.clear();
+      options.neighbour_coupling = priors.coupling;
+      ApplyMapPriors(p.grid, priors.prior_top, options);
+    }
     start = std::chrono::steady_clock::now();
     trace_s = std::chrono::duration<double>(start - t0).count();
     r = RunLoopyBp(p.k, p.factors, options);
@@ -136,8 +153,19 @@ void BM_PatentMappingOnly(benchmark::State& state) {
   Run(state, p, /*update_positions=*/false);
 }
 
+void BM_PatentMappingOnlyWithPriors(benchmark::State& state) {
+  static Problem p = Make(200, 160, 3730, 33, 1);
+  Run(state, p, /*update_positions=*/false, Priors{0.48, 0.5});
+}
+
 BENCHMARK(BM_PaperSize)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 BENCHMARK(BM_PatentMappingOnly)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
+BENCHMARK(BM_PatentMappingOnlyWithPriors)
     ->Arg(1)
     ->Arg(2)
     ->Unit(benchmark::kSecond)

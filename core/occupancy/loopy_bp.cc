@@ -306,13 +306,19 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
       }
     }
   }
+  // The Potts message 2 atanh(a tanh(l/2)), a = tanh(J/2), is odd in l and,
+  // with E = exp(-|l|), equals sign(l) log(((1+a) + (1-a)E) / ((1-a) +
+  // (1+a)E)): one exponential and one logarithm instead of tanh and atanh,
+  // finite for every l (E in [0, 1]).
   const double coupling_tanh = std::tanh(options.neighbour_coupling / 2.0);
+  const double plus = 1.0 + coupling_tanh, minus = 1.0 - coupling_tanh;
   std::vector<double> to_first(pairs.size(), 0.0), to_second(pairs.size(), 0.0);
   std::vector<double> pair_in(pairs.empty() ? 0 : num_cells, 0.0);
   std::vector<double> last_log_odds(pairs.empty() ? 0 : num_cells);
   for (std::size_t c = 0; c < last_log_odds.size(); ++c) last_log_odds[c] = prior_log_odds[c];
-  const auto pair_message = [&](double cavity_log_odds) {
-    return 2.0 * std::atanh(coupling_tanh * std::tanh(cavity_log_odds / 2.0));
+  const auto pair_message = [plus, minus](double cavity_log_odds) {
+    const double e = std::exp(-std::abs(cavity_log_odds));
+    return std::copysign(std::log((plus + minus * e) / (minus + plus * e)), cavity_log_odds);
   };
 
   std::vector<double> odds(num_cells), belief(num_cells), previous(num_cells, -1.0);
@@ -407,16 +413,22 @@ LoopyBpResult RunLoopyBp(const std::vector<int>& num_particles,
   for (int iteration = 0;; ++iteration) {
     // Step 0: the correlated prior's messages, from the last iteration's log
     // odds (each without the message it got from the same pair).
+    // Each pair's two messages depend on that pair alone (in parallel); the
+    // sums per cell are taken after, in pair order, so that the result is
+    // the same for any number of threads.
     if (!pairs.empty()) {
-      std::fill(pair_in.begin(), pair_in.end(), 0.0);
+#pragma omp parallel for num_threads(threads) schedule(static)
       for (std::size_t p = 0; p < pairs.size(); ++p) {
         const auto [a, b] = pairs[p];
         const double fresh_to_second = pair_message(last_log_odds[a] - to_first[p]);
         const double fresh_to_first = pair_message(last_log_odds[b] - to_second[p]);
         to_second[p] = (1.0 - rho) * fresh_to_second + rho * to_second[p];
         to_first[p] = (1.0 - rho) * fresh_to_first + rho * to_first[p];
-        pair_in[a] += to_first[p];
-        pair_in[b] += to_second[p];
+      }
+      std::fill(pair_in.begin(), pair_in.end(), 0.0);
+      for (std::size_t p = 0; p < pairs.size(); ++p) {
+        pair_in[pairs[p].first] += to_first[p];
+        pair_in[pairs[p].second] += to_second[p];
       }
     }
     // Step 1: beliefs and variable-to-factor messages. A cell's odds are its

@@ -174,6 +174,22 @@ TEST_F(BlockScene, TheResultDoesNotDependOnTheThreadsOrTheCellIds) {
   }
   EXPECT_EQ(far.p_occupied, one.p_occupied);
   EXPECT_EQ(far.particle_weights, one.particle_weights);
+
+  // The correlated prior's messages run on every core too: coupled, the
+  // beliefs move, and still do not depend on the threads.
+  options.num_threads = 1;
+  options.neighbour_coupling = 0.5;
+  for (std::size_t i = 0; i + 1 < one.cells.size(); ++i) {
+    options.neighbour_pairs.emplace_back(one.cells[i], one.cells[i + 1]);
+  }
+  const LoopyBpResult coupled = RunLoopyBp(k, factors, options);
+  EXPECT_NE(coupled.p_occupied, one.p_occupied);
+  for (const int threads : {2, 3}) {
+    options.num_threads = threads;
+    const LoopyBpResult many = RunLoopyBp(k, factors, options);
+    EXPECT_EQ(many.p_occupied, coupled.p_occupied) << threads << " threads, coupled";
+    EXPECT_EQ(many.particle_weights, coupled.particle_weights) << threads << " threads, coupled";
+  }
 }
 
 TEST(LoopyBpTest, OneRayThroughTwoCellsSharesTheBlame) {
