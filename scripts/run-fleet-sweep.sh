@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Runs the simulated fleet of the symmetric room and of the office floor
+# (one walk per agent, and six long tours)
 # (fleetmap fleet, every agent a process, DDS on loopback) under several
 # merger settings and writes what
 # each merged, and how much of it wrongly (placed > 2 m from the simulator's
@@ -30,6 +31,10 @@ settings=(
   "shipped + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }"
   "shipped + area_weighted_move|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }|office_floor"
   "shipped + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }|office_floor"
+  # The office floor walked in six long tours (docs/evaluation.md, "Long walks").
+  "shipped config/merger.txtpb|shipped|office_tours"
+  "shipped + area_weighted_move|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }|office_tours"
+  "strict matching, no informative minimum|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 }|office_tours"
 )
 {
   echo "# The simulated fleet under several merger settings"
