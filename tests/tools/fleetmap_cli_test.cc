@@ -178,6 +178,9 @@ TEST_F(FleetmapCliTest, GnssMapWritesTheMapAndComparesWithTheReference) {
   EXPECT_NE(r.out.find("20 epochs matched by time of day"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("| raw fixes | 0.00 |"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("loopy BP iteration"), std::string::npos) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("Made by `fleetmap gnss map " + log.string() + " --reference " +
+                               log.string() +
+                               " --cell-m 2 --map-height-m 10 --particles 5 --iterations 5`."));
   for (const char* name : {"summary.md", "positions.csv", "map.bt", "slices.png"}) {
     EXPECT_GT(std::filesystem::file_size(dir_ / "map" / name), 0u) << name;
   }
