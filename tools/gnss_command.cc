@@ -160,6 +160,19 @@ std::string CsvField(const std::string& field) {
   return out + "\"";
 }
 
+// The map priors beyond the paper on the command line (--prior-top,
+// --coupling; docs/gnss.md), as gnss eval and gnss map take them.
+struct MapPriorFlags {
+  std::optional<double> top;
+  double coupling = 0.0;
+
+  bool any() const { return top || coupling > 0.0; }
+  void ApplyTo(occupancy::GnssMapperOptions& options) const {
+    options.prior_top = top;
+    options.bp.neighbour_coupling = coupling;
+  }
+};
+
 struct EvalArgs {
   std::string scene;
   std::string out;
@@ -169,8 +182,7 @@ struct EvalArgs {
   double residual_threshold = 1e-3;
   double damping = occupancy::LoopyBpOptions{}.damping;
   double log_odds_prior = 0.2;
-  std::optional<double> prior_top;
-  double coupling = 0.0;
+  MapPriorFlags priors;
   int alternating_turns = 1;
   bool smoother = false;
   std::string command_line;  // for accuracy.md (GivenCommandLine, -o left out)
@@ -178,11 +190,13 @@ struct EvalArgs {
 
 // "0.5", "0.5 at the ground falling to 0.3 at the top" (--prior-top), and
 // ", neighbours coupled with J = 1" (--coupling).
-std::string PriorText(double prior, const std::optional<double>& prior_top, double coupling) {
+std::string PriorText(double prior, const MapPriorFlags& priors) {
   std::string text =
-      prior_top ? fmt::format("{:g} at the ground falling to {:g} at the top", prior, *prior_top)
-                : fmt::format("{:g}", prior);
-  if (coupling > 0.0) text += fmt::format(", neighbours coupled with J = {:g}", coupling);
+      priors.top ? fmt::format("{:g} at the ground falling to {:g} at the top", prior, *priors.top)
+                 : fmt::format("{:g}", prior);
+  if (priors.coupling > 0.0) {
+    text += fmt::format(", neighbours coupled with J = {:g}", priors.coupling);
+  }
   return text;
 }
 
@@ -237,9 +251,8 @@ int RunGnssEval(const EvalArgs& args) {
   GnssMapperOptions base;
   base.bp.max_iterations = args.iterations;
   base.bp.prior_occupied = args.prior;
-  base.prior_top = args.prior_top;
-  base.bp.neighbour_coupling = args.coupling;
-  const std::string prior_text = PriorText(args.prior, args.prior_top, args.coupling);
+  args.priors.ApplyTo(base);
+  const std::string prior_text = PriorText(args.prior, args.priors);
   base.bp.residual_threshold = args.residual_threshold;
   base.bp.damping = args.damping;
   base.log_odds.prior_occupied = args.log_odds_prior;
@@ -399,7 +412,7 @@ int RunGnssEval(const EvalArgs& args) {
     // The joint mode is loopy BP and takes every prior option; the title
     // names them only when one is set, so the default tables keep theirs.
     const EvalArgs defaults;
-    if (args.prior != defaults.prior || args.prior_top || args.coupling > 0.0) {
+    if (args.prior != defaults.prior || args.priors.any()) {
       jr.name += ", prior " + prior_text;
     }
     jr.result.bp = on_lattice(joint_run->map);
@@ -559,8 +572,7 @@ struct MapArgs {
   int iterations = 60;
   double damping = occupancy::LoopyBpOptions{}.damping;
   double prior = 0.5;
-  std::optional<double> prior_top;
-  double coupling = 0.0;
+  MapPriorFlags priors;
   double uere_m = 5.0;
   std::optional<double> uere_all_m;
   bool hot_start = true;
@@ -621,8 +633,7 @@ int RunGnssMap(const MapArgs& args) {
   options.bp.max_iterations = args.iterations;
   options.bp.damping = args.damping;
   options.bp.prior_occupied = args.prior;
-  options.prior_top = args.prior_top;
-  options.bp.neighbour_coupling = args.coupling;
+  args.priors.ApplyTo(options);
   options.covariance.uere_m = args.uere_m;
   if (args.uere_all_m) {
     options.covariance.uere_m = options.covariance.dgps_uere_m = *args.uere_all_m;
@@ -705,7 +716,7 @@ int RunGnssMap(const MapArgs& args) {
       args.uere_all_m
           ? fmt::format("{} m for every fix", *args.uere_all_m)
           : fmt::format("{} m for plain fixes, by quality for RTK and DGPS", args.uere_m),
-      PriorText(args.prior, args.prior_top, args.coupling), how, result.bp.iterations,
+      PriorText(args.prior, args.priors), how, result.bp.iterations,
       result.bp.converged ? " (converged)" : "", args.command_line);
   std::int64_t occupied = 0;
   for (const double p : result.bp.p_occupied) occupied += p >= 0.5;
@@ -830,22 +841,20 @@ void AddAlternatingTurnsOption(CLI::App& cmd, int& turns, bool& smoother) {
                "over the particle filter's moments) instead of taking the filtered ones");
 }
 
-// --damping of every subcommand that runs loopy BP.
-void AddPriorTopOption(CLI::App& cmd, std::optional<double>& prior_top) {
-  cmd.add_option("--prior-top", prior_top,
+// --prior-top and --coupling of every subcommand that maps by loopy BP.
+void AddMapPriorOptions(CLI::App& cmd, MapPriorFlags& priors) {
+  cmd.add_option("--prior-top", priors.top,
                  "P(m = 1) at the top of the map: the prior falls linearly with height from "
                  "--prior to this (beyond the paper; docs/gnss.md)")
       ->check(CLI::Range(1e-6, 1.0 - 1e-6));
-}
-
-void AddCouplingOption(CLI::App& cmd, double& coupling) {
-  cmd.add_option("--coupling", coupling,
+  cmd.add_option("--coupling", priors.coupling,
                  "J of a correlated map prior: a factor exp(J [m_i = m_j]) per pair of face "
                  "neighbours (0: independent cells, the paper's; docs/gnss.md)")
       ->check(CLI::Range(0.0, 20.0))
       ->capture_default_str();
 }
 
+// --damping of every subcommand that runs loopy BP.
 void AddDampingOption(CLI::App& cmd, double& damping) {
   cmd.add_option("--damping", damping,
                  "rho: each factor-to-cell message is (1 - rho) the new one plus rho the old "
@@ -934,8 +943,7 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   AddDampingOption(*eval, eval_args->damping);
-  AddPriorTopOption(*eval, eval_args->prior_top);
-  AddCouplingOption(*eval, eval_args->coupling);
+  AddMapPriorOptions(*eval, eval_args->priors);
   eval->add_option("--log-odds-prior", eval_args->log_odds_prior,
                    "p0 of the log-odds map's inverse sensor model")
       ->check(CLI::Range(1e-6, 1.0 - 1e-6))
@@ -973,8 +981,7 @@ void RegisterGnssCommand(CLI::App& app, int& exit_code) {
   map->add_option("--prior", map_args->prior, "P(m = 1) where the log-odds map says nothing")
       ->check(CLI::Range(1e-6, 1.0 - 1e-6))
       ->capture_default_str();
-  AddPriorTopOption(*map, map_args->prior_top);
-  AddCouplingOption(*map, map_args->coupling);
+  AddMapPriorOptions(*map, map_args->priors);
   map->add_option(
          "--uere", map_args->uere_m,
          "user-equivalent range error of plain (quality 1) fixes, m: C_t = (HDOP x "
