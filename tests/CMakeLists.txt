@@ -18,6 +18,7 @@ fleetmap_test(core_test
   core/evaluation/evidence_bound_test.cc
   core/evaluation/match_evaluation_test.cc
   core/evaluation/office_floor_test.cc
+  core/evaluation/room_tours_test.cc
   core/gnss/gnss_logger_test.cc
   core/gnss/nmea_gpsd_test.cc
   core/gnss/nmea_test.cc

@@ -24,6 +24,18 @@ std::string ShellWord(const std::string& word) {
   return quoted + "'";
 }
 
+// The name a flag was given by: for a pair such as
+// "--x,!--no-x", the one of the value it holds ("no-" names set false).
+std::string FlagName(const CLI::Option& flag, const std::string& first_name) {
+  const std::vector<std::string>& long_names = flag.get_lnames();
+  if (long_names.size() < 2) return first_name;
+  const bool on = flag.as<bool>();
+  for (const std::string& n : long_names) {
+    if ((n.rfind("no-", 0) == 0) != on) return "--" + n;
+  }
+  return first_name;
+}
+
 }  // namespace
 
 std::string GivenCommandLine(const CLI::App& cmd, const std::vector<std::string>& leave_out) {
@@ -53,7 +65,7 @@ std::string GivenCommandLine(const CLI::App& cmd, const std::vector<std::string>
                              : !long_names.empty() ? "--" + long_names.front()
                                                    : "-" + option->get_snames().front();
     if (option->get_expected_max() == 0) {  // a flag: its name is all
-      line += ' ' + name;
+      line += ' ' + FlagName(*option, name);
       continue;
     }
     for (const std::string& value : option->results()) {

@@ -66,6 +66,10 @@ void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags) {
   cmd.add_flag("--area-weighted-move", flags.values.area_weighted_move,
                "compare the prior map moved by area (each hexagon the area-weighted mean of the "
                "prior hexagons over it) instead of by hexagon centre (3.3.2)");
+  cmd.add_flag("--informative-by-base-rate,!--no-informative-by-base-rate",
+               flags.values.informative_by_base_rate,
+               "judge a usually unseen transmitter's hexagons informative where it is seen, not "
+               "where it is not seen (--no-…: as every other transmitter's)");
   cmd.add_flag("--no-check", flags.no_check, "take the first candidate (no check stage)");
 }
 
@@ -87,6 +91,9 @@ Result<MatchingOptions> ResolveMatchingOptions(const MatchingFlags& flags, const
                                 : MatchingOptions::MismatchTest::kHThreshold;
   }
   if (cmd.count("--area-weighted-move") > 0) options.area_weighted_move = true;
+  if (cmd.count("--informative-by-base-rate") > 0) {
+    options.informative_by_base_rate = flags.values.informative_by_base_rate;
+  }
   if (flags.no_check) options.check_stage = false;
   if (Status valid = options.Validate(); !valid) return Error(valid.error());
   return options;

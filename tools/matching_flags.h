@@ -28,7 +28,7 @@ struct MatchingFlags {
 // --list-size, --h-threshold, --v-threshold, --min-common, --min-informative,
 // --min-common-fraction, --mismatch-test, --bayes-factor, --outsupported-distance,
 // --mismatch-tolerance, --association-margin, --duplicate-distance,
-// --area-weighted-move and --no-check.
+// --area-weighted-move, --[no-]informative-by-base-rate and --no-check.
 void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags);
 
 // Defaults, then the --config file, then the flags given; validated.

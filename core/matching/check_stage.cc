@@ -41,19 +41,23 @@ MismatchMeter::MismatchMeter(const HybridMap& user, const HybridMap& prior,
     rule_.bayes_factor = options.bayes_factor;
   }
   area_weighted_ = options.area_weighted_move;
+  base_rate_ = options.informative_by_base_rate;
   if (rule_.bayes_factor || rule_.tolerance_rings > 0 || area_weighted_) return;
   if (tables.user == nullptr) tables.user = VisibilityMismatchEvaluator::CompileUser(user_);
   evaluator_.emplace(std::move(tables.user), user_, prior_, rule_.h_threshold,
                      std::move(tables.prior));
+  evaluator_->JudgeInformativeByBaseRate(base_rate_);
 }
 
 VisibilityMismatch MismatchMeter::Evaluate(const Rigid2d& user_from_prior,
                                            std::span<const Association> associations) {
   if (evaluator_) return evaluator_->Evaluate(user_from_prior, associations);
-  return ComputeVisibilityMismatch(user_,
-                                   area_weighted_ ? AreaWeightedMove(prior_, user_from_prior)
-                                                  : TransformVisibilityMap(prior_, user_from_prior),
-                                   associations, rule_);
+  return ComputeVisibilityMismatch(
+      user_,
+      area_weighted_ ? AreaWeightedMove(prior_, user_from_prior)
+                     : TransformVisibilityMap(prior_, user_from_prior),
+      associations, rule_,
+      base_rate_ ? UsuallyUnseenPairs(user_, prior_, associations) : std::vector<std::uint8_t>{});
 }
 
 std::vector<bool> Outsupported(std::span<const MatchCandidate> candidates,

@@ -67,6 +67,7 @@ class MismatchMeter {
   const VisibilityMap& prior_;
   MismatchRule rule_;
   bool area_weighted_ = false;                            // options.area_weighted_move
+  bool base_rate_ = false;                                // options.informative_by_base_rate
   std::optional<VisibilityMismatchEvaluator> evaluator_;  // eq. 3.14 without tolerance only
 };
 

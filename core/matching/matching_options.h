@@ -52,6 +52,14 @@ struct MatchingOptions {
   // this cannot be judged either: agreement where every transmitter is seen
   // everywhere says nothing about a symmetric layout. 0: the thesis' rule.
   int min_informative_cells = 0;
+  // How a hexagon is judged informative for a pair whose transmitter its two
+  // maps usually do not see (UsuallyUnseen: seen in fewer than half of their
+  // hexagons on average). false: like every pair, where it is (partly) not
+  // seen. true (ours, not the thesis': docs/method.md, "Informative against
+  // the base rate"): where it is (partly) seen, since agreeing that a rarely
+  // seen transmitter is not seen is what any placement shows. Marking is
+  // unchanged.
+  bool informative_by_base_rate = false;
   // ... and fewer compared hexagons than this fraction of the smaller map's
   // hexagons (rounded up) cannot be judged either: a minimum overlap that
   // grows with the maps (an idea of issue 3, measured in

@@ -167,23 +167,34 @@ FLEETMAP_INLINE RatioLanes Gather(const FixedRatio* row, const GatherPlan& plan,
 struct LaneRule {
   explicit LaneRule(const FixedThreshold& threshold)
       : none(RatioLanes{} + kNoEvidence),
+        one(RatioLanes{} + kFixedRatioOne),
         marked_from(RatioLanes{} + static_cast<std::uint16_t>(threshold.marked_from)),
         informative_below(RatioLanes{} + static_cast<std::uint16_t>(threshold.informative_below)) {}
-  RatioLanes none, marked_from, informative_below;
+  RatioLanes none, one, marked_from, informative_below;
 };
+
+// The flipped-lane mask of pair group g (Scratch::flipped).
+FLEETMAP_INLINE LaneMask FlippedLanes(const std::int16_t* flipped, int g) {
+  LaneMask mask;
+  std::memcpy(&mask, flipped + g * kLanes, sizeof mask);
+  return mask;
+}
 
 struct LaneComparison {
   LaneMask takes_part{}, marked{}, informative{};
 
-  // Pairs of the lanes in valid (all by default).
-  FLEETMAP_INLINE void Add(RatioLanes u, RatioLanes p, const LaneRule& rule,
+  // Pairs of the lanes in valid (all by default); lanes set in flipped are
+  // judged informative on Flipped ratios (HexagonComparison::AddJudgedPair).
+  FLEETMAP_INLINE void Add(RatioLanes u, RatioLanes p, const LaneRule& rule, LaneMask flipped,
                            LaneMask valid = LaneMask{} - 1) {
     const LaneMask takes = (u != rule.none) & (p != rule.none) & valid;
     const RatioLanes smaller = u < p ? u : p;  // pminuw/pmaxuw from SSE4.1 on
     const RatioLanes larger = u < p ? p : u;
+    const RatioLanes lower = As<RatioLanes>((As<LaneMask>(smaller) & ~flipped) |
+                                            (As<LaneMask>(rule.one - larger) & flipped));
     takes_part |= takes;
     marked |= takes & (larger - smaller >= rule.marked_from);
-    informative |= takes & (smaller < rule.informative_below);
+    informative |= takes & (lower < rule.informative_below);
   }
 };
 
@@ -253,6 +264,7 @@ struct Landings {
   const GatherPlan* user_plan;
   const GatherPlan* prior_plan;
   const FixedThreshold* threshold;
+  const std::int16_t* flipped;  // per pair lane: -1 where judged on Flipped ratios
 };
 
 // kOneStep: both plans are one step (a single group of <= 8 pairs reading
@@ -266,6 +278,7 @@ FLEETMAP_INLINE Tally CompareLoop(const Landings& d, std::size_t begin, Tally ta
   const int num_groups = static_cast<int>(d.user_plan->group_begin.size()) - 1;
   const LaneStep user_step(d.user_plan->steps.front());
   const LaneStep prior_step(d.prior_plan->steps.front());
+  const LaneMask flipped0 = FlippedLanes(d.flipped, 0);
   std::size_t n_shared = num_shared;
   for (std::size_t i = begin; i < d.n; ++i) {
     const std::int32_t row = d.rows[i];
@@ -276,12 +289,12 @@ FLEETMAP_INLINE Tally CompareLoop(const Landings& d, std::size_t begin, Tally ta
     const FixedRatio* prior_row = d.prior_h + i * d.prior_stride;
     LaneComparison comparison;
     if constexpr (kOneStep) {  // both steps select the lanes of the pairs
-      comparison.Add(Shuffled(user_row, user_step), Shuffled(prior_row, prior_step), rule,
+      comparison.Add(Shuffled(user_row, user_step), Shuffled(prior_row, prior_step), rule, flipped0,
                      user_step.select);
     } else {
       for (int g = 0; g < num_groups; ++g) {
-        comparison.Add(Gather(user_row, *d.user_plan, g), Gather(prior_row, *d.prior_plan, g),
-                       rule);
+        comparison.Add(Gather(user_row, *d.user_plan, g), Gather(prior_row, *d.prior_plan, g), rule,
+                       FlippedLanes(d.flipped, g));
       }
     }
     tally.Count(comparison, !shares);
@@ -328,6 +341,8 @@ FLEETMAP_AVX2 Tally CompareOneStepPairsAvx2(const Landings& d, std::uint32_t* __
       _mm256_set1_epi16(static_cast<std::int16_t>(d.threshold->marked_from));
   const __m256i informative_below =
       _mm256_set1_epi16(static_cast<std::int16_t>(d.threshold->informative_below));
+  const __m256i one = _mm256_set1_epi16(static_cast<std::int16_t>(kFixedRatioOne));
+  const __m256i flipped = Twice(d.flipped);
   const FixedRatio* const user_h = d.user_h + user_step.offset;
   const auto user_stride = static_cast<std::ptrdiff_t>(d.user_stride);
   Tally tally;
@@ -350,12 +365,16 @@ FLEETMAP_AVX2 Tally CompareOneStepPairsAvx2(const Landings& d, std::uint32_t* __
     const __m256i takes = _mm256_andnot_si256(
         _mm256_or_si256(_mm256_cmpeq_epi16(u, none), _mm256_cmpeq_epi16(p, none)), select);
     const __m256i smaller = _mm256_min_epu16(u, p);
-    const __m256i difference = _mm256_sub_epi16(_mm256_max_epu16(u, p), smaller);
+    const __m256i larger = _mm256_max_epu16(u, p);
+    const __m256i difference = _mm256_sub_epi16(larger, smaller);
+    // lower = flipped ? one - larger : smaller (LaneComparison::Add).
+    const __m256i lower = _mm256_or_si256(_mm256_andnot_si256(flipped, smaller),
+                                          _mm256_and_si256(flipped, _mm256_sub_epi16(one, larger)));
     // Unsigned a >= b as max(a, b) == a; a < b as its complement.
     const __m256i marked = _mm256_and_si256(
         takes, _mm256_cmpeq_epi16(_mm256_max_epu16(difference, marked_from), difference));
     const __m256i informative = _mm256_andnot_si256(
-        _mm256_cmpeq_epi16(_mm256_max_epu16(smaller, informative_below), smaller), takes);
+        _mm256_cmpeq_epi16(_mm256_max_epu16(lower, informative_below), lower), takes);
     // Per 128-bit half: bytes 0-7 take part, 8-15 marked (as Tally::Count).
     const auto bits =
         static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_packs_epi16(takes, marked)));
@@ -441,7 +460,8 @@ FLEETMAP_MULTIVERSION Tally CompareAccumulated(const Landings& d,
     const FixedRatio* prior_row = prior_h + b * d.prior_stride;
     LaneComparison comparison;
     for (int g = 0; g < num_groups; ++g) {
-      comparison.Add(Gather(user_row, *d.user_plan, g), Gather(prior_row, *d.prior_plan, g), rule);
+      comparison.Add(Gather(user_row, *d.user_plan, g), Gather(prior_row, *d.prior_plan, g), rule,
+                     FlippedLanes(d.flipped, g));
     }
     tally.Count(comparison, true);
   }
@@ -466,6 +486,17 @@ std::shared_ptr<T> NewTable(const VisibilityMap& map) {
   table->hex_side_m = map.hex_side_m();
   table->column = ColumnsOf(map);
   table->stride = RoundUpToLanes(table->column.size());
+  // Base rates per column (SeenShare).
+  std::vector<int> with_evidence(table->column.size(), 0), seen(table->column.size(), 0);
+  ForEachColumn(map, table->column, false, [&](std::size_t, int column, const TxCounters& c) {
+    with_evidence[column] += c.seen + c.not_seen > 0.0;
+    seen[column] += CountsAsSeen(c);
+  });
+  table->seen_share.resize(table->column.size());
+  for (std::size_t k = 0; k < table->column.size(); ++k) {
+    table->seen_share[k] =
+        with_evidence[k] > 0 ? static_cast<double>(seen[k]) / with_evidence[k] : 1.0;
+  }
   return table;
 }
 
@@ -580,6 +611,12 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
   const std::size_t num_pairs = user_cols.size();
   VisibilityMismatch result;
   if (num_pairs == 0 || user_.empty()) return result;
+  std::vector<std::int16_t>& flipped = scratch_.flipped;
+  flipped.assign(RoundUpToLanes(num_pairs), 0);
+  for (std::size_t k = 0; k < num_pairs && base_rate_; ++k) {
+    flipped[k] =
+        UsuallyUnseen(table_->seen_share[user_cols[k]], prior_->seen_share[prior_cols[k]]) ? -1 : 0;
+  }
   PlanGather(user_cols, user_plan_);
   PlanGather(prior_cols, prior_plan_);
 
@@ -631,7 +668,8 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
                           .prior_stride = prior_->stride,
                           .user_plan = &user_plan_,
                           .prior_plan = &prior_plan_,
-                          .threshold = &threshold_};
+                          .threshold = &threshold_,
+                          .flipped = flipped.data()};
   std::size_t num_shared = 0;
   Tally tally = CompareLandings(landings, shared_.data(), num_shared);
 

@@ -20,6 +20,8 @@ namespace fleetmap {
 // Evaluate(user_from_prior, associations) returns exactly
 //   ComputeVisibilityMismatch(user,
 //       TransformVisibilityMap(prior, user_from_prior), associations, h)
+// (with UsuallyUnseenPairs(user, prior, associations) as its last argument
+// when JudgeInformativeByBaseRate is on)
 // without building the transformed map, in two passes over the prior
 // hexagons:
 //  1. every centre is moved (CellMover, as TransformVisibilityMap moves it)
@@ -59,6 +61,7 @@ class VisibilityMismatchEvaluator {
     double hex_side_m = 0.0;
     absl::flat_hash_map<TransmitterId, int> column;
     std::size_t stride = 0;  // columns per row, a multiple of kLanes
+    std::vector<double> seen_share;  // per column: its base rate (SeenShare)
   };
   struct UserTable : Table {
     // Fixed-point H ratio per (cell, transmitter column), rows of stride
@@ -99,6 +102,12 @@ class VisibilityMismatchEvaluator {
   VisibilityMismatch Evaluate(const Rigid2d& user_from_prior,
                               std::span<const Association> associations);
 
+  // With on, Evaluate judges the informativeness of every usually unseen
+  // pair (UsuallyUnseen of the two tables' base rates) on Flipped ratios,
+  // as ComputeVisibilityMismatch with UsuallyUnseenPairs(user, prior, ...)
+  // does (MatchingOptions::informative_by_base_rate). Off by default.
+  void JudgeInformativeByBaseRate(bool on) { base_rate_ = on; }
+
   // Whether Evaluate may use its AVX2 loop where the CPU has AVX2 (the
   // default); tests turn it off to check the portable loops against it.
   // Process-wide; not to be changed while another thread evaluates.
@@ -127,6 +136,7 @@ class VisibilityMismatchEvaluator {
     std::vector<double> seen, not_seen;      // accumulated W_Y, W_N rows per collided row
     std::vector<FixedRatio> ratios;          // their fixed-point H ratios
     std::vector<int> user_cols, prior_cols;  // columns of the candidate's pairs
+    std::vector<std::int16_t> flipped;       // per pair, padded to kLanes: -1 if flipped
   };
   struct GatherPlan {
     std::vector<GatherStep> steps;
@@ -136,6 +146,7 @@ class VisibilityMismatchEvaluator {
  private:
   const VisibilityMap& user_;
   FixedThreshold threshold_;
+  bool base_rate_ = false;
 
   std::shared_ptr<const UserTable> table_;   // the user side
   std::shared_ptr<const PriorTable> prior_;  // the prior side

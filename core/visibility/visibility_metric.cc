@@ -3,23 +3,31 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/result.h"
+
 namespace fleetmap {
 namespace {
 
 // The comparison of every prior hexagon that lands on a user hexagon, one
 // associated pair at a time (add_pair(hexagon, cell, association, user
-// counters, prior counters), either counter may be nullptr).
+// counters, prior counters, flipped), either counter may be nullptr;
+// flipped: usually_unseen holds a nonzero entry for the association).
 template <typename AddPair>
 VisibilityMismatch Compare(const VisibilityMap& user, const VisibilityMap& prior_in_user,
-                           std::span<const Association> associations, AddPair add_pair) {
+                           std::span<const Association> associations,
+                           std::span<const std::uint8_t> usually_unseen, AddPair add_pair) {
+  FLEETMAP_CHECK(usually_unseen.empty() || usually_unseen.size() == associations.size(),
+                 "usually_unseen needs one entry per association");
   VisibilityMismatch result;
   for (const VisibilityMap::Cell& cell : prior_in_user.cells()) {
     if (user.Find(cell.cell) == nullptr) continue;
     HexagonComparison hexagon;
-    for (const Association& a : associations) {
+    for (std::size_t k = 0; k < associations.size(); ++k) {
+      const Association& a = associations[k];
       const auto u = user.Counter(cell.cell, a.user_id);
       const auto p = prior_in_user.Counter(cell.cell, a.prior_id);
-      add_pair(hexagon, cell.cell, a, u ? &*u : nullptr, p ? &*p : nullptr);
+      add_pair(hexagon, cell.cell, a, u ? &*u : nullptr, p ? &*p : nullptr,
+               !usually_unseen.empty() && usually_unseen[k] != 0);
     }
     hexagon.CountInto(result);
   }
@@ -38,21 +46,44 @@ double LogVisibilityBayesFactor(const TxCounters& user, const TxCounters& prior)
          LogBeta(0.5, 0.5);
 }
 
-VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
-                                             const VisibilityMap& prior_in_user,
-                                             std::span<const Association> associations,
-                                             double h_threshold) {
-  const FixedThreshold threshold(h_threshold);
-  return Compare(
-      user, prior_in_user, associations,
-      [&threshold](HexagonComparison& hexagon, HexCell, const Association&, const TxCounters* u,
-                   const TxCounters* p) { hexagon.AddPair(u, p, threshold); });
+double SeenShare(const VisibilityMap& map, TransmitterId id) {
+  int with_evidence = 0, seen = 0;
+  for (const VisibilityMap::Cell& cell : map.cells()) {
+    const auto c = map.Counter(cell.cell, id);
+    if (!c || c->seen + c->not_seen <= 0.0) continue;
+    ++with_evidence;
+    seen += CountsAsSeen(*c);
+  }
+  return with_evidence > 0 ? static_cast<double>(seen) / with_evidence : 1.0;
+}
+
+std::vector<std::uint8_t> UsuallyUnseenPairs(const VisibilityMap& user, const VisibilityMap& prior,
+                                             std::span<const Association> associations) {
+  std::vector<std::uint8_t> out;
+  out.reserve(associations.size());
+  for (const Association& a : associations) {
+    out.push_back(UsuallyUnseen(SeenShare(user, a.user_id), SeenShare(prior, a.prior_id)));
+  }
+  return out;
 }
 
 VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
                                              const VisibilityMap& prior_in_user,
                                              std::span<const Association> associations,
-                                             const MismatchRule& rule) {
+                                             double h_threshold,
+                                             std::span<const std::uint8_t> usually_unseen) {
+  const FixedThreshold threshold(h_threshold);
+  return Compare(user, prior_in_user, associations, usually_unseen,
+                 [&threshold](HexagonComparison& hexagon, HexCell, const Association&,
+                              const TxCounters* u, const TxCounters* p,
+                              bool flipped) { hexagon.AddPair(u, p, threshold, flipped); });
+}
+
+VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
+                                             const VisibilityMap& prior_in_user,
+                                             std::span<const Association> associations,
+                                             const MismatchRule& rule,
+                                             std::span<const std::uint8_t> usually_unseen) {
   const FixedThreshold threshold(rule.h_threshold);
   const double log_factor = rule.bayes_factor ? std::log(*rule.bayes_factor) : 0.0;
   // Whether counters u and p (both with evidence) disagree.
@@ -69,9 +100,9 @@ VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
   };
   const int k = rule.tolerance_rings;
   return Compare(
-      user, prior_in_user, associations,
+      user, prior_in_user, associations, usually_unseen,
       [&](HexagonComparison& hexagon, HexCell cell, const Association& a, const TxCounters* u,
-          const TxCounters* p) {
+          const TxCounters* p, bool flipped) {
         const FixedRatio u_h = u ? FixedHexRatio(u->seen, u->not_seen) : kNoEvidence;
         const FixedRatio p_h = p ? FixedHexRatio(p->seen, p->not_seen) : kNoEvidence;
         const bool takes_part = u_h != kNoEvidence && p_h != kNoEvidence;
@@ -89,7 +120,7 @@ VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
             }
           }
         }
-        hexagon.AddJudgedPair(u_h, p_h, threshold, pair_marked);
+        hexagon.AddJudgedPair(u_h, p_h, threshold, pair_marked, flipped);
       });
 }
 

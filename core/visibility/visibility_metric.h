@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <vector>
 
 #include "core/common/association.h"
 #include "core/visibility/visibility_map.h"
@@ -34,7 +35,10 @@ struct VisibilityMismatch {
   // Compared hexagons where some taking-part pair has H < 1 - h_threshold in
   // either map: a transmitter (partly) not seen there. Only such hexagons
   // can tell apart candidates that permute transmitters seen everywhere (a
-  // symmetric layout); ours, not the thesis' (docs/method.md).
+  // symmetric layout); ours, not the thesis' (docs/method.md). For a pair
+  // judged against its base rate and usually unseen (UsuallyUnseen), the
+  // other way round: H > h_threshold in either map, the transmitter (partly)
+  // seen there.
   int n_informative = 0;
 
   // V_ratio of eq. 3.11; empty when no hexagon could be compared.
@@ -67,9 +71,47 @@ inline FixedRatio FixedHexRatio(double seen, double not_seen) {
   return seen + not_seen > 0.0 ? ToFixedRatio(HexRatio(seen, not_seen)) : kNoEvidence;
 }
 
+// The value of a pair whose informativeness is judged upside down (a usually
+// unseen transmitter, UsuallyUnseen): 1 - H, with kNoEvidence kept (in 16-bit
+// arithmetic kFixedRatioOne - kNoEvidence wraps to kNoEvidence, which the
+// vector loops rely on). |H_u - H_p| is the same for the flipped pair.
+inline FixedRatio Flipped(FixedRatio h) {
+  return h == kNoEvidence ? kNoEvidence : static_cast<FixedRatio>(kFixedRatioOne - h);
+}
+static_assert(static_cast<FixedRatio>(kFixedRatioOne - kNoEvidence) == kNoEvidence);
+
+// Whether the counters count as "seen" for a transmitter's base rate: some
+// evidence (W_Y + W_N > 0) and H >= 1/2 (in fixed point).
+inline bool CountsAsSeen(const TxCounters& c) {
+  const FixedRatio h = FixedHexRatio(c.seen, c.not_seen);
+  return h != kNoEvidence && h >= ToFixedRatio(0.5);
+}
+
+// The base rate of a transmitter in a map: the share of the hexagons with
+// evidence for it (W_Y + W_N > 0) where it counts as seen (CountsAsSeen); 1
+// when no hexagon holds evidence.
+double SeenShare(const VisibilityMap& map, TransmitterId id);
+
+// Decision (ours, not the thesis': docs/method.md, informative_by_base_rate):
+// an associated pair is usually unseen when its two maps' base rates
+// (SeenShare) average below one half. Agreement on "not seen" of such a
+// transmitter is what both maps show almost everywhere, so it tells
+// candidates apart no better than agreement on "seen" of a transmitter seen
+// everywhere; for such a pair a hexagon is informative where the transmitter
+// is (partly) seen instead.
+inline bool UsuallyUnseen(double user_share, double prior_share) {
+  return user_share + prior_share < 1.0;
+}
+
+// UsuallyUnseen for every association (1: usually unseen), from the base
+// rates of the user map and of the prior map (either frame: moving a map
+// does not change its counters).
+std::vector<std::uint8_t> UsuallyUnseenPairs(const VisibilityMap& user, const VisibilityMap& prior,
+                                             std::span<const Association> associations);
+
 // H_threshold in fixed point: a pair is marked when |H_u - H_p| >=
 // H_threshold (eq. 3.14), and informative when min(H_u, H_p) < 1 -
-// H_threshold.
+// H_threshold (for a flipped pair: max(H_u, H_p) > H_threshold).
 struct FixedThreshold {
   explicit FixedThreshold(double h_threshold)
       : marked_from(ToFixedRatio(h_threshold)), informative_below(kFixedRatioOne - marked_from) {}
@@ -89,26 +131,31 @@ struct HexagonComparison {
   bool informative = false;
 
   // user or prior may be nullptr (no counters for the transmitter).
-  void AddPair(const TxCounters* user, const TxCounters* prior, const FixedThreshold& threshold) {
+  // flipped: the pair is usually unseen (UsuallyUnseen) and judged so.
+  void AddPair(const TxCounters* user, const TxCounters* prior, const FixedThreshold& threshold,
+               bool flipped = false) {
     AddPair(user == nullptr ? kNoEvidence : FixedHexRatio(user->seen, user->not_seen),
-            prior == nullptr ? kNoEvidence : FixedHexRatio(prior->seen, prior->not_seen),
-            threshold);
+            prior == nullptr ? kNoEvidence : FixedHexRatio(prior->seen, prior->not_seen), threshold,
+            flipped);
   }
   // The rule itself, on fixed-point ratios (kNoEvidence takes no part).
-  void AddPair(FixedRatio user, FixedRatio prior, const FixedThreshold& threshold) {
+  void AddPair(FixedRatio user, FixedRatio prior, const FixedThreshold& threshold,
+               bool flipped = false) {
     const int difference = user > prior ? user - prior : prior - user;
-    AddJudgedPair(user, prior, threshold, difference >= threshold.marked_from);
+    AddJudgedPair(user, prior, threshold, difference >= threshold.marked_from, flipped);
   }
   // A pair whose disagreement another rule judged (pair_marked): it takes
-  // part and is informative as by eq. 3.14's rule, and marks the hexagon
-  // when it takes part and pair_marked. Bitwise, without branches: this runs
-  // for every pair of every common hexagon of every candidate.
+  // part and is informative as by eq. 3.14's rule (on Flipped ratios when
+  // flipped), and marks the hexagon when it takes part and pair_marked.
+  // Bitwise, without branches: this runs for every pair of every common
+  // hexagon of every candidate.
   void AddJudgedPair(FixedRatio user, FixedRatio prior, const FixedThreshold& threshold,
-                     bool pair_marked) {
+                     bool pair_marked, bool flipped = false) {
     const bool takes_part = (user != kNoEvidence) & (prior != kNoEvidence);
     compared |= takes_part;
     marked |= takes_part & pair_marked;
-    informative |= takes_part & (std::min(user, prior) < threshold.informative_below);
+    const FixedRatio lower = flipped ? Flipped(std::max(user, prior)) : std::min(user, prior);
+    informative |= takes_part & (lower < threshold.informative_below);
   }
   // Adds this hexagon to N_common and N_marked.
   void CountInto(VisibilityMismatch& mismatch) const {
@@ -130,10 +177,16 @@ struct HexagonComparison {
 // at least one pair takes part in it, and it is marked if
 // |H_u - H_p| >= h_threshold for any pair taking part (eq. 3.14), compared
 // in fixed point (FixedRatio).
+//
+// usually_unseen, if not empty, holds one entry per association: nonzero
+// where the pair's informativeness is judged against its base rate
+// (UsuallyUnseenPairs; MatchingOptions::informative_by_base_rate). Marking is
+// unchanged by it.
 VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
                                              const VisibilityMap& prior_in_user,
                                              std::span<const Association> associations,
-                                             double h_threshold);
+                                             double h_threshold,
+                                             std::span<const std::uint8_t> usually_unseen = {});
 
 // A statistical test on the counters (an idea of issue 3; ours, not the
 // thesis'): how much more likely the counters of one transmitter in one
@@ -174,7 +227,8 @@ struct MismatchRule {
 VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,
                                              const VisibilityMap& prior_in_user,
                                              std::span<const Association> associations,
-                                             const MismatchRule& rule);
+                                             const MismatchRule& rule,
+                                             std::span<const std::uint8_t> usually_unseen = {});
 
 // ComputeVisibilityMismatch with a pair marked when its Bayes factor
 // (LogVisibilityBayesFactor) is at least bayes_factor (> 1), instead of

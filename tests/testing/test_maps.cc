@@ -5,6 +5,8 @@
 #include <absl/container/flat_hash_set.h>
 #include <gtest/gtest.h>
 
+#include "core/scenario/scenario_geometry.h"
+
 namespace fleetmap::testing {
 
 VisibilityMap RandomVisibilityMap(std::mt19937& rng, double hex_side_m, int num_cells,
@@ -38,6 +40,46 @@ Scenario ShippedScenario(const std::string& name) {
     return {};
   }
   return *s;
+}
+
+double TrackPair::TurnDeg(const MatchResult& match) const {
+  return std::abs(NormalizeAngle(match.user_from_prior.angle() - truth.angle())) * 180.0 /
+         std::numbers::pi;
+}
+
+TrackPair BuildTrackPair(const Scenario& scenario, std::uint32_t user_track,
+                         std::uint32_t prior_track) {
+  const ScenarioGeometry geometry(scenario);
+  const ThesisEvaluationOptions options;
+  EXPECT_EQ(options.slam.hex_sides_m[1], 1.0);
+  TrackPair pair;
+  const ScenarioTrack* user = scenario.FindTrack(user_track);
+  const ScenarioTrack* prior = scenario.FindTrack(prior_track);
+  if (user == nullptr || prior == nullptr) {
+    ADD_FAILURE() << "no track " << user_track << " or " << prior_track;
+    return pair;
+  }
+  pair.user = BuildTrackMap(geometry, *user, options);
+  pair.prior = BuildTrackMap(geometry, *prior, options);
+  EXPECT_EQ(pair.user.per_hex.size(), 3u);
+  EXPECT_EQ(pair.prior.per_hex.size(), 3u);
+  pair.truth = pair.user.world_from_map.inverse() * pair.prior.world_from_map;
+  return pair;
+}
+
+void ExpectSameWorld(const Scenario& a, const Scenario& b) {
+  ASSERT_EQ(a.segments.size(), b.segments.size());
+  for (std::size_t i = 0; i < a.segments.size(); ++i) {
+    EXPECT_EQ(a.segments[i].a, b.segments[i].a) << i;
+    EXPECT_EQ(a.segments[i].b, b.segments[i].b) << i;
+    EXPECT_EQ(a.segments[i].reflecting, b.segments[i].reflecting) << i;
+  }
+  EXPECT_EQ(a.obstacles, b.obstacles);
+  ASSERT_EQ(a.transmitters.size(), b.transmitters.size());
+  for (std::size_t i = 0; i < a.transmitters.size(); ++i) {
+    EXPECT_EQ(a.transmitters[i].position, b.transmitters[i].position) << i;
+  }
+  EXPECT_EQ(a.walkable_area, b.walkable_area);
 }
 
 }  // namespace fleetmap::testing

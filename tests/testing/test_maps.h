@@ -8,7 +8,9 @@
 
 #include <gmock/gmock.h>
 
+#include "core/evaluation/thesis_evaluation.h"
 #include "core/map/hybrid_map.h"
+#include "core/matching/map_matcher.h"
 #include "core/scenario/scenario.h"
 #include "core/simulation/synthetic_maps.h"
 #include "core/transform/rigid2d.h"
@@ -29,6 +31,22 @@ VisibilityMap RandomVisibilityMap(std::mt19937& rng, double hex_side_m, int num_
 // A scenario shipped in config/scenarios (name without extension); a load
 // error fails the calling test.
 Scenario ShippedScenario(const std::string& name);
+
+// The maps of two tracks of a scenario as fleetmap eval builds them (seed
+// 1, hexagons of 2, 1 and 0.5 m: per_hex[1] is 1 m), and the true transform
+// between their frames.
+struct TrackPair {
+  EvaluationMap user, prior;
+  Rigid2d truth;  // user_from_prior
+  // How far a match's rotation is from the truth's, in degrees.
+  double TurnDeg(const MatchResult& match) const;
+};
+TrackPair BuildTrackPair(const Scenario& scenario, std::uint32_t user_track,
+                         std::uint32_t prior_track);
+
+// Expects two scenarios to be the same world: walls, obstacles, transmitters
+// and walkable area equal (a scene shipped twice with other tracks).
+void ExpectSameWorld(const Scenario& a, const Scenario& b);
 
 // Matches a Rigid2d whose angle and translation are within tolerances.
 MATCHER_P3(IsNearlyRigid, expected, max_angle_rad, max_translation_m,

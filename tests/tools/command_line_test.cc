@@ -21,6 +21,7 @@ struct Apps {
   std::optional<double> prior_top;
   bool smoother = false;
   bool hot_start = true;
+  bool base_rate = true;
   std::string label;
 
   Apps() {
@@ -33,6 +34,7 @@ struct Apps {
     eval->add_option("--prior-top", prior_top);
     eval->add_flag("--smoother", smoother);
     eval->add_flag("!--no-hot-start", hot_start);
+    eval->add_flag("--base-rate,!--no-base-rate", base_rate);
     eval->add_option("--label", label);
   }
 
@@ -62,6 +64,17 @@ TEST(GivenCommandLineTest, NamesNegatedFlagsAndQuotesWhatAShellWouldRead) {
   EXPECT_EQ(apps.Parse({"gnss", "eval", "my scene.txtpb", "--no-hot-start", "--label", "it's"}),
             "fleetmap gnss eval 'my scene.txtpb' --no-hot-start --label 'it'\\''s'");
   EXPECT_FALSE(apps.hot_start);
+}
+
+TEST(GivenCommandLineTest, NamesAFlagPairByTheNameGiven) {
+  Apps off;
+  EXPECT_EQ(off.Parse({"gnss", "eval", "s.txtpb", "--no-base-rate"}),
+            "fleetmap gnss eval s.txtpb --no-base-rate");
+  EXPECT_FALSE(off.base_rate);
+  Apps on;
+  EXPECT_EQ(on.Parse({"gnss", "eval", "s.txtpb", "--base-rate"}),
+            "fleetmap gnss eval s.txtpb --base-rate");
+  EXPECT_TRUE(on.base_rate);
 }
 
 TEST(GivenCommandLineTest, LeavesOutOnlyTheOptionsNamed) {

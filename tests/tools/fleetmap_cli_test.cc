@@ -359,6 +359,15 @@ TEST_F(FleetmapCliTest, ConfigFileIsOverriddenByFlags) {
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_EQ(nlohmann::json::parse(o.out)["method"], "standard");
   EXPECT_EQ(nlohmann::json::parse(o.out)["nt"], 2);
+  // A boolean option of the file turned off and on by its flag pair.
+  for (const char* flag : {"--no-informative-by-base-rate", "--informative-by-base-rate"}) {
+    const auto b = RunCommand({kCli, "match", kUser, kPrior, "--config",
+                               FLEETMAP_SOURCE_DIR "/config/matching-informative.txtpb", flag});
+    EXPECT_EQ(b.exit_code, 0) << flag << ": " << b.err;
+  }
+  const auto bad = RunCommand({kCli, "match", kUser, kPrior, "--informative-by-base-rate=maybe"});
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("informative-by-base-rate"), std::string::npos) << bad.err;
 }
 
 TEST_F(FleetmapCliTest, ScenarioSummarizesAndWritesTheTrueMap) {

@@ -116,6 +116,17 @@ TEST_F(OptionsFileErrorTest, AreaWeightedMoveIsRead) {
   EXPECT_THAT(bad.error(), HasSubstr("area_weighted_move"));
 }
 
+TEST_F(OptionsFileErrorTest, InformativeByBaseRateIsReadAndWritten) {
+  const auto r = ReadMatchingOptionsFile(Write("informative_by_base_rate: true\n"));
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_TRUE(r->informative_by_base_rate);
+  EXPECT_TRUE(ApplyProto(ToProto(*r), MatchingOptions{}).informative_by_base_rate);
+  EXPECT_FALSE(MatchingOptions{}.informative_by_base_rate);
+  const auto bad = ReadMatchingOptionsFile(Write("informative_by_base_rate: maybe\n"));
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), HasSubstr("informative_by_base_rate"));
+}
+
 TEST_F(OptionsFileErrorTest, UnclearAssociationFieldsAreReadAndChecked) {
   const auto r =
       ReadMatchingOptionsFile(Write("association_margin: 1.5\nduplicate_distance_m: 3\n"));

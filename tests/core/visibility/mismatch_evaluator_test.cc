@@ -1,5 +1,6 @@
 #include "core/visibility/mismatch_evaluator.h"
 
+#include <algorithm>
 #include <numbers>
 #include <random>
 #include <string>
@@ -33,6 +34,63 @@ VisibilityMismatch ExpectEqualsReference(VisibilityMismatchEvaluator& evaluator,
   EXPECT_EQ(evaluator.Evaluate(user_from_prior, pairs), reference) << label << " (portable loops)";
   VisibilityMismatchEvaluator::AllowAvx2(true);
   return reference;
+}
+
+// The map with the counters of the ids in rare ordered so that W_N >= W_Y:
+// transmitters the map usually does not see (H >= 1/2 only where W_Y = W_N).
+VisibilityMap MostlyUnseen(const VisibilityMap& map, const std::vector<TransmitterId>& rare) {
+  VisibilityMap out(map.hex_side_m());
+  for (const VisibilityMap::Cell& cell : map.cells()) {
+    for (const TxCounters& c : cell.counters) {
+      const bool flip = std::ranges::find(rare, c.id) != rare.end();
+      out.Add(cell.cell, c.id, flip ? std::min(c.seen, c.not_seen) : c.seen,
+              flip ? std::max(c.seen, c.not_seen) : c.not_seen);
+    }
+  }
+  return out;
+}
+
+// Judged against the base rate (MatchingOptions::informative_by_base_rate),
+// the evaluator equals transform-then-compare with UsuallyUnseenPairs of the
+// unmoved maps, with and without AVX2, for one group of lanes and for
+// several; and the base rate changes what is informative (else this test
+// could not tell whether it was applied), not what is marked.
+TEST(VisibilityMismatchEvaluatorTest, EqualsReferenceWhenJudgedAgainstTheBaseRate) {
+  std::mt19937 rng(51);
+  const std::vector<TransmitterId> user_ids = Ids(0, 10), prior_ids = Ids(100, 10);
+  int changed = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const VisibilityMap user =
+        MostlyUnseen(testing::RandomVisibilityMap(rng, 1.0, 400, user_ids, true), {3, 4, 7, 8, 9});
+    const VisibilityMap prior = MostlyUnseen(
+        testing::RandomVisibilityMap(rng, 1.0, 400, prior_ids, true), {102, 103, 107, 108, 109});
+    std::vector<Association> pairs{{0, 100}, {1, 101}, {3, 103}, {4, 104}, {2, 102}};
+    if (trial % 2 == 1) {  // a second group of lanes
+      for (TransmitterId id = 5; id < 10; ++id) pairs.push_back({id, 100 + id});
+      pairs.push_back({8, 101});
+      pairs.push_back({9, 100});
+    }
+    const std::vector<std::uint8_t> flips = UsuallyUnseenPairs(user, prior, pairs);
+    ASSERT_EQ(flips.size(), pairs.size());
+    EXPECT_EQ(flips[0], 0);  // both usually seen
+    EXPECT_EQ(flips[2], 1);  // both usually unseen
+    const Rigid2d user_from_prior = testing::RandomRigid(rng, 2.0);
+    const VisibilityMap moved = TransformVisibilityMap(prior, user_from_prior);
+    const VisibilityMismatch plain = ComputeVisibilityMismatch(user, moved, pairs, 0.3);
+    const VisibilityMismatch reference = ComputeVisibilityMismatch(user, moved, pairs, 0.3, flips);
+    VisibilityMismatchEvaluator evaluator(user, prior, 0.3);
+    EXPECT_EQ(evaluator.Evaluate(user_from_prior, pairs), plain) << trial << " (off by default)";
+    evaluator.JudgeInformativeByBaseRate(true);
+    const std::string label = "trial " + std::to_string(trial);
+    EXPECT_EQ(evaluator.Evaluate(user_from_prior, pairs), reference) << label;
+    VisibilityMismatchEvaluator::AllowAvx2(false);
+    EXPECT_EQ(evaluator.Evaluate(user_from_prior, pairs), reference) << label << " (portable)";
+    VisibilityMismatchEvaluator::AllowAvx2(true);
+    EXPECT_EQ(reference.n_common, plain.n_common);
+    EXPECT_EQ(reference.n_marked, plain.n_marked);
+    changed += reference.n_informative != plain.n_informative;
+  }
+  EXPECT_GE(changed, 3);  // 0 if the flips were ignored
 }
 
 // The fused fast path equals transform-then-compare exactly, for random maps,

@@ -54,6 +54,61 @@ TEST_F(VisibilityMismatchTest, CountsCommonAndMarkedHexagons) {
   EXPECT_DOUBLE_EQ(*m.v_ratio(), 0.5);  // eq. 3.11
 }
 
+// A base rate is the share of hexagons with evidence where H >= 1/2; a pair
+// is usually unseen when its two maps' shares average below one half.
+TEST_F(VisibilityMismatchTest, BaseRatesCountHexagonsWithEvidence) {
+  user_.Add({0, 0}, 1, 1, 0);  // seen
+  user_.Add({1, 0}, 1, 0, 1);  // not seen
+  user_.Add({2, 0}, 1, 0, 2);  // not seen
+  user_.Add({3, 0}, 1, 1, 1);  // H = 1/2: counts as seen
+  user_.Add({4, 0}, 1, 0, 0);  // no evidence: not counted
+  EXPECT_DOUBLE_EQ(SeenShare(user_, 1), 0.5);
+  EXPECT_DOUBLE_EQ(SeenShare(user_, 7), 1.0);  // no evidence anywhere
+  prior_.Add({0, 0}, 11, 0, 1);
+  prior_.Add({0, 0}, 12, 1, 0);
+  EXPECT_DOUBLE_EQ(SeenShare(prior_, 11), 0.0);
+  EXPECT_TRUE(UsuallyUnseen(0.5, 0.0));
+  EXPECT_FALSE(UsuallyUnseen(0.5, 0.5));
+  EXPECT_FALSE(UsuallyUnseen(1.0, 0.2));
+  const std::vector<std::uint8_t> flips = UsuallyUnseenPairs(user_, prior_, pairs_);
+  // Pair 2: no evidence for user 2 counts as a share of 1, usually seen.
+  EXPECT_EQ(flips, (std::vector<std::uint8_t>{1, 0}));
+}
+
+// For a usually unseen pair a hexagon is informative where the transmitter
+// is (partly) seen in either map, not where both agree it is not seen; a
+// hexagon is marked as before.
+TEST_F(VisibilityMismatchTest, AUsuallyUnseenPairIsInformativeWhereItIsSeen) {
+  const std::vector<Association> pair{{1, 11}};
+  user_.Add({0, 0}, 1, 0, 2);  // both not seen
+  prior_.Add({0, 0}, 11, 0, 3);
+  user_.Add({1, 0}, 1, 2, 0);  // seen in the user map only
+  prior_.Add({1, 0}, 11, 0, 2);
+  user_.Add({2, 0}, 1, 3, 0);  // both seen
+  prior_.Add({2, 0}, 11, 2, 0);
+  const VisibilityMismatch plain = ComputeVisibilityMismatch(user_, prior_, pair, 0.4);
+  EXPECT_EQ(plain.n_common, 3);
+  EXPECT_EQ(plain.n_marked, 1);
+  EXPECT_EQ(plain.n_informative, 2);  // (0,0) and (1,0): not seen somewhere
+  const std::vector<std::uint8_t> flipped{1};
+  const VisibilityMismatch judged = ComputeVisibilityMismatch(user_, prior_, pair, 0.4, flipped);
+  EXPECT_EQ(judged.n_common, 3);
+  EXPECT_EQ(judged.n_marked, 1);
+  EXPECT_EQ(judged.n_informative, 2);  // (1,0) and (2,0): seen somewhere
+  // (0,0) alone: informative as usual, not when usually unseen.
+  VisibilityMap user_only{1.0}, prior_only{1.0};
+  user_only.Add({0, 0}, 1, 0, 2);
+  prior_only.Add({0, 0}, 11, 0, 3);
+  EXPECT_EQ(ComputeVisibilityMismatch(user_only, prior_only, pair, 0.4).n_informative, 1);
+  EXPECT_EQ(ComputeVisibilityMismatch(user_only, prior_only, pair, 0.4, flipped).n_informative, 0);
+  // The same through the rule-based overload (the direct metric's).
+  EXPECT_EQ(
+      ComputeVisibilityMismatch(user_only, prior_only, pair, MismatchRule{}, flipped).n_informative,
+      0);
+  EXPECT_EQ(Flipped(kNoEvidence), kNoEvidence);
+  EXPECT_EQ(Flipped(0), kFixedRatioOne);
+}
+
 TEST_F(VisibilityMismatchTest, ThresholdIsStrictAsInEquation314) {
   user_.Add({0, 0}, 1, 1, 0);    // H = 0.75
   prior_.Add({0, 0}, 11, 0, 1);  // H = 0.25, difference exactly 0.5
