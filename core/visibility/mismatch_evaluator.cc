@@ -486,18 +486,30 @@ std::shared_ptr<T> NewTable(const VisibilityMap& map) {
   table->hex_side_m = map.hex_side_m();
   table->column = ColumnsOf(map);
   table->stride = RoundUpToLanes(table->column.size());
-  // Base rates per column (SeenShare).
-  std::vector<int> with_evidence(table->column.size(), 0), seen(table->column.size(), 0);
-  ForEachColumn(map, table->column, false, [&](std::size_t, int column, const TxCounters& c) {
-    with_evidence[column] += c.seen + c.not_seen > 0.0;
-    seen[column] += CountsAsSeen(c);
-  });
-  table->seen_share.resize(table->column.size());
-  for (std::size_t k = 0; k < table->column.size(); ++k) {
-    table->seen_share[k] =
+  return table;
+}
+
+// The table's base rate per column (SeenShare) from its fixed-point H ratios
+// (rows of stride, num_cells of them from rows): kNoEvidence is exactly "no
+// evidence" and the ratios are FixedHexRatio's, so the counts are
+// CountsAsSeen's. One pass over the ratios, a small part of compiling.
+void FillSeenShares(const FixedRatio* rows, std::size_t num_cells,
+                    VisibilityMismatchEvaluator::Table& table) {
+  const std::size_t columns = table.column.size();
+  std::vector<std::uint32_t> with_evidence(columns, 0), seen(columns, 0);
+  const FixedRatio half = ToFixedRatio(0.5);
+  for (std::size_t i = 0; i < num_cells; ++i) {
+    const FixedRatio* row = rows + i * table.stride;
+    for (std::size_t k = 0; k < columns; ++k) {
+      with_evidence[k] += row[k] != kNoEvidence;
+      seen[k] += (row[k] != kNoEvidence) & (row[k] >= half);
+    }
+  }
+  table.seen_share.resize(columns);
+  for (std::size_t k = 0; k < columns; ++k) {
+    table.seen_share[k] =
         with_evidence[k] > 0 ? static_cast<double>(seen[k]) / with_evidence[k] : 1.0;
   }
-  return table;
 }
 
 }  // namespace
@@ -528,6 +540,7 @@ VisibilityMismatchEvaluator::CompileUser(const VisibilityMap& user) {
     });
     FixedHexRatios(seen.data(), not_seen.data(), seen.size(), t.h.data() + t.stride);
   }
+  FillSeenShares(t.h.data() + t.stride, user.num_cells(), t);
   // A dense index when the bounding box is not much larger than the map.
   const std::int64_t area = (q_max - q_min + 1) * (r_max - r_min + 1);
   if (!user.empty() && area <= 4 * static_cast<std::int64_t>(user.num_cells()) + 4096) {
@@ -571,6 +584,7 @@ VisibilityMismatchEvaluator::CompilePrior(const VisibilityMap& prior) {
     t.not_seen[i * t.stride + column] = c.not_seen;
   });
   FixedHexRatios(t.seen.data(), t.not_seen.data(), t.seen.size(), t.h.data());
+  FillSeenShares(t.h.data(), prior.num_cells(), t);
   return table;
 }
 
