@@ -3,13 +3,16 @@
 # that grows with the maps, a statistical test on the counters instead of
 # eq. 3.14's fixed H_threshold, the outsupported rule, a shift tolerance of
 # the mismatch, the informative options' V_threshold, the area-weighted
-# move of the prior map and the refusal of unclear associations) with the
+# move of the prior map, the refusal of unclear associations and the
+# informative hexagons judged against a transmitter's base rate) with the
 # thesis' protocol (fleetmap eval) on the symmetric room and, for the shift
 # tolerance, the separated selection, V_threshold, the area-weighted move
-# and unclear associations, the office floor and its long tours, seeds 1-3, against the shipped strict and informative
+# and unclear associations, the office floor and its long tours, and the room
+# walked in long tours, seeds 1-3, against the shipped strict and informative
 # options; writes the check-stage rows at 1 m to docs/evaluation/ideas.md
-# and .csv. Two runs at a time, ~5-40 s each; about 25 minutes on 2 cores.
-# The informative options include outsupported_distance_m 2 since 2026-12-17.
+# and .csv. Two runs at a time, ~5-40 s each; about 30 minutes on 2 cores.
+# The informative options include outsupported_distance_m 2 since 2026-12-17
+# and informative_by_base_rate since 2026-12-18.
 #   scripts/run-eval-ideas.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,6 +34,7 @@ settings=(
   "informative, v_threshold 0.15|informative|room|--v-threshold 0.15"
   "informative, v_threshold 0.2 (the thesis')|informative|room|--v-threshold 0.2"
   "informative without outsupported_distance_m (until 2026-12-17)|informative|room|--outsupported-distance 0"
+  "informative without informative_by_base_rate (until 2026-12-18)|informative|room|--no-informative-by-base-rate"
   "informative, area_weighted_move|informative|room|--area-weighted-move"
   "informative, association_margin 1.5|informative|room|--association-margin 1.5"
   "informative, duplicate_distance_m 3|informative|room|--duplicate-distance 3"
@@ -45,6 +49,7 @@ settings=(
   "strict (config/matching-strict.txtpb)|strict|office|"
   "strict, mismatch_tolerance_rings 1|strict|office|--mismatch-tolerance 1"
   "informative (config/matching-informative.txtpb, the merger's)|informative|office|"
+  "informative without informative_by_base_rate (until 2026-12-18)|informative|office|--no-informative-by-base-rate"
   "informative, v_threshold 0.15|informative|office|--v-threshold 0.15"
   "informative, v_threshold 0.2 (the thesis')|informative|office|--v-threshold 0.2"
   "informative, mismatch_tolerance_rings 1|informative|office|--mismatch-tolerance 1"
@@ -58,6 +63,7 @@ settings=(
   "separated (config/matching-separated.txtpb)|separated|office|"
   "strict (config/matching-strict.txtpb)|strict|tours|"
   "informative (config/matching-informative.txtpb, the merger's)|informative|tours|"
+  "informative without informative_by_base_rate (until 2026-12-18)|informative|tours|--no-informative-by-base-rate"
   "informative, v_threshold 0.15|informative|tours|--v-threshold 0.15"
   "informative, v_threshold 0.2 (the thesis')|informative|tours|--v-threshold 0.2"
   "informative, area_weighted_move|informative|tours|--area-weighted-move"
@@ -66,6 +72,10 @@ settings=(
   "informative, association_margin 1.5, duplicate_distance_m 3|informative|tours|--association-margin 1.5 --duplicate-distance 3"
   "informative, area_weighted_move, association_margin 1.5, duplicate_distance_m 3|informative|tours|--area-weighted-move --association-margin 1.5 --duplicate-distance 3"
   "separated (config/matching-separated.txtpb)|separated|tours|"
+  "strict (config/matching-strict.txtpb)|strict|roomtours|"
+  "informative (config/matching-informative.txtpb, the merger's)|informative|roomtours|"
+  "informative without informative_by_base_rate (until 2026-12-18)|informative|roomtours|--no-informative-by-base-rate"
+  "separated (config/matching-separated.txtpb)|separated|roomtours|"
 )
 jobs=()
 for i in "${!settings[@]}"; do
@@ -82,6 +92,7 @@ printf '%s\n' "${jobs[@]}" | xargs -P2 -d '\n' -n1 sh -c '
     room) scenario=config/scenarios/symmetric_room.txtpb ;;
     office) scenario=config/scenarios/office_floor.txtpb ;;
     tours) scenario=config/scenarios/office_tours.txtpb ;;
+    roomtours) scenario=config/scenarios/room_tours.txtpb ;;
     *) echo "unknown scene $scene" >&2; exit 255 ;;
   esac
   out="$0/s$i-seed$seed"
@@ -102,9 +113,10 @@ rows = {"Standard, NT = 3 + Check stage": "NT = 3", "Standard, NT = 4 + Check st
 scenes = {"room": "The symmetric room (config/scenarios/symmetric_room.txtpb), 105 pairs",
           "office": "The office floor (config/scenarios/office_floor.txtpb), 78 pairs "
                     "(fewer at NT = 3 and 4, where the plain method cannot match every pair: 77 and 63 on seed 1)",
-          "tours": "The office floor walked in six long tours (config/scenarios/office_tours.txtpb), 21 pairs"}
+          "tours": "The office floor walked in six long tours (config/scenarios/office_tours.txtpb), 21 pairs",
+          "roomtours": "The symmetric room walked in 14 long tours (config/scenarios/room_tours.txtpb), 105 pairs"}
 md = [
-    "# Ideas of issue 3 measured: growing minimum overlap, statistical test, outsupported rule, shift tolerance, separated selection, area-weighted move, unclear associations",
+    "# Ideas of issue 3 measured: growing minimum overlap, statistical test, outsupported rule, shift tolerance, separated selection, area-weighted move, unclear associations, informative against the base rate",
     "",
     f"Regenerate with `scripts/run-eval-ideas.sh` ({day}; `fleetmap eval`, seeds 1-3, the",
     "check-stage rows at 1 m). Each cell: success rate (4.2) and, in brackets, wrong merges",

@@ -5,10 +5,12 @@
 # matching-strict-best.txtpb and matching-informative.txtpb (seeds 1, 2 and 3);
 # and on the office floor (config/scenarios/office_floor.txtpb, no symmetry)
 # with the strict and the informative options, and the informative ones
-# without the outsupported rule (outsupported_distance_m 0, as shipped until
-# 2026-12-17); and on that floor walked in long tours
+# as shipped until 2026-12-17 (without the outsupported rule,
+# outsupported_distance_m 0, and without informative_by_base_rate); and on that floor walked in long tours
 # (config/scenarios/office_tours.txtpb) with the informative options and the
-# separated selection. About 5 minutes on one core.
+# separated selection; and on the symmetric room walked in long tours
+# (config/scenarios/room_tours.txtpb) with the informative options, with and
+# without informative_by_base_rate. About 6 minutes on one core.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh build >/dev/null
@@ -28,7 +30,8 @@ build/tools/fleetmap eval --scenario "$office" --seed 1 --config config/matching
 build/tools/fleetmap eval --scenario "$office" --seed 1 --config config/matching-informative.txtpb \
   -o docs/evaluation/office-informative
 build/tools/fleetmap eval --scenario "$office" --seed 1 --config config/matching-informative.txtpb \
-  --outsupported-distance 0 -o docs/evaluation/office-informative-no-outsupported
+  --outsupported-distance 0 --no-informative-by-base-rate \
+  -o docs/evaluation/office-informative-no-outsupported
 # The same floor walked in long tours (config/scenarios/office_tours.txtpb):
 # the informative rule and the separated selection (docs/evaluation.md,
 # "Long walks").
@@ -37,3 +40,11 @@ build/tools/fleetmap eval --scenario "$tours" --seed 1 --config config/matching-
   -o docs/evaluation/tours-informative
 build/tools/fleetmap eval --scenario "$tours" --seed 1 --config config/matching-separated.txtpb \
   -o docs/evaluation/tours-separated
+# The symmetric room walked in 14 long tours (config/scenarios/room_tours.txtpb):
+# the informative options with and without informative_by_base_rate (shipped
+# since 2026-12-18; docs/evaluation.md, "The room walked in long tours").
+room_tours=config/scenarios/room_tours.txtpb
+build/tools/fleetmap eval --scenario "$room_tours" --seed 1 --config config/matching-informative.txtpb \
+  -o docs/evaluation/room-tours-informative
+build/tools/fleetmap eval --scenario "$room_tours" --seed 1 --config config/matching-informative.txtpb \
+  --no-informative-by-base-rate -o docs/evaluation/room-tours-informative-no-base-rate

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs the simulated fleet of the symmetric room and of the office floor
-# (one walk per agent, and six long tours)
+# (one walk per agent, and long tours: six on the floor, 14 in the room)
 # (fleetmap fleet, every agent a process, DDS on loopback) under several
 # merger settings and writes what
 # each merged, and how much of it wrongly (placed > 2 m from the simulator's
@@ -25,16 +25,21 @@ settings=(
   "shipped config/merger.txtpb|shipped|office_floor"
   "shipped without outsupported_distance_m (until 2026-12-17)|shipped-no-outsupported|office_floor"
   "shipped config/merger.txtpb, anchor agent02|shipped agent02|office_floor"
-  "shipped without outsupported_distance_m, anchor agent02|shipped-no-outsupported agent02|office_floor"
+  "shipped without outsupported_distance_m (until 2026-12-17), anchor agent02|shipped-no-outsupported agent02|office_floor"
   "strict matching, no informative minimum|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 }|office_floor"
-  "shipped + area_weighted_move|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }"
-  "shipped + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }"
-  "shipped + area_weighted_move|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }|office_floor"
-  "shipped + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }|office_floor"
+  "shipped + area_weighted_move|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }"
+  "shipped + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }"
+  "shipped + area_weighted_move|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }|office_floor"
+  "shipped + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }|office_floor"
   # The office floor walked in six long tours (docs/evaluation.md, "Long walks").
   "shipped config/merger.txtpb|shipped|office_tours"
-  "shipped + area_weighted_move|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }|office_tours"
+  "shipped + area_weighted_move|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }|office_tours"
   "strict matching, no informative minimum|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 }|office_tours"
+  # The symmetric room walked in 14 long tours (docs/evaluation.md, "The room
+  # walked in long tours").
+  "shipped config/merger.txtpb|shipped|room_tours"
+  "shipped without informative_by_base_rate (until 2026-12-18)|shipped-no-base-rate|room_tours"
+  "strict matching, no informative minimum|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 }|room_tours"
 )
 {
   echo "# The simulated fleet under several merger settings"
@@ -55,7 +60,12 @@ for s in "${settings[@]}"; do
   if [ "${body%% *}" = shipped-no-outsupported ]; then
     anchor=${body#shipped-no-outsupported}
     anchor=${anchor# }
-    { grep -v outsupported_distance_m config/merger.txtpb; echo "anchor_agent_id: \"${anchor:-agent01}\""; } > "$config"
+    # As shipped until 2026-12-17: neither the outsupported rule nor
+    # informative_by_base_rate (2026-12-18).
+    { grep -v -e outsupported_distance_m -e informative_by_base_rate config/merger.txtpb
+      echo "anchor_agent_id: \"${anchor:-agent01}\""; } > "$config"
+  elif [ "${body%% *}" = shipped-no-base-rate ]; then
+    { grep -v informative_by_base_rate config/merger.txtpb; echo 'anchor_agent_id: "agent01"'; } > "$config"
   elif [ "${body%% *}" = shipped ]; then
     anchor=${body#shipped}
     anchor=${anchor# }
