@@ -42,7 +42,13 @@ MismatchMeter::MismatchMeter(const HybridMap& user, const HybridMap& prior,
   }
   area_weighted_ = options.area_weighted_move;
   base_rate_ = options.informative_by_base_rate;
-  if (rule_.bayes_factor || rule_.tolerance_rings > 0 || area_weighted_) return;
+  if (rule_.bayes_factor || rule_.tolerance_rings > 0 || area_weighted_) {
+    if (base_rate_) {  // the direct metric's base rates, once for every candidate
+      user_shares_ = SeenShares(user_);
+      prior_shares_ = SeenShares(prior_);
+    }
+    return;
+  }
   if (tables.user == nullptr) tables.user = VisibilityMismatchEvaluator::CompileUser(user_);
   evaluator_.emplace(std::move(tables.user), user_, prior_, rule_.h_threshold,
                      std::move(tables.prior));
@@ -57,7 +63,8 @@ VisibilityMismatch MismatchMeter::Evaluate(const Rigid2d& user_from_prior,
       area_weighted_ ? AreaWeightedMove(prior_, user_from_prior)
                      : TransformVisibilityMap(prior_, user_from_prior),
       associations, rule_,
-      base_rate_ ? UsuallyUnseenPairs(user_, prior_, associations) : std::vector<std::uint8_t>{});
+      base_rate_ ? UsuallyUnseenPairs(user_shares_, prior_shares_, associations)
+                 : std::vector<std::uint8_t>{});
 }
 
 std::vector<bool> Outsupported(std::span<const MatchCandidate> candidates,

@@ -68,6 +68,7 @@ class MismatchMeter {
   MismatchRule rule_;
   bool area_weighted_ = false;                            // options.area_weighted_move
   bool base_rate_ = false;                                // options.informative_by_base_rate
+  absl::flat_hash_map<TransmitterId, double> user_shares_, prior_shares_;  // direct metric only
   std::optional<VisibilityMismatchEvaluator> evaluator_;  // eq. 3.14 without tolerance only
 };
 

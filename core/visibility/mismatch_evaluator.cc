@@ -497,19 +497,16 @@ void FillSeenShares(const FixedRatio* rows, std::size_t num_cells,
                     VisibilityMismatchEvaluator::Table& table) {
   const std::size_t columns = table.column.size();
   std::vector<std::uint32_t> with_evidence(columns, 0), seen(columns, 0);
-  const FixedRatio half = ToFixedRatio(0.5);
   for (std::size_t i = 0; i < num_cells; ++i) {
     const FixedRatio* row = rows + i * table.stride;
     for (std::size_t k = 0; k < columns; ++k) {
       with_evidence[k] += row[k] != kNoEvidence;
-      seen[k] += (row[k] != kNoEvidence) & (row[k] >= half);
+      seen[k] += SeenRatio(row[k]);
     }
   }
   table.seen_share.resize(columns);
-  for (std::size_t k = 0; k < columns; ++k) {
-    table.seen_share[k] =
-        with_evidence[k] > 0 ? static_cast<double>(seen[k]) / with_evidence[k] : 1.0;
-  }
+  for (std::size_t k = 0; k < columns; ++k)
+    table.seen_share[k] = BaseRate(seen[k], with_evidence[k]);
 }
 
 }  // namespace

@@ -46,25 +46,46 @@ double LogVisibilityBayesFactor(const TxCounters& user, const TxCounters& prior)
          LogBeta(0.5, 0.5);
 }
 
-double SeenShare(const VisibilityMap& map, TransmitterId id) {
-  int with_evidence = 0, seen = 0;
+absl::flat_hash_map<TransmitterId, double> SeenShares(const VisibilityMap& map) {
+  absl::flat_hash_map<TransmitterId, std::pair<std::uint32_t, std::uint32_t>> counts;
   for (const VisibilityMap::Cell& cell : map.cells()) {
-    const auto c = map.Counter(cell.cell, id);
-    if (!c || c->seen + c->not_seen <= 0.0) continue;
-    ++with_evidence;
-    seen += CountsAsSeen(*c);
+    for (const TxCounters& c : cell.counters) {
+      auto& [seen, with_evidence] = counts[c.id];
+      with_evidence += c.seen + c.not_seen > 0.0;
+      seen += CountsAsSeen(c);
+    }
   }
-  return with_evidence > 0 ? static_cast<double>(seen) / with_evidence : 1.0;
+  absl::flat_hash_map<TransmitterId, double> shares;
+  for (const auto& [id, count] : counts) shares[id] = BaseRate(count.first, count.second);
+  return shares;
+}
+
+double SeenShare(const VisibilityMap& map, TransmitterId id) {
+  const auto shares = SeenShares(map);
+  const auto it = shares.find(id);
+  return it == shares.end() ? 1.0 : it->second;
+}
+
+std::vector<std::uint8_t> UsuallyUnseenPairs(
+    const absl::flat_hash_map<TransmitterId, double>& user_shares,
+    const absl::flat_hash_map<TransmitterId, double>& prior_shares,
+    std::span<const Association> associations) {
+  const auto share = [](const absl::flat_hash_map<TransmitterId, double>& shares,
+                        TransmitterId id) {
+    const auto it = shares.find(id);
+    return it == shares.end() ? 1.0 : it->second;
+  };
+  std::vector<std::uint8_t> out;
+  out.reserve(associations.size());
+  for (const Association& a : associations) {
+    out.push_back(UsuallyUnseen(share(user_shares, a.user_id), share(prior_shares, a.prior_id)));
+  }
+  return out;
 }
 
 std::vector<std::uint8_t> UsuallyUnseenPairs(const VisibilityMap& user, const VisibilityMap& prior,
                                              std::span<const Association> associations) {
-  std::vector<std::uint8_t> out;
-  out.reserve(associations.size());
-  for (const Association& a : associations) {
-    out.push_back(UsuallyUnseen(SeenShare(user, a.user_id), SeenShare(prior, a.prior_id)));
-  }
-  return out;
+  return UsuallyUnseenPairs(SeenShares(user), SeenShares(prior), associations);
 }
 
 VisibilityMismatch ComputeVisibilityMismatch(const VisibilityMap& user,

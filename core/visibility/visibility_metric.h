@@ -7,6 +7,8 @@
 #include <span>
 #include <vector>
 
+#include <absl/container/flat_hash_map.h>
+
 #include "core/common/association.h"
 #include "core/visibility/visibility_map.h"
 
@@ -80,17 +82,25 @@ inline FixedRatio Flipped(FixedRatio h) {
 }
 static_assert(static_cast<FixedRatio>(kFixedRatioOne - kNoEvidence) == kNoEvidence);
 
-// Whether the counters count as "seen" for a transmitter's base rate: some
-// evidence (W_Y + W_N > 0) and H >= 1/2 (in fixed point).
+// Whether a fixed-point ratio counts as "seen" for a transmitter's base
+// rate: some evidence (not kNoEvidence) and H >= 1/2.
+inline bool SeenRatio(FixedRatio h) { return h != kNoEvidence && h >= ToFixedRatio(0.5); }
+// The same for counters (W_Y + W_N > 0 and H >= 1/2).
 inline bool CountsAsSeen(const TxCounters& c) {
-  const FixedRatio h = FixedHexRatio(c.seen, c.not_seen);
-  return h != kNoEvidence && h >= ToFixedRatio(0.5);
+  return SeenRatio(FixedHexRatio(c.seen, c.not_seen));
+}
+// A base rate from its counts: seen of with_evidence hexagons, 1 when none
+// holds evidence.
+inline double BaseRate(std::uint32_t seen, std::uint32_t with_evidence) {
+  return with_evidence > 0 ? static_cast<double>(seen) / with_evidence : 1.0;
 }
 
 // The base rate of a transmitter in a map: the share of the hexagons with
 // evidence for it (W_Y + W_N > 0) where it counts as seen (CountsAsSeen); 1
 // when no hexagon holds evidence.
 double SeenShare(const VisibilityMap& map, TransmitterId id);
+// SeenShare of every transmitter of the map, in one pass.
+absl::flat_hash_map<TransmitterId, double> SeenShares(const VisibilityMap& map);
 
 // Decision (ours, not the thesis': docs/method.md, informative_by_base_rate):
 // an associated pair is usually unseen when its two maps' base rates
@@ -108,6 +118,12 @@ inline bool UsuallyUnseen(double user_share, double prior_share) {
 // does not change its counters).
 std::vector<std::uint8_t> UsuallyUnseenPairs(const VisibilityMap& user, const VisibilityMap& prior,
                                              std::span<const Association> associations);
+// The same from base rates computed before (SeenShares; an id missing from
+// them has a base rate of 1), for many candidates of one pair of maps.
+std::vector<std::uint8_t> UsuallyUnseenPairs(
+    const absl::flat_hash_map<TransmitterId, double>& user_shares,
+    const absl::flat_hash_map<TransmitterId, double>& prior_shares,
+    std::span<const Association> associations);
 
 // H_threshold in fixed point: a pair is marked when |H_u - H_p| >=
 // H_threshold (eq. 3.14), and informative when min(H_u, H_p) < 1 -
