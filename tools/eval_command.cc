@@ -7,9 +7,11 @@
 #include <numbers>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include "core/evaluation/thesis_evaluation.h"
 #include "core/io/atomic_file.h"
@@ -164,6 +166,42 @@ std::string WrongMergesTable(const std::vector<TableRow>& rows) {
   return out;
 }
 
+// One JSON object per line: a check-stage row's pair and its candidates
+// (ThesisEvaluationOptions::record_candidates).
+// Table 4.2 repeats Table 4.1's standard rows at 1 m: each row once.
+std::string CandidatesJsonLines(const std::vector<TableRow>& rows) {
+  std::string out;
+  std::set<std::pair<std::string, double>> written;
+  for (const TableRow& r : rows) {
+    if (!written.emplace(r.label, r.hex_side_m).second) continue;
+    for (const PairEvidence& p : r.pair_evidence) {
+      nlohmann::json line;
+      line["configuration"] = r.label;
+      line["hex_side_m"] = r.hex_side_m;
+      line["user"] = p.user;
+      line["prior"] = p.prior;
+      line["plain_right"] = p.plain_right;
+      line["accepted"] = p.accepted ? nlohmann::json(*p.accepted) : nlohmann::json(nullptr);
+      line["wrong_merge"] = p.wrong_merge;
+      nlohmann::json& candidates = line["candidates"] = nlohmann::json::array();
+      for (const CandidateEvidence& c : p.candidates) {
+        candidates.push_back({{"right", c.right},
+                              {"associations", c.associations},
+                              {"compared", c.compared},
+                              {"informative", c.informative},
+                              {"marked", c.marked},
+                              {"unassociated_seen", c.unassociated_seen},
+                              {"unclear", c.unclear},
+                              {"rotation_error_deg", c.rotation_error_deg},
+                              {"placement_error_m", c.placement_error_m}});
+      }
+      line["apart_m"] = p.apart_m;
+      out += line.dump() + "\n";
+    }
+  }
+  return out;
+}
+
 std::string EvidenceBoundCsv(const std::vector<TableRow>& rows) {
   std::string out =
       "method,hex_side_m,successful,total,success_rate,wrong_merges,ambiguous_right,"
@@ -296,6 +334,12 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
       "write the tables (table_4_1, table_4_2, failure_reasons, evidence_bound, fig_4_7, fig_4_8 "
       "as .md and .csv, wrong_merges.md) and the pictures fig_4_7.png and fig_4_8.png into this "
       "directory");
+  cmd->add_flag("--candidates", args->options.record_candidates,
+                "also write candidates.jsonl: per check-stage row and pair, every candidate of "
+                "the plain method's list with its evidence (associations, compared, informative "
+                "and marked hexagons, error from the truth) and how far apart the candidates "
+                "place the prior map, for studying selection rules offline")
+      ->needs("--out");
   AddMatchingFlags(*cmd, args->matching);
   cmd->callback([args, cmd, &exit_code] {
     exit_code = 1;
@@ -429,7 +473,11 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
                                        {"fig_4_8.md", header + fig48},
                                        {"fig_4_8.csv", fig48_csv},
                                        {"table_4_1.csv", Csv(table_41)},
-                                       {"table_4_2.csv", Csv(table_42)}}) {
+                                       {"table_4_2.csv", Csv(table_42)},
+                                       {"candidates.jsonl", CandidatesJsonLines(all)}}) {
+        if (std::string_view(name) == "candidates.jsonl" && !args->options.record_candidates) {
+          continue;
+        }
         if (Status s = WriteFileAtomically(dir / name, text); !s) {
           std::cerr << "fleetmap eval: " << s.error() << "\n";
           return;

@@ -132,6 +132,7 @@ std::vector<CandidateEvidence> CandidatesEvidence(const EvaluationMap& user_map,
   const HybridMap& user = user_map.per_hex[h];
   const HybridMap& prior = prior_map.per_hex[h];
   MismatchMeter meter(user, prior, options.matching);
+  const Rigid2d true_user_from_prior = user_map.world_from_map.inverse() * prior_map.world_from_map;
   const std::size_t n = std::min<std::size_t>(
       plain.candidates.size(), static_cast<std::size_t>(options.matching.max_list_size));
   std::vector<CandidateEvidence> out;
@@ -141,12 +142,24 @@ std::vector<CandidateEvidence> CandidatesEvidence(const EvaluationMap& user_map,
         EvaluateMerge(user, user_map.world_from_map, prior, prior_map.world_from_map,
                       c.user_from_prior, c.associations, truth, options.particle_grid_m);
     const VisibilityMismatch mismatch = meter.Evaluate(c.user_from_prior, c.associations);
-    out.push_back({e.outcome == MatchOutcome::kSuccess, static_cast<int>(c.associations.size()),
-                   mismatch.n_marked,
-                   UnassociatedSeenHexagons(
-                       user.visibility, TransformVisibilityMap(prior.visibility, c.user_from_prior),
-                       c.associations, options.matching.h_threshold),
-                   mismatch.n_common});
+    CandidateEvidence evidence;
+    evidence.right = e.outcome == MatchOutcome::kSuccess;
+    evidence.associations = static_cast<int>(c.associations.size());
+    evidence.marked = mismatch.n_marked;
+    evidence.unassociated_seen = UnassociatedSeenHexagons(
+        user.visibility, TransformVisibilityMap(prior.visibility, c.user_from_prior),
+        c.associations, options.matching.h_threshold);
+    evidence.compared = mismatch.n_common;
+    evidence.informative = mismatch.n_informative;
+    evidence.rotation_error_deg =
+        std::abs(NormalizeAngle(c.user_from_prior.angle() - true_user_from_prior.angle())) * 180.0 /
+        std::numbers::pi;
+    evidence.placement_error_m =
+        FarthestDisplacement(c.user_from_prior, true_user_from_prior, prior.transmitters);
+    evidence.unclear = UnclearAssociation(c, user.transmitters, prior.transmitters,
+                                          options.matching.association_margin,
+                                          options.matching.duplicate_distance_m);
+    out.push_back(evidence);
   }
   return out;
 }
@@ -238,13 +251,34 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
       count(plain_row, e_plain, *r_plain, i, j);
       count(check_row, e_check, *r_check, i, j);
       if (!options.evidence_bound || e_plain.outcome == MatchOutcome::kExcluded) continue;
+      if (options.record_candidates) {
+        PairEvidence& pair = check_row.pair_evidence.emplace_back();
+        pair.user = maps[i].name;
+        pair.prior = maps[j].name;
+        pair.candidates = CandidatesEvidence(maps[i], maps[j], h, *r_plain, options, truth);
+        const std::size_t n = pair.candidates.size();
+        pair.apart_m.resize(n * n, 0.0);
+        for (std::size_t a = 0; a < n; ++a) {
+          for (std::size_t b = 0; b < n; ++b) {
+            pair.apart_m[a * n + b] =
+                FarthestDisplacement(r_plain->candidates[a].user_from_prior,
+                                     r_plain->candidates[b].user_from_prior, prior.transmitters);
+          }
+        }
+        pair.plain_right = e_plain.outcome == MatchOutcome::kSuccess;
+        pair.accepted =
+            r_check->verdict == MatchVerdict::kMerged ? r_check->accepted_candidate : std::nullopt;
+        pair.wrong_merge = e_check.wrong_merge;
+      }
       if (e_plain.outcome == MatchOutcome::kFailure) {
         ++check_row.evidence_bound;
         ++check_row.evidence_bound_unassociated;
         continue;
       }
       const std::vector<CandidateEvidence> evidence =
-          CandidatesEvidence(maps[i], maps[j], h, *r_plain, options, truth);
+          options.record_candidates
+              ? check_row.pair_evidence.back().candidates
+              : CandidatesEvidence(maps[i], maps[j], h, *r_plain, options, truth);
       if (EvidenceSeparatesRight(evidence)) {
         ++check_row.evidence_bound;
       } else {

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -32,6 +33,10 @@ struct ThesisEvaluationOptions {
   // (a second pass over every candidate of the plain method; the list-size
   // sweep of Fig. 4.7 leaves it out).
   bool evidence_bound = true;
+  // With evidence_bound: keep every pair's candidates as the bound saw them
+  // (TableRow::pair_evidence), for studying selection rules offline
+  // (fleetmap eval --candidates).
+  bool record_candidates = false;
 };
 
 // One map of the protocol: a track's SLAM map or the true map, per hex size
@@ -79,6 +84,28 @@ struct CandidateEvidence {
   // not use (the bound is computed with and without it).
   int unassociated_seen = 0;
   int compared = 0;  // N_hex,common of its visibility check (eq. 3.11)
+  int informative = 0;  // N_informative of its visibility check
+  // How far it places the prior map from the truth: rotation error, and the
+  // largest displacement of a prior transmitter (FarthestDisplacement).
+  double rotation_error_deg = 0.0;
+  double placement_error_m = 0.0;
+  // UnclearAssociation under the options' association_margin and
+  // duplicate_distance_m.
+  bool unclear = false;
+};
+
+// The first N_list candidates of one pair's plain method as the evidence
+// bound saw them, and what the check stage did (ThesisEvaluationOptions::
+// record_candidates).
+struct PairEvidence {
+  std::string user, prior;
+  std::vector<CandidateEvidence> candidates;
+  // apart_m[i * n + j]: FarthestDisplacement between candidates i and j
+  // over the prior's transmitters (the outsupported rule's distance).
+  std::vector<double> apart_m;
+  bool plain_right = false;             // the plain method's outcome (4.2)
+  std::optional<std::size_t> accepted;  // the check stage's, if it merged
+  bool wrong_merge = false;             // the check stage's
 };
 
 // Hexagons present in the user map and in the prior map moved into the user
@@ -152,6 +179,9 @@ struct TableRow {
     std::string reasons;
   };
   std::vector<WrongMerge> wrong_merge_pairs;
+  // Check-stage rows with ThesisEvaluationOptions::record_candidates: every
+  // pair the plain method did not exclude, in pair order.
+  std::vector<PairEvidence> pair_evidence;
   int total() const { return successful + unsuccessful; }
   double success_rate() const { return total() == 0 ? 0.0 : double(successful) / total(); }
 };

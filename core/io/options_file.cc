@@ -31,6 +31,7 @@ MatchingOptions ApplyProto(const proto::MatchingOptions& m, MatchingOptions o) {
   if (m.has_association_margin()) o.association_margin = m.association_margin();
   if (m.has_duplicate_distance_m()) o.duplicate_distance_m = m.duplicate_distance_m();
   if (m.has_informative_by_base_rate()) o.informative_by_base_rate = m.informative_by_base_rate();
+  if (m.has_separation_among_passing()) o.separation_among_passing = m.separation_among_passing();
   if (m.has_accept_first_without_overlap()) {
     o.accept_first_without_overlap = m.accept_first_without_overlap();
   }
@@ -83,6 +84,7 @@ proto::MatchingOptions ToProto(const MatchingOptions& o) {
   m.set_association_margin(o.association_margin);
   m.set_duplicate_distance_m(o.duplicate_distance_m);
   m.set_informative_by_base_rate(o.informative_by_base_rate);
+  m.set_separation_among_passing(o.separation_among_passing);
   m.set_accept_first_without_overlap(o.accept_first_without_overlap);
   m.set_candidate_pool_size(o.candidate_pool_size);
   m.set_particle_grid_m(o.particle_grid_m);

@@ -138,18 +138,34 @@ bool UnclearAssociation(const MatchCandidate& candidate,
 namespace {
 
 // Selection::kSeparated over the checked candidates (all of the list): the
-// highest score N_informative - w * N_marked is accepted if it passed the
-// rules, reaches separation_min_score and leads every candidate elsewhere
-// that associates as many transmitters by separation_margin.
+// highest score N_informative - w * N_marked (of the whole list, or with
+// separation_among_passing of the candidates that passed the rules) is
+// accepted if it passed the rules, reaches separation_min_score and leads
+// every candidate elsewhere that associates as many transmitters by
+// separation_margin.
 void ChooseSeparated(std::span<const MatchCandidate> candidates,
                      std::span<const Transmitter> prior_transmitters,
                      const MatchingOptions& options, CheckStageResult& result) {
   const auto score = [&options](const CandidateCheck& c) {
     return c.mismatch.n_informative - options.separation_marked_weight * c.mismatch.n_marked;
   };
+  const auto associations = [&candidates](const CandidateCheck& c) {
+    return candidates[c.candidate_index].associations.size();
+  };
   std::optional<std::size_t> chosen;
   for (std::size_t k = 0; k < result.checks.size(); ++k) {
-    if (!chosen || score(result.checks[k]) > score(result.checks[*chosen])) chosen = k;
+    const CandidateCheck& c = result.checks[k];
+    if (!options.separation_among_passing) {
+      if (!chosen || score(c) > score(result.checks[*chosen])) chosen = k;
+      continue;
+    }
+    if (c.outcome != CheckOutcome::kAccepted) continue;
+    // Ties: more transmitters associated, then the earlier.
+    if (!chosen ||
+        std::pair(score(c), associations(c)) >
+            std::pair(score(result.checks[*chosen]), associations(result.checks[*chosen]))) {
+      chosen = k;
+    }
   }
   if (!chosen) return;
   for (CandidateCheck& c : result.checks) {

@@ -103,6 +103,15 @@ struct MatchingOptions {
   double separation_min_score = 3.0;
   double separation_margin = 5.0;
   double separation_distance_m = 2.0;
+  // kSeparated: choose the highest score among the candidates that pass the
+  // rules above (ties: the one that associates more transmitters, then the
+  // earlier) instead of the highest of the whole list, which is accepted
+  // only if it passes them itself. A candidate that a rule refuses (most
+  // often an unclear association, or one outsupported) then no longer
+  // blocks a right one that scores a little lower; the lead over every
+  // candidate elsewhere is still asked of the chosen one against all of the
+  // list. Ours (docs/evaluation.md, "Selection rules replayed").
+  bool separation_among_passing = false;
   // A candidate is *outsupported* when another candidate among the first
   // max_list_size of the method's list associates more transmitters and puts
   // the prior map's transmitters more than this far from where the candidate

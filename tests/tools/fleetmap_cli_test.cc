@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -530,15 +531,19 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
       "tracks { id: 2 waypoints { x: 2 y: 14 } waypoints { x: 2 y: 3 } waypoints { x: 9 y: 3 } }\n";
   const auto scenario = dir_ / "small.txtpb";
   std::ofstream(scenario) << text;
+  // The candidates are written beside the tables, so need a directory.
+  const auto no_out = RunCommand({kCli, "eval", "--scenario", scenario.string(), "--candidates"});
+  EXPECT_NE(no_out.exit_code, 0);
+  EXPECT_THAT(no_out.err, HasSubstr("--out"));
   const auto out = dir_ / "eval";
-  const auto r =
-      RunCommand({kCli, "eval", "--scenario", scenario.string(), "-o", out.string()}, 300);
+  const auto r = RunCommand(
+      {kCli, "eval", "--scenario", scenario.string(), "-o", out.string(), "--candidates"}, 300);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("map  3/3: truth"));
   EXPECT_THAT(r.out, HasSubstr("3 maps (2 tracks and the true map), 3 pairs"));
   // Every table names the command that made it, -o left out.
-  EXPECT_THAT(Head(out / "table_4_1.md", 1000),
-              HasSubstr("Made by `fleetmap eval --scenario " + scenario.string() + "`."));
+  EXPECT_THAT(Head(out / "table_4_1.md", 1000), HasSubstr("Made by `fleetmap eval --scenario " +
+                                                          scenario.string() + " --candidates`."));
   for (const char* name :
        {"table_4_1.md", "table_4_2.md", "table_4_1.csv", "table_4_2.csv", "failure_reasons.md",
         "evidence_bound.md", "evidence_bound.csv", "fig_4_7.md", "fig_4_7.csv", "fig_4_8.md",
@@ -591,6 +596,47 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
     ++rows;
   }
   EXPECT_EQ(rows, 13);
+  // --candidates: a line per pair of every check-stage row (Table 4.2's rows
+  // at 1 m are Table 4.1's, written once) that the plain method did not
+  // exclude, each with the plain method's candidates as the bound saw them.
+  std::map<std::string, int> pairs_of_row;
+  bound.clear();
+  bound.seekg(0);
+  std::getline(bound, line);
+  while (std::getline(bound, line)) {
+    const std::vector<std::string> f = FieldsAfterQuotedName(line);
+    pairs_of_row[line.substr(0, line.find("\",")) + f[0]] = std::stoi(f[2]);
+  }
+  int expected_lines = 0;
+  for (const auto& [row, pairs] : pairs_of_row) expected_lines += pairs;
+  std::ifstream jsonl(out / "candidates.jsonl");
+  int lines = 0;
+  while (std::getline(jsonl, line)) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    const nlohmann::json& c = j["candidates"];
+    const std::size_t n = c.size();
+    ASSERT_EQ(j["apart_m"].size(), n * n) << line;
+    for (std::size_t a = 0; a < n; ++a) {
+      EXPECT_EQ(j["apart_m"][a * n + a].get<double>(), 0.0);
+      for (std::size_t b = 0; b < a; ++b) {
+        EXPECT_NEAR(j["apart_m"][a * n + b].get<double>(), j["apart_m"][b * n + a].get<double>(),
+                    1e-9);
+      }
+      EXPECT_GE(c[a]["compared"].get<int>(), c[a]["informative"].get<int>()) << line;
+      EXPECT_GE(c[a]["informative"].get<int>(), c[a]["marked"].get<int>()) << line;
+      EXPECT_GE(c[a]["rotation_error_deg"].get<double>(), 0.0);
+    }
+    if (j["accepted"].is_null()) {
+      EXPECT_FALSE(j["wrong_merge"].get<bool>()) << line;
+    } else {
+      const auto k = j["accepted"].get<std::size_t>();
+      ASSERT_LT(k, n) << line;
+      EXPECT_EQ(c[k]["right"].get<bool>(), !j["wrong_merge"].get<bool>()) << line;
+    }
+    ++lines;
+  }
+  EXPECT_EQ(lines, expected_lines);
+  EXPECT_GT(lines, 0);
   // The Markdown table says, per row, how many hexagons the right candidates
   // of the ambiguous pairs compared: "median (lo–hi)", or "–" for none.
   std::ifstream bound_md(out / "evidence_bound.md");

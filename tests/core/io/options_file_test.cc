@@ -105,27 +105,36 @@ TEST_F(OptionsFileErrorTest, MismatchToleranceIsReadAndChecked) {
               HasSubstr("MatchingOptions.mismatch_tolerance_rings: value 5 is outside [0, 3]"));
 }
 
-TEST_F(OptionsFileErrorTest, AreaWeightedMoveIsRead) {
-  const auto r = ReadMatchingOptionsFile(Write("area_weighted_move: true\n"));
+// The switches that are off by default: each read, written back, and a
+// value that is not a bool refused with the field's name.
+struct BoolField {
+  const char* name;
+  bool MatchingOptions::*field;
+};
+
+class OptionsFileBoolTest : public OptionsFileErrorTest,
+                            public ::testing::WithParamInterface<BoolField> {};
+
+TEST_P(OptionsFileBoolTest, IsReadWrittenAndChecked) {
+  const BoolField f = GetParam();
+  const auto r = ReadMatchingOptionsFile(Write(std::string(f.name) + ": true\n"));
   ASSERT_TRUE(r) << r.error();
-  EXPECT_TRUE(r->area_weighted_move);
-  EXPECT_TRUE(ApplyProto(ToProto(*r), MatchingOptions{}).area_weighted_move);
-  EXPECT_FALSE(MatchingOptions{}.area_weighted_move);
-  const auto bad = ReadMatchingOptionsFile(Write("area_weighted_move: maybe\n"));
+  EXPECT_TRUE((*r).*f.field);
+  EXPECT_TRUE(ApplyProto(ToProto(*r), MatchingOptions{}).*f.field);
+  EXPECT_FALSE(MatchingOptions{}.*f.field);
+  const auto bad = ReadMatchingOptionsFile(Write(std::string(f.name) + ": maybe\n"));
   ASSERT_FALSE(bad);
-  EXPECT_THAT(bad.error(), HasSubstr("area_weighted_move"));
+  EXPECT_THAT(bad.error(), HasSubstr(f.name));
 }
 
-TEST_F(OptionsFileErrorTest, InformativeByBaseRateIsReadAndWritten) {
-  const auto r = ReadMatchingOptionsFile(Write("informative_by_base_rate: true\n"));
-  ASSERT_TRUE(r) << r.error();
-  EXPECT_TRUE(r->informative_by_base_rate);
-  EXPECT_TRUE(ApplyProto(ToProto(*r), MatchingOptions{}).informative_by_base_rate);
-  EXPECT_FALSE(MatchingOptions{}.informative_by_base_rate);
-  const auto bad = ReadMatchingOptionsFile(Write("informative_by_base_rate: maybe\n"));
-  ASSERT_FALSE(bad);
-  EXPECT_THAT(bad.error(), HasSubstr("informative_by_base_rate"));
-}
+INSTANTIATE_TEST_SUITE_P(Switches, OptionsFileBoolTest,
+                         ::testing::Values(BoolField{"area_weighted_move",
+                                                     &MatchingOptions::area_weighted_move},
+                                           BoolField{"informative_by_base_rate",
+                                                     &MatchingOptions::informative_by_base_rate},
+                                           BoolField{"separation_among_passing",
+                                                     &MatchingOptions::separation_among_passing}),
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST_F(OptionsFileErrorTest, UnclearAssociationFieldsAreReadAndChecked) {
   const auto r =

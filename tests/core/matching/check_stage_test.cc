@@ -377,6 +377,62 @@ TEST_F(SeparatedSelectionTest, TheBestMustReachTheMinimumScoreAndPassTheRules) {
   EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedNoOverlap);
 }
 
+// separation_among_passing: the best of the candidates that pass the rules.
+// User transmitter 1 and prior transmitter 6 lie at one place: a candidate
+// that leaves them apart unassociated within duplicate_distance_m of each
+// other is unclear (UnclearAssociation).
+class SeparatedAmongPassingTest : public SeparatedSelectionTest {
+ protected:
+  void SetUp() override {
+    SeparatedSelectionTest::SetUp();
+    user_.transmitters = {Tx(0, {1.0, 1.0}), Tx(1, {5.0, 3.0})};
+    prior_.transmitters = {Tx(5, {1.0, 1.0}), Tx(6, {5.0, 3.0})};
+  }
+  static Transmitter Tx(TransmitterId id, const Eigen::Vector2d& position) {
+    Transmitter t;
+    t.id = id;
+    t.position = position;
+    return t;
+  }
+  // One hexagon along q (1.73 m, within separation_distance_m of the
+  // identity): 9 of its 10 informative hexagons compared, none marked.
+  MatchCandidate Near() const {
+    return Candidate(Rigid2d(0.0, user_.visibility.grid().CellCenter({1, 0})));
+  }
+};
+
+TEST_F(SeparatedAmongPassingTest, ACandidateThatFailsARuleNoLongerBlocksTheNextBest) {
+  options_.duplicate_distance_m = 1.0;  // the identity leaves 1 and 6 together: unclear
+  const std::vector<MatchCandidate> list{Candidate(Rigid2d::Identity()), Near()};
+  CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedUnclearAssociation);
+  EXPECT_FALSE(r.accepted) << "the highest score of the list (10) failed a rule";
+  options_.separation_among_passing = true;
+  r = RunCheckStage(user_, prior_, list, options_);
+  ASSERT_TRUE(r.accepted);
+  EXPECT_EQ(*r.accepted, 1u);  // the near candidate, 9, the best that passed
+  EXPECT_EQ(r.checks[1].outcome, CheckOutcome::kAccepted);
+  EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedUnclearAssociation);
+  // Still only if it reaches the least score.
+  options_.separation_min_score = 9.5;
+  EXPECT_FALSE(RunCheckStage(user_, prior_, list, options_).accepted);
+}
+
+TEST_F(SeparatedAmongPassingTest, TiesGoToTheCandidateThatAssociatesMore) {
+  MatchCandidate both = Candidate(Rigid2d::Identity());
+  both.associations.push_back({1, 6});  // no counters: the same score, 10
+  const std::vector<MatchCandidate> list{Candidate(Rigid2d::Identity()), both};
+  CheckStageResult r = RunCheckStage(user_, prior_, list, options_);
+  ASSERT_TRUE(r.accepted);
+  EXPECT_EQ(*r.accepted, 0u);  // of the whole list: the earlier
+  options_.separation_among_passing = true;
+  r = RunCheckStage(user_, prior_, list, options_);
+  ASSERT_TRUE(r.accepted);
+  EXPECT_EQ(*r.accepted, 1u);
+  EXPECT_EQ(r.checks[1].mismatch.n_informative - 3 * r.checks[1].mismatch.n_marked,
+            r.checks[0].mismatch.n_informative - 3 * r.checks[0].mismatch.n_marked);
+}
+
 TEST_F(CheckStageTest, InformativeHexagonsAreThoseWhereATransmitterIsNotSeen) {
   const std::vector<MatchCandidate> list{Candidate(Rigid2d::Identity())};
   // Rows 0 (seen) and 1 (not seen) are compared; only row 1 can refute a

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Replays selection rules of the check stage on recorded candidates
+# (docs/evaluation.md, "Selection rules replayed on recorded candidates"):
+# fleetmap eval --candidates on the symmetric room, its long tours, the
+# office floor and its long tours, seeds 1-7, with the informative options
+# plus association_margin 1.5 and duplicate_distance_m 3 (so that every
+# candidate's unclear association is recorded); then
+# scripts/selection_study.py sweeps two families of rules over seeds 1-3 and
+# compares config/matching-separated-clear.txtpb with the merger's matching
+# on seeds 1-3 and 4-7. Writes docs/evaluation/selection_study.md. Two runs
+# at a time, ~40 s each: about 10 minutes on 2 cores.
+#   scripts/run-selection-study.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/build.sh build >/dev/null
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+scenes=(symmetric_room room_tours office_floor office_tours)
+runs=()
+for seed in 1 2 3 4 5 6 7; do
+  for scene in "${scenes[@]}"; do runs+=("$seed $scene"); done
+done
+done_runs=0
+for run in "${runs[@]}"; do
+  read -r seed scene <<<"$run"
+  build/tools/fleetmap eval --scenario "config/scenarios/$scene.txtpb" --seed "$seed" \
+    --config config/matching-informative.txtpb --association-margin 1.5 \
+    --duplicate-distance 3 --candidates -o "$tmp/$scene-$seed" >"$tmp/$scene-$seed.log" 2>&1 &
+  if (($(jobs -rp | wc -l) >= 2)); then wait -n; fi
+  done_runs=$((done_runs + 1))
+  echo "[$done_runs/${#runs[@]}] started: $scene, seed $seed" >&2
+done
+for pid in $(jobs -p); do wait "$pid"; done
+args=()
+for seed in 1 2 3 4 5 6 7; do
+  set_name=check
+  ((seed <= 3)) && set_name=train
+  for scene in "${scenes[@]}"; do args+=("$set_name:$scene seed $seed=$tmp/$scene-$seed"); done
+done
+out=docs/evaluation/selection_study.md
+python3 scripts/selection_study.py "${args[@]}" >"$out.tmp"
+mv "$out.tmp" "$out"
+echo "wrote docs/evaluation/selection_study.md" >&2

@@ -1,0 +1,263 @@
+#!/usr/bin/env python3
+"""Selection rules of the check stage simulated on recorded candidates.
+
+Reads the candidates.jsonl files that `fleetmap eval --candidates` writes
+(every check-stage row's pairs, each with the plain method's first N_list
+candidates and their evidence), replays the rule the dumps were made with
+(the informative options with association_margin 1.5 and
+duplicate_distance_m 3) and checks that it picks exactly the candidate the
+real check stage accepted, then
+replays two families of rules over a grid of their parameters and reports
+the successes (the criterion of thesis 4.2: a merge succeeds if its candidate
+is right, a rejection if the plain method was wrong), the wrong merges and
+those placed wrong (turned more than 10 degrees) of each, at 1 m, over every
+scene and seed given:
+
+  first passing (the merger's family): the first candidate that no candidate
+      elsewhere out-associates by `delta` or more, whose associations are
+      clear, that compares at least 3 hexagons and `min_inf` informative
+      ones, and marks at most `v` of them (eq. 3.16);
+  scored: the candidate of highest score N_informative - w * N_marked (of
+      the whole list with `of_all`, as CANDIDATE_SELECTION_SEPARATED; else
+      of those that pass, as with separation_among_passing), accepted if it
+      passes the same rules with `min_inf` replaced by a least score `smin`
+      and leads every candidate elsewhere that associates at least (its
+      associations - gamma) by `margin` (the separated selection of
+      docs/method.md generalized).
+
+"Elsewhere": more than 2 m apart on some prior transmitter, as the
+outsupported rule and the separated selection measure it. Only the Python
+standard library is used. Made by scripts/run-selection-study.sh; writes
+Markdown to stdout (docs/evaluation/selection_study.md).
+
+  selection_study.py train:LABEL=DIR ... [check:LABEL=DIR ...]
+
+The grid runs on the train set; config/matching-separated-clear.txtpb is
+compared with the merger's matching on both.
+"""
+
+import itertools
+import json
+import os
+import sys
+
+CONFIGURATIONS = [
+    "Rotation + Check stage",
+    "Standard, NT = 2 + Check stage",
+    "Standard, NT = 3 + Check stage",
+    "Standard, NT = 4 + Check stage",
+]
+APART_M = 2.0        # "elsewhere" (outsupported_distance_m, separation_distance_m)
+MIN_COMMON = 3       # min_common_cells of config/matching-informative.txtpb
+PLACED_WRONG_DEG = 10.0
+
+
+class Pair:
+    """One pair of one check-stage row: its candidates and what the merger did."""
+
+    def __init__(self, d):
+        self.candidates = d["candidates"]
+        self.plain_right = d["plain_right"]
+        self.accepted = d["accepted"]
+        n = len(self.candidates)
+        self.far = [[d["apart_m"][i * n + j] > APART_M for j in range(n)] for i in range(n)]
+        self.a = [c["associations"] for c in self.candidates]
+        # outsupported[delta][i]: a candidate elsewhere associates delta more.
+        self.outsupported = {
+            delta: [any(self.a[j] >= self.a[i] + delta and self.far[i][j] for j in range(n))
+                    for i in range(n)]
+            for delta in (1, 2)
+        }
+
+    def passes(self, i, delta, clear, v, min_common=MIN_COMMON):
+        c = self.candidates[i]
+        if delta is not None and self.outsupported[delta][i]:
+            return False
+        if clear and c["unclear"]:
+            return False
+        return c["compared"] >= min_common and c["marked"] <= v * c["compared"] + 1e-12
+
+
+def first_passing(pair, min_inf=6, v=0.1, delta=1, clear=True):
+    for i, c in enumerate(pair.candidates):
+        if pair.passes(i, delta, clear, v) and c["informative"] >= min_inf:
+            return i
+    return None
+
+
+def scored(pair, w=3.0, smin=3, margin=5, delta=1, gamma=0, v=1.0, clear=True, of_all=True,
+           min_common=MIN_COMMON):
+    """of_all: the highest score of the whole list must pass the rules, as
+    CANDIDATE_SELECTION_SEPARATED has it (ChooseSeparated); otherwise the
+    highest of those that pass."""
+    score = [c["informative"] - w * c["marked"] for c in pair.candidates]
+    best = None
+    for i in range(len(pair.candidates)):
+        if not of_all and (score[i] < smin or not pair.passes(i, delta, clear, v, min_common)):
+            continue
+        # Ties: of the whole list the earlier (ChooseSeparated); of the
+        # passing ones the one that associates more, then the earlier.
+        rank = (score[i],) if of_all else (score[i], pair.a[i])
+        if best is None or rank > ((score[best],) if of_all else (score[best], pair.a[best])):
+            best = i
+    if best is None or score[best] < smin or not pair.passes(best, delta, clear, v, min_common):
+        return None
+    for j in range(len(pair.candidates)):
+        if (pair.far[best][j] and pair.a[j] >= pair.a[best] - gamma and
+                score[j] > score[best] - margin):
+            return None
+    return best
+
+
+def load(directory):
+    """The pairs of every check-stage row at 1 m, by configuration."""
+    rows = {c: [] for c in CONFIGURATIONS}
+    seen = set()
+    with open(os.path.join(directory, "candidates.jsonl")) as f:
+        for line in f:
+            d = json.loads(line)
+            key = (d["configuration"], d["user"], d["prior"])
+            if d["hex_side_m"] != 1.0 or d["configuration"] not in rows or key in seen:
+                continue  # Tables 4.1 and 4.2 share the standard rows at 1 m
+            seen.add(key)
+            rows[d["configuration"]].append(Pair(d))
+    return rows
+
+
+def judge(pairs, rule, **params):
+    """(successes, pairs, wrong merges, placed wrong) of a rule over pairs."""
+    ok = wrong = placed_wrong = 0
+    for pair in pairs:
+        i = rule(pair, **params)
+        if i is None:
+            ok += not pair.plain_right
+            continue
+        c = pair.candidates[i]
+        ok += c["right"]
+        wrong += not c["right"]
+        placed_wrong += (not c["right"]) and c["rotation_error_deg"] > PLACED_WRONG_DEG
+    return ok, len(pairs), wrong, placed_wrong
+
+
+def total(data, rule, **params):
+    per = {}
+    for label, rows in data.items():
+        for conf, pairs in rows.items():
+            per[(label, conf)] = judge(pairs, rule, **params)
+    s = [sum(v[k] for v in per.values()) for k in range(4)]
+    return s, per
+
+
+def grid(**axes):
+    keys = list(axes)
+    for values in itertools.product(*axes.values()):
+        yield dict(zip(keys, values))
+
+
+def describe(name, params):
+    shown = {k: ("off" if v is None else v) for k, v in params.items()}
+    return name + (" " if shown else "") + ", ".join(f"{k} {v}" for k, v in shown.items())
+
+
+# The rules the report names. The dumps are made with
+# config/matching-informative.txtpb plus association_margin 1.5 and
+# duplicate_distance_m 3, so that every candidate's `unclear` is recorded;
+# the informative options themselves are first passing without it.
+INFORMATIVE = ("config/matching-informative.txtpb (the merger's matching)", first_passing,
+               {"clear": False})
+STUDY = ("config/matching-informative.txtpb, association_margin 1.5, duplicate_distance_m 3",
+         first_passing, {})
+CHOSEN = ("config/matching-separated-clear.txtpb", scored,
+          {"w": 1.0, "smin": 6, "margin": 5, "delta": 1, "gamma": 0, "v": 1.0, "clear": True,
+           "of_all": False})
+
+
+def main(argv):
+    sets = {"train": {}, "check": {}}
+    for arg in argv:
+        which, _, rest = arg.partition(":")
+        label, _, directory = rest.partition("=")
+        if which not in sets or not directory:
+            sys.exit(f"selection_study.py: argument {arg!r}: expected train:LABEL=DIR or "
+                     "check:LABEL=DIR")
+        sets[which][label] = load(directory)
+    # The study's rule replayed must pick what the check stage picked.
+    for data in sets.values():
+        for label, rows in data.items():
+            for conf, pairs in rows.items():
+                for pair in pairs:
+                    pick = first_passing(pair)
+                    if pick != pair.accepted:
+                        sys.exit(f"selection_study.py: {label}, {conf}: the rule replayed "
+                                 f"picks {pick}, the check stage took {pair.accepted}")
+    train = sets["train"]
+    results = []
+    for p in grid(min_inf=[2, 3, 4, 5, 6, 8], v=[0.05, 0.1, 0.15, 0.2, 1.0], delta=[1, 2, None],
+                  clear=[True, False]):
+        results.append((describe("first passing:", p), first_passing, p) +
+                       total(train, first_passing, **p))
+    for p in grid(w=[1, 2, 3], smin=[1, 2, 3, 4, 6], margin=[1, 2, 3, 5], delta=[1, None],
+                  gamma=[0, 99], v=[0.1, 0.2, 1.0], clear=[True], of_all=[True, False]):
+        results.append((describe("scored:", p), scored, p) + total(train, scored, **p))
+    base = total(train, STUDY[1], **STUDY[2])
+    n_pairs = base[0][1]
+    pct = lambda ok, n=n_pairs: f"{100.0 * ok / n:.2f} %"
+    print("# Selection rules replayed on recorded candidates\n")
+    print("Made by `scripts/run-selection-study.sh`: `fleetmap eval --candidates` with "
+          f"{STUDY[0]} on every scene and seed, then `scripts/selection_study.py`, which "
+          "replays that rule and checks that it picks, on every pair, the candidate the check "
+          "stage itself accepted. Counted: the four check-stage rows at 1 m (rotation, NT = 2, "
+          "3, 4); successes by the criterion of 4.2, wrong merges, and those placed wrong "
+          f"(turned more than {PLACED_WRONG_DEG:g} degrees).\n")
+    print(f"## The grid, on {', '.join(train)} ({n_pairs} pairs)\n")
+    print(f"{len(results)} rules of two families (the script's docstring).\n")
+    print("| Wrong merges at most | Best rule | Successes | Wrong merges | Placed wrong |")
+    print("|---:|---|---:|---:|---:|")
+    for name, rule, params in (INFORMATIVE, STUDY, CHOSEN):
+        t = total(train, rule, **params)[0]
+        print(f"| ({name}) | {describe('first passing:' if rule is first_passing else 'scored:', params)} "
+              f"| {t[0]} ({pct(t[0])}) | {t[2]} | {t[3]} |")
+    for budget in [0, 5, 10, base[0][2], 20, 40, 80, 10 ** 6]:
+        fitting = [r for r in results if r[3][2] <= budget]
+        shown = "any" if budget == 10 ** 6 else budget
+        if not fitting:
+            print(f"| {shown} | none | | | |")
+            continue
+        best = max(fitting, key=lambda r: (r[3][0], -r[3][2], -r[3][3]))
+        print(f"| {shown} | {best[0]} | {best[3][0]} ({pct(best[3][0])}) | {best[3][2]} | "
+              f"{best[3][3]} |")
+    dominating = [r for r in results
+                  if r[3][0] >= base[0][0] and r[3][2] <= base[0][2] and r[3][3] <= base[0][3]
+                  and r[3][:4] != base[0][:4]]
+    print(f"\nRules at least as good as the study's own on all three counts and better on "
+          f"one: {len(dominating)}; the ten with the most successes:\n")
+    for r in sorted(dominating, key=lambda r: (-r[3][0], r[3][2], r[3][3]))[:10]:
+        print(f"- {r[0]}: {r[3][0]} successes, {r[3][2]} wrong merges, {r[3][3]} placed wrong")
+    for which, data in sets.items():
+        if not data:
+            continue
+        print(f"\n## {CHOSEN[0]} against the merger's matching, {which} set: "
+              f"{', '.join(data)}\n")
+        print("Per scene, over the set's seeds: success rate (wrong merges, placed wrong).\n")
+        print("| Scene | Configuration | The merger's matching | "
+              "config/matching-separated-clear.txtpb |")
+        print("|---|---|---:|---:|")
+        mine = total(data, INFORMATIVE[1], **INFORMATIVE[2])
+        theirs = total(data, CHOSEN[1], **CHOSEN[2])
+        by_scene = {}  # (scene, configuration) -> [counts of mine, counts of theirs]
+        for key in mine[1]:
+            scene = key[0].rsplit(" seed ", 1)[0]
+            sums = by_scene.setdefault((scene, key[1]), [[0] * 4, [0] * 4])
+            for k in range(4):
+                sums[0][k] += mine[1][key][k]
+                sums[1][k] += theirs[1][key][k]
+        for (scene, conf), (a, b) in by_scene.items():
+            print(f"| {scene} | {conf} | {pct(a[0], a[1])} ({a[2]}, {a[3]}) | "
+                  f"{pct(b[0], b[1])} ({b[2]}, {b[3]}) |")
+        a, b = mine[0], theirs[0]
+        print(f"| **all** | | **{pct(a[0], a[1])} ({a[2]}, {a[3]})** | "
+              f"**{pct(b[0], b[1])} ({b[2]}, {b[3]})** |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
