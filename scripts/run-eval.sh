@@ -10,7 +10,8 @@
 # (config/scenarios/office_tours.txtpb) with the informative options and the
 # separated selection; and on the symmetric room walked in long tours
 # (config/scenarios/room_tours.txtpb) with the informative options, with and
-# without informative_by_base_rate. About 6 minutes on one core.
+# without informative_by_base_rate; and the merger's matching since
+# 2026-12-18 (late) on the room's walks and tours. About 7 minutes on one core.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh build >/dev/null
@@ -18,8 +19,9 @@ build/tools/fleetmap eval --seed 1 -o docs/evaluation/defaults
 build/tools/fleetmap eval --seed 1 --config config/matching-strict.txtpb -o docs/evaluation/strict
 build/tools/fleetmap eval --seed 1 --config config/matching-strict-best.txtpb -o docs/evaluation/strict-best
 build/tools/fleetmap eval --seed 1 --config config/matching-informative.txtpb -o docs/evaluation/informative
-# The merger's matching on two more seeds (other SLAM noise, same tracks):
-# how far its "no wrong merge" carries beyond the seed it was chosen on.
+# The informative options (the merger's matching until 2026-12-18) on two
+# more seeds (other SLAM noise, same tracks): how far their "no wrong merge"
+# carries beyond the seed they were chosen on.
 for seed in 2 3; do
   build/tools/fleetmap eval --seed "$seed" --config config/matching-informative.txtpb \
     -o "docs/evaluation/informative-seed$seed"
@@ -48,3 +50,10 @@ build/tools/fleetmap eval --scenario "$room_tours" --seed 1 --config config/matc
   -o docs/evaluation/room-tours-informative
 build/tools/fleetmap eval --scenario "$room_tours" --seed 1 --config config/matching-informative.txtpb \
   --no-informative-by-base-rate -o docs/evaluation/room-tours-informative-no-base-rate
+# The merger's matching since 2026-12-18 (late), config/matching-separated-clear.txtpb,
+# on the room's walks and tours (docs/evaluation.md, "Selection rules
+# replayed on recorded candidates").
+build/tools/fleetmap eval --seed 1 --config config/matching-separated-clear.txtpb \
+  -o docs/evaluation/separated-clear
+build/tools/fleetmap eval --scenario "$room_tours" --seed 1 \
+  --config config/matching-separated-clear.txtpb -o docs/evaluation/room-tours-separated-clear

@@ -13,33 +13,51 @@ scripts/build.sh build >/dev/null
 out=docs/evaluation/fleet_sweep.md
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+# The merger's matching as shipped before (config/merger.txtpb with its
+# matching block replaced, "with-matching BLOCK"): until 2026-12-18 the
+# informative options (config/matching-informative.txtpb); until 2026-12-17
+# without the outsupported rule and without informative_by_base_rate.
+informative='matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 }'
+no_base_rate='matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 }'
+until_17='matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 }'
+strict='matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 }'
+area='ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }'
+area_clear='ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }'
+# label|body ("shipped": config/merger.txtpb; "with-matching BLOCK": it
+# with its matching block replaced; else a merger config of its own)|scene
+# (default symmetric_room)|anchor (default agent01)|picture to keep
 settings=(
-  "shipped config/merger.txtpb|shipped"
-  "shipped config/merger.txtpb, anchor agent12|shipped agent12"
+  "shipped config/merger.txtpb|shipped|||fleet_merged.png"
+  "shipped config/merger.txtpb, anchor agent12|shipped||agent12"
+  "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative"
   "thesis check stage (matching.txtpb defaults)|matching { }"
-  "strict matching, no informative minimum|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 }"
+  "strict matching, no informative minimum|$strict|||fleet_merged_loose.png"
   "strict, min_informative_cells 1|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 min_informative_cells: 1 }"
   "strict, min_informative_cells 2|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 min_informative_cells: 2 }"
   "strict, min_informative_cells 3 (shipped until 2026-12-13)|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 min_informative_cells: 3 }"
   "strict, 0.5 m hexagons, min_informative_cells 3|hex_side_m: 0.5 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 min_informative_cells: 3 }"
+  "informative (until 2026-12-18) + area_weighted_move|$area"
+  "informative (until 2026-12-18) + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|$area_clear"
   "shipped config/merger.txtpb|shipped|office_floor"
-  "shipped without outsupported_distance_m (until 2026-12-17)|shipped-no-outsupported|office_floor"
-  "shipped config/merger.txtpb, anchor agent02|shipped agent02|office_floor"
-  "shipped without outsupported_distance_m (until 2026-12-17), anchor agent02|shipped-no-outsupported agent02|office_floor"
-  "strict matching, no informative minimum|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 }|office_floor"
-  "shipped + area_weighted_move|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }"
-  "shipped + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }"
-  "shipped + area_weighted_move|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }|office_floor"
-  "shipped + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }|office_floor"
+  "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative|office_floor"
+  "without outsupported_distance_m (shipped until 2026-12-17)|with-matching $until_17|office_floor"
+  "shipped config/merger.txtpb, anchor agent02|shipped|office_floor|agent02"
+  "config/matching-informative.txtpb (shipped until 2026-12-18), anchor agent02|with-matching $informative|office_floor|agent02"
+  "without outsupported_distance_m (shipped until 2026-12-17), anchor agent02|with-matching $until_17|office_floor|agent02|fleet_office_no_outsupported.png"
+  "strict matching, no informative minimum|$strict|office_floor"
+  "informative (until 2026-12-18) + area_weighted_move|$area|office_floor"
+  "informative (until 2026-12-18) + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|$area_clear|office_floor"
   # The office floor walked in six long tours (docs/evaluation.md, "Long walks").
   "shipped config/merger.txtpb|shipped|office_tours"
-  "shipped + area_weighted_move|ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }|office_tours"
-  "strict matching, no informative minimum|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 }|office_tours"
+  "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative|office_tours"
+  "informative (until 2026-12-18) + area_weighted_move|$area|office_tours"
+  "strict matching, no informative minimum|$strict|office_tours"
   # The symmetric room walked in 14 long tours (docs/evaluation.md, "The room
   # walked in long tours").
   "shipped config/merger.txtpb|shipped|room_tours"
-  "shipped without informative_by_base_rate (until 2026-12-18)|shipped-no-base-rate|room_tours"
-  "strict matching, no informative minimum|matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 }|room_tours"
+  "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative|room_tours"
+  "config/matching-informative.txtpb without informative_by_base_rate (shipped until 2026-12-18)|with-matching $no_base_rate|room_tours"
+  "strict matching, no informative minimum|$strict|room_tours"
 )
 {
   echo "# The simulated fleet under several merger settings"
@@ -54,24 +72,17 @@ settings=(
 } > "$tmp/table.md"
 i=0
 for s in "${settings[@]}"; do
-  IFS='|' read -r name body scene <<< "$s"
+  IFS='|' read -r name body scene anchor picture <<< "$s"
   scene=${scene:-symmetric_room}
+  anchor=${anchor:-agent01}
   config="$tmp/merger$i.txtpb"
-  if [ "${body%% *}" = shipped-no-outsupported ]; then
-    anchor=${body#shipped-no-outsupported}
-    anchor=${anchor# }
-    # As shipped until 2026-12-17: neither the outsupported rule nor
-    # informative_by_base_rate (2026-12-18).
-    { grep -v -e outsupported_distance_m -e informative_by_base_rate config/merger.txtpb
-      echo "anchor_agent_id: \"${anchor:-agent01}\""; } > "$config"
-  elif [ "${body%% *}" = shipped-no-base-rate ]; then
-    { grep -v informative_by_base_rate config/merger.txtpb; echo 'anchor_agent_id: "agent01"'; } > "$config"
-  elif [ "${body%% *}" = shipped ]; then
-    anchor=${body#shipped}
-    anchor=${anchor# }
-    { cat config/merger.txtpb; echo "anchor_agent_id: \"${anchor:-agent01}\""; } > "$config"
+  if [ "$body" = shipped ]; then
+    { cat config/merger.txtpb; echo "anchor_agent_id: \"$anchor\""; } > "$config"
+  elif [ "${body%% *}" = with-matching ]; then
+    { sed '/^matching {/,/^}/d' config/merger.txtpb; echo "${body#with-matching }"
+      echo "anchor_agent_id: \"$anchor\""; } > "$config"
   else
-    echo "anchor_agent_id: \"agent01\" reject_ambiguous: true $body" > "$config"
+    echo "anchor_agent_id: \"$anchor\" reject_ambiguous: true $body" > "$config"
   fi
   echo "fleet sweep: $scene: $name" >&2
   build/tools/fleetmap fleet --scenario "config/scenarios/$scene.txtpb" --out "$tmp/fleet$i" \
@@ -81,12 +92,10 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 print(f"| {sys.argv[3]} | {sys.argv[2]} | {s['agents_merged']} of {len(s['agents'])} | {s['wrong_merges']} |")
 PY
-  # Pictures of the shipped setting and of the strict one without the
-  # informative minimum, whose wrong merges show outside the room.
-  [ "$i" = 0 ] && cp "$tmp/fleet$i/merged.png" docs/images/fleet_merged.png
-  [ "$i" = 3 ] && cp "$tmp/fleet$i/merged.png" docs/images/fleet_merged_loose.png
-  # ... and of the office floor before the outsupported rule.
-  [ "$i" = 11 ] && cp "$tmp/fleet$i/merged.png" docs/images/fleet_office_no_outsupported.png
+  # The pictures: the shipped setting, the strict one without the
+  # informative minimum (its wrong merges show outside the room), the office
+  # floor before the outsupported rule.
+  [ -n "$picture" ] && cp "$tmp/fleet$i/merged.png" "docs/images/$picture"
   i=$((i + 1))
 done
 mkdir -p docs/evaluation

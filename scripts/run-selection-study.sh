@@ -6,8 +6,9 @@
 # plus association_margin 1.5 and duplicate_distance_m 3 (so that every
 # candidate's unclear association is recorded); then
 # scripts/selection_study.py sweeps two families of rules over seeds 1-3 and
-# compares config/matching-separated-clear.txtpb with the merger's matching
-# on seeds 1-3 and 4-7. Writes docs/evaluation/selection_study.md. Two runs
+# compares config/matching-separated-clear.txtpb (the merger's since then)
+# with the informative options (the merger's until 2026-12-18) on seeds 1-3
+# and 4-7. Writes docs/evaluation/selection_study.md. Two runs
 # at a time, ~40 s each: about 10 minutes on 2 cores.
 #   scripts/run-selection-study.sh
 set -euo pipefail

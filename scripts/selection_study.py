@@ -163,7 +163,7 @@ def describe(name, params):
 # config/matching-informative.txtpb plus association_margin 1.5 and
 # duplicate_distance_m 3, so that every candidate's `unclear` is recorded;
 # the informative options themselves are first passing without it.
-INFORMATIVE = ("config/matching-informative.txtpb (the merger's matching)", first_passing,
+INFORMATIVE = ("config/matching-informative.txtpb (the merger's until 2026-12-18)", first_passing,
                {"clear": False})
 STUDY = ("config/matching-informative.txtpb, association_margin 1.5, duplicate_distance_m 3",
          first_passing, {})
@@ -236,10 +236,10 @@ def main(argv):
     for which, data in sets.items():
         if not data:
             continue
-        print(f"\n## {CHOSEN[0]} against the merger's matching, {which} set: "
+        print(f"\n## {CHOSEN[0]} against the informative options, {which} set: "
               f"{', '.join(data)}\n")
         print("Per scene, over the set's seeds: success rate (wrong merges, placed wrong).\n")
-        print("| Scene | Configuration | The merger's matching | "
+        print("| Scene | Configuration | config/matching-informative.txtpb | "
               "config/matching-separated-clear.txtpb |")
         print("|---|---|---:|---:|")
         mine = total(data, INFORMATIVE[1], **INFORMATIVE[2])

@@ -1,6 +1,11 @@
 #include "core/matching/check_stage.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+
+#include <absl/container/flat_hash_map.h>
 
 #include "core/visibility/mismatch_evaluator.h"
 
@@ -81,54 +86,104 @@ std::vector<bool> Outsupported(std::span<const MatchCandidate> candidates,
   return out;
 }
 
+namespace {
+
+// Points in a uniform grid of square cells (a hash of the occupied cells),
+// for "is some point within r of p" in time proportional to the points in
+// the cells the disc touches.
+class PointGrid {
+ public:
+  PointGrid(std::span<const Eigen::Vector2d> points, double cell_m)
+      : points_(points), cell_m_(cell_m) {
+    for (std::size_t i = 0; i < points.size(); ++i) cells_[Key(points[i])].push_back(i);
+  }
+  // Whether pred(i) holds for some point i strictly closer than radius to p.
+  template <typename Pred>
+  bool AnyWithin(const Eigen::Vector2d& p, double radius, Pred&& pred) const {
+    if (radius <= 0.0) return false;
+    const auto [x0, y0] = Key(p - Eigen::Vector2d(radius, radius));
+    const auto [x1, y1] = Key(p + Eigen::Vector2d(radius, radius));
+    for (std::int64_t x = x0; x <= x1; ++x) {
+      for (std::int64_t y = y0; y <= y1; ++y) {
+        const auto cell = cells_.find(std::pair(x, y));
+        if (cell == cells_.end()) continue;
+        for (const std::size_t i : cell->second) {
+          if ((points_[i] - p).norm() < radius && pred(i)) return true;
+        }
+      }
+    }
+    return false;
+  }
+
+ private:
+  std::pair<std::int64_t, std::int64_t> Key(const Eigen::Vector2d& p) const {
+    return {static_cast<std::int64_t>(std::floor(p.x() / cell_m_)),
+            static_cast<std::int64_t>(std::floor(p.y() / cell_m_))};
+  }
+  std::span<const Eigen::Vector2d> points_;
+  double cell_m_;
+  absl::flat_hash_map<std::pair<std::int64_t, std::int64_t>, std::vector<std::size_t>> cells_;
+};
+
+}  // namespace
+
 bool UnclearAssociation(const MatchCandidate& candidate,
                         std::span<const Transmitter> user_transmitters,
                         std::span<const Transmitter> prior_transmitters, double margin,
                         double duplicate_distance_m) {
   if (margin <= 0.0 && duplicate_distance_m <= 0.0) return false;
-  std::vector<Eigen::Vector2d> moved;  // prior transmitters in the user frame
+  std::vector<Eigen::Vector2d> users, moved;  // moved: prior transmitters in the user frame
+  users.reserve(user_transmitters.size());
   moved.reserve(prior_transmitters.size());
-  for (const Transmitter& p : prior_transmitters) {
-    moved.push_back(candidate.user_from_prior * p.position);
+  absl::flat_hash_map<TransmitterId, std::size_t> user_index, prior_index;
+  for (std::size_t i = 0; i < user_transmitters.size(); ++i) {
+    users.push_back(user_transmitters[i].position);
+    user_index.emplace(user_transmitters[i].id, i);
+  }
+  for (std::size_t j = 0; j < prior_transmitters.size(); ++j) {
+    moved.push_back(candidate.user_from_prior * prior_transmitters[j].position);
+    prior_index.emplace(prior_transmitters[j].id, j);
   }
   // The associations as (user index, prior index).
   std::vector<std::pair<std::size_t, std::size_t>> pairs;
   std::vector<bool> user_paired(user_transmitters.size(), false);
   std::vector<bool> prior_paired(prior_transmitters.size(), false);
+  double longest = 0.0;  // the longest associated pair, for the grids' cells
   for (const Association& a : candidate.associations) {
-    const auto u = std::ranges::find(user_transmitters, a.user_id, &Transmitter::id);
-    const auto p = std::ranges::find(prior_transmitters, a.prior_id, &Transmitter::id);
-    if (u == user_transmitters.end() || p == prior_transmitters.end()) continue;
-    const auto ui = static_cast<std::size_t>(u - user_transmitters.begin());
-    const auto pi = static_cast<std::size_t>(p - prior_transmitters.begin());
-    pairs.emplace_back(ui, pi);
-    user_paired[ui] = true;
-    prior_paired[pi] = true;
+    const auto u = user_index.find(a.user_id);
+    const auto p = prior_index.find(a.prior_id);
+    if (u == user_index.end() || p == prior_index.end()) continue;
+    pairs.emplace_back(u->second, p->second);
+    user_paired[u->second] = true;
+    prior_paired[p->second] = true;
+    longest = std::max(longest, (users[u->second] - moved[p->second]).norm());
   }
   const auto compatible = [&](std::size_t ui, std::size_t pi) {
     return KindsCompatible(user_transmitters[ui].kind, prior_transmitters[pi].kind);
   };
-  const auto distance = [&](std::size_t ui, std::size_t pi) {
-    return (user_transmitters[ui].position - moved[pi]).norm();
-  };
+  // Cells as large as the largest radius asked: a query reads 2 x 2 cells
+  // or 3 x 3, so the test is linear in the transmitters, not quadratic.
+  const double cell_m = std::max({duplicate_distance_m, margin * longest, 1e-3});
+  const PointGrid user_grid(users, cell_m), prior_grid(moved, cell_m);
   if (margin > 0.0) {
     for (const auto& [ui, pi] : pairs) {
-      const double reach = margin * distance(ui, pi);
-      for (std::size_t j = 0; j < prior_transmitters.size(); ++j) {
-        if (j != pi && compatible(ui, j) && distance(ui, j) < reach) return true;
-      }
-      for (std::size_t i = 0; i < user_transmitters.size(); ++i) {
-        if (i != ui && compatible(i, pi) && distance(i, pi) < reach) return true;
+      const double reach = margin * (users[ui] - moved[pi]).norm();
+      const std::size_t u = ui, p = pi;  // not structured bindings: captured below
+      if (prior_grid.AnyWithin(users[u], reach,
+                               [&](std::size_t j) { return j != p && compatible(u, j); }) ||
+          user_grid.AnyWithin(moved[p], reach,
+                              [&](std::size_t i) { return i != u && compatible(i, p); })) {
+        return true;
       }
     }
   }
   if (duplicate_distance_m > 0.0) {
     for (std::size_t i = 0; i < user_transmitters.size(); ++i) {
-      for (std::size_t j = 0; j < prior_transmitters.size(); ++j) {
-        if (!user_paired[i] && !prior_paired[j] && compatible(i, j) &&
-            distance(i, j) < duplicate_distance_m) {
-          return true;
-        }
+      if (user_paired[i]) continue;
+      if (prior_grid.AnyWithin(users[i], duplicate_distance_m, [&](std::size_t j) {
+            return !prior_paired[j] && compatible(i, j);
+          })) {
+        return true;
       }
     }
   }

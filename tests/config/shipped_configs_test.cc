@@ -93,6 +93,21 @@ TEST(ShippedConfigsTest, EveryConfigFileLoads) {
   EXPECT_GE(loaded, 10);
 }
 
+// The merger's matching is config/matching-separated-clear.txtpb, the rule
+// docs/evaluation.md measures for it ("Selection rules replayed"), field for
+// field: the evaluation's figures are the merger's.
+TEST(ShippedConfigsTest, TheMergersMatchingIsTheMeasuredOne) {
+  proto::MergerConfig config;
+  ASSERT_TRUE(ReadTextProtoFile(FLEETMAP_SOURCE_DIR "/config/merger.txtpb", config));
+  const auto merger = MergerOptionsFromProto(config, "config/merger.txtpb");
+  ASSERT_TRUE(merger) << merger.error();
+  const auto measured =
+      ReadMatchingOptionsFile(FLEETMAP_SOURCE_DIR "/config/matching-separated-clear.txtpb");
+  ASSERT_TRUE(measured) << measured.error();
+  EXPECT_EQ(ToProto(merger->matching).DebugString(), ToProto(*measured).DebugString());
+  EXPECT_EQ(merger->matching.selection, MatchingOptions::Selection::kSeparated);
+}
+
 // The LAN variant lives in docs/dds.md, not in config/ (it names a real
 // interface and allows multicast): everything but its network block is
 // checked by Cyclone with the loopback network block in its place.

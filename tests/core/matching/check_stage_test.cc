@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/io/options_file.h"
+#include "core/matching/map_matcher.h"
 #include "core/simulation/synthetic_maps.h"
 
 namespace fleetmap {
@@ -228,6 +230,94 @@ TEST(UnclearAssociationTest, AClosePairOfTheOtherMapOrANearMissMakesItUnclear) {
   // The transform moves the prior first: shifted by 3 m the near miss is 5 m.
   const MatchCandidate shifted{Rigid2d(0.0, Eigen::Vector2d(0.0, -3.0)), c.associations, 0.0, 0.0};
   EXPECT_FALSE(UnclearAssociation(shifted, crowded, prior, 0.0, 3.0));
+}
+
+// The definition, every pair of transmitters compared (as UnclearAssociation
+// did before its grid, 2026-12-18).
+bool UnclearByAllPairs(const MatchCandidate& c, std::span<const Transmitter> user,
+                       std::span<const Transmitter> prior, double margin, double duplicate) {
+  const auto moved = [&](const Transmitter& p) { return c.user_from_prior * p.position; };
+  const auto paired_user = [&](const Transmitter& u) {
+    return std::ranges::any_of(c.associations,
+                               [&](const Association& a) { return a.user_id == u.id; });
+  };
+  const auto paired_prior = [&](const Transmitter& p) {
+    return std::ranges::any_of(c.associations,
+                               [&](const Association& a) { return a.prior_id == p.id; });
+  };
+  for (const Association& a : c.associations) {
+    const auto u = std::ranges::find(user, a.user_id, &Transmitter::id);
+    const auto p = std::ranges::find(prior, a.prior_id, &Transmitter::id);
+    if (u == user.end() || p == prior.end() || margin <= 0.0) continue;
+    const double reach = margin * (u->position - moved(*p)).norm();
+    for (const Transmitter& q : prior) {
+      if (q.id != p->id && KindsCompatible(u->kind, q.kind) &&
+          (u->position - moved(q)).norm() < reach) {
+        return true;
+      }
+    }
+    for (const Transmitter& v : user) {
+      if (v.id != u->id && KindsCompatible(v.kind, p->kind) &&
+          (v.position - moved(*p)).norm() < reach) {
+        return true;
+      }
+    }
+  }
+  if (duplicate <= 0.0) return false;
+  for (const Transmitter& u : user) {
+    for (const Transmitter& p : prior) {
+      if (!paired_user(u) && !paired_prior(p) && KindsCompatible(u.kind, p.kind) &&
+          (u.position - moved(p)).norm() < duplicate) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+// UnclearAssociation looks only at the grid cells a query disc touches; on
+// random maps, small and large, dense and sparse, it answers as comparing
+// every pair does.
+TEST(UnclearAssociationTest, AnswersAsComparingEveryPairDoes) {
+  std::mt19937 rng(11);
+  int unclear = 0, cases = 0;
+  for (const int n : {3, 12, 60, 400}) {
+    for (const double extent : {5.0, 40.0, 400.0}) {
+      std::uniform_real_distribution<double> coordinate(-extent, extent);
+      std::uniform_real_distribution<double> jitter(-1.5, 1.5);
+      std::vector<Transmitter> user, prior;
+      MatchCandidate c{Rigid2d(0.3, Eigen::Vector2d(2.0, -1.0)), {}, 0.0, 0.0};
+      for (int i = 0; i < n; ++i) {
+        Transmitter u = At(i, coordinate(rng), coordinate(rng));
+        u.kind = i % 3 == 0 ? TransmitterKind::kPhysical : TransmitterKind::kVirtual;
+        user.push_back(u);
+        // Every other prior transmitter is a user one seen from the prior's
+        // frame, a little off, and associated with it.
+        Transmitter p =
+            i % 2 == 0 ? At(1000 + i, 0.0, 0.0) : At(1000 + i, coordinate(rng), coordinate(rng));
+        if (i % 2 == 0) {
+          p.position = c.user_from_prior.inverse() *
+                       (u.position + Eigen::Vector2d(jitter(rng), jitter(rng)));
+          c.associations.push_back({u.id, p.id});
+        }
+        p.kind = u.kind;
+        prior.push_back(p);
+      }
+      for (const double margin : {0.0, 1.2, 2.0}) {
+        for (const double duplicate : {0.0, 0.5, 3.0}) {
+          const bool expected = UnclearByAllPairs(c, user, prior, margin, duplicate);
+          EXPECT_EQ(UnclearAssociation(c, user, prior, margin, duplicate), expected)
+              << n << " transmitters over " << extent << " m, margin " << margin << ", duplicate "
+              << duplicate;
+          unclear += expected;
+          ++cases;
+        }
+      }
+    }
+  }
+  // Both answers occur, so the comparison says something.
+  EXPECT_GT(unclear, cases / 4);
+  EXPECT_LT(unclear, cases * 3 / 4);
 }
 
 // The identity agrees in visibility, but user 0's partner (prior 5, 0.5 m
@@ -460,6 +550,24 @@ TEST_F(CheckStageTest, InformativeHexagonsAreThoseWhereATransmitterIsNotSeen) {
   EXPECT_EQ(r.checks[0].outcome, CheckOutcome::kRejectedNoOverlap);
 }
 
+// The world and its two views of the CheckStageAreaTest cases.
+struct BoundedViews {
+  HybridMap world, a, b;
+  Rigid2d a_from_world, b_from_world;
+};
+
+BoundedViews MakeBoundedViews() {
+  std::mt19937 rng(3);
+  const double radius = std::sqrt(1000 * 2.598 / 3.14159);
+  BoundedViews v;
+  v.world = RandomWorldMap(rng, 16, radius, radius / 4, radius, 1.0);
+  v.a_from_world = RandomRigid(rng, 100.0);
+  v.b_from_world = RandomRigid(rng, 100.0);
+  v.a = AgentView(v.world, v.a_from_world, "a", 1, 1.0);
+  v.b = AgentView(v.world, v.b_from_world, "b", 1, 1.0);
+  return v;
+}
+
 // Two views of one synthetic world in which all 16 transmitters have a
 // visibility border across the disc (bench::WorldViews' world with every
 // transmitter bounded), each in its own random frame, so each re-binned once
@@ -471,13 +579,12 @@ TEST_F(CheckStageTest, InformativeHexagonsAreThoseWhereATransmitterIsNotSeen) {
 // move of the prior cannot undo (docs/method.md). A candidate turned by a
 // quarter disagrees almost everywhere either way.
 TEST(CheckStageAreaTest, AreaWeightedMoveMarksASmallerShareOfTheRightAlignment) {
-  std::mt19937 rng(3);
-  const double radius = std::sqrt(1000 * 2.598 / 3.14159);
-  const HybridMap world = RandomWorldMap(rng, 16, radius, radius / 4, radius, 1.0);
-  const Rigid2d a_from_world = RandomRigid(rng, 100.0);
-  const Rigid2d b_from_world = RandomRigid(rng, 100.0);
-  const HybridMap a = AgentView(world, a_from_world, "a", 1, 1.0);
-  const HybridMap b = AgentView(world, b_from_world, "b", 1, 1.0);
+  const BoundedViews v = MakeBoundedViews();
+  const HybridMap& world = v.world;
+  const HybridMap& a = v.a;
+  const HybridMap& b = v.b;
+  const Rigid2d& a_from_world = v.a_from_world;
+  const Rigid2d& b_from_world = v.b_from_world;
   MatchCandidate right{a_from_world * b_from_world.inverse(), {}, 0.0, 0.0};
   for (const Transmitter& t : world.transmitters) right.associations.push_back({t.id, t.id});
   const Eigen::Vector2d center = a_from_world * Eigen::Vector2d::Zero();
@@ -505,6 +612,27 @@ TEST(CheckStageAreaTest, AreaWeightedMoveMarksASmallerShareOfTheRightAlignment) 
     EXPECT_EQ(r->checks[1].outcome, CheckOutcome::kRejectedMismatch);
     EXPECT_GT(*r->checks[0].mismatch.v_ratio(), 0.9);
   }
+}
+
+// The same two views, every transmitter bounded, through the whole matcher
+// with the merger's matching (config/matching-separated-clear.txtpb, since
+// 2026-12-18): it judges by how many informative hexagons agree, not by the
+// share that disagrees, so the 14 % that re-binning marks no longer refuse
+// the right alignment (docs/merger.md, "Many transmitters").
+TEST(CheckStageAreaTest, TheMergersMatchingMergesViewsWhereEveryTransmitterIsBounded) {
+  const BoundedViews v = MakeBoundedViews();
+  const HybridMap& a = v.a;
+  const HybridMap& b = v.b;
+  const auto options =
+      ReadMatchingOptionsFile(FLEETMAP_SOURCE_DIR "/config/matching-separated-clear.txtpb");
+  ASSERT_TRUE(options) << options.error();
+  const auto r = MatchMaps(a, b, *options);
+  ASSERT_TRUE(r) << r.error();
+  ASSERT_EQ(r->verdict, MatchVerdict::kMerged) << r->reason;
+  EXPECT_GT(*r->mismatch.v_ratio(), 0.1);  // the old V_threshold would refuse it
+  EXPECT_LT(FarthestDisplacement(r->user_from_prior, v.a_from_world * v.b_from_world.inverse(),
+                                 b.transmitters),
+            0.5);
 }
 
 }  // namespace
