@@ -7,7 +7,6 @@
 #include <numbers>
 #include <set>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
@@ -462,22 +461,23 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
     if (!args->out_dir.empty()) {
       std::filesystem::create_directories(args->out_dir);
       const std::filesystem::path dir = args->out_dir;
-      for (const auto& [name, text] : {std::pair{"table_4_1.md", header + t41},
-                                       {"table_4_2.md", header + t42},
-                                       {"failure_reasons.md", header + reasons},
-                                       {"evidence_bound.md", header + bound},
-                                       {"evidence_bound.csv", EvidenceBoundCsv(all)},
-                                       {"wrong_merges.md", header + wrong},
-                                       {"fig_4_7.md", header + sweep},
-                                       {"fig_4_7.csv", sweep_csv},
-                                       {"fig_4_8.md", header + fig48},
-                                       {"fig_4_8.csv", fig48_csv},
-                                       {"table_4_1.csv", Csv(table_41)},
-                                       {"table_4_2.csv", Csv(table_42)},
-                                       {"candidates.jsonl", CandidatesJsonLines(all)}}) {
-        if (std::string_view(name) == "candidates.jsonl" && !args->options.record_candidates) {
-          continue;
-        }
+      std::vector<std::pair<std::string, std::string>> files{
+          {"table_4_1.md", header + t41},
+          {"table_4_2.md", header + t42},
+          {"failure_reasons.md", header + reasons},
+          {"evidence_bound.md", header + bound},
+          {"evidence_bound.csv", EvidenceBoundCsv(all)},
+          {"wrong_merges.md", header + wrong},
+          {"fig_4_7.md", header + sweep},
+          {"fig_4_7.csv", sweep_csv},
+          {"fig_4_8.md", header + fig48},
+          {"fig_4_8.csv", fig48_csv},
+          {"table_4_1.csv", Csv(table_41)},
+          {"table_4_2.csv", Csv(table_42)}};
+      if (args->options.record_candidates) {
+        files.emplace_back("candidates.jsonl", CandidatesJsonLines(all));
+      }
+      for (const auto& [name, text] : files) {
         if (Status s = WriteFileAtomically(dir / name, text); !s) {
           std::cerr << "fleetmap eval: " << s.error() << "\n";
           return;

@@ -60,25 +60,30 @@ absl::flat_hash_map<TransmitterId, double> SeenShares(const VisibilityMap& map) 
   return shares;
 }
 
-double SeenShare(const VisibilityMap& map, TransmitterId id) {
-  const auto shares = SeenShares(map);
+namespace {
+
+// A transmitter's share in SeenShares' result; 1 (seen everywhere, so never
+// usually unseen) where the map holds no evidence of it.
+double ShareOf(const absl::flat_hash_map<TransmitterId, double>& shares, TransmitterId id) {
   const auto it = shares.find(id);
   return it == shares.end() ? 1.0 : it->second;
+}
+
+}  // namespace
+
+double SeenShare(const VisibilityMap& map, TransmitterId id) {
+  return ShareOf(SeenShares(map), id);
 }
 
 std::vector<std::uint8_t> UsuallyUnseenPairs(
     const absl::flat_hash_map<TransmitterId, double>& user_shares,
     const absl::flat_hash_map<TransmitterId, double>& prior_shares,
     std::span<const Association> associations) {
-  const auto share = [](const absl::flat_hash_map<TransmitterId, double>& shares,
-                        TransmitterId id) {
-    const auto it = shares.find(id);
-    return it == shares.end() ? 1.0 : it->second;
-  };
   std::vector<std::uint8_t> out;
   out.reserve(associations.size());
   for (const Association& a : associations) {
-    out.push_back(UsuallyUnseen(share(user_shares, a.user_id), share(prior_shares, a.prior_id)));
+    out.push_back(
+        UsuallyUnseen(ShareOf(user_shares, a.user_id), ShareOf(prior_shares, a.prior_id)));
   }
   return out;
 }

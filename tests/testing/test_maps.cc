@@ -1,10 +1,12 @@
 #include "tests/testing/test_maps.h"
 
 #include <numbers>
+#include <utility>
 
 #include <absl/container/flat_hash_set.h>
 #include <gtest/gtest.h>
 
+#include "core/io/options_file.h"
 #include "core/scenario/scenario_geometry.h"
 
 namespace fleetmap::testing {
@@ -32,14 +34,29 @@ VisibilityMap RandomVisibilityMap(std::mt19937& rng, double hex_side_m, int num_
   return map;
 }
 
-Scenario ShippedScenario(const std::string& name) {
-  Result<Scenario> s =
-      ReadScenarioFile(std::string(FLEETMAP_SOURCE_DIR "/config/scenarios/") + name + ".txtpb");
-  if (!s) {
-    ADD_FAILURE() << s.error();
+namespace {
+
+// What read(config/<relative>) returns, or T{} after failing the test.
+template <typename T, typename Read>
+T ShippedOrFail(Read read, const std::string& relative) {
+  Result<T> r = read(std::string(FLEETMAP_SOURCE_DIR "/config/") + relative);
+  if (!r) {
+    ADD_FAILURE() << r.error();
     return {};
   }
-  return *s;
+  return *std::move(r);
+}
+
+}  // namespace
+
+Scenario ShippedScenario(const std::string& name) {
+  return ShippedOrFail<Scenario>([](const std::string& path) { return ReadScenarioFile(path); },
+                                 "scenarios/" + name + ".txtpb");
+}
+
+MatchingOptions ShippedMatchingOptions(const std::string& name) {
+  return ShippedOrFail<MatchingOptions>(
+      [](const std::string& path) { return ReadMatchingOptionsFile(path); }, name + ".txtpb");
 }
 
 double TrackPair::TurnDeg(const MatchResult& match) const {

@@ -11,6 +11,7 @@
 #include "core/evaluation/thesis_evaluation.h"
 #include "core/map/hybrid_map.h"
 #include "core/matching/map_matcher.h"
+#include "core/matching/matching_options.h"
 #include "core/scenario/scenario.h"
 #include "core/simulation/synthetic_maps.h"
 #include "core/transform/rigid2d.h"
@@ -31,6 +32,9 @@ VisibilityMap RandomVisibilityMap(std::mt19937& rng, double hex_side_m, int num_
 // A scenario shipped in config/scenarios (name without extension); a load
 // error fails the calling test.
 Scenario ShippedScenario(const std::string& name);
+// config/NAME.txtpb read as matching options (the test fails if it does
+// not load; the defaults are returned then).
+MatchingOptions ShippedMatchingOptions(const std::string& name);
 
 // The maps of two tracks of a scenario as fleetmap eval builds them (seed
 // 1, hexagons of 2, 1 and 0.5 m: per_hex[1] is 1 m), and the true transform
@@ -40,6 +44,9 @@ struct TrackPair {
   Rigid2d truth;  // user_from_prior
   // How far a match's rotation is from the truth's, in degrees.
   double TurnDeg(const MatchResult& match) const;
+  // The maps at 1 m hexagons (ThesisEvaluationOptions' second size).
+  const HybridMap& User1m() const { return user.per_hex.at(1); }
+  const HybridMap& Prior1m() const { return prior.per_hex.at(1); }
 };
 TrackPair BuildTrackPair(const Scenario& scenario, std::uint32_t user_track,
                          std::uint32_t prior_track);

@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include "core/io/options_file.h"
 #include "core/matching/map_matcher.h"
 #include "core/scenario/scenario.h"
 #include "tests/testing/test_maps.h"
@@ -14,22 +13,17 @@ namespace fleetmap {
 namespace {
 
 TEST(OfficeFloorTest, TheOutsupportedRuleRefusesTheWronglyTurnedMerge) {
-  const auto scenario =
-      ReadScenarioFile(FLEETMAP_SOURCE_DIR "/config/scenarios/office_floor.txtpb");
-  ASSERT_TRUE(scenario) << scenario.error();
-  const auto shipped =
-      ReadMatchingOptionsFile(FLEETMAP_SOURCE_DIR "/config/matching-informative.txtpb");
-  ASSERT_TRUE(shipped) << shipped.error();
-  ASSERT_GT(shipped->outsupported_distance_m, 0.0);
-  const testing::TrackPair maps = testing::BuildTrackPair(*scenario, 2, 4);
-  ASSERT_EQ(maps.prior.per_hex.size(), 3u);
-  const HybridMap& user = maps.user.per_hex[1];
-  const HybridMap& prior = maps.prior.per_hex[1];
+  const MatchingOptions shipped = testing::ShippedMatchingOptions("matching-informative");
+  ASSERT_GT(shipped.outsupported_distance_m, 0.0);
+  const testing::TrackPair maps =
+      testing::BuildTrackPair(testing::ShippedScenario("office_floor"), 2, 4);
+  const HybridMap& user = maps.User1m();
+  const HybridMap& prior = maps.Prior1m();
 
   // Without the rule (as shipped until 2026-12-17, when
   // informative_by_base_rate was not yet either) a candidate turned far from
   // the truth passes the check stage and is merged.
-  MatchingOptions without = *shipped;
+  MatchingOptions without = shipped;
   without.outsupported_distance_m = 0.0;
   without.informative_by_base_rate = false;
   const auto before = MatchMaps(user, prior, without);
@@ -40,7 +34,7 @@ TEST(OfficeFloorTest, TheOutsupportedRuleRefusesTheWronglyTurnedMerge) {
 
   // With it, that candidate is refused (another one elsewhere pairs more
   // transmitters) and nothing turned is merged.
-  const auto after = MatchMaps(user, prior, *shipped);
+  const auto after = MatchMaps(user, prior, shipped);
   ASSERT_TRUE(after) << after.error();
   ASSERT_GT(after->tried.size(), wrong);
   EXPECT_EQ(after->tried[wrong].outcome, CheckOutcome::kRejectedOutsupported);
@@ -56,8 +50,8 @@ TEST(OfficeFloorTest, TheOutsupportedRuleRefusesTheWronglyTurnedMerge) {
   const auto alone = MatchMaps(user, prior, base_rate_only);
   ASSERT_TRUE(alone) << alone.error();
   ASSERT_GT(alone->tried.size(), wrong);
-  EXPECT_GE(before->tried[wrong].mismatch.n_informative, shipped->min_informative_cells);
-  EXPECT_LT(alone->tried[wrong].mismatch.n_informative, shipped->min_informative_cells);
+  EXPECT_GE(before->tried[wrong].mismatch.n_informative, shipped.min_informative_cells);
+  EXPECT_LT(alone->tried[wrong].mismatch.n_informative, shipped.min_informative_cells);
   EXPECT_EQ(alone->tried[wrong].mismatch.n_marked, before->tried[wrong].mismatch.n_marked);
   if (alone->verdict == MatchVerdict::kMerged) {
     EXPECT_LT(maps.TurnDeg(*alone), 5.0);
@@ -70,28 +64,22 @@ TEST(OfficeFloorTest, TheOutsupportedRuleRefusesTheWronglyTurnedMerge) {
 // V_threshold 0.1 rejects every candidate; the separated selection merges
 // the right one.
 TEST(OfficeToursTest, TheSeparatedSelectionMergesWhatTheAbsoluteThresholdRejects) {
-  const auto tours = ReadScenarioFile(FLEETMAP_SOURCE_DIR "/config/scenarios/office_tours.txtpb");
-  ASSERT_TRUE(tours) << tours.error();
+  const Scenario tours = testing::ShippedScenario("office_tours");
   // The same floor: walls, obstacles, transmitters and walkable area equal.
-  testing::ExpectSameWorld(*tours, testing::ShippedScenario("office_floor"));
+  testing::ExpectSameWorld(tours, testing::ShippedScenario("office_floor"));
 
-  const auto informative =
-      ReadMatchingOptionsFile(FLEETMAP_SOURCE_DIR "/config/matching-informative.txtpb");
-  const auto separated =
-      ReadMatchingOptionsFile(FLEETMAP_SOURCE_DIR "/config/matching-separated.txtpb");
-  ASSERT_TRUE(informative) << informative.error();
-  ASSERT_TRUE(separated) << separated.error();
-  const testing::TrackPair maps = testing::BuildTrackPair(*tours, 1, 3);
-  ASSERT_EQ(maps.prior.per_hex.size(), 3u);
-  const HybridMap& user = maps.user.per_hex[1];
-  const HybridMap& prior = maps.prior.per_hex[1];
+  const MatchingOptions informative = testing::ShippedMatchingOptions("matching-informative");
+  const MatchingOptions separated = testing::ShippedMatchingOptions("matching-separated");
+  const testing::TrackPair maps = testing::BuildTrackPair(tours, 1, 3);
+  const HybridMap& user = maps.User1m();
+  const HybridMap& prior = maps.Prior1m();
   const Rigid2d& truth = maps.truth;
 
-  const auto absolute = MatchMaps(user, prior, *informative);
+  const auto absolute = MatchMaps(user, prior, informative);
   ASSERT_TRUE(absolute) << absolute.error();
   EXPECT_EQ(absolute->verdict, MatchVerdict::kRejected) << absolute->reason;
 
-  const auto relative = MatchMaps(user, prior, *separated);
+  const auto relative = MatchMaps(user, prior, separated);
   ASSERT_TRUE(relative) << relative.error();
   ASSERT_EQ(relative->verdict, MatchVerdict::kMerged) << relative->reason;
   EXPECT_LT(maps.TurnDeg(*relative), 2.0);

@@ -6,7 +6,6 @@
 
 #include <gtest/gtest.h>
 
-#include "core/io/options_file.h"
 #include "core/matching/map_matcher.h"
 #include "core/scenario/scenario.h"
 #include "tests/testing/test_maps.h"
@@ -37,17 +36,13 @@ TEST(RoomToursTest, IsTheSymmetricRoom) {
 // judged against their base rate they are not, and no turned candidate is
 // merged.
 TEST(RoomToursTest, TheBaseRateRefusesTheQuarterTurnedMerge) {
-  const auto tours = ReadScenarioFile(FLEETMAP_SOURCE_DIR "/config/scenarios/room_tours.txtpb");
-  ASSERT_TRUE(tours) << tours.error();
-  const auto shipped =
-      ReadMatchingOptionsFile(FLEETMAP_SOURCE_DIR "/config/matching-informative.txtpb");
-  ASSERT_TRUE(shipped) << shipped.error();
-  ASSERT_TRUE(shipped->informative_by_base_rate);
-  const testing::TrackPair maps = testing::BuildTrackPair(*tours, 2, 10);
-  ASSERT_EQ(maps.prior.per_hex.size(), 3u);
-  const HybridMap& user = maps.user.per_hex[1];
-  const HybridMap& prior = maps.prior.per_hex[1];
-  MatchingOptions before = *shipped;
+  const MatchingOptions shipped = testing::ShippedMatchingOptions("matching-informative");
+  ASSERT_TRUE(shipped.informative_by_base_rate);
+  const testing::TrackPair maps =
+      testing::BuildTrackPair(testing::ShippedScenario("room_tours"), 2, 10);
+  const HybridMap& user = maps.User1m();
+  const HybridMap& prior = maps.Prior1m();
+  MatchingOptions before = shipped;
   before.nt = 2;
   before.informative_by_base_rate = false;
   const auto turned = MatchMaps(user, prior, before);
