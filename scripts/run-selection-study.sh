@@ -8,8 +8,11 @@
 # scripts/selection_study.py sweeps two families of rules over seeds 1-3 and
 # compares config/matching-separated-clear.txtpb (the merger's since then)
 # with the informative options (the merger's until 2026-12-18) on seeds 1-3
-# and 4-7. Writes docs/evaluation/selection_study.md. Two runs
-# at a time, ~40 s each: about 10 minutes on 2 cores.
+# and 4-7. Writes docs/evaluation/selection_study.md; then
+# scripts/fleet_study.py replays rules that also use the fleet's
+# compositions of transforms (docs/evaluation.md, "Fleet consistency") on
+# the same candidates: docs/evaluation/fleet_study.md. Two runs at a time,
+# ~40 s each, and about a minute for each script: about 10 minutes on 2 cores.
 #   scripts/run-selection-study.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -41,4 +44,8 @@ done
 out=docs/evaluation/selection_study.md
 python3 scripts/selection_study.py "${args[@]}" >"$out.tmp"
 mv "$out.tmp" "$out"
-echo "wrote docs/evaluation/selection_study.md" >&2
+echo "wrote $out" >&2
+out=docs/evaluation/fleet_study.md
+python3 scripts/fleet_study.py "${args[@]}" >"$out.tmp"
+mv "$out.tmp" "$out"
+echo "wrote $out" >&2

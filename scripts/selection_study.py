@@ -56,7 +56,12 @@ class Pair:
     """One pair of one check-stage row: its candidates and what the merger did."""
 
     def __init__(self, d):
+        self.user, self.prior = d["user"], d["prior"]
         self.candidates = d["candidates"]
+        # The candidates' transforms (angle, x, y) and the prior's points,
+        # for rules across a fleet (scripts/fleet_study.py).
+        self.transforms = [tuple(c["user_from_prior"]) for c in self.candidates]
+        self.positions = [tuple(q) for q in d["prior_positions"]]
         self.plain_right = d["plain_right"]
         self.accepted = d["accepted"]
         n = len(self.candidates)
@@ -126,9 +131,17 @@ def load(directory):
 
 def judge(pairs, rule, **params):
     """(successes, pairs, wrong merges, placed wrong) of a rule over pairs."""
+    return count(pairs, lambda pair: rule(pair, **params))
+
+
+def count(pairs, pick):
+    """(successes, pairs, wrong merges, placed wrong) of the candidates picked
+    (an index, or None for a refusal), by the criterion of 4.2 as recorded: a
+    merge succeeds if its candidate is right, a refusal if the plain method
+    was wrong."""
     ok = wrong = placed_wrong = 0
     for pair in pairs:
-        i = rule(pair, **params)
+        i = pick(pair)
         if i is None:
             ok += not pair.plain_right
             continue
@@ -172,15 +185,45 @@ CHOSEN = ("config/matching-separated-clear.txtpb", scored,
            "of_all": False})
 
 
-def main(argv):
+def best_within(results, budget, counts):
+    """Of results, the one with the most successes among those with at most
+    budget wrong merges (ties: fewer wrong merges, then fewer placed wrong,
+    then the earlier); None if none fits. counts(result) gives its
+    (successes, pairs, wrong merges, placed wrong)."""
+    fitting = [r for r in results if counts(r)[2] <= budget]
+    if not fitting:
+        return None
+    return max(fitting, key=lambda r: (counts(r)[0], -counts(r)[2], -counts(r)[3]))
+
+
+def load_sets(argv, program):
+    """{"train": {label: rows}, "check": {label: rows}} of the arguments
+    train:LABEL=DIR and check:LABEL=DIR."""
     sets = {"train": {}, "check": {}}
     for arg in argv:
         which, _, rest = arg.partition(":")
         label, _, directory = rest.partition("=")
         if which not in sets or not directory:
-            sys.exit(f"selection_study.py: argument {arg!r}: expected train:LABEL=DIR or "
-                     "check:LABEL=DIR")
+            sys.exit(f"{program}: argument {arg!r}: expected train:LABEL=DIR or check:LABEL=DIR")
         sets[which][label] = load(directory)
+    return sets
+
+
+def by_scene(mine, theirs):
+    """{(scene, configuration): [counts of mine, counts of theirs]}, summed
+    over the seeds (labels "SCENE seed N")."""
+    out = {}
+    for key in mine:
+        scene = key[0].rsplit(" seed ", 1)[0]
+        sums = out.setdefault((scene, key[1]), [[0] * 4, [0] * 4])
+        for k in range(4):
+            sums[0][k] += mine[key][k]
+            sums[1][k] += theirs[key][k]
+    return out
+
+
+def main(argv):
+    sets = load_sets(argv, "selection_study.py")
     # The study's rule replayed must pick what the check stage picked.
     for data in sets.values():
         for label, rows in data.items():
@@ -218,12 +261,11 @@ def main(argv):
         print(f"| ({name}) | {describe('first passing:' if rule is first_passing else 'scored:', params)} "
               f"| {t[0]} ({pct(t[0])}) | {t[2]} | {t[3]} |")
     for budget in [0, 5, 10, base[0][2], 20, 40, 80, 10 ** 6]:
-        fitting = [r for r in results if r[3][2] <= budget]
+        best = best_within(results, budget, lambda r: r[3])
         shown = "any" if budget == 10 ** 6 else budget
-        if not fitting:
+        if best is None:
             print(f"| {shown} | none | | | |")
             continue
-        best = max(fitting, key=lambda r: (r[3][0], -r[3][2], -r[3][3]))
         print(f"| {shown} | {best[0]} | {best[3][0]} ({pct(best[3][0])}) | {best[3][2]} | "
               f"{best[3][3]} |")
     dominating = [r for r in results
@@ -244,14 +286,7 @@ def main(argv):
         print("|---|---|---:|---:|")
         mine = total(data, INFORMATIVE[1], **INFORMATIVE[2])
         theirs = total(data, CHOSEN[1], **CHOSEN[2])
-        by_scene = {}  # (scene, configuration) -> [counts of mine, counts of theirs]
-        for key in mine[1]:
-            scene = key[0].rsplit(" seed ", 1)[0]
-            sums = by_scene.setdefault((scene, key[1]), [[0] * 4, [0] * 4])
-            for k in range(4):
-                sums[0][k] += mine[1][key][k]
-                sums[1][k] += theirs[1][key][k]
-        for (scene, conf), (a, b) in by_scene.items():
+        for (scene, conf), (a, b) in by_scene(mine[1], theirs[1]).items():
             print(f"| {scene} | {conf} | {pct(a[0], a[1])} ({a[2]}, {a[3]}) | "
                   f"{pct(b[0], b[1])} ({b[2]}, {b[3]}) |")
         a, b = mine[0], theirs[0]

@@ -64,6 +64,11 @@ target_compile_definitions(fleetmap_cli_test PRIVATE FLEETMAP_CLI="$<TARGET_FILE
 target_link_libraries(fleetmap_cli_test PRIVATE nlohmann_json::nlohmann_json fmt::fmt)
 add_dependencies(fleetmap_cli_test fleetmap)
 
+# The offline studies' rules (scripts/fleet_study.py), on hand-made rows.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME FleetStudyScript.HandMadeRows
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fleet_study_test.py)
+
 if(FLEETMAP_BUILD_BENCHMARKS)
   fleetmap_test(bench_baseline_test bench/thesis_check_stage_test.cc)
   target_link_libraries(bench_baseline_test PRIVATE fleetmap_bench_baselines)

@@ -192,9 +192,14 @@ std::string CandidatesJsonLines(const std::vector<TableRow>& rows) {
                               {"unassociated_seen", c.unassociated_seen},
                               {"unclear", c.unclear},
                               {"rotation_error_deg", c.rotation_error_deg},
-                              {"placement_error_m", c.placement_error_m}});
+                              {"placement_error_m", c.placement_error_m},
+                              {"user_from_prior",
+                               {c.user_from_prior.angle(), c.user_from_prior.translation().x(),
+                                c.user_from_prior.translation().y()}}});
       }
       line["apart_m"] = p.apart_m;
+      nlohmann::json& positions = line["prior_positions"] = nlohmann::json::array();
+      for (const Eigen::Vector2d& q : p.prior_positions) positions.push_back({q.x(), q.y()});
       out += line.dump() + "\n";
     }
   }
@@ -336,8 +341,8 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--candidates", args->options.record_candidates,
                 "also write candidates.jsonl: per check-stage row and pair, every candidate of "
                 "the plain method's list with its evidence (associations, compared, informative "
-                "and marked hexagons, error from the truth) and how far apart the candidates "
-                "place the prior map, for studying selection rules offline")
+                "and marked hexagons, error from the truth, its transform) and how far apart the "
+                "candidates place the prior map, for studying selection rules offline")
       ->needs("--out");
   AddMatchingFlags(*cmd, args->matching);
   cmd->callback([args, cmd, &exit_code] {

@@ -159,6 +159,7 @@ std::vector<CandidateEvidence> CandidatesEvidence(const EvaluationMap& user_map,
     evidence.unclear = UnclearAssociation(c, user.transmitters, prior.transmitters,
                                           options.matching.association_margin,
                                           options.matching.duplicate_distance_m);
+    evidence.user_from_prior = c.user_from_prior;
     out.push_back(evidence);
   }
   return out;
@@ -265,6 +266,7 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
                                      r_plain->candidates[b].user_from_prior, prior.transmitters);
           }
         }
+        for (const Transmitter& t : prior.transmitters) pair.prior_positions.push_back(t.position);
         pair.plain_right = e_plain.outcome == MatchOutcome::kSuccess;
         pair.accepted =
             r_check->verdict == MatchVerdict::kMerged ? r_check->accepted_candidate : std::nullopt;

@@ -9,12 +9,15 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "core/common/association.h"
 #include "core/evaluation/match_evaluation.h"
 #include "core/matching/matching_options.h"
 #include "core/scenario/scenario_geometry.h"
 #include "core/simulation/measurement_simulator.h"
 #include "core/slam/channel_slam.h"
+#include "core/transform/rigid2d.h"
 #include "core/visibility/visibility_map.h"
 
 namespace fleetmap {
@@ -92,6 +95,10 @@ struct CandidateEvidence {
   // UnclearAssociation under the options' association_margin and
   // duplicate_distance_m.
   bool unclear = false;
+  // The candidate's transform itself, map frames only (no truth in it): what
+  // a rule that compares placements across maps (a fleet's triangles of
+  // transforms) needs.
+  Rigid2d user_from_prior = Rigid2d::Identity();
 };
 
 // The first N_list candidates of one pair's plain method as the evidence
@@ -103,6 +110,10 @@ struct PairEvidence {
   // apart_m[i * n + j]: FarthestDisplacement between candidates i and j
   // over the prior's transmitters (the outsupported rule's distance).
   std::vector<double> apart_m;
+  // The prior's transmitter means in its own frame: the points apart_m
+  // measures on, so that a transform from elsewhere (a composition through a
+  // third map) can be compared with the candidates the same way.
+  std::vector<Eigen::Vector2d> prior_positions;
   bool plain_right = false;             // the plain method's outcome (4.2)
   std::optional<std::size_t> accepted;  // the check stage's, if it merged
   bool wrong_merge = false;             // the check stage's

@@ -1,12 +1,15 @@
 // The `fleetmap` binary, run as a user would.
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
 #include <sstream>
+#include <vector>
 
+#include <Eigen/Core>
 #include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -14,6 +17,7 @@
 
 #include "core/io/map_file.h"
 #include "core/io/text_proto.h"
+#include "core/transform/rigid2d.h"
 #include "idl/map_truth.pb.h"
 #include "tests/testing/subprocess.h"
 #include "tests/testing/temp_dir.h"
@@ -616,11 +620,29 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
     const nlohmann::json& c = j["candidates"];
     const std::size_t n = c.size();
     ASSERT_EQ(j["apart_m"].size(), n * n) << line;
+    // The transforms and the prior's positions recorded give apart_m again.
+    std::vector<Rigid2d> transforms;
+    for (const nlohmann::json& candidate : c) {
+      const nlohmann::json& t = candidate["user_from_prior"];
+      ASSERT_EQ(t.size(), 3u) << line;
+      transforms.emplace_back(t[0].get<double>(),
+                              Eigen::Vector2d(t[1].get<double>(), t[2].get<double>()));
+    }
+    std::vector<Eigen::Vector2d> positions;
+    for (const nlohmann::json& q : j["prior_positions"]) {
+      positions.emplace_back(q[0].get<double>(), q[1].get<double>());
+    }
+    ASSERT_FALSE(positions.empty()) << line;
     for (std::size_t a = 0; a < n; ++a) {
       EXPECT_EQ(j["apart_m"][a * n + a].get<double>(), 0.0);
       for (std::size_t b = 0; b < a; ++b) {
         EXPECT_NEAR(j["apart_m"][a * n + b].get<double>(), j["apart_m"][b * n + a].get<double>(),
                     1e-9);
+        double farthest = 0.0;
+        for (const Eigen::Vector2d& q : positions) {
+          farthest = std::max(farthest, (transforms[a] * q - transforms[b] * q).norm());
+        }
+        EXPECT_NEAR(j["apart_m"][a * n + b].get<double>(), farthest, 1e-9) << line;
       }
       EXPECT_GE(c[a]["compared"].get<int>(), c[a]["informative"].get<int>()) << line;
       EXPECT_GE(c[a]["informative"].get<int>(), c[a]["marked"].get<int>()) << line;
