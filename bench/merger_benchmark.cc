@@ -7,7 +7,8 @@
 //     matched again: the merged map is a function of the latest maps);
 //   BM_FastOther, BM_FastAnchor: the same updates with SubmitMode::kFast
 //     (the service's mode while maps keep arriving: the agent's alignment
-//     re-verified, the sum updated for its share);
+//     re-verified with its rivals, the sum updated for its share; the
+//     counter `tried` says how many candidates that judged);
 //   BM_Settle/cells/agents: Settle() after one fast update of every agent
 //     (what the service does once maps stop arriving);
 //   BM_MatchPair/cells: one MatchMaps of two such maps with the merger's
@@ -69,6 +70,10 @@ void Submit(benchmark::State& state, bool anchor, SubmitMode mode) {
     state.SkipWithError("the fast path did not apply");
   }
   state.counters["cells"] = static_cast<double>(maps.front().visibility.num_cells());
+  // Candidates the updated agent's last match judged: on the fast path the
+  // earlier match and its rivals (VerifyMatch), each one check-stage
+  // evaluation.
+  state.counters["tried"] = merger.reports().at(m.agent_id).candidates_tried;
 }
 
 void BM_SubmitOther(benchmark::State& state) { Submit(state, false, SubmitMode::kCanonical); }

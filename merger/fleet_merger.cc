@@ -502,8 +502,18 @@ bool FleetMerger::FastUpdate(const std::set<std::string>& stored) {
     ++found;
     if (p == 0) continue;  // the anchor stays at the identity
     const HybridMap& reference = *placed[index_of.at(entry.reference)].map;
-    Result<MatchResult> verified = VerifyMatch(reference, *entry.map, entry.match.associations,
-                                               options_.matching, TablesFor(*entry.map, reference));
+    // The earlier match's rivals are judged beside it, so that the fast path
+    // asks what the full match asked: the lead of the separated selection,
+    // the outsupported rule.
+    const MatchingOptions& m = options_.matching;
+    const std::vector<std::vector<Association>> rivals =
+        RivalAssociations(entry.match, entry.map->transmitters,
+                          m.outsupported_distance_m > 0.0
+                              ? std::min(m.separation_distance_m, m.outsupported_distance_m)
+                              : m.separation_distance_m);
+    Result<MatchResult> verified =
+        VerifyMatch(reference, *entry.map, entry.match.associations, options_.matching,
+                    TablesFor(*entry.map, reference), rivals);
     if (!verified || verified->verdict != MatchVerdict::kMerged) return false;
     entry.match = std::move(*verified);
     entry.reference_from_agent = entry.match.user_from_prior;

@@ -1,7 +1,9 @@
 #include "core/matching/map_matcher.h"
 
 #include <algorithm>
+#include <optional>
 #include <sstream>
+#include <utility>
 
 #include "core/matching/check_stage.h"
 #include "core/matching/point_association.h"
@@ -145,7 +147,8 @@ Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
 
 Result<MatchResult> VerifyMatch(const HybridMap& user, const HybridMap& prior,
                                 std::span<const Association> earlier,
-                                const MatchingOptions& options, CheckStageTables tables) {
+                                const MatchingOptions& options, CheckStageTables tables,
+                                std::span<const std::vector<Association>> rivals) {
   Result<MatchResult> prepared = Prepare(user, prior, options);
   if (!prepared) return prepared;
   MatchResult& result = *prepared;
@@ -155,20 +158,30 @@ Result<MatchResult> VerifyMatch(const HybridMap& user, const HybridMap& prior,
     return std::find_if(points.begin(), points.end(),
                         [id](const MatchPoint& p) { return p.id == id; });
   };
-  std::vector<Association> seed;
-  int reliable_pairs = 0;
-  for (const Association& a : earlier) {
-    const auto u = find(user_points, a.user_id);
-    const auto p = find(prior_points, a.prior_id);
-    if (u == user_points.end() || p == prior_points.end()) continue;
-    seed.push_back(a);
-    reliable_pairs += u->reliable && p->reliable;
-  }
-  std::optional<MatchCandidate> candidate;
-  if (reliable_pairs >= MinimumReliablePairs(options)) {
-    candidate =
-        CompleteCandidate(user_points, prior_points, seed, 0.0, options.association_distance_m);
-  }
+  // The associations whose transmitters both maps still hold, and how many
+  // of them pair reliable transmitters.
+  const auto still_held = [&](std::span<const Association> associations) {
+    std::pair<std::vector<Association>, int> out;
+    for (const Association& a : associations) {
+      const auto u = find(user_points, a.user_id);
+      const auto p = find(prior_points, a.prior_id);
+      if (u == user_points.end() || p == prior_points.end()) continue;
+      out.first.push_back(a);
+      out.second += u->reliable && p->reliable;
+    }
+    return out;
+  };
+  const auto complete = [&](const std::pair<std::vector<Association>, int>& seed) {
+    std::optional<MatchCandidate> candidate;
+    if (seed.second >= MinimumReliablePairs(options)) {
+      candidate = CompleteCandidate(user_points, prior_points, seed.first, 0.0,
+                                    options.association_distance_m);
+    }
+    return candidate;
+  };
+  const auto seed = still_held(earlier);
+  const int reliable_pairs = seed.second;
+  std::optional<MatchCandidate> candidate = complete(seed);
   if (!candidate) {
     std::ostringstream reason;
     reason << reliable_pairs << " of the " << earlier.size()
@@ -181,9 +194,43 @@ Result<MatchResult> VerifyMatch(const HybridMap& user, const HybridMap& prior,
     return result;
   }
   result.candidates.push_back(std::move(*candidate));
+  for (const std::vector<Association>& rival : rivals) {
+    if (std::optional<MatchCandidate> c = complete(still_held(rival))) {
+      result.candidates.push_back(std::move(*c));
+    }
+  }
   Decide(user, prior, options, result, std::move(tables));
+  if (result.verdict == MatchVerdict::kMerged && *result.accepted_candidate != 0) {
+    // A rival took the earlier match's place: that is for a full match to
+    // decide.
+    result.verdict = MatchVerdict::kRejected;
+    result.reason = "a rival of the earlier match now wins the check stage (" + result.reason + ")";
+    result.accepted_candidate.reset();
+    result.associations.clear();
+    result.user_from_prior = Rigid2d::Identity();
+    result.mismatch = {};
+    return result;
+  }
   result.reason = "re-verified the earlier associations: " + result.reason;
   return result;
+}
+
+std::vector<std::vector<Association>> RivalAssociations(
+    const MatchResult& match, std::span<const Transmitter> prior_transmitters, double distance_m) {
+  std::vector<std::vector<Association>> out;
+  if (match.verdict != MatchVerdict::kMerged || !match.accepted_candidate) return out;
+  const MatchCandidate& accepted = match.candidates[*match.accepted_candidate];
+  for (const CandidateCheck& check : match.tried) {
+    if (check.candidate_index == *match.accepted_candidate) continue;
+    const MatchCandidate& other = match.candidates[check.candidate_index];
+    if (other.associations.size() < accepted.associations.size() ||
+        FarthestDisplacement(accepted.user_from_prior, other.user_from_prior, prior_transmitters) <=
+            distance_m) {
+      continue;
+    }
+    out.push_back(other.associations);
+  }
+  return out;
 }
 
 }  // namespace fleetmap

@@ -53,22 +53,36 @@ Result<MatchResult> MatchMaps(const HybridMap& user, const HybridMap& prior,
                               const MatchingOptions& options, CheckStageTables tables = {});
 
 // Re-checks an earlier match on newer revisions of the maps, at the cost of
-// one check-stage evaluation instead of a search (the merger's fast path,
-// docs/merger.md). The earlier associations whose transmitters are still in
-// both maps seed one candidate, completed as the methods complete theirs
-// (CompleteCandidate: fit, extension step 3.3.1.1.4, refit); the check stage
-// then judges it as the only entry of the list, so the verdict, transform and
-// mismatch mean what MatchMaps' do. kNotEnoughReliableTransmitters when fewer
-// than the method's minimum of reliable pairs (nt, or 2 for the rotation
-// method) remain or they no longer fit within association_distance_m. It
-// neither looks for a better candidate nor tests ambiguity, and with one
-// candidate none is outsupported (outsupported_distance_m): a full MatchMaps
-// does that.
+// a check-stage evaluation per candidate instead of a search (the merger's
+// fast path, docs/merger.md). The earlier associations whose transmitters
+// are still in both maps seed one candidate, completed as the methods
+// complete theirs (CompleteCandidate: fit, extension step 3.3.1.1.4,
+// refit); so does each of the earlier match's rivals (RivalAssociations).
+// The check stage then judges the accepted candidate first and the rivals
+// after it, as a list of its own, so the verdict, transform and mismatch
+// mean what MatchMaps' do: a rival that now out-associates the candidate
+// (outsupported_distance_m), comes within separation_margin of its score
+// (the separated selection) or is chosen instead of it makes the verdict
+// kRejected. kNotEnoughReliableTransmitters when fewer than the method's
+// minimum of reliable pairs (nt, or 2 for the rotation method) remain of the
+// accepted candidate's or they no longer fit within association_distance_m
+// (a rival that no longer fits is dropped). It neither looks for new
+// candidates nor tests ambiguity (reject_ambiguous): a full MatchMaps does.
 // tables: as RunCheckStage's (the merger keeps the reference map's user
 // table, and its decoding thread makes each agent map's prior table).
 Result<MatchResult> VerifyMatch(const HybridMap& user, const HybridMap& prior,
                                 std::span<const Association> earlier,
-                                const MatchingOptions& options, CheckStageTables tables = {});
+                                const MatchingOptions& options, CheckStageTables tables = {},
+                                std::span<const std::vector<Association>> rivals = {});
+
+// The rivals of a merged match, for VerifyMatch: the associations of every
+// candidate the check stage judged, other than the accepted one, that
+// associates at least as many transmitters and places some of
+// prior_transmitters more than distance_m from where the accepted one does
+// (the candidates the outsupported rule and the separated selection's lead
+// compare it with). Empty unless the match merged.
+std::vector<std::vector<Association>> RivalAssociations(
+    const MatchResult& match, std::span<const Transmitter> prior_transmitters, double distance_m);
 
 }  // namespace fleetmap
 

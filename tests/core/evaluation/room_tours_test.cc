@@ -4,6 +4,9 @@
 // informative_by_base_rate. Real Channel-SLAM maps, built as fleetmap eval
 // builds them.
 
+#include <algorithm>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "core/matching/map_matcher.h"
@@ -61,6 +64,58 @@ TEST(RoomToursTest, TheBaseRateRefusesTheQuarterTurnedMerge) {
   if (judged->verdict == MatchVerdict::kMerged) {
     EXPECT_LT(maps.TurnDeg(*judged), 10.0);
   }
+}
+
+// Tracks 4 ("diamond and square") and 6 ("zigzag and back") of seed 1 at
+// 1 m, the merger's matching: the candidate that scores highest (6 agreeing
+// informative hexagons, the least the rule asks) is turned by a half turn,
+// and the full
+// match refuses it for want of a lead over the candidates elsewhere. Had an
+// earlier revision merged on it, the merger's fast path re-verifies it:
+// alone it passes, which is what the fast path asked until 2026-12-18; with
+// the earlier match's rivals judged beside it (RivalAssociations), it is
+// refused as the full match refuses it.
+TEST(RoomToursTest, TheFastPathAsksForTheLeadAsTheFullMatchDoes) {
+  const MatchingOptions merger = testing::ShippedMatchingOptions("matching-separated-clear");
+  ASSERT_EQ(merger.selection, MatchingOptions::Selection::kSeparated);
+  const testing::TrackPair maps =
+      testing::BuildTrackPair(testing::ShippedScenario("room_tours"), 4, 6);
+  const HybridMap& user = maps.User1m();
+  const HybridMap& prior = maps.Prior1m();
+  const auto full = MatchMaps(user, prior, merger);
+  ASSERT_TRUE(full) << full.error();
+  ASSERT_EQ(full->verdict, MatchVerdict::kRejected) << full->reason;
+  const auto top =
+      std::ranges::find(full->tried, CheckOutcome::kRejectedNotSeparated, &CandidateCheck::outcome);
+  ASSERT_NE(top, full->tried.end()) << full->reason;
+  const MatchCandidate& wrong = full->candidates[top->candidate_index];
+  EXPECT_GE(top->mismatch.n_informative - top->mismatch.n_marked, merger.separation_min_score);
+
+  const auto alone = VerifyMatch(user, prior, wrong.associations, merger);
+  ASSERT_TRUE(alone) << alone.error();
+  ASSERT_EQ(alone->verdict, MatchVerdict::kMerged) << alone->reason;
+  EXPECT_EQ(alone->tried.size(), 1u);
+  EXPECT_GT(maps.TurnDeg(*alone), 170.0);
+
+  // The match as if an earlier revision had merged on that candidate.
+  MatchResult earlier = *full;
+  earlier.verdict = MatchVerdict::kMerged;
+  earlier.accepted_candidate = top->candidate_index;
+  earlier.user_from_prior = wrong.user_from_prior;
+  earlier.associations = wrong.associations;
+  const auto rivals = RivalAssociations(earlier, prior.transmitters, merger.separation_distance_m);
+  ASSERT_FALSE(rivals.empty());
+  for (const std::vector<Association>& r : rivals) {
+    EXPECT_GE(r.size(), wrong.associations.size());
+  }
+  const auto judged = VerifyMatch(user, prior, wrong.associations, merger, {}, rivals);
+  ASSERT_TRUE(judged) << judged.error();
+  EXPECT_EQ(judged->verdict, MatchVerdict::kRejected) << judged->reason;
+  EXPECT_GT(judged->tried.size(), 1u);
+  EXPECT_EQ(judged->tried[0].outcome, CheckOutcome::kRejectedNotSeparated) << judged->reason;
+  EXPECT_FALSE(judged->accepted_candidate);
+  // A match that did not merge has no rivals.
+  EXPECT_TRUE(RivalAssociations(*full, prior.transmitters, 2.0).empty());
 }
 
 }  // namespace
