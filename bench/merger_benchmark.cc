@@ -12,15 +12,25 @@
 //   BM_Settle/cells/agents: Settle() after one fast update of every agent
 //     (what the service does once maps stop arriving);
 //   BM_MatchPair/cells: one MatchMaps of two such maps with the merger's
-//     matching options.
+//     matching options;
+//   BM_VerifyMatch/rivals: the fast path's re-check of one match on real
+//     SLAM maps of the symmetric room's tours (tracks 4 and 6, seed 1, 1 m;
+//     RoomToursTest.TheFastPathAsksForTheLeadAsTheFullMatchDoes): the
+//     highest-scoring candidate, as if an earlier revision had merged on it,
+//     verified alone (0) or beside its rivals (1), as the merger does since
+//     2026-12-18.
 // The merger runs with the shipped config/merger.txtpb (since 2026-12-18;
 // before, with the built-in defaults), agent00 as the anchor.
+#include <algorithm>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "bench/merger_setup.h"
+#include "core/evaluation/thesis_evaluation.h"
 #include "core/io/map_file.h"
+#include "core/matching/map_matcher.h"
+#include "core/scenario/scenario_geometry.h"
 #include "merger/fleet_merger.h"
 
 namespace fleetmap {
@@ -111,6 +121,57 @@ void BM_MatchPair(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(MatchMaps(maps[0], maps[1], options.matching));
 }
 
+// Two maps of the room's tours and the match VerifyMatch re-checks.
+struct ToursMatch {
+  HybridMap user, prior;
+  MatchResult earlier;  // merged on the highest-scoring candidate
+  bool ok = false;
+};
+
+const ToursMatch& RoomToursMatch(const MatchingOptions& options) {
+  static const ToursMatch match = [&options] {
+    ToursMatch m;
+    const Scenario scenario = bench::ShippedScenario("room_tours");
+    const ScenarioGeometry geometry(scenario);
+    const ThesisEvaluationOptions evaluation;
+    m.user = BuildTrackMap(geometry, *scenario.FindTrack(4), evaluation).per_hex.at(1);
+    m.prior = BuildTrackMap(geometry, *scenario.FindTrack(6), evaluation).per_hex.at(1);
+    const Result<MatchResult> full = MatchMaps(m.user, m.prior, options);
+    if (!full) return m;
+    const auto top = std::ranges::find(full->tried, CheckOutcome::kRejectedNotSeparated,
+                                       &CandidateCheck::outcome);
+    if (top == full->tried.end()) return m;
+    m.earlier = *full;
+    m.earlier.verdict = MatchVerdict::kMerged;
+    m.earlier.accepted_candidate = top->candidate_index;
+    m.earlier.associations = full->candidates[top->candidate_index].associations;
+    m.earlier.user_from_prior = full->candidates[top->candidate_index].user_from_prior;
+    m.ok = true;
+    return m;
+  }();
+  return match;
+}
+
+void BM_VerifyMatch(benchmark::State& state) {
+  const MatchingOptions options = Options().matching;
+  const ToursMatch& m = RoomToursMatch(options);
+  if (!m.ok) {
+    state.SkipWithError("the full match did not refuse a top candidate for want of a lead");
+    return;
+  }
+  std::vector<std::vector<Association>> rivals;
+  if (state.range(0) != 0) {
+    rivals = RivalAssociations(m.earlier, m.prior.transmitters, options.separation_distance_m);
+  }
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        VerifyMatch(m.user, m.prior, m.earlier.associations, options, {}, rivals));
+  }
+  state.counters["rivals"] = static_cast<double>(rivals.size());
+  state.counters["cells"] = static_cast<double>(m.prior.visibility.num_cells());
+}
+
+BENCHMARK(BM_VerifyMatch)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MatchPair)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMillisecond);
 // (cells, agents) of the updates of a non-anchor agent.
 void OtherAgentSizes(benchmark::internal::Benchmark* b) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <random>
+#include <utility>
 
 #include "core/io/text_proto.h"
 #include "core/simulation/synthetic_maps.h"
@@ -17,6 +18,16 @@ proto::MergerConfig ShippedMergerConfig() {
     std::exit(2);
   }
   return config;
+}
+
+Scenario ShippedScenario(const std::string& name) {
+  Result<Scenario> scenario =
+      ReadScenarioFile(FLEETMAP_SOURCE_DIR "/config/scenarios/" + name + ".txtpb");
+  if (!scenario) {
+    std::fprintf(stderr, "benchmark: %s\n", scenario.error().c_str());
+    std::exit(2);
+  }
+  return std::move(*scenario);
 }
 
 std::vector<HybridMap> WorldViews(int cells, int agents) {

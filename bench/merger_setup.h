@@ -1,9 +1,11 @@
 #ifndef FLEETMAP_BENCH_MERGER_SETUP_H_
 #define FLEETMAP_BENCH_MERGER_SETUP_H_
 
+#include <string>
 #include <vector>
 
 #include "core/map/hybrid_map.h"
+#include "core/scenario/scenario.h"
 #include "idl/fleet.pb.h"
 
 // What the merger benchmarks (bench/merger_benchmark, bench/fleet_benchmark)
@@ -27,6 +29,10 @@ proto::MergerConfig ShippedMergerConfig();
 // cells), above the shipped V_threshold of 0.1, and no agent would merge
 // (docs/merger.md); with 8, 7 %.
 std::vector<HybridMap> WorldViews(int cells, int agents);
+
+// config/scenarios/NAME.txtpb of this source tree; exits with the loader's
+// message when it is missing or invalid.
+Scenario ShippedScenario(const std::string& name);
 
 }  // namespace fleetmap::bench
 

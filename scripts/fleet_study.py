@@ -34,7 +34,6 @@ stdout (docs/evaluation/fleet_study.md).
   fleet_study.py train:LABEL=DIR ... [check:LABEL=DIR ...]
 """
 
-import itertools
 import math
 import os
 import sys
