@@ -28,8 +28,10 @@ scripts/selection_study.py's `scored`):
 Only the pair's own candidates can be taken, so every decision is judged by
 the criterion of thesis 4.2 as recorded (a merge succeeds if its candidate
 is right, a refusal if the plain method was wrong). The truth is read only
-to judge. Only the Python standard library is used. Writes Markdown to
-stdout (docs/evaluation/fleet_study.md).
+to judge. Then it says what the plain method's lists hold (right
+candidates, and candidates with 4 or 6 agreeing informative hexagons).
+Only the Python standard library is used. Writes Markdown to stdout
+(docs/evaluation/fleet_study.md).
 
   fleet_study.py train:LABEL=DIR ... [check:LABEL=DIR ...]
 """
@@ -257,6 +259,7 @@ def main(argv):
             chosen = best[0]
         print(f"| {shown} | {describe(best[0])} | {best[1][0]} ({pct(best[1][0], best[1][1])}) "
               f"| {best[1][2]} | {best[1][3]} |")
+    list_evidence(sets)
     if chosen is None:
         return
     print(f"\nThe rule with the most successes and no more wrong merges than the base rule's "
@@ -310,6 +313,44 @@ def main(argv):
         print(f"| **all** | | {sum(edges.values())} of {a[1]} | "
               f"**{pct(a[0], a[1])} ({a[2]}, {a[3]})** | "
               f"**{pct(b[0], b[1])} ({b[2]}, {b[3]})** | |")
+
+
+def list_evidence(sets):
+    """What the plain method's lists hold, per scene and configuration over
+    every seed given: the pairs, those where the plain method is right, those
+    where some listed candidate is, and the listed candidates that pass the
+    weak check (clear associations, 3 compared hexagons) with at least 4 and
+    at least 6 agreeing informative hexagons (N_informative - N_marked), and
+    how many of those are right."""
+    out = {}
+    for data in sets.values():
+        for label, rows in data.items():
+            scene = label.rsplit(" seed ", 1)[0]
+            for conf, pairs in rows.items():
+                o = out.setdefault((scene, conf), [0] * 7)
+                for p in pairs:
+                    o[0] += 1
+                    o[1] += p.plain_right
+                    o[2] += any(c["right"] for c in p.candidates)
+                    for i, c in enumerate(p.candidates):
+                        if not weak_pass(p, i, ss.MIN_COMMON, 1.0):
+                            continue
+                        agreeing = c["informative"] - c["marked"]
+                        o[3] += agreeing >= 4
+                        o[4] += agreeing >= 4 and c["right"]
+                        o[5] += agreeing >= 6
+                        o[6] += agreeing >= 6 and c["right"]
+    print("\n## What the lists hold, every seed given\n")
+    print("Per scene and configuration: the pairs; those where the plain method is right; "
+          "those whose list (the first 30) holds a right candidate; listed candidates with "
+          "clear associations, 3 or more compared hexagons and 4 or more (6 or more) agreeing "
+          "informative hexagons, of them right.\n")
+    print("| Scene | Configuration | Pairs | Plain right | A right candidate listed | "
+          ">= 4 agreeing (right) | >= 6 agreeing (right) |")
+    print("|---|---|---:|---:|---:|---:|---:|")
+    for (scene, conf), o in out.items():
+        print(f"| {scene} | {conf} | {o[0]} | {o[1]} | {o[2]} | {o[3]} ({o[4]}) | "
+              f"{o[5]} ({o[6]}) |")
 
 
 if __name__ == "__main__":

@@ -2,6 +2,8 @@
 """scripts/fleet_study.py on hand-made rows: the transform algebra, and the
 rescue and veto rules on three maps whose true placements are known."""
 
+import contextlib
+import io
 import math
 import os
 import sys
@@ -123,6 +125,22 @@ class FleetRuleTest(unittest.TestCase):
         self.assertEqual(set(fs.fleet(pairs, tol=1.5, paths=2, min_common=0).values()), {None})
         decision = fs.fleet(pairs, tol=1.5, paths=2, min_common=0, confirm=3)
         self.assertEqual(set(decision.values()), {0})
+
+
+class ListEvidenceTest(unittest.TestCase):
+    def test_counts_right_candidates_and_agreeing_ones(self):
+        # a-b: right first (20 agreeing); b-c: right second, behind a turned
+        # one with 5 agreeing; a-c: no right candidate listed.
+        pairs = [strong("a", "b"),
+                 pair("b", "c", [candidate(turned(truth("b", "c")), False, 5),
+                                 candidate(truth("b", "c"), True, 4)], False),
+                 pair("a", "c", [candidate(turned(truth("a", "c")), False, 1)], False)]
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            fs.list_evidence({"train": {"room seed 1": {"NT = 3": pairs}}, "check": {}})
+        # 3 pairs, 1 plain right, 2 with a right candidate listed; >= 4
+        # agreeing: 20, 5, 4 (2 right); >= 6: 20 (right).
+        self.assertIn("| room | NT = 3 | 3 | 1 | 2 | 3 (2) | 1 (1) |", out.getvalue())
 
 
 if __name__ == "__main__":
