@@ -80,12 +80,6 @@ def apart(a, b, points):
     return far
 
 
-def weak_pass(pair, i, min_common, v):
-    c = pair.candidates[i]
-    return (not c["unclear"] and c["compared"] >= min_common and
-            c["marked"] <= v * c["compared"] + 1e-12)
-
-
 _DISTANCES = {}  # (row, decision) -> {pair: [[apart to candidate i] per composition]}
 
 
@@ -139,7 +133,8 @@ def confirmed(pairs, decision, tol, least, min_common, v):
     good = {}
     for key, p in by_key.items():
         good[key] = [i for i, c in enumerate(p.candidates)
-                     if c["informative"] - c["marked"] >= least and weak_pass(p, i, min_common, v)]
+                     if c["informative"] - c["marked"] >= least and
+                     p.passes(i, None, True, v, min_common)]
 
     def user_from(a, b):  # candidate transforms of b's frame into a's
         if (a, b) in by_key:
@@ -192,7 +187,7 @@ def fleet(pairs, tol=2.0, paths=1, min_common=3, v=1.0, veto=False, rounds=1, re
                 if not rescue:
                     continue
                 fitting = [i for i in range(n) if support[i] >= paths and
-                           weak_pass(pair, i, min_common, v)]
+                           pair.passes(i, None, True, v, min_common)]
                 if not fitting:
                     continue
                 best = max(fitting, key=lambda i: (pair.a[i], -i))
@@ -333,7 +328,7 @@ def list_evidence(sets):
                     o[1] += p.plain_right
                     o[2] += any(c["right"] for c in p.candidates)
                     for i, c in enumerate(p.candidates):
-                        if not weak_pass(p, i, ss.MIN_COMMON, 1.0):
+                        if not p.passes(i, None, True, 1.0):
                             continue
                         agreeing = c["informative"] - c["marked"]
                         o[3] += agreeing >= 4

@@ -260,8 +260,8 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
         const std::size_t n = pair.candidates.size();
         pair.apart_m.resize(n * n, 0.0);
         for (std::size_t a = 0; a < n; ++a) {
-          for (std::size_t b = 0; b < n; ++b) {
-            pair.apart_m[a * n + b] =
+          for (std::size_t b = a + 1; b < n; ++b) {  // symmetric, 0 on the diagonal
+            pair.apart_m[a * n + b] = pair.apart_m[b * n + a] =
                 FarthestDisplacement(r_plain->candidates[a].user_from_prior,
                                      r_plain->candidates[b].user_from_prior, prior.transmitters);
           }
@@ -277,10 +277,11 @@ std::vector<TableRow> EvaluatePairs(const std::vector<EvaluationMap>& maps, std:
         ++check_row.evidence_bound_unassociated;
         continue;
       }
-      const std::vector<CandidateEvidence> evidence =
+      std::vector<CandidateEvidence> computed;  // unless recorded above
+      const std::vector<CandidateEvidence>& evidence =
           options.record_candidates
               ? check_row.pair_evidence.back().candidates
-              : CandidatesEvidence(maps[i], maps[j], h, *r_plain, options, truth);
+              : (computed = CandidatesEvidence(maps[i], maps[j], h, *r_plain, options, truth));
       if (EvidenceSeparatesRight(evidence)) {
         ++check_row.evidence_bound;
       } else {
