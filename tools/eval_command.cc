@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "core/evaluation/thesis_evaluation.h"
@@ -20,6 +21,7 @@
 #include "tools/commands.h"
 #include "tools/matching_flags.h"
 #include "tools/render/chart.h"
+#include "tools/sensor_flags.h"
 
 namespace fleetmap::tools {
 namespace {
@@ -117,6 +119,56 @@ std::string MedianAndRange(std::vector<int> values) {
   if (values.empty()) return "–";
   std::sort(values.begin(), values.end());
   return fmt::format("{} ({}–{})", values[(values.size() - 1) / 2], values.front(), values.back());
+}
+
+// What the SLAM maps are like (evaluation only): per track's map its
+// transmitters, those reliable for matching (3.3.1), how far the reliable
+// ones lie from the truth, and its hexagons per size; the markdown table
+// and the CSV.
+std::pair<std::string, std::string> MapsTables(const std::vector<EvaluationMap>& maps,
+                                               const EvaluationTruth& truth,
+                                               double reliable_max_std_m) {
+  std::string md = fmt::format(
+      "| Map | Transmitters | Reliable (std <= {:g} m) | Mean error, reliable (m) | "
+      "Worst, reliable (m) | Reliable more than {:g} m off | Hexagons |\n"
+      "|---|---:|---:|---:|---:|---:|---|\n",
+      reliable_max_std_m, truth.error_m);
+  std::string csv = "map,transmitters,reliable,mean_error_m,worst_error_m,off,hexagons\n";
+  double sum_of_means = 0.0;
+  int with_reliable = 0;
+  for (const EvaluationMap& map : maps) {
+    if (map.name == "truth") continue;
+    const std::vector<TransmitterError> errors =
+        TransmitterErrors(map.per_hex.front(), map.world_from_map, truth);
+    double sum = 0.0, worst = 0.0;
+    int reliable = 0, off = 0;
+    for (const TransmitterError& e : errors) {
+      if (e.std_m > reliable_max_std_m) continue;
+      ++reliable;
+      sum += e.error_m;
+      worst = std::max(worst, e.error_m);
+      if (e.error_m > truth.error_m) ++off;
+    }
+    const double mean = reliable > 0 ? sum / reliable : 0.0;
+    if (reliable > 0) {
+      sum_of_means += mean;
+      ++with_reliable;
+    }
+    std::vector<std::string> hexagons;
+    for (const HybridMap& m : map.per_hex) {
+      hexagons.push_back(
+          fmt::format("{:g} m: {}", m.visibility.hex_side_m(), m.visibility.num_cells()));
+    }
+    md += fmt::format("| {} | {} | {} | {:.2f} | {:.2f} | {} | {} |\n", map.name, errors.size(),
+                      reliable, mean, worst, off, fmt::join(hexagons, ", "));
+    csv += fmt::format("\"{}\",{},{},{:.3f},{:.3f},{},\"{}\"\n", map.name, errors.size(), reliable,
+                       mean, worst, off, fmt::join(hexagons, "; "));
+  }
+  md += fmt::format(
+      "\nMean over the {} maps with a reliable transmitter of their mean error: "
+      "{:.2f} m.\n",
+      with_reliable, with_reliable > 0 ? sum_of_means / with_reliable : 0.0);
+  return {md, csv};
 }
 
 // The evidence bound of every check-stage row: the most successes a method
@@ -335,7 +387,8 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", args->options.seed, "seed of the whole run")->capture_default_str();
   cmd->add_option(
       "-o,--out", args->out_dir,
-      "write the tables (table_4_1, table_4_2, failure_reasons, evidence_bound, fig_4_7, fig_4_8 "
+      "write the tables (table_4_1, table_4_2, failure_reasons, evidence_bound, fig_4_7, fig_4_8, "
+      "maps "
       "as .md and .csv, wrong_merges.md) and the pictures fig_4_7.png and fig_4_8.png into this "
       "directory");
   cmd->add_flag("--candidates", args->options.record_candidates,
@@ -345,8 +398,13 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
                 "candidates place the prior map, for studying selection rules offline")
       ->needs("--out");
   AddMatchingFlags(*cmd, args->matching);
+  AddTrackRunFlags(*cmd, args->options);
   cmd->callback([args, cmd, &exit_code] {
     exit_code = 1;
+    if (Status s = ValidateTrackRunOptions(args->options); !s) {
+      std::cerr << "fleetmap eval: " << s.error() << "\n";
+      return;
+    }
     const Result<MatchingOptions> matching = ResolveMatchingOptions(args->matching, *cmd);
     if (!matching) {
       std::cerr << "fleetmap eval: " << matching.error() << "\n";
@@ -453,6 +511,8 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
     const std::string reasons = ReasonsTable(all);
     const std::string bound = EvidenceBoundTable(all);
     const std::string wrong = WrongMergesTable(all);
+    const auto [maps_md, maps_csv] =
+        MapsTables(maps, truth, args->options.matching.reliable_max_std_m);
     std::cout << header << "Table 4.1 (hexagon side 1 m)\n\n"
               << t41 << "\nTable 4.2 (standard method "
               << "with the check stage)\n\n"
@@ -462,7 +522,8 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
                  "could reach on the maps' evidence)\n\n"
               << bound << "\nFig. 4.7 (standard method + check stage, hexagon side 1 m)\n\n"
               << sweep << "\nFig. 4.8\n\n"
-              << fig48;
+              << fig48 << "\nThe SLAM maps (errors from the truth, evaluation only)\n\n"
+              << maps_md;
     if (!args->out_dir.empty()) {
       std::filesystem::create_directories(args->out_dir);
       const std::filesystem::path dir = args->out_dir;
@@ -478,7 +539,9 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
           {"fig_4_8.md", header + fig48},
           {"fig_4_8.csv", fig48_csv},
           {"table_4_1.csv", Csv(table_41)},
-          {"table_4_2.csv", Csv(table_42)}};
+          {"table_4_2.csv", Csv(table_42)},
+          {"maps.md", header + maps_md},
+          {"maps.csv", maps_csv}};
       if (args->options.record_candidates) {
         files.emplace_back("candidates.jsonl", CandidatesJsonLines(all));
       }

@@ -8,6 +8,7 @@
 #include "core/scenario/scenario.h"
 #include "core/simulation/measurement_simulator.h"
 #include "tools/commands.h"
+#include "tools/sensor_flags.h"
 
 namespace fleetmap::tools {
 
@@ -28,13 +29,7 @@ void RegisterSimulateCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--track", args->track, "track id")->required();
   cmd->add_option("--seed", args->options.seed, "random seed")->capture_default_str();
   cmd->add_option("--epoch", args->options.epoch_s, "measurement period, s")->capture_default_str();
-  cmd->add_option("--toa-std", args->options.toa_std_m, "TOA noise (c * tau), m")
-      ->capture_default_str();
-  cmd->add_option("--aoa-std", args->options.aoa_std_rad, "AOA noise, rad")->capture_default_str();
-  cmd->add_option("--speed-std", args->options.speed_std_mps, "IMU speed noise, m/s")
-      ->capture_default_str();
-  cmd->add_option("--heading-std", args->options.heading_std_rad, "IMU heading noise, rad")
-      ->capture_default_str();
+  AddSensorNoiseFlags(*cmd, args->options);
   cmd->add_flag("--truth", args->truth,
                 "add the true position, heading and visible transmitters (for evaluation only)");
   cmd->add_option("-o,--output", args->output, "write the JSON lines here instead of stdout");

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -12,6 +13,7 @@
 #include "core/io/text_proto.h"
 #include "idl/map_truth.pb.h"
 #include "tools/commands.h"
+#include "tools/sensor_flags.h"
 
 namespace fleetmap::tools {
 
@@ -34,8 +36,13 @@ void RegisterSlamCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("-o,--out", args->out_dir,
                   "directory for trackNN_hexS.fmap and trackNN.truth.txtpb (evaluation only)")
       ->required();
+  AddTrackRunFlags(*cmd, args->options);
   cmd->callback([args, &exit_code] {
     exit_code = 1;
+    if (Status s = ValidateTrackRunOptions(args->options); !s) {
+      std::cerr << "fleetmap slam: " << s.error() << "\n";
+      return;
+    }
     Result<Scenario> scenario = ReadScenarioFile(args->scenario_path);
     if (!scenario) {
       std::cerr << "fleetmap slam: " << scenario.error() << "\n";
@@ -66,24 +73,24 @@ void RegisterSlamCommand(CLI::App& app, int& exit_code) {
     }
     // How far the filter's transmitters are from the truth (evaluation
     // only: the ids are the scene's, and the truth is not in the map).
-    double sum = 0.0, worst = 0.0;
-    int counted = 0;
-    const HybridMap& first = map.per_hex.front();
-    for (const Transmitter& t : first.transmitters) {
-      const auto scene =
-          std::find_if(geometry.transmitters().begin(), geometry.transmitters().end(),
-                       [&t](const SceneTransmitter& s) { return s.id == t.id; });
-      if (scene == geometry.transmitters().end()) continue;
-      const double error = (map.world_from_map * t.position - scene->position).norm();
-      sum += error;
-      ++counted;
-      worst = std::max(worst, error);
-      std::cout << fmt::format("transmitter {} ({}): {:.2f} m from the truth, std {:.2f} m\n", t.id,
-                               scene->name, error, PositionStdDev(t));
+    EvaluationTruth scene_truth;
+    std::map<TransmitterId, std::string> names;
+    for (const SceneTransmitter& t : geometry.transmitters()) {
+      scene_truth.world_position[t.id] = t.position;
+      names[t.id] = t.name;
     }
-    if (counted > 0) {
+    double sum = 0.0, worst = 0.0;
+    const std::vector<TransmitterError> errors =
+        TransmitterErrors(map.per_hex.front(), map.world_from_map, scene_truth);
+    for (const TransmitterError& e : errors) {
+      sum += e.error_m;
+      worst = std::max(worst, e.error_m);
+      std::cout << fmt::format("transmitter {} ({}): {:.2f} m from the truth, std {:.2f} m\n", e.id,
+                               names[e.id], e.error_m, e.std_m);
+    }
+    if (!errors.empty()) {
       std::cout << fmt::format("mean transmitter error {:.2f} m, worst {:.2f} m over {}\n",
-                               sum / counted, worst, counted);
+                               sum / static_cast<double>(errors.size()), worst, errors.size());
     }
     proto::MapTruth truth;
     truth.set_scenario(scenario->name);

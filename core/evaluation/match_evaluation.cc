@@ -123,4 +123,15 @@ MatchEvaluation EvaluateMatch(const HybridMap& user, const Rigid2d& world_from_u
   return e;
 }
 
+std::vector<TransmitterError> TransmitterErrors(const HybridMap& map, const Rigid2d& world_from_map,
+                                                const EvaluationTruth& truth) {
+  std::vector<TransmitterError> errors;
+  for (const Transmitter& t : map.transmitters) {
+    const auto it = truth.world_position.find(t.id);
+    if (it == truth.world_position.end()) continue;
+    errors.push_back({t.id, (world_from_map * t.position - it->second).norm(), PositionStdDev(t)});
+  }
+  return errors;
+}
+
 }  // namespace fleetmap

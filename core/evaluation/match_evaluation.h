@@ -59,6 +59,17 @@ MatchEvaluation EvaluateMatch(const HybridMap& user, const Rigid2d& world_from_u
                               const MatchResult& result, const MatchEvaluation* without_check,
                               const EvaluationTruth& truth, double particle_grid_m);
 
+// How far one of a map's transmitters lies from the truth (evaluation only).
+struct TransmitterError {
+  TransmitterId id = 0;
+  double error_m = 0.0;  // |world_from_map * position - true position|
+  double std_m = 0.0;    // PositionStdDev: reliable for matching below max_std_m (3.3.1)
+};
+
+// Every transmitter of `map` that the truth knows, in the map's order.
+std::vector<TransmitterError> TransmitterErrors(const HybridMap& map, const Rigid2d& world_from_map,
+                                                const EvaluationTruth& truth);
+
 }  // namespace fleetmap
 
 #endif  // FLEETMAP_CORE_EVALUATION_MATCH_EVALUATION_H_

@@ -483,6 +483,47 @@ TEST_F(FleetmapCliTest, SlamBuildsTheSameMapInTwoProcesses) {
                                   << " bytes differ";
 }
 
+// The sensors' noise and the filter's settings are options of the run: each
+// flag reaches the map (a different map from the default run's), and bad
+// values are refused naming the flag or field and the value.
+TEST_F(FleetmapCliTest, SlamTakesTheSensorsAndTheFiltersSettings) {
+  const char* const kRoom = FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb";
+  const auto slam = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> args = {kCli, "slam", kRoom, "--track", "13", "--seed", "4"};
+    args.push_back("-o");
+    args.push_back((dir_ / name).string());
+    args.insert(args.end(), extra.begin(), extra.end());
+    return RunCommand(args, 300);
+  };
+  const auto base = slam("base", {});
+  ASSERT_EQ(base.exit_code, 0) << base.err;
+  const std::string base_map = Head(dir_ / "base" / "track13_hex1.fmap", 1 << 24);
+  ASSERT_FALSE(base_map.empty());
+  const std::vector<std::vector<std::string>> variants = {
+      {"--toa-std", "0.05"},         {"--aoa-std", "0.02"},
+      {"--speed-std", "0.02"},       {"--heading-std", "0.01"},
+      {"--filter-toa-std", "0.2"},   {"--filter-aoa-std", "0.07"},
+      {"--filter-speed-std", "0.1"}, {"--filter-heading-std", "0.03"},
+      {"--user-particles", "40"},    {"--transmitter-particles", "100"}};
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    const std::string name = "v" + std::to_string(i);
+    const auto r = slam(name, variants[i]);
+    ASSERT_EQ(r.exit_code, 0) << variants[i][0] << ": " << r.err;
+    EXPECT_NE(Head(dir_ / name / "track13_hex1.fmap", 1 << 24), base_map)
+        << variants[i][0] << " did not change the map";
+  }
+  const auto negative = slam("bad", {"--toa-std", "-1"});
+  EXPECT_NE(negative.exit_code, 0);
+  EXPECT_THAT(negative.err, HasSubstr("SimulationOptions.toa_std_m: value -1"));
+  const auto zero = slam("bad", {"--filter-aoa-std", "0"});
+  EXPECT_NE(zero.exit_code, 0);
+  EXPECT_THAT(zero.err, HasSubstr("--filter-aoa-std: value 0 must be > 0"));
+  const auto few = slam("bad", {"--transmitter-particles", "10"});
+  EXPECT_NE(few.exit_code, 0);
+  EXPECT_THAT(few.err, HasSubstr("--transmitter-particles: value 10 must be >= 30"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "bad"));
+}
+
 TEST_F(FleetmapCliTest, SlamWritesMapsPerHexSizeAndTheTruthBeside) {
   const auto out = dir_ / "slam";
   const auto r =
@@ -551,7 +592,7 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
   for (const char* name :
        {"table_4_1.md", "table_4_2.md", "table_4_1.csv", "table_4_2.csv", "failure_reasons.md",
         "evidence_bound.md", "evidence_bound.csv", "fig_4_7.md", "fig_4_7.csv", "fig_4_8.md",
-        "fig_4_8.csv", "wrong_merges.md"}) {
+        "fig_4_8.csv", "wrong_merges.md", "maps.md", "maps.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(out / name)) << name;
   }
   for (const char* name : {"fig_4_7.png", "fig_4_8.png"}) {
@@ -582,6 +623,26 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
     ++rows;
   }
   EXPECT_EQ(rows, 8);
+  // The SLAM maps' errors: one line per track (not the true map), the
+  // reliable transmitters among all, the mean no more than the worst.
+  std::ifstream maps_csv(out / "maps.csv");
+  std::getline(maps_csv, line);
+  EXPECT_EQ(line, "map,transmitters,reliable,mean_error_m,worst_error_m,off,hexagons");
+  rows = 0;
+  while (std::getline(maps_csv, line)) {
+    ASSERT_EQ(line.rfind("\"track 0", 0), 0u) << line;
+    std::stringstream ss(line.substr(line.find("\",") + 2));
+    std::vector<std::string> f;
+    for (std::string field; std::getline(ss, field, ',');) f.push_back(field);
+    ASSERT_EQ(f.size(), 6u) << line;
+    EXPECT_GE(std::stoi(f[0]), std::stoi(f[1])) << line;
+    EXPECT_GT(std::stoi(f[1]), 0) << line;
+    EXPECT_LE(std::stod(f[2]), std::stod(f[3])) << line;
+    EXPECT_LE(std::stoi(f[4]), std::stoi(f[1])) << line;
+    EXPECT_THAT(f[5], HasSubstr("; 1 m: ")) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 2);
   // The evidence bound of every check-stage row (4 of Table 4.1, 9 of 4.2):
   // each counted pair is either within the bound or one where the plain
   // method was right and the evidence ambiguous.

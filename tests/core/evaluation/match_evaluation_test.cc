@@ -1,5 +1,6 @@
 #include "core/evaluation/match_evaluation.h"
 
+#include <algorithm>
 #include <numbers>
 
 #include <gmock/gmock.h>
@@ -52,6 +53,37 @@ TEST_F(MatchEvaluationTest, RightMatchSucceeds) {
   EXPECT_TRUE(e.merged);
   EXPECT_FALSE(e.wrong_merge);
   EXPECT_TRUE(e.reasons.empty());
+}
+
+// A map's transmitters measured against the truth in the world frame: the
+// ones the truth knows, in the map's order, each with its distance and std.
+TEST_F(MatchEvaluationTest, TransmitterErrorsMeasureInTheWorldFrame) {
+  HybridMap map = user_;
+  const auto moved = std::find_if(map.transmitters.begin(), map.transmitters.end(),
+                                  [](const Transmitter& t) { return t.id == 2; });
+  ASSERT_NE(moved, map.transmitters.end());
+  // 3 m along the world's x axis, expressed in the map's frame.
+  moved->position += world_from_user_.inverse().rotation() * Eigen::Vector2d(3.0, 0.0);
+  moved->covariance = Eigen::Vector2d(0.25, 0.04).asDiagonal();
+  Transmitter unknown = *moved;
+  unknown.id = 99;
+  map.transmitters.push_back(unknown);
+  const std::vector<TransmitterError> errors = TransmitterErrors(map, world_from_user_, truth_);
+  ASSERT_EQ(errors.size(), map.transmitters.size() - 1);  // not 99
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    EXPECT_EQ(errors[i].id, map.transmitters[i].id);
+    if (errors[i].id == 2) {
+      EXPECT_NEAR(errors[i].error_m, 3.0, 1e-9);
+      EXPECT_NEAR(errors[i].std_m, 0.5, 1e-9);
+    } else {
+      EXPECT_NEAR(errors[i].error_m, 0.0, 1e-9) << errors[i].id;
+      EXPECT_EQ(errors[i].std_m, 0.0);
+    }
+  }
+  // In a wrong frame every transmitter is off.
+  for (const TransmitterError& e : TransmitterErrors(map, world_from_prior_, truth_)) {
+    EXPECT_GT(e.error_m, 2.0) << e.id;
+  }
 }
 
 TEST_F(MatchEvaluationTest, WrongAssociationFails) {

@@ -1,0 +1,149 @@
+#!/usr/bin/env python3
+"""How the check-stage rows of thesis Table 4.1 depend on the sensors' noise.
+
+Reads `fleetmap eval -o DIR` directories (table_4_1.csv, evidence_bound.csv,
+maps.csv) named on the command line as SCENE:FACTOR:CONFIG:SEED=DIR, where
+FACTOR scales every sensor noise of the simulator (TOA, AOA, IMU speed and
+heading; the filter keeps its own defaults) and CONFIG names the matching
+options. Prints Markdown: per scene, the SLAM maps' errors per factor, and
+per configuration the check-stage rows summed over the seeds (success rate,
+wrong merges accepted) beside the thesis' row, with the evidence bound.
+
+  python3 scripts/noise_study.py room:1:defaults:1=/tmp/a room:0.5:defaults:1=/tmp/b ...
+"""
+
+import csv
+import os
+import sys
+from collections import defaultdict
+
+# Thesis Table 4.1, "+ Check stage" rows (successful, total).
+THESIS = {
+    "Rotation + Check stage": (40, 105),
+    "Standard, NT = 2 + Check stage": (61, 105),
+    "Standard, NT = 3 + Check stage": (80, 102),
+    "Standard, NT = 4 + Check stage": (79, 94),
+}
+
+
+def parse_args(argv):
+    runs = []
+    for arg in argv:
+        if "=" not in arg:
+            sys.exit(f"noise_study.py: argument {arg!r}: expected SCENE:FACTOR:CONFIG:SEED=DIR")
+        key, directory = arg.split("=", 1)
+        parts = key.split(":")
+        if len(parts) != 4:
+            sys.exit(f"noise_study.py: argument {arg!r}: expected SCENE:FACTOR:CONFIG:SEED=DIR")
+        scene, factor, config, seed = parts
+        try:
+            factor_value = float(factor)
+        except ValueError:
+            sys.exit(f"noise_study.py: argument {arg!r}: factor {factor!r} is not a number")
+        runs.append((scene, factor_value, config, seed, directory))
+    return runs
+
+
+def read_csv(directory, name):
+    path = os.path.join(directory, name)
+    try:
+        with open(path, newline="") as f:
+            return list(csv.DictReader(f))
+    except OSError as e:
+        sys.exit(f"noise_study.py: {path}: {e.strerror}")
+
+
+def percent(successful, total):
+    return 100.0 * successful / total if total else 0.0
+
+
+def factor_label(factor):
+    return f"x{factor:g}"
+
+
+def summarize(runs):
+    # rows[scene][config][method][factor] = [successful, total, wrong, bound]
+    rows = defaultdict(lambda: defaultdict(lambda: defaultdict(dict)))
+    # maps[scene][factor] = [sum of per-map mean errors, maps, reliable off, reliable]
+    maps = defaultdict(dict)
+    seeds = defaultdict(set)
+    seen_maps = set()
+    for scene, factor, config, seed, directory in runs:
+        seeds[scene].add(seed)
+        bounds = {
+            r["method"]: int(r["evidence_bound"])
+            for r in read_csv(directory, "evidence_bound.csv")
+            if r["hex_side_m"] == "1"
+        }
+        for r in read_csv(directory, "table_4_1.csv"):
+            if r["check_stage"] != "true":
+                continue
+            cell = rows[scene][config][r["method"]].setdefault(factor, [0, 0, 0, 0])
+            cell[0] += int(r["successful"])
+            cell[1] += int(r["total"])
+            cell[2] += int(r["wrong_merges"])
+            cell[3] += bounds.get(r["method"], 0)
+        # The maps depend on scene, factor and seed only: count them once.
+        if (scene, factor, seed) in seen_maps:
+            continue
+        seen_maps.add((scene, factor, seed))
+        m = maps[scene].setdefault(factor, [0.0, 0, 0, 0])
+        for r in read_csv(directory, "maps.csv"):
+            if int(r["reliable"]) == 0:
+                continue
+            m[0] += float(r["mean_error_m"])
+            m[1] += 1
+            m[2] += int(r["off"])
+            m[3] += int(r["reliable"])
+    return rows, maps, seeds
+
+
+def main():
+    runs = parse_args(sys.argv[1:])
+    if not runs:
+        sys.exit(__doc__)
+    rows, maps, seeds = summarize(runs)
+    print("# The check stage against the sensors' noise\n")
+    print(
+        "Made by `scripts/run-noise-study.sh` (`fleetmap eval` with `--toa-std`, "
+        "`--aoa-std`, `--speed-std` and `--heading-std` scaled by the factor from the "
+        "simulator's defaults 0.1 m, 0.035 rad, 0.05 m/s and 0.0175 rad; the filter "
+        "keeps assuming the defaults). Rows: thesis Table 4.1's check-stage rows at "
+        "1 m, successful of total summed over the seeds, the wrong merges accepted in "
+        "brackets, and the evidence bound (docs/evaluation.md) after the slash.\n"
+    )
+    for scene in sorted(rows):
+        factors = sorted(maps[scene], reverse=True)
+        print(f"## {scene} (seeds {', '.join(sorted(seeds[scene]))})\n")
+        print("| SLAM maps | " + " | ".join(factor_label(f) for f in factors) + " |")
+        print("|---|" + "---:|" * len(factors))
+        print(
+            "| mean error of the reliable transmitters, mean over maps (m) | "
+            + " | ".join(f"{maps[scene][f][0] / max(maps[scene][f][1], 1):.2f}" for f in factors)
+            + " |"
+        )
+        print(
+            "| reliable transmitters more than 2 m off | "
+            + " | ".join(f"{maps[scene][f][2]} of {maps[scene][f][3]}" for f in factors)
+            + " |"
+        )
+        print()
+        for config in sorted(rows[scene]):
+            print(f"{config}:\n")
+            print("| Row | Thesis | " + " | ".join(factor_label(f) for f in factors) + " |")
+            print("|---|---:|" + "---:|" * len(factors))
+            for method, by_factor in rows[scene][config].items():
+                ts, tt = THESIS.get(method, (0, 0))
+                cells = []
+                for f in factors:
+                    if f not in by_factor:
+                        cells.append("-")
+                        continue
+                    s, t, w, b = by_factor[f]
+                    cells.append(f"{percent(s, t):.1f} % ({w}) / {percent(b, t):.1f} %")
+                print(f"| {method} | {percent(ts, tt):.2f} % | " + " | ".join(cells) + " |")
+            print()
+
+
+if __name__ == "__main__":
+    main()

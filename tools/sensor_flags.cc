@@ -1,0 +1,74 @@
+#include "tools/sensor_flags.h"
+
+#include <string>
+
+#include <fmt/format.h>
+
+namespace fleetmap::tools {
+namespace {
+
+struct NoiseFlag {
+  const char* name;  // the sensor's; the filter's is "--filter-" + name without "--"
+  const char* help;
+  double SimulationOptions::*simulated;
+  double ChannelSlamOptions::*assumed;
+};
+
+constexpr NoiseFlag kNoiseFlags[] = {
+    {"--toa-std", "TOA noise (c * tau), m", &SimulationOptions::toa_std_m,
+     &ChannelSlamOptions::toa_std_m},
+    {"--aoa-std", "AOA noise, rad", &SimulationOptions::aoa_std_rad,
+     &ChannelSlamOptions::aoa_std_rad},
+    {"--speed-std", "IMU speed noise, m/s", &SimulationOptions::speed_std_mps,
+     &ChannelSlamOptions::speed_std_mps},
+    {"--heading-std", "IMU heading noise, rad", &SimulationOptions::heading_std_rad,
+     &ChannelSlamOptions::heading_std_rad},
+};
+
+// A check that names the value and what it must be (CLI11's PositiveNumber
+// prints its range up to DBL_MAX).
+CLI::Validator AtLeast(double low, bool inclusive, std::string why) {
+  return CLI::Validator(
+      [low, inclusive, why](std::string& text) -> std::string {
+        double value = 0.0;
+        if (!CLI::detail::lexical_cast(text, value)) return fmt::format("{} is not a number", text);
+        if (inclusive ? value >= low : value > low) return {};
+        return fmt::format("value {} must be {} {:g} ({})", text, inclusive ? ">=" : ">", low, why);
+      },
+      "", "AtLeast");
+}
+
+}  // namespace
+
+void AddSensorNoiseFlags(CLI::App& cmd, SimulationOptions& options) {
+  for (const NoiseFlag& flag : kNoiseFlags) {
+    // SimulationOptions::Validate names a negative value's field.
+    cmd.add_option(flag.name, options.*flag.simulated, flag.help)->capture_default_str();
+  }
+}
+
+void AddTrackRunFlags(CLI::App& cmd, ThesisEvaluationOptions& options) {
+  AddSensorNoiseFlags(cmd, options.simulation);
+  for (const NoiseFlag& flag : kNoiseFlags) {
+    cmd.add_option(fmt::format("--filter-{}", flag.name + 2), options.slam.*flag.assumed,
+                   fmt::format("{} that Channel-SLAM assumes", flag.help))
+        ->check(AtLeast(0.0, false, "the filter's model of the sensor needs some noise"))
+        ->capture_default_str();
+  }
+  cmd.add_option("--user-particles", options.slam.user_particles,
+                 "N_p,u, user particles of Channel-SLAM")
+      ->check(AtLeast(1, true, "at least one particle"))
+      ->capture_default_str();
+  cmd.add_option("--transmitter-particles", options.slam.transmitter_particles,
+                 "N_p,TX, particles of a transmitter when it is first seen")
+      ->check(AtLeast(options.slam.min_transmitter_particles, true,
+                      "grid resampling keeps at least that many"))
+      ->capture_default_str();
+}
+
+Status ValidateTrackRunOptions(const ThesisEvaluationOptions& options) {
+  if (Status s = options.simulation.Validate(); !s) return s;
+  return options.slam.Validate();
+}
+
+}  // namespace fleetmap::tools
