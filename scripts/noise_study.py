@@ -26,6 +26,13 @@ THESIS = {
 }
 
 
+# What the configuration names of scripts/run-noise-study.sh stand for.
+CONFIG_NAMES = {
+    "defaults": "The thesis' options (no --config)",
+    "separated-clear": "The merger's options (config/matching-separated-clear.txtpb)",
+}
+
+
 def parse_args(argv):
     runs = []
     for arg in argv:
@@ -129,7 +136,7 @@ def main():
         )
         print()
         for config in sorted(rows[scene]):
-            print(f"{config}:\n")
+            print(f"{CONFIG_NAMES.get(config, config)}:\n")
             print("| Row | Thesis | " + " | ".join(factor_label(f) for f in factors) + " |")
             print("|---|---:|" + "---:|" * len(factors))
             for method, by_factor in rows[scene][config].items():

@@ -68,6 +68,9 @@ add_dependencies(fleetmap_cli_test fleetmap)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME FleetStudyScript.HandMadeRows
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fleet_study_test.py)
+# The noise study's sums (scripts/noise_study.py), on hand-made eval directories.
+add_test(NAME NoiseStudyScript.HandMadeRuns
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/noise_study_test.py)
 
 if(FLEETMAP_BUILD_BENCHMARKS)
   fleetmap_test(bench_baseline_test bench/thesis_check_stage_test.cc)

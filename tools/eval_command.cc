@@ -425,9 +425,7 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
         geometry, args->options, [&](int done, int total, const std::string& name) {
           std::cerr << fmt::format("[{:6.1f} s] map {:2d}/{}: {}\n", elapsed(), done, total, name);
         });
-    EvaluationTruth truth;
-    for (const SceneTransmitter& t : geometry.transmitters())
-      truth.world_position[t.id] = t.position;
+    const EvaluationTruth truth = SceneTruth(geometry);
 
     const auto& sides = args->options.slam.hex_sides_m;
     const auto index_of = [&](double side) {

@@ -73,12 +73,9 @@ void RegisterSlamCommand(CLI::App& app, int& exit_code) {
     }
     // How far the filter's transmitters are from the truth (evaluation
     // only: the ids are the scene's, and the truth is not in the map).
-    EvaluationTruth scene_truth;
+    const EvaluationTruth scene_truth = SceneTruth(geometry);
     std::map<TransmitterId, std::string> names;
-    for (const SceneTransmitter& t : geometry.transmitters()) {
-      scene_truth.world_position[t.id] = t.position;
-      names[t.id] = t.name;
-    }
+    for (const SceneTransmitter& t : geometry.transmitters()) names[t.id] = t.name;
     double sum = 0.0, worst = 0.0;
     const std::vector<TransmitterError> errors =
         TransmitterErrors(map.per_hex.front(), map.world_from_map, scene_truth);

@@ -60,6 +60,14 @@ EvaluationMap BuildTrackMap(const ScenarioGeometry& geometry, const ScenarioTrac
   return map;
 }
 
+EvaluationTruth SceneTruth(const ScenarioGeometry& geometry) {
+  EvaluationTruth truth;
+  for (const SceneTransmitter& t : geometry.transmitters()) {
+    truth.world_position[t.id] = t.position;
+  }
+  return truth;
+}
+
 std::vector<EvaluationMap> BuildEvaluationMaps(
     const ScenarioGeometry& geometry, const ThesisEvaluationOptions& options,
     const std::function<void(int, int, const std::string&)>& progress) {

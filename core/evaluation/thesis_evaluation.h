@@ -70,6 +70,10 @@ TrackRun MakeTrackRun(const ThesisEvaluationOptions& options, const ScenarioTrac
 EvaluationMap BuildTrackMap(const ScenarioGeometry& geometry, const ScenarioTrack& track,
                             const ThesisEvaluationOptions& options);
 
+// The scene's true transmitter positions by id, as the success criterion
+// and TransmitterErrors look them up.
+EvaluationTruth SceneTruth(const ScenarioGeometry& geometry);
+
 // Runs the simulator and Channel-SLAM for every track and builds the true
 // maps. progress(done, total, name) is called after each map.
 std::vector<EvaluationMap> BuildEvaluationMaps(
