@@ -561,6 +561,56 @@ void FleetMerger::Fuse(std::vector<Placement> placed,
       (void)components.Join(user->second, node_of[p].at(a.prior_id));
     }
   }
+  // 3b. A transmitter its reference does not hold (or did not associate)
+  // would stay apart although another placed agent's estimate of it lies
+  // right there, and so would two chains of references that each brought it
+  // in: in placement order, each transmitter of an agent joins the global
+  // transmitter of the nearest earlier-placed agent's transmitter in the
+  // global frame, within the association distance, when no third global
+  // transmitter has one that near (the extension step of 3.3.1.1 against the
+  // whole fleet rather than the reference only; nearest pairs first; never
+  // two transmitters of one agent, which TransmitterUnion refuses).
+  std::vector<Eigen::Vector2d> global_position(agent_of_node.size());
+  for (std::size_t p = 0; p < placed.size(); ++p) {
+    const auto& txs = placed[p].map->transmitters;
+    for (std::size_t i = 0; i < txs.size(); ++i) {
+      global_position[first_node[p] + i] = placed[p].global_from_agent * txs[i].position;
+    }
+  }
+  const double join_distance = options_.matching.association_distance_m;
+  for (std::size_t p = 1; p < placed.size(); ++p) {
+    struct Candidate {
+      double distance;
+      int node;   // agent p's
+      int other;  // an earlier-placed agent's
+    };
+    std::vector<Candidate> candidates;
+    const int begin = static_cast<int>(first_node[p]);
+    const int end = begin + static_cast<int>(placed[p].map->transmitters.size());
+    for (int n = begin; n < end; ++n) {
+      const int own = components.Find(n);
+      int nearest = -1, nearest_root = -1;
+      double best = join_distance;
+      bool clear = true;
+      for (int m = 0; m < begin; ++m) {
+        const double d = (global_position[m] - global_position[n]).norm();
+        if (d > join_distance) continue;
+        const int root = components.Find(m);
+        if (root == own) continue;
+        if (nearest_root >= 0 && root != nearest_root) clear = false;
+        nearest_root = root;
+        if (d <= best) {
+          best = d;
+          nearest = m;
+        }
+      }
+      if (nearest >= 0 && clear) candidates.push_back({best, n, nearest});
+    }
+    std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+      return x.distance < y.distance || (x.distance == y.distance && x.node < y.node);
+    });
+    for (const Candidate& c : candidates) (void)components.Join(c.node, c.other);
+  }
   // Members per component, in node order (placement order, then map order).
   std::map<int, std::vector<int>> members;
   for (int n = 0; n < static_cast<int>(agent_of_node.size()); ++n) {

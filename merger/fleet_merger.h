@@ -123,7 +123,11 @@ struct AlignmentReport {
 //     reference_from_agent. Pairwise results are cached by (agent, revision,
 //     reference, revision).
 //  3. Transmitters joined by the accepted associations form one global
-//     transmitter (two transmitters of one agent are never joined); its
+//     transmitter (two transmitters of one agent are never joined); then,
+//     in placement order, an agent's transmitter that is still alone joins
+//     the nearest earlier-placed agent's transmitter in the global frame
+//     within the association distance, when no other global transmitter
+//     has one that near (docs/merger.md, "Global transmitters"); its
 //     estimate fuses the members' (MergeTransmitters) in placement order; its
 //     id is derived from its first member's (agent id, transmitter id).
 //  4. The visibility counters are the sum over placed agents of their maps

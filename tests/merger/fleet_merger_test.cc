@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <random>
+#include <set>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -88,6 +89,73 @@ TEST_F(FleetMergerTest, AlignsEveryAgentIntoTheAnchorFrame) {
       merger.merged().visibility.Totals(),
       ExpectedTotals(merger, {{"a0", View(0, 1)}, {"a1", View(1, 1)}, {"a2", View(2, 1)}}));
   EXPECT_EQ(merger.merged_revision(), 1u);
+}
+
+// The map with only the transmitters in `ids`, counters included, each
+// reliable (std 0.1 m).
+HybridMap KeepOnly(const HybridMap& map, const std::set<TransmitterId>& ids) {
+  HybridMap out = map;
+  std::erase_if(out.transmitters, [&](const Transmitter& t) { return !ids.contains(t.id); });
+  for (Transmitter& t : out.transmitters) t.covariance = 0.01 * Eigen::Matrix2d::Identity();
+  out.visibility = VisibilityMap(map.visibility.hex_side_m());
+  for (const VisibilityMap::Cell& cell : map.visibility.cells()) {
+    for (const TxCounters& c : cell.counters) {
+      if (ids.contains(c.id)) out.visibility.Add(cell.cell, c.id, c.seen, c.not_seen);
+    }
+  }
+  return out;
+}
+
+// The global id an agent's transmitter was given (its report's map).
+TransmitterId GlobalIdOf(const AlignmentReport& report, TransmitterId local) {
+  for (const Association& a : report.associations) {
+    if (a.user_id == local) return a.prior_id;
+  }
+  ADD_FAILURE() << report.agent_id << " has no transmitter " << local;
+  return 0;
+}
+
+// a2 shares only the world's transmitter 4 with the anchor, too few to match
+// it, and is placed through a1, which never saw 4. Its estimate of 4 lies at
+// the anchor's in the global frame, so it joins the anchor's (global
+// transmitters, step 3): one global transmitter per world transmitter.
+// Moved 3 m away, beyond the association distance, it stays one of its own.
+TEST_F(FleetMergerTest, ATransmitterItsReferenceLacksJoinsAnotherAgentsEstimate) {
+  const auto ids = [&](std::initializer_list<int> indexes) {
+    std::set<TransmitterId> out;
+    for (const int k : indexes) out.insert(world_.transmitters[k].id);
+    return out;
+  };
+  const TransmitterId shared = world_.transmitters[4].id;
+  for (const double shift : {0.0, 3.0}) {
+    SCOPED_TRACE(shift);
+    const HybridMap a0 = KeepOnly(View(0, 1), ids({0, 1, 2, 3, 4}));
+    const HybridMap a1 = KeepOnly(View(1, 1), ids({0, 1, 2, 3, 5, 6, 7}));
+    HybridMap a2 = KeepOnly(View(2, 1), ids({4, 5, 6, 7}));
+    for (Transmitter& t : a2.transmitters) {
+      if (t.id == shared) t.position += Eigen::Vector2d(shift, 0.0);
+    }
+    FleetMerger merger(options_);
+    merger.Submit({a0, a1, a2});
+    const AlignmentReport& r0 = merger.reports().at("a0");
+    const AlignmentReport& r1 = merger.reports().at("a1");
+    const AlignmentReport& r2 = merger.reports().at("a2");
+    ASSERT_EQ(r1.verdict, AgentVerdict::kMerged) << r1.reason;
+    ASSERT_EQ(r2.verdict, AgentVerdict::kMerged) << r2.reason;
+    EXPECT_EQ(r2.reference_agent_id, "a1");
+    if (shift == 0.0) {
+      EXPECT_EQ(merger.merged().transmitters.size(), 8u);
+      EXPECT_EQ(GlobalIdOf(r2, shared), GlobalIdOf(r0, shared));
+    } else {
+      EXPECT_EQ(merger.merged().transmitters.size(), 9u);
+      EXPECT_NE(GlobalIdOf(r2, shared), GlobalIdOf(r0, shared));
+    }
+    // The transmitters shared with a reference keep one global id.
+    for (const TransmitterId id : ids({5, 6, 7})) EXPECT_EQ(GlobalIdOf(r2, id), GlobalIdOf(r1, id));
+    for (const TransmitterId id : ids({0, 1, 2, 3})) {
+      EXPECT_EQ(GlobalIdOf(r1, id), GlobalIdOf(r0, id));
+    }
+  }
 }
 
 TEST_F(FleetMergerTest, CumulativeRevisionsReplaceRatherThanAdd) {
