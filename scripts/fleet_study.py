@@ -41,15 +41,10 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import eval_tables  # noqa: E402
 import selection_study as ss  # noqa: E402
 
-THESIS = {  # the thesis' "+ check stage" rows at 1 m (Table 4.1), room walks
-    "Rotation + Check stage": None,
-    "Standard, NT = 2 + Check stage": None,
-    "Standard, NT = 3 + Check stage": 78.43,
-    "Standard, NT = 4 + Check stage": 84.04,
-}
-
+THESIS_SCENE = "symmetric_room"  # the scene whose rows the thesis' stand beside
 
 def compose(a, b):
     """a * b: the point p goes to a(b(p)). Transforms are (angle, x, y)."""
@@ -222,8 +217,19 @@ def describe(params):
     return ", ".join(f"{k} {v}" for k, v in params.items())
 
 
+def thesis_percents(argv):
+    """{configuration: percent} of the thesis' check-stage rows at 1 m, read
+    from the table_4_1.csv of the first directory of THESIS_SCENE given."""
+    for _, label, directory in ss.set_arguments(argv, "fleet_study.py"):
+        if label.rsplit(" seed ", 1)[0] == THESIS_SCENE:
+            rows = eval_tables.thesis_rows(directory, "fleet_study.py")
+            return {conf: 100.0 * s / t for conf, (s, t) in rows.items()}
+    return {}
+
+
 def main(argv):
     sets = ss.load_sets(argv, "fleet_study.py")
+    thesis_of = thesis_percents(argv)
     train = sets["train"]
     pct = lambda ok, n: f"{100.0 * ok / n:.2f} %" if n else "–"
     base = summed(per_row(train, None))
@@ -299,7 +305,7 @@ def main(argv):
                 edges[(scene, conf)] = edges.get((scene, conf), 0) + sum(
                     ss.scored(p, **ss.CHOSEN[2]) is not None for p in pairs)
         for (scene, conf), (a, b) in ss.by_scene(mine, theirs).items():
-            thesis = THESIS[conf] if scene == "symmetric_room" else None
+            thesis = thesis_of.get(conf) if scene == THESIS_SCENE else None
             print(f"| {scene} | {conf} | {edges[(scene, conf)]} of {a[1]} | "
                   f"{pct(a[0], a[1])} ({a[2]}, {a[3]}) | "
                   f"{pct(b[0], b[1])} ({b[2]}, {b[3]}) | "

@@ -7,23 +7,20 @@ FACTOR scales every sensor noise of the simulator (TOA, AOA, IMU speed and
 heading; the filter keeps its own defaults) and CONFIG names the matching
 options. Prints Markdown: per scene, the SLAM maps' errors per factor, and
 per configuration the check-stage rows summed over the seeds (success rate,
-wrong merges accepted) beside the thesis' row, with the evidence bound.
+wrong merges accepted) beside the thesis' row, with the evidence bound and
+the successes that combined the maps.
 
   python3 scripts/noise_study.py room:1:defaults:1=/tmp/a room:0.5:defaults:1=/tmp/b ...
 """
 
-import csv
 import os
 import sys
 from collections import defaultdict
 
-# Thesis Table 4.1, "+ Check stage" rows (successful, total).
-THESIS = {
-    "Rotation + Check stage": (40, 105),
-    "Standard, NT = 2 + Check stage": (61, 105),
-    "Standard, NT = 3 + Check stage": (80, 102),
-    "Standard, NT = 4 + Check stage": (79, 94),
-}
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import eval_tables  # noqa: E402
+
+PROGRAM = "noise_study.py"
 
 
 # What the configuration names of scripts/run-noise-study.sh stand for.
@@ -52,12 +49,7 @@ def parse_args(argv):
 
 
 def read_csv(directory, name):
-    path = os.path.join(directory, name)
-    try:
-        with open(path, newline="") as f:
-            return list(csv.DictReader(f))
-    except OSError as e:
-        sys.exit(f"noise_study.py: {path}: {e.strerror}")
+    return eval_tables.read_csv(directory, name, PROGRAM)
 
 
 def percent(successful, total):
@@ -69,14 +61,16 @@ def factor_label(factor):
 
 
 def summarize(runs):
-    # rows[scene][config][method][factor] = [successful, total, wrong, bound]
+    # rows[scene][config][method][factor] = [successful, total, wrong, bound, merged right]
     rows = defaultdict(lambda: defaultdict(lambda: defaultdict(dict)))
     # maps[scene][factor] = [sum of per-map mean errors, maps, reliable off, reliable]
     maps = defaultdict(dict)
     seeds = defaultdict(set)
     seen_maps = set()
+    thesis = {}
     for scene, factor, config, seed, directory in runs:
         seeds[scene].add(seed)
+        thesis.update(eval_tables.thesis_rows(directory, PROGRAM))
         bounds = {
             r["method"]: int(r["evidence_bound"])
             for r in read_csv(directory, "evidence_bound.csv")
@@ -85,11 +79,15 @@ def summarize(runs):
         for r in read_csv(directory, "table_4_1.csv"):
             if r["check_stage"] != "true":
                 continue
-            cell = rows[scene][config][r["method"]].setdefault(factor, [0, 0, 0, 0])
+            if "merged_right" not in r:
+                sys.exit(f"{PROGRAM}: {os.path.join(directory, 'table_4_1.csv')}: no column "
+                         "merged_right (made by an older fleetmap eval?)")
+            cell = rows[scene][config][r["method"]].setdefault(factor, [0, 0, 0, 0, 0])
             cell[0] += int(r["successful"])
             cell[1] += int(r["total"])
             cell[2] += int(r["wrong_merges"])
             cell[3] += bounds.get(r["method"], 0)
+            cell[4] += int(r["merged_right"])
         # The maps depend on scene, factor and seed only: count them once.
         if (scene, factor, seed) in seen_maps:
             continue
@@ -102,22 +100,23 @@ def summarize(runs):
             m[1] += 1
             m[2] += int(r["off"])
             m[3] += int(r["reliable"])
-    return rows, maps, seeds
+    return rows, maps, seeds, thesis
 
 
 def main():
     runs = parse_args(sys.argv[1:])
     if not runs:
         sys.exit(__doc__)
-    rows, maps, seeds = summarize(runs)
+    rows, maps, seeds, thesis = summarize(runs)
     print("# The check stage against the sensors' noise\n")
     print(
-        "Made by `scripts/run-noise-study.sh` (`fleetmap eval` with `--toa-std`, "
-        "`--aoa-std`, `--speed-std` and `--heading-std` scaled by the factor from the "
-        "simulator's defaults 0.1 m, 0.035 rad, 0.05 m/s and 0.0175 rad; the filter "
-        "keeps assuming the defaults). Rows: thesis Table 4.1's check-stage rows at "
+        "Made by `scripts/run-noise-study.sh` (`fleetmap eval --noise-scale FACTOR`: "
+        "the simulator's TOA, AOA, IMU speed and heading noise, each its default times "
+        "the factor; the filter keeps assuming the defaults). Rows: thesis Table 4.1's check-stage rows at "
         "1 m, successful of total summed over the seeds, the wrong merges accepted in "
-        "brackets, and the evidence bound (docs/evaluation.md) after the slash.\n"
+        "brackets, the evidence bound (docs/evaluation.md) after the slash, and after "
+        "the second the successes that combined the maps (\"Merged right\"; the others "
+        "rejected a pair the plain method got wrong).\n"
     )
     for scene in sorted(rows):
         factors = sorted(maps[scene], reverse=True)
@@ -140,15 +139,16 @@ def main():
             print("| Row | Thesis | " + " | ".join(factor_label(f) for f in factors) + " |")
             print("|---|---:|" + "---:|" * len(factors))
             for method, by_factor in rows[scene][config].items():
-                ts, tt = THESIS.get(method, (0, 0))
+                ts, tt = thesis.get(method, (0, 0))
                 cells = []
                 for f in factors:
                     if f not in by_factor:
                         cells.append("-")
                         continue
-                    s, t, w, b = by_factor[f]
-                    cells.append(f"{percent(s, t):.1f} % ({w}) / {percent(b, t):.1f} %")
-                print(f"| {method} | {percent(ts, tt):.2f} % | " + " | ".join(cells) + " |")
+                    s, t, w, b, m = by_factor[f]
+                    cells.append(f"{percent(s, t):.1f} % ({w}) / {percent(b, t):.1f} % / {m}")
+                shown = f"{percent(ts, tt):.2f} %" if tt else "–"
+                print(f"| {method} | {shown} | " + " | ".join(cells) + " |")
             print()
 
 

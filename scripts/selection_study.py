@@ -196,15 +196,24 @@ def best_within(results, budget, counts):
     return max(fitting, key=lambda r: (counts(r)[0], -counts(r)[2], -counts(r)[3]))
 
 
+def set_arguments(argv, program):
+    """(set, label, directory) of each argument train:LABEL=DIR or
+    check:LABEL=DIR."""
+    out = []
+    for arg in argv:
+        which, _, rest = arg.partition(":")
+        label, _, directory = rest.partition("=")
+        if which not in ("train", "check") or not directory:
+            sys.exit(f"{program}: argument {arg!r}: expected train:LABEL=DIR or check:LABEL=DIR")
+        out.append((which, label, directory))
+    return out
+
+
 def load_sets(argv, program):
     """{"train": {label: rows}, "check": {label: rows}} of the arguments
     train:LABEL=DIR and check:LABEL=DIR."""
     sets = {"train": {}, "check": {}}
-    for arg in argv:
-        which, _, rest = arg.partition(":")
-        label, _, directory = rest.partition("=")
-        if which not in sets or not directory:
-            sys.exit(f"{program}: argument {arg!r}: expected train:LABEL=DIR or check:LABEL=DIR")
+    for which, label, directory in set_arguments(argv, program):
         sets[which][label] = load(directory)
     return sets
 

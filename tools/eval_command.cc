@@ -51,20 +51,27 @@ const std::map<std::string, ThesisRow>& ThesisTable() {
   return *table;
 }
 
-std::string ThesisCell(const TableRow& row) {
+// The thesis' row of the same method and hexagon side; nullptr where the
+// thesis has none.
+const ThesisRow* FindThesisRow(const TableRow& row) {
   const auto it = ThesisTable().find(fmt::format("{:g}|{}", row.hex_side_m, row.label));
-  if (it == ThesisTable().end()) return "-";
-  return fmt::format("{}/{} ({:.2f}%)", it->second.successful, it->second.total,
-                     100.0 * it->second.successful / it->second.total);
+  return it == ThesisTable().end() ? nullptr : &it->second;
+}
+
+std::string ThesisCell(const TableRow& row) {
+  const ThesisRow* thesis = FindThesisRow(row);
+  if (thesis == nullptr) return "-";
+  return fmt::format("{}/{} ({:.2f}%)", thesis->successful, thesis->total,
+                     100.0 * thesis->successful / thesis->total);
 }
 
 std::string MarkdownTable(const std::vector<TableRow>& rows, bool with_hex) {
   std::string out = with_hex ? "| NT | Hexagon side | " : "| Map matching method | ";
   out +=
-      "Successful | Unsuccessful | Total | Success rate | Wrong merges accepted | "
+      "Successful | Unsuccessful | Total | Success rate | Merged right | Wrong merges accepted | "
       "Excluded | Thesis (its room, Fig. 4.1) |\n";
   out += with_hex ? "|---:|---:|" : "|---|";
-  out += "---:|---:|---:|---:|---:|---:|---:|\n";
+  out += "---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const TableRow& r : rows) {
     if (with_hex) {
       out += fmt::format("| {} | {:g} m | ", r.label.substr(r.label.find("NT = ") + 5, 1),
@@ -72,9 +79,9 @@ std::string MarkdownTable(const std::vector<TableRow>& rows, bool with_hex) {
     } else {
       out += "| " + r.label + " | ";
     }
-    out +=
-        fmt::format("{} | {} | {} | {:.2f}% | {} | {} | {} |\n", r.successful, r.unsuccessful,
-                    r.total(), 100.0 * r.success_rate(), r.wrong_merges, r.excluded, ThesisCell(r));
+    out += fmt::format("{} | {} | {} | {:.2f}% | {} | {} | {} | {} |\n", r.successful,
+                       r.unsuccessful, r.total(), 100.0 * r.success_rate(), r.merged_right(),
+                       r.wrong_merges, r.excluded, ThesisCell(r));
   }
   return out;
 }
@@ -101,14 +108,20 @@ std::string ReasonsTable(const std::vector<TableRow>& rows) {
   return out;
 }
 
+// The rows, the thesis' row beside each (empty where it has none, so that
+// scripts comparing with the thesis read its numbers from here) and the
+// successes that combined the maps. Columns are only ever appended.
 std::string Csv(const std::vector<TableRow>& rows) {
   std::string out =
       "method,hex_side_m,check_stage,successful,unsuccessful,total,success_rate,wrong_merges,"
-      "excluded\n";
+      "excluded,thesis_successful,thesis_total,merged_right\n";
   for (const TableRow& r : rows) {
-    out += fmt::format("\"{}\",{:g},{},{},{},{},{:.4f},{},{}\n", r.label, r.hex_side_m,
+    const ThesisRow* thesis = FindThesisRow(r);
+    out += fmt::format("\"{}\",{:g},{},{},{},{},{:.4f},{},{},{},{},{}\n", r.label, r.hex_side_m,
                        r.check_stage, r.successful, r.unsuccessful, r.total(), r.success_rate(),
-                       r.wrong_merges, r.excluded);
+                       r.wrong_merges, r.excluded,
+                       thesis ? std::to_string(thesis->successful) : std::string(),
+                       thesis ? std::to_string(thesis->total) : std::string(), r.merged_right());
   }
   return out;
 }
@@ -137,7 +150,7 @@ std::pair<std::string, std::string> MapsTables(const std::vector<EvaluationMap>&
   double sum_of_means = 0.0;
   int with_reliable = 0;
   for (const EvaluationMap& map : maps) {
-    if (map.name == "truth") continue;
+    if (map.is_truth) continue;
     const std::vector<TransmitterError> errors =
         TransmitterErrors(map.per_hex.front(), map.world_from_map, truth);
     double sum = 0.0, worst = 0.0;
@@ -467,7 +480,7 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
         swept.matching.candidate_pool_size = std::max(swept.matching.candidate_pool_size, n_list);
         const TableRow row = EvaluatePairs(
             maps, index_of(1.0), MethodConfig{MatchingMethod::kStandard, nt}, swept, truth)[1];
-        const int combined_ok = row.successful - row.rejected_successes;
+        const int combined_ok = row.merged_right();
         sweep += fmt::format(
             "| {} | {} | {:.2f}% | {:.2f}% | {} |\n", nt, n_list, 100.0 * row.success_rate(),
             row.total() == 0 ? 0.0 : 100.0 * combined_ok / row.total(), row.wrong_merges);

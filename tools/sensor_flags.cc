@@ -45,6 +45,17 @@ void AddSensorNoiseFlags(CLI::App& cmd, SimulationOptions& options) {
     // SimulationOptions::Validate names a negative value's field.
     cmd.add_option(flag.name, options.*flag.simulated, flag.help)->capture_default_str();
   }
+  // Added after the per-sensor flags: CLI11 runs option callbacks in the
+  // order the options were added, so the factor scales what they stored,
+  // wherever it stands on the command line.
+  cmd.add_option_function<double>(
+         "--noise-scale",
+         [&options](const double& factor) {
+           for (const NoiseFlag& flag : kNoiseFlags) options.*flag.simulated *= factor;
+         },
+         "multiplies every sensor noise above, given or default (not the filter's); 0: "
+         "noiseless")
+      ->check(AtLeast(0.0, true, "a noise cannot be negative"));
 }
 
 void AddTrackRunFlags(CLI::App& cmd, ThesisEvaluationOptions& options) {

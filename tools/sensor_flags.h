@@ -11,7 +11,9 @@ namespace fleetmap::tools {
 // The simulated sensors' noise (thesis 4.1: AWGN on TOA, AOA, IMU speed and
 // heading) as --toa-std, --aoa-std, --speed-std and --heading-std (fleetmap
 // simulate, slam and eval). A standard deviation of 0 is allowed:
-// noiseless measurements.
+// noiseless measurements. --noise-scale F multiplies all four, as given or
+// as defaulted, by F >= 0 (a study of the rows against the noise scales
+// the defaults without repeating them).
 void AddSensorNoiseFlags(CLI::App& cmd, SimulationOptions& options);
 
 // For the commands that also run Channel-SLAM on the simulated walks

@@ -80,6 +80,7 @@ std::vector<EvaluationMap> BuildEvaluationMaps(
   }
   EvaluationMap truth;
   truth.name = "truth";
+  truth.is_truth = true;
   for (const double side : options.slam.hex_sides_m)
     truth.per_hex.push_back(geometry.TrueMap(side));
   maps.push_back(std::move(truth));

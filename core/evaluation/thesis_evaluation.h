@@ -48,6 +48,7 @@ struct EvaluationMap {
   std::string name;                // "track 01 bottom line", "truth"
   std::vector<HybridMap> per_hex;  // in the map's own (randomly moved) frame
   Rigid2d world_from_map;          // for evaluation only
+  bool is_truth = false;           // the scenario's true map, not a SLAM map
 };
 
 // The seeds and unknown start pose of one track's run, shared by fleetmap
@@ -199,6 +200,9 @@ struct TableRow {
   std::vector<PairEvidence> pair_evidence;
   int total() const { return successful + unsuccessful; }
   double success_rate() const { return total() == 0 ? 0.0 : double(successful) / total(); }
+  // Successes with a combined map: the maps a fleet gains (a rejection that
+  // avoided a wrong merge is a success by 4.2 but combines nothing).
+  int merged_right() const { return successful - rejected_successes; }
 };
 
 // All pairs (i < j: map i is the user, j the prior) at hex size index h,

@@ -7,6 +7,7 @@ import io
 import math
 import os
 import sys
+import tempfile
 import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
@@ -141,6 +142,25 @@ class ListEvidenceTest(unittest.TestCase):
         # 3 pairs, 1 plain right, 2 with a right candidate listed; >= 4
         # agreeing: 20, 5, 4 (2 right); >= 6: 20 (right).
         self.assertIn("| room | NT = 3 | 3 | 1 | 2 | 3 (2) | 1 (1) |", out.getvalue())
+
+
+class ThesisRowsTest(unittest.TestCase):
+    def test_the_thesis_rows_come_from_the_rooms_table(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            for scene, thesis in (("office_floor", "1,2"), ("symmetric_room", "40,80")):
+                os.makedirs(os.path.join(tmp, scene))
+                with open(os.path.join(tmp, scene, "table_4_1.csv"), "w") as f:
+                    f.write("method,hex_side_m,check_stage,successful,unsuccessful,total,"
+                            "success_rate,wrong_merges,excluded,thesis_successful,"
+                            "thesis_total\n")
+                    f.write(f'"NT = 3 + Check stage",1,true,1,1,2,0.5,1,0,{thesis}\n')
+                    f.write(f'"NT = 3 + Check stage",2,true,1,1,2,0.5,1,0,1,1\n')
+                    f.write(f'"NT = 3",1,false,1,1,2,0.5,1,0,1,4\n')
+            args = [f"train:{scene} seed 1={os.path.join(tmp, scene)}"
+                    for scene in ("office_floor", "symmetric_room")]
+            # The room's check-stage row at 1 m; not the office's, not 2 m's.
+            self.assertEqual(fs.thesis_percents(args), {"NT = 3 + Check stage": 50.0})
+            self.assertEqual(fs.thesis_percents(args[:1]), {})
 
 
 if __name__ == "__main__":

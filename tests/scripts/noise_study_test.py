@@ -16,16 +16,27 @@ import noise_study as ns  # noqa: E402
 NT3 = "Standard, NT = 3 + Check stage"
 
 
-def write_run(directory, successful, total, wrong, bound, maps):
-    """One eval directory: an NT = 3 row with and without the check stage,
-    its evidence bound at 1 m (and a 2 m one that must be ignored), and the
-    maps' errors as (reliable, mean, off)."""
+def write_run(directory, successful, total, wrong, bound, maps, thesis="70,100", merged=2):
+    """One eval directory: an NT = 3 row with and without the check stage
+    and the thesis' row beside them (THESIS: "successful,total", "," for
+    none, None for no such columns), the check stage's merged right
+    (MERGED; None for no such column), its evidence bound at 1 m (and a 2 m
+    one that must be ignored), and the maps' errors as (reliable, mean,
+    off)."""
     os.makedirs(directory)
     with open(os.path.join(directory, "table_4_1.csv"), "w") as f:
+        columns = "" if thesis is None else ",thesis_successful,thesis_total"
+        cells = "" if thesis is None else "," + thesis
+        if merged is not None:
+            columns += ",merged_right"
         f.write("method,hex_side_m,check_stage,successful,unsuccessful,total,success_rate,"
-                "wrong_merges,excluded\n")
-        f.write(f'"Standard, NT = 3",1,false,1,{total - 1},{total},0,{total - 1},0\n')
-        f.write(f'"{NT3}",1,true,{successful},{total - successful},{total},0,{wrong},0\n')
+                f"wrong_merges,excluded{columns}\n")
+        plain = ",1" if merged is not None else ""
+        mine = f",{merged}" if merged is not None else ""
+        f.write(f'"Standard, NT = 3",1,false,1,{total - 1},{total},0,{total - 1},0{cells}'
+                f'{plain}\n')
+        f.write(f'"{NT3}",1,true,{successful},{total - successful},{total},0,{wrong},0'
+                f'{cells}{mine}\n')
     with open(os.path.join(directory, "evidence_bound.csv"), "w") as f:
         f.write("method,hex_side_m,successful,total,success_rate,wrong_merges,"
                 "ambiguous_right,evidence_bound,evidence_bound_rate,"
@@ -68,7 +79,7 @@ class NoiseStudyTest(unittest.TestCase):
         write_run(self.path("a2"), 3, 10, 0, 7, [(4, 2.0, 2)])
         write_run(self.path("b1"), 9, 10, 4, 9, [(5, 1.0, 1), (5, 0.5, 0)])
         write_run(self.path("b2"), 2, 10, 2, 6, [(4, 2.0, 2)])
-        write_run(self.path("c1"), 10, 10, 0, 10, [(5, 0.25, 0), (0, 0.0, 0)])
+        write_run(self.path("c1"), 10, 10, 0, 10, [(5, 0.25, 0), (0, 0.0, 0)], merged=7)
         text = run([
             f"room:1:defaults:1={self.path('a1')}", f"room:1:defaults:2={self.path('a2')}",
             f"room:1:separated-clear:1={self.path('b1')}",
@@ -81,21 +92,36 @@ class NoiseStudyTest(unittest.TestCase):
         self.assertIn("| mean error of the reliable transmitters, mean over maps (m) | "
                       "1.17 | 0.25 |", text)
         self.assertIn("| reliable transmitters more than 2 m off | 3 of 14 | 0 of 5 |", text)
-        # Rows: 9 of 20 (1 wrong, bound 15 of 20) at x1, 10 of 10 at x0; the
-        # thesis' 80/102 beside them; the 2 m bound line ignored.
-        self.assertIn(f"| {NT3} | 78.43 % | 45.0 % (1) / 75.0 % | 100.0 % (0) / 100.0 % |",
-                      text)
-        self.assertIn(f"| {NT3} | 78.43 % | 55.0 % (6) / 75.0 % | - |", text)
+        # Rows: 9 of 20 (1 wrong, bound 15 of 20, 2 + 2 merged right) at x1,
+        # 10 of 10 (7 merged right) at x0; the thesis' row of the files
+        # (70/100) beside them; the 2 m bound line ignored.
+        self.assertIn(f"| {NT3} | 70.00 % | 45.0 % (1) / 75.0 % / 4 | "
+                      "100.0 % (0) / 100.0 % / 7 |", text)
+        self.assertIn(f"| {NT3} | 70.00 % | 55.0 % (6) / 75.0 % / 4 | - |", text)
         self.assertIn("The thesis' options (no --config):", text)
         self.assertIn("The merger's options (config/matching-separated-clear.txtpb):", text)
         # Only check-stage rows are reported.
         self.assertNotIn("| Standard, NT = 3 |", text)
 
+    def test_a_row_the_thesis_lacks_shows_a_dash(self):
+        write_run(self.path("a"), 6, 10, 1, 8, [(5, 1.0, 1)], thesis=",")
+        text = run([f"room:1:defaults:1={self.path('a')}"])
+        self.assertIn(f"| {NT3} | – | 60.0 % (1) / 80.0 % / 2 |", text)
+
     def test_bad_arguments_name_the_argument(self):
+        write_run(self.path("old"), 6, 10, 1, 8, [(5, 1.0, 1)], thesis=None)
+        write_run(self.path("bad"), 6, 10, 1, 8, [(5, 1.0, 1)], thesis="x,100")
+        write_run(self.path("unmerged"), 6, 10, 1, 8, [(5, 1.0, 1)], merged=None)
         for bad, message in [("room:1:defaults=/x", "expected SCENE:FACTOR:CONFIG:SEED=DIR"),
                              ("room:one:defaults:1=/x", "factor 'one' is not a number"),
                              (f"room:1:defaults:1={self.path('none')}",
-                              "none/evidence_bound.csv: No such file or directory")]:
+                              "none/table_4_1.csv: No such file or directory"),
+                             (f"room:1:defaults:1={self.path('old')}",
+                              "old/table_4_1.csv: no column thesis_successful"),
+                             (f"room:1:defaults:1={self.path('bad')}",
+                              f"bad/table_4_1.csv: {NT3}: thesis_successful 'x' is not a count"),
+                             (f"room:1:defaults:1={self.path('unmerged')}",
+                              "unmerged/table_4_1.csv: no column merged_right")]:
             with self.assertRaises(SystemExit) as e:
                 run([bad])
             self.assertIn(message, str(e.exception.code))

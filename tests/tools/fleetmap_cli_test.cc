@@ -618,8 +618,20 @@ TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
   int rows = 0;
   while (std::getline(csv, line)) {
     const std::vector<std::string> fields = FieldsAfterQuotedName(line);
-    ASSERT_EQ(fields.size(), 8u) << line;
+    ASSERT_EQ(fields.size(), 11u) << line;
     EXPECT_EQ(std::stoi(fields[4]) + std::stoi(fields[7]), 3) << line;  // total + excluded
+    // Merged right: successes less those of rejecting; none without the
+    // check stage, which always merges.
+    EXPECT_LE(std::stoi(fields[10]), std::stoi(fields[2])) << line;
+    if (fields[1] == "false") {
+      EXPECT_EQ(fields[10], fields[2]) << line;
+    }
+    // The thesis' own row beside ours (Table 4.1: 80 of 102 for NT = 3 + check).
+    if (line.starts_with("\"Standard, NT = 3 + Check stage\"")) {
+      EXPECT_EQ(fields[8], "80") << line;
+      EXPECT_EQ(fields[9], "102") << line;
+    }
+    EXPECT_LE(std::stoi(fields[8]), std::stoi(fields[9])) << line;
     ++rows;
   }
   EXPECT_EQ(rows, 8);

@@ -1,0 +1,41 @@
+"""Reading what `fleetmap eval -o DIR` writes, for the study scripts
+(noise_study.py, fleet_study.py). Only the Python standard library.
+
+table_4_1.csv carries the thesis' own row beside ours (thesis_successful,
+thesis_total; empty where the thesis has none), so no script repeats the
+thesis' numbers.
+"""
+
+import csv
+import os
+import sys
+
+
+def read_csv(directory, name, program):
+    """The rows of DIR/NAME as dicts; exits naming the file if it cannot be read."""
+    path = os.path.join(directory, name)
+    try:
+        with open(path, newline="") as f:
+            return list(csv.DictReader(f))
+    except OSError as e:
+        sys.exit(f"{program}: {path}: {e.strerror}")
+
+
+def thesis_rows(directory, program, hex_side="1"):
+    """{method: (successful, total)} of the thesis' check-stage rows at the
+    hexagon side, from DIR/table_4_1.csv; exits naming the file and the
+    field if a row lacks them."""
+    path = os.path.join(directory, "table_4_1.csv")
+    out = {}
+    for row in read_csv(directory, "table_4_1.csv", program):
+        if row["check_stage"] != "true" or row["hex_side_m"] != hex_side:
+            continue
+        for field in ("thesis_successful", "thesis_total"):
+            value = row.get(field)
+            if value is None:
+                sys.exit(f"{program}: {path}: no column {field} (made by an older fleetmap eval?)")
+            if value and not value.isdigit():
+                sys.exit(f"{program}: {path}: {row['method']}: {field} {value!r} is not a count")
+        if row["thesis_successful"] and row["thesis_total"]:
+            out[row["method"]] = (int(row["thesis_successful"]), int(row["thesis_total"]))
+    return out

@@ -1,0 +1,59 @@
+#include "tools/sensor_flags.h"
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace fleetmap::tools {
+namespace {
+
+// Parses args (without the program name) into fresh options; the error of
+// CLI11, if any, in *error.
+SimulationOptions Parse(std::vector<std::string> args, std::string* error = nullptr) {
+  SimulationOptions options;
+  CLI::App app{"test", "fleetmap"};
+  AddSensorNoiseFlags(app, options);
+  std::reverse(args.begin(), args.end());  // CLI11 takes a vector in reverse
+  try {
+    app.parse(args);
+  } catch (const CLI::ParseError& e) {
+    if (error != nullptr) *error = e.what();
+  }
+  return options;
+}
+
+TEST(SensorFlagsTest, NoiseScaleMultipliesTheDefaultsAndTheGivenNoises) {
+  const SimulationOptions defaults;
+  const SimulationOptions half = Parse({"--noise-scale", "0.5"});
+  EXPECT_EQ(half.toa_std_m, 0.5 * defaults.toa_std_m);
+  EXPECT_EQ(half.aoa_std_rad, 0.5 * defaults.aoa_std_rad);
+  EXPECT_EQ(half.speed_std_mps, 0.5 * defaults.speed_std_mps);
+  EXPECT_EQ(half.heading_std_rad, 0.5 * defaults.heading_std_rad);
+  // A sensor's own flag is scaled too, before or after the factor.
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"--noise-scale", "0.5", "--toa-std", "0.3"},
+                                             {"--toa-std", "0.3", "--noise-scale", "0.5"}}) {
+    const SimulationOptions o = Parse(args);
+    EXPECT_EQ(o.toa_std_m, 0.15) << args[0];
+    EXPECT_EQ(o.aoa_std_rad, 0.5 * defaults.aoa_std_rad) << args[0];
+  }
+  const SimulationOptions none = Parse({"--noise-scale", "0"});
+  EXPECT_EQ(none.toa_std_m, 0.0);
+  EXPECT_EQ(none.heading_std_rad, 0.0);
+  // Without the flag, nothing is scaled.
+  EXPECT_EQ(Parse({"--aoa-std", "0.02"}).aoa_std_rad, 0.02);
+  EXPECT_EQ(Parse({}).speed_std_mps, defaults.speed_std_mps);
+}
+
+TEST(SensorFlagsTest, ANegativeNoiseScaleIsRefusedWithItsValue) {
+  std::string error;
+  const SimulationOptions o = Parse({"--noise-scale", "-1"}, &error);
+  EXPECT_THAT(error, ::testing::HasSubstr("--noise-scale: value -1 must be >= 0"));
+  EXPECT_EQ(o.toa_std_m, SimulationOptions{}.toa_std_m);
+}
+
+}  // namespace
+}  // namespace fleetmap::tools
