@@ -11,7 +11,10 @@
 # separated selection; and on the symmetric room walked in long tours
 # (config/scenarios/room_tours.txtpb) with the informative options, with and
 # without informative_by_base_rate; and the merger's matching since
-# 2026-12-18 (late) on the room's walks and tours. About 7 minutes on one core.
+# 2026-12-18 (late) on the room's walks and tours; and the room at the
+# thesis' scale (config/scenarios/symmetric_room_22m.txtpb) with the
+# thesis' options and, on seeds 1-3, the merger's. About 9 minutes on one
+# core.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh build >/dev/null
@@ -57,3 +60,12 @@ build/tools/fleetmap eval --seed 1 --config config/matching-separated-clear.txtp
   -o docs/evaluation/separated-clear
 build/tools/fleetmap eval --scenario "$room_tours" --seed 1 \
   --config config/matching-separated-clear.txtpb -o docs/evaluation/room-tours-separated-clear
+# The room at the thesis' scale (about 40 hexagons of 2 m, thesis 4.2.2):
+# the thesis' options, and the merger's on seeds 1-3 (docs/evaluation.md,
+# "The room at the thesis' scale").
+room22=config/scenarios/symmetric_room_22m.txtpb
+build/tools/fleetmap eval --scenario "$room22" --seed 1 -o docs/evaluation/room22m-defaults
+for seed in 1 2 3; do
+  build/tools/fleetmap eval --scenario "$room22" --seed "$seed" \
+    --config config/matching-separated-clear.txtpb -o "docs/evaluation/room22m-separated-clear-seed$seed"
+done

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # How the check stage's rows depend on the sensors' noise (docs/evaluation.md,
-# "The sensors' noise"): fleetmap eval on the symmetric room's walks and its
-# long tours, seeds 1-3, with the thesis' options (no --config) and the
+# "The sensors' noise" and "The room at the thesis' scale"): fleetmap eval on
+# the symmetric room's walks, its long tours and the room at the thesis'
+# scale (symmetric_room_22m), seeds 1-3, with the thesis' options (no --config) and the
 # merger's (config/matching-separated-clear.txtpb), every sensor noise scaled
-# by 1, 0.5, 0.25 and 0 (the filter keeps its defaults); then
+# by 1, 0.5, 0.25 and 0 (--noise-scale; the filter keeps its defaults); then
 # scripts/noise_study.py writes docs/evaluation/noise_study.md. Two runs at a
-# time, 15-60 s each: about 12 minutes on 2 cores.
+# time, 15-60 s each: about 18 minutes on 2 cores.
 #   scripts/run-noise-study.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,7 +14,7 @@ scripts/build.sh build >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 runs=()
-for scene in symmetric_room room_tours; do
+for scene in symmetric_room room_tours symmetric_room_22m; do
   for factor in 1 0.5 0.25 0; do
     for config in defaults separated-clear; do
       for seed in 1 2 3; do runs+=("$scene $factor $config $seed"); done
@@ -24,16 +25,11 @@ args=()
 started=0
 for run in "${runs[@]}"; do
   read -r scene factor config seed <<<"$run"
-  noise=()
-  for flag in "--toa-std 0.1" "--aoa-std 0.035" "--speed-std 0.05" "--heading-std 0.0175"; do
-    read -r name value <<<"$flag"
-    noise+=("$name" "$(python3 -c "print(repr($value * $factor))")")
-  done
   matching=()
   [[ $config != defaults ]] && matching=(--config "config/matching-$config.txtpb")
   dir="$tmp/$scene-$factor-$config-$seed"
   build/tools/fleetmap eval --scenario "config/scenarios/$scene.txtpb" --seed "$seed" \
-    "${matching[@]}" "${noise[@]}" -o "$dir" >"$dir.log" 2>&1 &
+    "${matching[@]}" --noise-scale "$factor" -o "$dir" >"$dir.log" 2>&1 &
   args+=("$scene:$factor:$config:$seed=$dir")
   if (($(jobs -rp | wc -l) >= 2)); then wait -n; fi
   started=$((started + 1))

@@ -2,7 +2,8 @@
 // docs/evaluation.md "The room walked in long tours"): the same room as
 // config/scenarios/symmetric_room.txtpb, and the wrong merge that made
 // informative_by_base_rate. Real Channel-SLAM maps, built as fleetmap eval
-// builds them.
+// builds them. And the room at the thesis' scale
+// (config/scenarios/symmetric_room_22m.txtpb).
 
 #include <algorithm>
 #include <vector>
@@ -11,6 +12,7 @@
 
 #include "core/matching/map_matcher.h"
 #include "core/scenario/scenario.h"
+#include "core/scenario/scenario_geometry.h"
 #include "tests/testing/test_maps.h"
 
 namespace fleetmap {
@@ -30,6 +32,45 @@ TEST(RoomToursTest, IsTheSymmetricRoom) {
     tour_total += t.LengthM();
   }
   EXPECT_GT(tour_total, 2.0 * walks);
+}
+
+// Every coordinate of the room times the factor.
+Scenario Scaled(Scenario s, double factor) {
+  for (ScenarioSegment& w : s.segments) {
+    w.a *= factor;
+    w.b *= factor;
+  }
+  for (auto& polygon : s.obstacles) {
+    for (Eigen::Vector2d& v : polygon) v *= factor;
+  }
+  for (ScenarioTransmitter& t : s.transmitters) t.position *= factor;
+  for (Eigen::Vector2d& v : s.walkable_area) v *= factor;
+  for (ScenarioTrack& t : s.tracks) {
+    for (Eigen::Vector2d& v : t.waypoints) v *= factor;
+  }
+  return s;
+}
+
+// Thesis 4.2.2: about 40 hexagons of 2 m cover the thesis' room; the
+// shipped room's true map has half as many, the 22 m room's about 40, and
+// it is the shipped room scaled, tracks and all (1.375 scales the shipped
+// coordinates exactly).
+TEST(RoomAtTheThesisScaleTest, IsTheRoomScaledToFortyHexagonsOfTwoMetres) {
+  const Scenario room = testing::ShippedScenario("symmetric_room");
+  const Scenario large = testing::ShippedScenario("symmetric_room_22m");
+  const Scenario scaled = Scaled(room, 1.375);
+  testing::ExpectSameWorld(large, scaled);
+  ASSERT_EQ(large.tracks.size(), scaled.tracks.size());
+  for (std::size_t i = 0; i < large.tracks.size(); ++i) {
+    EXPECT_EQ(large.tracks[i].id, scaled.tracks[i].id);
+    EXPECT_EQ(large.tracks[i].waypoints, scaled.tracks[i].waypoints) << large.tracks[i].name;
+    EXPECT_EQ(large.tracks[i].speed_mps, 1.0);
+  }
+  const auto hexagons = [](const Scenario& s) {
+    return ScenarioGeometry(s).TrueMap(2.0).visibility.num_cells();
+  };
+  EXPECT_NEAR(static_cast<double>(hexagons(large)), 40.0, 3.0);
+  EXPECT_LT(hexagons(room), 25u);
 }
 
 // Tracks 2 ("rows") and 10 ("spiral") of seed 1 at 1 m, the standard
