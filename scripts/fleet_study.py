@@ -46,6 +46,7 @@ import selection_study as ss  # noqa: E402
 
 THESIS_SCENE = "symmetric_room"  # the scene whose rows the thesis' stand beside
 
+
 def compose(a, b):
     """a * b: the point p goes to a(b(p)). Transforms are (angle, x, y)."""
     ta, xa, ya = a

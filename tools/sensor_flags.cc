@@ -75,6 +75,16 @@ void AddTrackRunFlags(CLI::App& cmd, ThesisEvaluationOptions& options) {
       ->check(AtLeast(options.slam.min_transmitter_particles, true,
                       "grid resampling keeps at least that many"))
       ->capture_default_str();
+  // ChannelSlamOptions::Validate names a maximum below --transmitter-particles.
+  cmd.add_option("--transmitter-particles-per-m", options.slam.transmitter_particles_per_m,
+                 "particles per metre of a new transmitter's ray (its TOA), when that gives more "
+                 "than --transmitter-particles; 0: off")
+      ->check(AtLeast(0.0, true, "0 turns it off"))
+      ->capture_default_str();
+  cmd.add_option("--max-transmitter-particles", options.slam.max_transmitter_particles,
+                 "at most this many particles for a new transmitter")
+      ->check(AtLeast(1, true, "at least one particle"))
+      ->capture_default_str();
 }
 
 Status ValidateTrackRunOptions(const ThesisEvaluationOptions& options) {

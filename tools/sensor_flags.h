@@ -21,7 +21,9 @@ void AddSensorNoiseFlags(CLI::App& cmd, SimulationOptions& options);
 // filter assumes (--filter-toa-std, --filter-aoa-std for the likelihood
 // 2.22; --filter-speed-std, --filter-heading-std for the motion model
 // 2.18-2.21; > 0), --user-particles (N_p,u) and --transmitter-particles
-// (N_p,TX of a new transmitter). Every flag's default is the options' own.
+// (N_p,TX of a new transmitter), --transmitter-particles-per-m and
+// --max-transmitter-particles (a new transmitter's cloud by the length of
+// its ray). Every flag's default is the options' own.
 //
 // Decision (docs/slam.md): the filter's noise is its own setting, not the
 // sensors'. With 100 user particles a filter told the sensors' true noise

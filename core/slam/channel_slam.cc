@@ -62,6 +62,14 @@ Status ChannelSlamOptions::Validate() const {
     return Error(Violation("min_transmitter_particles", min_transmitter_particles,
                            "must be in [1, transmitter_particles]"));
   }
+  if (!std::isfinite(transmitter_particles_per_m) || transmitter_particles_per_m < 0.0) {
+    return Error(Violation("transmitter_particles_per_m", transmitter_particles_per_m,
+                           "must be finite and >= 0"));
+  }
+  if (max_transmitter_particles < transmitter_particles) {
+    return Error(Violation("max_transmitter_particles", max_transmitter_particles,
+                           "must be >= transmitter_particles"));
+  }
   for (const auto& [name, v] : {std::pair{"speed_std_mps", speed_std_mps},
                                 {"heading_std_rad", heading_std_rad},
                                 {"position_std_m", position_std_m},
@@ -106,9 +114,15 @@ void ChannelSlam::Initialize(UserParticle& user, const SignalComponent& c) {
   // the transmitter lies between the user and the TOA distance along the AOA.
   TransmitterFilter tx;
   tx.id = c.track_id;
-  const int n = options_.transmitter_particles;
   const double heading = std::atan2(user.velocity.y(), user.velocity.x());
   const double reach = std::max(c.toa_m, 0.0);
+  int n = options_.transmitter_particles;
+  if (options_.transmitter_particles_per_m > 0.0) {
+    // Compared as doubles: a huge TOA must not overflow the int.
+    const double wanted = std::ceil(options_.transmitter_particles_per_m * reach);
+    n = static_cast<int>(std::clamp(wanted, static_cast<double>(n),
+                                    static_cast<double>(options_.max_transmitter_particles)));
+  }
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   tx.particles.reserve(n);
   for (int l = 0; l < n; ++l) {

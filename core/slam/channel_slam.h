@@ -22,6 +22,14 @@ namespace fleetmap {
 struct ChannelSlamOptions {
   int user_particles = 100;         // N_p,u
   int transmitter_particles = 200;  // N_p,TX when a transmitter is first seen
+  // A transmitter first seen is spread along a ray as long as its TOA
+  // (Initialize); with this > 0 it gets max(transmitter_particles,
+  // ceil(transmitter_particles_per_m * TOA)) particles, at most
+  // max_transmitter_particles, so a far one is covered as densely as a near
+  // one. 0: always transmitter_particles (the default, with which every
+  // result in docs/ was made; docs/slam.md, "Initialization").
+  double transmitter_particles_per_m = 0.0;
+  int max_transmitter_particles = 2000;
   // Motion model (2.18-2.21): each user particle draws its velocity from the
   // IMU speed and heading with these standard deviations, plus position noise.
   double speed_std_mps = 0.05;

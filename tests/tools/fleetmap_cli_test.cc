@@ -499,12 +499,17 @@ TEST_F(FleetmapCliTest, SlamTakesTheSensorsAndTheFiltersSettings) {
   ASSERT_EQ(base.exit_code, 0) << base.err;
   const std::string base_map = Head(dir_ / "base" / "track13_hex1.fmap", 1 << 24);
   ASSERT_FALSE(base_map.empty());
-  const std::vector<std::vector<std::string>> variants = {
-      {"--toa-std", "0.05"},         {"--aoa-std", "0.02"},
-      {"--speed-std", "0.02"},       {"--heading-std", "0.01"},
-      {"--filter-toa-std", "0.2"},   {"--filter-aoa-std", "0.07"},
-      {"--filter-speed-std", "0.1"}, {"--filter-heading-std", "0.03"},
-      {"--user-particles", "40"},    {"--transmitter-particles", "100"}};
+  const std::vector<std::vector<std::string>> variants = {{"--toa-std", "0.05"},
+                                                          {"--aoa-std", "0.02"},
+                                                          {"--speed-std", "0.02"},
+                                                          {"--heading-std", "0.01"},
+                                                          {"--filter-toa-std", "0.2"},
+                                                          {"--filter-aoa-std", "0.07"},
+                                                          {"--filter-speed-std", "0.1"},
+                                                          {"--filter-heading-std", "0.03"},
+                                                          {"--user-particles", "40"},
+                                                          {"--transmitter-particles", "100"},
+                                                          {"--transmitter-particles-per-m", "40"}};
   for (std::size_t i = 0; i < variants.size(); ++i) {
     const std::string name = "v" + std::to_string(i);
     const auto r = slam(name, variants[i]);
@@ -521,6 +526,9 @@ TEST_F(FleetmapCliTest, SlamTakesTheSensorsAndTheFiltersSettings) {
   const auto few = slam("bad", {"--transmitter-particles", "10"});
   EXPECT_NE(few.exit_code, 0);
   EXPECT_THAT(few.err, HasSubstr("--transmitter-particles: value 10 must be >= 30"));
+  const auto capped = slam("bad", {"--max-transmitter-particles", "100"});
+  EXPECT_NE(capped.exit_code, 0);
+  EXPECT_THAT(capped.err, HasSubstr("max_transmitter_particles: value 100"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "bad"));
 }
 

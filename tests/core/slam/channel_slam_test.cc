@@ -115,6 +115,36 @@ TEST_F(ChannelSlamTest, EveryBitOfTheSeedCounts) {
   EXPECT_EQ(maps.size(), 3u);
 }
 
+// The particles a transmitter first seen gets: one user particle, one
+// epoch with one component at a TOA of 30 m, the cloud unthinned.
+std::size_t InitialParticles(const ChannelSlamOptions& base) {
+  ChannelSlamOptions options = base;
+  options.user_particles = 1;
+  ChannelSlam slam(options);
+  MeasurementEpoch epoch;
+  epoch.imu_speed_mps = 1.0;
+  epoch.components.push_back({.track_id = 3, .toa_m = 30.0, .aoa_rad = 0.5});
+  slam.Process(epoch);
+  const std::vector<HybridMap> maps = slam.Maps("agent", 1e-9);
+  if (maps.empty() || maps[0].transmitters.size() != 1) return 0;
+  return maps[0].transmitters[0].particles.size();
+}
+
+// Decision (docs/slam.md, "Initialization"): off by default; with a density
+// a far transmitter gets as many particles per metre of its ray as a near
+// one, never fewer than transmitter_particles nor more than the maximum.
+TEST(ChannelSlamInitializationTest, ATransmittersParticlesFollowItsRayWhenAsked) {
+  ChannelSlamOptions options;
+  EXPECT_EQ(InitialParticles(options), 200u);
+  options.transmitter_particles_per_m = 50.0;
+  EXPECT_EQ(InitialParticles(options), 1500u);
+  options.transmitter_particles_per_m = 1.0;  // 30 < 200
+  EXPECT_EQ(InitialParticles(options), 200u);
+  options.transmitter_particles_per_m = 50.0;
+  options.max_transmitter_particles = 1000;
+  EXPECT_EQ(InitialParticles(options), 1000u);
+}
+
 TEST(ChannelSlamOptionsTest, EveryRuleNamesTheField) {
   EXPECT_TRUE(ChannelSlamOptions{}.Validate());
   const auto error = [](auto&& change) {
@@ -128,6 +158,10 @@ TEST(ChannelSlamOptionsTest, EveryRuleNamesTheField) {
               HasSubstr("transmitter_particles"));
   EXPECT_THAT(error([](auto& o) { o.min_transmitter_particles = 1000; }),
               HasSubstr("min_transmitter_particles: value 1000"));
+  EXPECT_THAT(error([](auto& o) { o.transmitter_particles_per_m = -1; }),
+              HasSubstr("transmitter_particles_per_m: value -1"));
+  EXPECT_THAT(error([](auto& o) { o.max_transmitter_particles = 100; }),
+              HasSubstr("max_transmitter_particles: value 100"));
   EXPECT_THAT(error([](auto& o) { o.toa_std_m = 0; }), HasSubstr("toa_std_m: value 0"));
   EXPECT_THAT(error([](auto& o) { o.heading_std_rad = -1; }), HasSubstr("heading_std_rad"));
   EXPECT_THAT(error([](auto& o) { o.resample_fraction = 1.5; }), HasSubstr("resample_fraction"));
