@@ -66,9 +66,12 @@ Status ChannelSlamOptions::Validate() const {
     return Error(Violation("transmitter_particles_per_m", transmitter_particles_per_m,
                            "must be finite and >= 0"));
   }
-  if (max_transmitter_particles < transmitter_particles) {
+  // The maximum bounds the count by the ray only; without it,
+  // transmitter_particles alone counts, however large.
+  if (transmitter_particles_per_m > 0.0 && max_transmitter_particles < transmitter_particles) {
     return Error(Violation("max_transmitter_particles", max_transmitter_particles,
-                           "must be >= transmitter_particles"));
+                           "must be >= transmitter_particles when transmitter_particles_per_m "
+                           "is set"));
   }
   for (const auto& [name, v] : {std::pair{"speed_std_mps", speed_std_mps},
                                 {"heading_std_rad", heading_std_rad},

@@ -25,9 +25,10 @@ struct ChannelSlamOptions {
   // A transmitter first seen is spread along a ray as long as its TOA
   // (Initialize); with this > 0 it gets max(transmitter_particles,
   // ceil(transmitter_particles_per_m * TOA)) particles, at most
-  // max_transmitter_particles, so a far one is covered as densely as a near
-  // one. 0: always transmitter_particles (the default, with which every
-  // result in docs/ was made; docs/slam.md, "Initialization").
+  // max_transmitter_particles (which must then be >= transmitter_particles),
+  // so a far one is covered as densely as a near one. 0: always
+  // transmitter_particles, and the maximum is not used (the default, with
+  // which every result in docs/ was made; docs/slam.md, "Initialization").
   double transmitter_particles_per_m = 0.0;
   int max_transmitter_particles = 2000;
   // Motion model (2.18-2.21): each user particle draws its velocity from the

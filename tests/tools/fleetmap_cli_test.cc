@@ -526,7 +526,8 @@ TEST_F(FleetmapCliTest, SlamTakesTheSensorsAndTheFiltersSettings) {
   const auto few = slam("bad", {"--transmitter-particles", "10"});
   EXPECT_NE(few.exit_code, 0);
   EXPECT_THAT(few.err, HasSubstr("--transmitter-particles: value 10 must be >= 30"));
-  const auto capped = slam("bad", {"--max-transmitter-particles", "100"});
+  const auto capped =
+      slam("bad", {"--transmitter-particles-per-m", "40", "--max-transmitter-particles", "100"});
   EXPECT_NE(capped.exit_code, 0);
   EXPECT_THAT(capped.err, HasSubstr("max_transmitter_particles: value 100"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "bad"));

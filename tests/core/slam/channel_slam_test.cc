@@ -160,8 +160,15 @@ TEST(ChannelSlamOptionsTest, EveryRuleNamesTheField) {
               HasSubstr("min_transmitter_particles: value 1000"));
   EXPECT_THAT(error([](auto& o) { o.transmitter_particles_per_m = -1; }),
               HasSubstr("transmitter_particles_per_m: value -1"));
-  EXPECT_THAT(error([](auto& o) { o.max_transmitter_particles = 100; }),
+  EXPECT_THAT(error([](auto& o) {
+                o.transmitter_particles_per_m = 10;
+                o.max_transmitter_particles = 100;
+              }),
               HasSubstr("max_transmitter_particles: value 100"));
+  // Without the density the maximum is not used: more particles than it are fine.
+  ChannelSlamOptions many;
+  many.transmitter_particles = 3000;
+  EXPECT_TRUE(many.Validate());
   EXPECT_THAT(error([](auto& o) { o.toa_std_m = 0; }), HasSubstr("toa_std_m: value 0"));
   EXPECT_THAT(error([](auto& o) { o.heading_std_rad = -1; }), HasSubstr("heading_std_rad"));
   EXPECT_THAT(error([](auto& o) { o.resample_fraction = 1.5; }), HasSubstr("resample_fraction"));
