@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "core/common/point_grid.h"
 #include "core/io/map_file.h"
 #include "core/io/options_file.h"
 #include "core/matching/map_combiner.h"
@@ -577,21 +578,12 @@ void FleetMerger::Fuse(std::vector<Placement> placed,
       global_position[first_node[p] + i] = placed[p].global_from_agent * txs[i].position;
     }
   }
-  // Earlier-placed agents' transmitters in buckets of the join distance,
-  // so that each transmitter looks at its 3 x 3 neighbouring buckets only.
+  // Every transmitter in a grid of cells as large as the join distance, so
+  // that each looks at its 3 x 3 neighbouring cells only; nodes are numbered
+  // in placement order, so an earlier-placed agent's are those below
+  // first_node[p].
   const double join_distance = options_.matching.association_distance_m;
-  const auto bucket_of = [join_distance](const Eigen::Vector2d& q) {
-    return std::pair<std::int64_t, std::int64_t>(
-        static_cast<std::int64_t>(std::floor(q.x() / join_distance)),
-        static_cast<std::int64_t>(std::floor(q.y() / join_distance)));
-  };
-  absl::flat_hash_map<std::pair<std::int64_t, std::int64_t>, std::vector<int>> buckets;
-  const auto add_to_buckets = [&](std::size_t p) {
-    const int begin = static_cast<int>(first_node[p]);
-    const int end = begin + static_cast<int>(placed[p].map->transmitters.size());
-    for (int n = begin; n < end; ++n) buckets[bucket_of(global_position[n])].push_back(n);
-  };
-  if (!placed.empty()) add_to_buckets(0);
+  const PointGrid grid(global_position, join_distance);
   for (std::size_t p = 1; p < placed.size(); ++p) {
     struct Candidate {
       double distance;
@@ -606,34 +598,29 @@ void FleetMerger::Fuse(std::vector<Placement> placed,
       int nearest = -1, nearest_root = -1;
       double best = join_distance;
       bool clear = true;
-      const auto [bx, by] = bucket_of(global_position[n]);
-      for (std::int64_t dx = -1; dx <= 1; ++dx) {
-        for (std::int64_t dy = -1; dy <= 1; ++dy) {
-          const auto bucket = buckets.find({bx + dx, by + dy});
-          if (bucket == buckets.end()) continue;
-          for (const int m : bucket->second) {
-            const double d = (global_position[m] - global_position[n]).norm();
-            if (d > join_distance) continue;
-            const int root = components.Find(m);
-            if (root == own) continue;
-            if (nearest_root >= 0 && root != nearest_root) clear = false;
-            nearest_root = root;
-            // Ties go to the earlier node, so the order of the buckets does
-            // not matter.
-            if (d < best || (d == best && (nearest < 0 || m < nearest))) {
-              best = d;
-              nearest = m;
-            }
-          }
+      grid.ForEachNear(global_position[n], join_distance, [&](std::size_t i) {
+        const int m = static_cast<int>(i);
+        if (m >= begin) return false;  // agent p's own, or placed later
+        const double d = (global_position[m] - global_position[n]).norm();
+        if (d > join_distance) return false;
+        const int root = components.Find(m);
+        if (root == own) return false;
+        if (nearest_root >= 0 && root != nearest_root) clear = false;
+        nearest_root = root;
+        // Ties go to the earlier node, so the order of the cells does not
+        // matter.
+        if (d < best || (d == best && (nearest < 0 || m < nearest))) {
+          best = d;
+          nearest = m;
         }
-      }
+        return false;
+      });
       if (nearest >= 0 && clear) candidates.push_back({best, n, nearest});
     }
     std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
       return x.distance < y.distance || (x.distance == y.distance && x.node < y.node);
     });
     for (const Candidate& c : candidates) (void)components.Join(c.node, c.other);
-    add_to_buckets(p);
   }
   // Members per component, in node order (placement order, then map order).
   std::map<int, std::vector<int>> members;

@@ -7,6 +7,7 @@
 
 #include <absl/container/flat_hash_map.h>
 
+#include "core/common/point_grid.h"
 #include "core/visibility/mismatch_evaluator.h"
 
 namespace fleetmap {
@@ -85,47 +86,6 @@ std::vector<bool> Outsupported(std::span<const MatchCandidate> candidates,
   }
   return out;
 }
-
-namespace {
-
-// Points in a uniform grid of square cells (a hash of the occupied cells),
-// for "is some point within r of p" in time proportional to the points in
-// the cells the disc touches.
-class PointGrid {
- public:
-  PointGrid(std::span<const Eigen::Vector2d> points, double cell_m)
-      : points_(points), cell_m_(cell_m) {
-    for (std::size_t i = 0; i < points.size(); ++i) cells_[Key(points[i])].push_back(i);
-  }
-  // Whether pred(i) holds for some point i strictly closer than radius to p.
-  template <typename Pred>
-  bool AnyWithin(const Eigen::Vector2d& p, double radius, Pred&& pred) const {
-    if (radius <= 0.0) return false;
-    const auto [x0, y0] = Key(p - Eigen::Vector2d(radius, radius));
-    const auto [x1, y1] = Key(p + Eigen::Vector2d(radius, radius));
-    for (std::int64_t x = x0; x <= x1; ++x) {
-      for (std::int64_t y = y0; y <= y1; ++y) {
-        const auto cell = cells_.find(std::pair(x, y));
-        if (cell == cells_.end()) continue;
-        for (const std::size_t i : cell->second) {
-          if ((points_[i] - p).norm() < radius && pred(i)) return true;
-        }
-      }
-    }
-    return false;
-  }
-
- private:
-  std::pair<std::int64_t, std::int64_t> Key(const Eigen::Vector2d& p) const {
-    return {static_cast<std::int64_t>(std::floor(p.x() / cell_m_)),
-            static_cast<std::int64_t>(std::floor(p.y() / cell_m_))};
-  }
-  std::span<const Eigen::Vector2d> points_;
-  double cell_m_;
-  absl::flat_hash_map<std::pair<std::int64_t, std::int64_t>, std::vector<std::size_t>> cells_;
-};
-
-}  // namespace
 
 bool UnclearAssociation(const MatchCandidate& candidate,
                         std::span<const Transmitter> user_transmitters,
