@@ -1,10 +1,13 @@
 // One agent's Channel-SLAM run with the default options on tracks of the
 // symmetric room, as a real-time factor (simulated seconds per second of
-// computation; issue target: >= 20 on one core). Measurements are simulated
-// once, outside the timing. Each iteration runs the filter with kFilterSeeds
-// seeds: its cost depends on the random draws (how fast transmitter clouds
-// converge and are thinned), by up to 2x between seeds, so one seed would
-// measure its luck as much as the code.
+// computation; issue target: >= 20 on one core). The second argument picks
+// the options: 0 the defaults; 1 the defaults before 2026-12-24 (without
+// count_before_first_sighting), the baseline of that change; 2 the defaults
+// with transmitter_particles_per_m = 30 (docs/slam.md, "Initialization").
+// All are measured over the same stretch of time, to be compared as ratios. Measurements are
+// simulated once, outside the timing. Each iteration runs the filter with kFilterSeeds seeds: its
+// cost depends on the random draws (how fast transmitter clouds converge and are thinned), by up to
+// 2x between seeds, so one seed would measure its luck as much as the code.
 #include <benchmark/benchmark.h>
 
 #include "core/scenario/scenario.h"
@@ -31,6 +34,8 @@ void BM_ChannelSlamTrack(benchmark::State& state) {
     for (int seed = 1; seed <= kFilterSeeds; ++seed) {
       ChannelSlamOptions options;
       options.seed = static_cast<std::uint64_t>(seed);
+      if (state.range(1) == 1) options.count_before_first_sighting = false;
+      if (state.range(1) == 2) options.transmitter_particles_per_m = 30.0;
       ChannelSlam slam(options);
       for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
       benchmark::DoNotOptimize(slam.MeanPosition());
@@ -38,14 +43,18 @@ void BM_ChannelSlamTrack(benchmark::State& state) {
   }
   state.counters["simulated_s"] = simulated_s;
   state.counters["filter_seeds"] = kFilterSeeds;
+  state.counters["variant"] = static_cast<double>(state.range(1));
   // Real-time factor: simulated seconds per second of computation.
   state.counters["realtime_factor"] =
       benchmark::Counter(kFilterSeeds * simulated_s, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 // Tracks 1 (straight, 14 s), 4 (loop, 24 s), 10 (diamond, 39 s), 12 (around
-// the box, all 7 transmitters, 25.5 s).
-BENCHMARK(BM_ChannelSlamTrack)->Arg(1)->Arg(4)->Arg(10)->Arg(12)->Unit(benchmark::kMillisecond);
+// the box, all 7 transmitters, 25.5 s); each with the three variants.
+BENCHMARK(BM_ChannelSlamTrack)
+    ->ArgNames({"track", "variant"})
+    ->ArgsProduct({{1, 4, 10, 12}, {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace fleetmap::bench

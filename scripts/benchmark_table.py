@@ -7,16 +7,35 @@ import json
 import sys
 
 
+SLAM_VARIANTS = {  # the counter "variant" of bench/slam_benchmark.cc
+    0: "defaults",
+    1: "defaults before 2026-12-24",
+    2: "defaults, 30 particles per m of TOA",
+}
+
+
 def slam_table(data):
-    print("| track | simulated (s) | computation per run (ms, median) | real-time factor |")
-    print("|---:|---:|---:|---:|")
+    """Per track and options (the counter "variant", since 2026-12-24; older
+    JSON has the defaults of its day only), the time per run and the
+    real-time factor, and the time of each variant over the defaults' from
+    the same run."""
+    rows = {}  # track -> {variant: benchmark}
     for b in data["benchmarks"]:
         if b.get("aggregate_name") != "median":
             continue
-        track = b["name"].split("/")[1].split("_")[0]
-        runs = b.get("filter_seeds", 1)  # an iteration runs the filter once per seed
-        print(f"| {track} | {b['simulated_s']:.1f} | {b['real_time'] / runs:,.0f} | "
-              f"{b['realtime_factor']:.1f}x |")
+        track = int(b["name"].split("/")[1].split(":")[-1].split("_")[0])
+        rows.setdefault(track, {})[int(b.get("variant", 0))] = b
+    print("| track | simulated (s) | options | computation per run (ms, median) | "
+          "real-time factor | time against the defaults |")
+    print("|---:|---:|---|---:|---:|---:|")
+    for track in sorted(rows):
+        base = rows[track].get(0)
+        for variant, b in sorted(rows[track].items()):
+            runs = b.get("filter_seeds", 1)  # an iteration runs the filter once per seed
+            ratio = "" if variant == 0 or base is None else \
+                f"{b['real_time'] / base['real_time']:.2f}"
+            print(f"| {track} | {b['simulated_s']:.1f} | {SLAM_VARIANTS[variant]} | "
+                  f"{b['real_time'] / runs:,.0f} | {b['realtime_factor']:.1f}x | {ratio} |")
 
 
 UNIT_MS = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}  # Google Benchmark's time_unit

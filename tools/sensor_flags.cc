@@ -85,6 +85,11 @@ void AddTrackRunFlags(CLI::App& cmd, ThesisEvaluationOptions& options) {
                  "at most this many particles for a new transmitter")
       ->check(AtLeast(1, true, "at least one particle"))
       ->capture_default_str();
+  cmd.add_flag("--count-before-first-sighting,!--no-count-before-first-sighting",
+               options.slam.count_before_first_sighting,
+               "count a transmitter as not seen in the hexagons entered before its first "
+               "detection")
+      ->capture_default_str();
 }
 
 Status ValidateTrackRunOptions(const ThesisEvaluationOptions& options) {

@@ -107,7 +107,9 @@ ChannelSlam::ChannelSlam(const ChannelSlamOptions& options)
   FLEETMAP_CHECK(options.Validate().has_value(), options.Validate().error());
   users_.resize(options.user_particles);
   for (UserParticle& u : users_) {
-    for (const double side : options.hex_sides_m) u.recorders.emplace_back(side);
+    for (const double side : options.hex_sides_m) {
+      u.recorders.emplace_back(side, options.count_before_first_sighting);
+    }
   }
 }
 

@@ -58,6 +58,11 @@ struct ChannelSlamOptions {
   double roughening_m = 0.02;
   // Hexagon sides of the visibility maps filled in the same run (4.1).
   std::vector<double> hex_sides_m = {2.0, 1.0, 0.5};
+  // Count a transmitter as not seen in the hexagons entered before its first
+  // detection (VisibilityRecorder; docs/method.md, "Counting visibility").
+  // Since 2026-12-24; false counts only the transmitters known at the time,
+  // as every result in docs/ made before that day.
+  bool count_before_first_sighting = true;
   std::uint64_t seed = 1;
 
   Status Validate() const;

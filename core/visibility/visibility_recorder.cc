@@ -15,6 +15,24 @@ void VisibilityRecorder::Observe(const Eigen::Vector2d& position,
     return std::find(seen.begin(), seen.end(), id) != seen.end();
   };
   const bool entered = !current_ || !(*current_ == cell);
+  if (count_before_first_sighting_) {
+    // Entries before this instant: a transmitter new now was not seen in any
+    // of them (the current hexagon's entry, if this is one, is counted below).
+    for (const TransmitterId id : known) {
+      if (!known_.insert(id).second) continue;
+      for (const auto& [entered_cell, times] : entries_) map_.Add(entered_cell, id, 0.0, times);
+      if (!entered) state_[id] = false;
+    }
+    if (entered) {
+      const auto it = std::find_if(entries_.begin(), entries_.end(),
+                                   [&](const auto& e) { return e.first == cell; });
+      if (it == entries_.end()) {
+        entries_.emplace_back(cell, 1);
+      } else {
+        ++it->second;
+      }
+    }
+  }
   if (entered) {
     current_ = cell;
     state_.clear();

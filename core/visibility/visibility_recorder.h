@@ -4,8 +4,10 @@
 #include <optional>
 #include <span>
 #include <utility>
+#include <vector>
 
 #include <absl/container/flat_hash_map.h>
+#include <absl/container/flat_hash_set.h>
 
 #include "core/visibility/visibility_map.h"
 
@@ -21,9 +23,19 @@ namespace fleetmap {
 // is counted, seen or not seen; inside the same hexagon only the
 // transmitters whose state changed are counted, and a transmitter that
 // becomes known there counts as changed (from unknown).
+//
+// With count_before_first_sighting, a transmitter that becomes known is
+// counted as not seen in every hexagon entered before, once per entry, as
+// if it had been known from the start: a signal component is detected when
+// its transmitter is in view, whether or not the map knows it yet, so its
+// absence before its first detection is an observation too (the literal
+// reading of 3.1, "the number of times that the j-th transmitter has been
+// seen and not seen while the i-th user particle was located in the h-th
+// hexagon"; docs/method.md).
 class VisibilityRecorder {
  public:
-  explicit VisibilityRecorder(double hex_side_m) : map_(hex_side_m) {}
+  explicit VisibilityRecorder(double hex_side_m, bool count_before_first_sighting = false)
+      : map_(hex_side_m), count_before_first_sighting_(count_before_first_sighting) {}
 
   // One time instant: the position in the map frame, the transmitters known
   // so far and, among them, those seen now. seen must be a subset of known.
@@ -34,8 +46,14 @@ class VisibilityRecorder {
 
  private:
   VisibilityMap map_;
+  bool count_before_first_sighting_;
   std::optional<HexCell> current_;
   absl::flat_hash_map<TransmitterId, bool> state_;  // last counted state in current_
+  // With count_before_first_sighting_: entries per hexagon so far, in the
+  // order first entered (so that the map's cells are made in an order that
+  // does not depend on a hash), and the transmitters known so far.
+  std::vector<std::pair<HexCell, int>> entries_;
+  absl::flat_hash_set<TransmitterId> known_;
 };
 
 // Eqs. 3.9, 3.10: the weighted counters W = sum_i w_i V_i over the user

@@ -55,5 +55,22 @@ TEST(SensorFlagsTest, ANegativeNoiseScaleIsRefusedWithItsValue) {
   EXPECT_EQ(o.toa_std_m, SimulationOptions{}.toa_std_m);
 }
 
+// The filter's flags (AddTrackRunFlags): counting before a transmitter's
+// first sighting is on unless turned off.
+TEST(TrackRunFlagsTest, CountingBeforeFirstSightingCanBeTurnedOff) {
+  for (const auto& [args, expected] : std::vector<std::pair<std::vector<std::string>, bool>>{
+           {{}, true},
+           {{"--no-count-before-first-sighting"}, false},
+           {{"--count-before-first-sighting"}, true}}) {
+    ThesisEvaluationOptions options;
+    CLI::App app{"test", "fleetmap"};
+    AddTrackRunFlags(app, options);
+    std::vector<std::string> reversed(args.rbegin(), args.rend());
+    app.parse(reversed);
+    EXPECT_EQ(options.slam.count_before_first_sighting, expected)
+        << (args.empty() ? "(no flag)" : args[0]);
+  }
+}
+
 }  // namespace
 }  // namespace fleetmap::tools

@@ -99,6 +99,44 @@ TEST_F(ChannelSlamTest, SameSeedSameMap) {
   }
 }
 
+// Decision (docs/method.md, "Counting visibility"): a transmitter first
+// detected late is counted as not seen where the walk was before. Track 4
+// with vTx1's components held back for the first 10 s; the filter's draws do
+// not depend on the counting, so with the same seed only the not-seen
+// counters of the late transmitter differ.
+TEST_F(ChannelSlamTest, ATransmitterDetectedLateIsCountedAsNotSeenWhereTheWalkWasBefore) {
+  SimulatedRun run = Simulate(4, 2);
+  constexpr TransmitterId kLate = 1;
+  for (std::size_t k = 0; k < 100 && k < run.measurements.size(); ++k) {
+    std::erase_if(run.measurements[k].components,
+                  [](const SignalComponent& c) { return c.track_id == kLate; });
+  }
+  std::vector<VisibilityMap> maps;
+  for (const bool count_before : {false, true}) {
+    ChannelSlamOptions options;
+    options.count_before_first_sighting = count_before;
+    ChannelSlam slam(options);
+    for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
+    maps.push_back(slam.Maps("agent", 0.1)[1].visibility);
+  }
+  const auto before = maps[0].Totals(), after = maps[1].Totals();
+  ASSERT_TRUE(before.contains(kLate));
+  for (const auto& [id, counts] : before) {
+    EXPECT_EQ(after.at(id).first, counts.first) << "transmitter " << id;
+    if (id != kLate) {
+      EXPECT_EQ(after.at(id).second, counts.second) << "transmitter " << id;
+    }
+  }
+  // About one count per hexagon entered in the first 10 s (~10 m of walk).
+  EXPECT_GT(after.at(kLate).second, before.at(kLate).second + 3.0);
+  // And in hexagons of the first 10 s, where it had no counter before.
+  int gained = 0;
+  for (const VisibilityMap::Cell& cell : maps[1].cells()) {
+    if (!maps[0].Counter(cell.cell, kLate) && maps[1].Counter(cell.cell, kLate)) ++gained;
+  }
+  EXPECT_GE(gained, 3);
+}
+
 // All 64 bits of the seed count: seeds that agree in their low 32 bits
 // still give different runs.
 TEST_F(ChannelSlamTest, EveryBitOfTheSeedCounts) {

@@ -61,6 +61,37 @@ TEST(VisibilityRecorderTest, ReturningToAHexagonCountsAgain) {
   EXPECT_THAT(recorder.map().Find({0, 0})->counters, ElementsAre(FieldsAre(1u, 1.0, 1.0)));
 }
 
+// With count_before_first_sighting a transmitter detected late is counted as
+// if it had been known, and not seen, from the start: once per hexagon
+// entered before, revisits included, and in the hexagon of its first
+// detection as a change of state.
+TEST(VisibilityRecorderTest, CountingBeforeFirstSightingEqualsKnowingFromTheStart) {
+  for (const int first_seen_step : {0, 37, 40, 95}) {  // 40: the instant of an entry
+    VisibilityRecorder late(1.0, /*count_before_first_sighting=*/true);
+    VisibilityRecorder from_start(1.0);
+    const std::vector<TransmitterId> one{1};
+    const std::vector<TransmitterId> both{1, 5};
+    // Out along x for 4 m and back, then out again: hexagons entered twice.
+    for (int k = 0; k < 120; ++k) {
+      const double x = k < 40 ? 0.1 * k : (k < 80 ? 0.1 * (80 - k) : 0.1 * (k - 80));
+      const bool detected = k >= first_seen_step;
+      late.Observe({x, 0.3}, detected ? both : one, detected ? both : one);
+      from_start.Observe({x, 0.3}, both, detected ? both : one);
+    }
+    EXPECT_EQ(late.map(), from_start.map()) << "first seen at step " << first_seen_step;
+    EXPECT_EQ(late.map().Totals().at(5).second > 0.0, first_seen_step > 0);
+  }
+}
+
+TEST(VisibilityRecorderTest, WithoutCountingBeforeFirstSightingEarlierHexagonsKnowNothing) {
+  VisibilityRecorder recorder(1.0);
+  const std::vector<TransmitterId> one{1};
+  const std::vector<TransmitterId> both{1, 5};
+  recorder.Observe({0, 0}, one, one);
+  recorder.Observe({5, 0}, both, both);
+  EXPECT_THAT(recorder.map().Find({0, 0})->counters, ElementsAre(FieldsAre(1u, 1.0, 0.0)));
+}
+
 TEST(MergeParticleMapsTest, WeightsCountersByParticleWeight) {
   VisibilityMap a(1.0), b(1.0);
   a.Add({0, 0}, 1, 2.0, 0.0);
