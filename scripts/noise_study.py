@@ -30,21 +30,31 @@ CONFIG_NAMES = {
 }
 
 
-def parse_args(argv):
+def noise_factor(text):
+    try:
+        return float(text)
+    except ValueError:
+        raise ValueError("is not a number") from None
+
+
+def parse_args(argv, variant=noise_factor, name="factor", program=PROGRAM, scene="scene"):
+    """(scene, variant, config, seed, directory) per SCENE:FACTOR:CONFIG:SEED=DIR
+    argument. variant converts the second field, called name (the noise
+    factor here), and raises ValueError with what is wrong with it; scene
+    names the first field in messages."""
     runs = []
+    form = f"{scene.upper()}:{name.upper()}:CONFIG:SEED=DIR"
     for arg in argv:
-        if "=" not in arg:
-            sys.exit(f"noise_study.py: argument {arg!r}: expected SCENE:FACTOR:CONFIG:SEED=DIR")
-        key, directory = arg.split("=", 1)
-        parts = key.split(":")
-        if len(parts) != 4:
-            sys.exit(f"noise_study.py: argument {arg!r}: expected SCENE:FACTOR:CONFIG:SEED=DIR")
-        scene, factor, config, seed = parts
+        parts = arg.split("=", 1)[0].split(":")
+        if "=" not in arg or len(parts) != 4:
+            sys.exit(f"{program}: argument {arg!r}: expected {form}")
+        directory = arg.split("=", 1)[1]
+        scene, field, config, seed = parts
         try:
-            factor_value = float(factor)
-        except ValueError:
-            sys.exit(f"noise_study.py: argument {arg!r}: factor {factor!r} is not a number")
-        runs.append((scene, factor_value, config, seed, directory))
+            value = variant(field)
+        except ValueError as e:
+            sys.exit(f"{program}: argument {arg!r}: {name} {field!r} {e}")
+        runs.append((scene, value, config, seed, directory))
     return runs
 
 
@@ -121,35 +131,42 @@ def main():
     for scene in sorted(rows):
         factors = sorted(maps[scene], reverse=True)
         print(f"## {scene} (seeds {', '.join(sorted(seeds[scene]))})\n")
-        print("| SLAM maps | " + " | ".join(factor_label(f) for f in factors) + " |")
-        print("|---|" + "---:|" * len(factors))
-        print(
-            "| mean error of the reliable transmitters, mean over maps (m) | "
-            + " | ".join(f"{maps[scene][f][0] / max(maps[scene][f][1], 1):.2f}" for f in factors)
-            + " |"
-        )
-        print(
-            "| reliable transmitters more than 2 m off | "
-            + " | ".join(f"{maps[scene][f][2]} of {maps[scene][f][3]}" for f in factors)
-            + " |"
-        )
+        print_tables(maps[scene], rows[scene], thesis, factors, factor_label)
+
+
+def print_tables(maps, rows, thesis, columns, label):
+    """One scene's tables: the SLAM maps' errors and, per configuration, the
+    check-stage rows beside the thesis', one column per key of columns
+    (headed label(key)). maps and rows are summarize()'s of the scene."""
+    print("| SLAM maps | " + " | ".join(label(c) for c in columns) + " |")
+    print("|---|" + "---:|" * len(columns))
+    print(
+        "| mean error of the reliable transmitters, mean over maps (m) | "
+        + " | ".join(f"{maps[c][0] / max(maps[c][1], 1):.2f}" for c in columns)
+        + " |"
+    )
+    print(
+        "| reliable transmitters more than 2 m off | "
+        + " | ".join(f"{maps[c][2]} of {maps[c][3]}" for c in columns)
+        + " |"
+    )
+    print()
+    for config in sorted(rows):
+        print(f"{CONFIG_NAMES.get(config, config)}:\n")
+        print("| Row | Thesis | " + " | ".join(label(c) for c in columns) + " |")
+        print("|---|---:|" + "---:|" * len(columns))
+        for method, by_column in rows[config].items():
+            ts, tt = thesis.get(method, (0, 0))
+            cells = []
+            for c in columns:
+                if c not in by_column:
+                    cells.append("-")
+                    continue
+                s, t, w, b, m = by_column[c]
+                cells.append(f"{percent(s, t):.1f} % ({w}) / {percent(b, t):.1f} % / {m}")
+            shown = f"{percent(ts, tt):.2f} %" if tt else "–"
+            print(f"| {method} | {shown} | " + " | ".join(cells) + " |")
         print()
-        for config in sorted(rows[scene]):
-            print(f"{CONFIG_NAMES.get(config, config)}:\n")
-            print("| Row | Thesis | " + " | ".join(factor_label(f) for f in factors) + " |")
-            print("|---|---:|" + "---:|" * len(factors))
-            for method, by_factor in rows[scene][config].items():
-                ts, tt = thesis.get(method, (0, 0))
-                cells = []
-                for f in factors:
-                    if f not in by_factor:
-                        cells.append("-")
-                        continue
-                    s, t, w, b, m = by_factor[f]
-                    cells.append(f"{percent(s, t):.1f} % ({w}) / {percent(b, t):.1f} % / {m}")
-                shown = f"{percent(ts, tt):.2f} %" if tt else "–"
-                print(f"| {method} | {shown} | " + " | ".join(cells) + " |")
-            print()
 
 
 if __name__ == "__main__":

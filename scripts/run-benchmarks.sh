@@ -23,6 +23,8 @@ echo "running bench/check_stage_benchmark (min time ${min_time}s per case) ..." 
   --benchmark_out=docs/benchmarks/check_stage.json --benchmark_out_format=json >&2
 python3 scripts/benchmark_table.py docs/benchmarks/check_stage.json
 echo "running bench/slam_benchmark ..." >&2
+# Interleaved too: the variants of one track are compared as ratios.
 ./build-release/bench/slam_benchmark --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
+  --benchmark_enable_random_interleaving=true \
   --benchmark_out=docs/benchmarks/slam.json --benchmark_out_format=json >&2
 python3 scripts/benchmark_table.py --slam docs/benchmarks/slam.json

@@ -24,17 +24,15 @@ runs=()
 for seed in 1 2 3 4 5 6 7; do
   for scene in "${scenes[@]}"; do runs+=("$seed $scene"); done
 done
-done_runs=0
+source scripts/eval-jobs.sh
+eval_jobs_total=${#runs[@]}
 for run in "${runs[@]}"; do
   read -r seed scene <<<"$run"
-  build/tools/fleetmap eval --scenario "config/scenarios/$scene.txtpb" --seed "$seed" \
-    --config config/matching-informative.txtpb --association-margin 1.5 \
-    --duplicate-distance 3 --candidates -o "$tmp/$scene-$seed" >"$tmp/$scene-$seed.log" 2>&1 &
-  if (($(jobs -rp | wc -l) >= 2)); then wait -n; fi
-  done_runs=$((done_runs + 1))
-  echo "[$done_runs/${#runs[@]}] started: $scene, seed $seed" >&2
+  start_eval "$scene, seed $seed" "$tmp/$scene-$seed" --scenario "config/scenarios/$scene.txtpb" \
+    --seed "$seed" --config config/matching-informative.txtpb --association-margin 1.5 \
+    --duplicate-distance 3 --candidates
 done
-for pid in $(jobs -p); do wait "$pid"; done
+wait_evals
 args=()
 for seed in 1 2 3 4 5 6 7; do
   set_name=check

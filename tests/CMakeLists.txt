@@ -71,6 +71,10 @@ add_test(NAME FleetStudyScript.HandMadeRows
 # The noise study's sums (scripts/noise_study.py), on hand-made eval directories.
 add_test(NAME NoiseStudyScript.HandMadeRuns
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/noise_study_test.py)
+# The SLAM options study's table (scripts/slam_options_study.py), on hand-made eval directories.
+add_test(NAME SlamOptionsStudyScript.HandMadeRuns
+         COMMAND Python3::Interpreter
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/slam_options_study_test.py)
 
 if(FLEETMAP_BUILD_BENCHMARKS)
   fleetmap_test(bench_baseline_test bench/thesis_check_stage_test.cc)

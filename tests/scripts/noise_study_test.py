@@ -50,19 +50,26 @@ def write_run(directory, successful, total, wrong, bound, maps, thesis="70,100",
                     f'"1 m: 9"\n')
 
 
-def run(args):
+def run_main(module, args):
+    """What module.main() prints with args on its command line."""
     out = io.StringIO()
     saved = sys.argv
-    sys.argv = ["noise_study.py"] + args
+    sys.argv = [module.PROGRAM] + args
     try:
         with contextlib.redirect_stdout(out):
-            ns.main()
+            module.main()
     finally:
         sys.argv = saved
     return out.getvalue()
 
 
-class NoiseStudyTest(unittest.TestCase):
+def run(args):
+    return run_main(ns, args)
+
+
+class EvalDirsTestCase(unittest.TestCase):
+    """A temporary directory for hand-made eval directories."""
+
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
         self.dir = self.tmp.name
@@ -72,6 +79,9 @@ class NoiseStudyTest(unittest.TestCase):
 
     def path(self, name):
         return os.path.join(self.dir, name)
+
+
+class NoiseStudyTest(EvalDirsTestCase):
 
     def test_rows_sum_over_seeds_and_maps_count_once(self):
         # Factor 1: two seeds, each with both configurations; factor 0: one seed.

@@ -1,0 +1,29 @@
+# Sourced by the study scripts (run-noise-study.sh, run-selection-study.sh,
+# run-slam-options-study.sh), from the repository root: fleetmap eval jobs
+# two at a time on the 2 cores.
+#   eval_jobs_total=N        for the progress lines
+#   start_eval LABEL DIR ARG...  runs build/tools/fleetmap eval ARG... -o DIR in
+#                            the background, its output in DIR.log, and waits
+#                            while two run; under set -e a job that failed
+#                            ends the script
+#   wait_evals               waits for the jobs left; fails if one failed
+eval_jobs_started=0
+eval_jobs_total=${eval_jobs_total:-?}
+eval_jobs_pids=()
+
+start_eval() {
+  local label=$1 dir=$2
+  shift 2
+  build/tools/fleetmap eval "$@" -o "$dir" >"$dir.log" 2>&1 &
+  eval_jobs_pids+=($!)
+  if (($(jobs -rp | wc -l) >= 2)); then wait -n; fi
+  eval_jobs_started=$((eval_jobs_started + 1))
+  echo "[$eval_jobs_started/$eval_jobs_total] started: $label" >&2
+}
+
+wait_evals() {
+  # By PID: bash keeps the status of a job already reaped by wait -n, and
+  # waiting on it again returns that status.
+  local pid
+  for pid in "${eval_jobs_pids[@]}"; do wait "$pid"; done
+}
