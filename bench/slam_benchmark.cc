@@ -1,13 +1,15 @@
 // One agent's Channel-SLAM run with the default options on tracks of the
 // symmetric room, as a real-time factor (simulated seconds per second of
 // computation; issue target: >= 20 on one core). The second argument picks
-// the options: 0 the defaults; 1 the defaults before 2026-12-24 (without
-// count_before_first_sighting), the baseline of that change; 2 the defaults
-// with transmitter_particles_per_m = 30 (docs/slam.md, "Initialization").
-// All are measured over the same stretch of time, to be compared as ratios. Measurements are
-// simulated once, outside the timing. Each iteration runs the filter with kFilterSeeds seeds: its
-// cost depends on the random draws (how fast transmitter clouds converge and are thinned), by up to
-// 2x between seeds, so one seed would measure its luck as much as the code.
+// the options: 0 the defaults; 1 the defaults with
+// count_before_first_sighting (docs/method.md, "Counting visibility"); 2 the
+// defaults with transmitter_particles_per_m = 30 (docs/slam.md,
+// "Initialization"). All are measured over the same stretch of time, to be
+// compared as ratios. Measurements are simulated once, outside the timing.
+// Each iteration runs the filter with kFilterSeeds seeds: its cost depends
+// on the random draws (how fast transmitter clouds converge and are
+// thinned), by up to 2x between seeds, so one seed would measure its luck as
+// much as the code.
 #include <benchmark/benchmark.h>
 
 #include "core/scenario/scenario.h"
@@ -34,7 +36,7 @@ void BM_ChannelSlamTrack(benchmark::State& state) {
     for (int seed = 1; seed <= kFilterSeeds; ++seed) {
       ChannelSlamOptions options;
       options.seed = static_cast<std::uint64_t>(seed);
-      if (state.range(1) == 1) options.count_before_first_sighting = false;
+      if (state.range(1) == 1) options.count_before_first_sighting = true;
       if (state.range(1) == 2) options.transmitter_particles_per_m = 30.0;
       ChannelSlam slam(options);
       for (const MeasurementEpoch& m : run.measurements) slam.Process(m);

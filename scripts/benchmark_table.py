@@ -9,7 +9,7 @@ import sys
 
 SLAM_VARIANTS = {  # the counter "variant" of bench/slam_benchmark.cc
     0: "defaults",
-    1: "defaults before 2026-12-24",
+    1: "defaults, counting before the first sighting",
     2: "defaults, 30 particles per m of TOA",
 }
 

@@ -134,10 +134,11 @@ def main():
         print_tables(maps[scene], rows[scene], thesis, factors, factor_label)
 
 
-def print_tables(maps, rows, thesis, columns, label):
+def print_tables(maps, rows, thesis, columns, label, extra=None):
     """One scene's tables: the SLAM maps' errors and, per configuration, the
     check-stage rows beside the thesis', one column per key of columns
-    (headed label(key)). maps and rows are summarize()'s of the scene."""
+    (headed label(key)). maps and rows are summarize()'s of the scene; extra
+    maps a configuration to more (name, {column: text}) rows of its table."""
     print("| SLAM maps | " + " | ".join(label(c) for c in columns) + " |")
     print("|---|" + "---:|" * len(columns))
     print(
@@ -166,6 +167,8 @@ def print_tables(maps, rows, thesis, columns, label):
                 cells.append(f"{percent(s, t):.1f} % ({w}) / {percent(b, t):.1f} % / {m}")
             shown = f"{percent(ts, tt):.2f} %" if tt else "–"
             print(f"| {method} | {shown} | " + " | ".join(cells) + " |")
+        for name, by_column in (extra or {}).get(config, []):
+            print(f"| {name} | | " + " | ".join(by_column.get(c, "-") for c in columns) + " |")
         print()
 
 

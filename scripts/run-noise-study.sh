@@ -21,21 +21,20 @@ for scene in symmetric_room room_tours symmetric_room_22m; do
     done
   done
 done
+source scripts/eval-jobs.sh
+eval_jobs_total=${#runs[@]}
 args=()
-started=0
 for run in "${runs[@]}"; do
   read -r scene factor config seed <<<"$run"
   matching=()
   [[ $config != defaults ]] && matching=(--config "config/matching-$config.txtpb")
   dir="$tmp/$scene-$factor-$config-$seed"
-  build/tools/fleetmap eval --scenario "config/scenarios/$scene.txtpb" --seed "$seed" \
-    "${matching[@]}" --noise-scale "$factor" -o "$dir" >"$dir.log" 2>&1 &
+  start_eval "$scene, noise x$factor, $config, seed $seed" "$dir" \
+    --scenario "config/scenarios/$scene.txtpb" --seed "$seed" "${matching[@]}" \
+    --noise-scale "$factor"
   args+=("$scene:$factor:$config:$seed=$dir")
-  if (($(jobs -rp | wc -l) >= 2)); then wait -n; fi
-  started=$((started + 1))
-  echo "[$started/${#runs[@]}] started: $scene, noise x$factor, $config, seed $seed" >&2
 done
-for pid in $(jobs -p); do wait "$pid"; done
+wait_evals
 out=docs/evaluation/noise_study.md
 python3 scripts/noise_study.py "${args[@]}" >"$out.tmp"
 mv "$out.tmp" "$out"

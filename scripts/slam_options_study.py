@@ -23,9 +23,36 @@ import noise_study  # noqa: E402
 # the order shown.
 VARIANTS = {
     "defaults": "defaults",
-    "before": "before 2026-12-24 (`--no-count-before-first-sighting`)",
-    "30-per-m": "defaults, `--transmitter-particles-per-m 30`",
+    "count-before": "`--count-before-first-sighting`",
+    "30-per-m": "`--transmitter-particles-per-m 30`",
 }
+
+PLACED_WRONG = ("placed wrong (turned more than 10° or a transmitter displaced more than "
+                "2 m), the four rows")
+
+
+def placed_wrong(directory):
+    """Wrong merges of the check-stage rows at 1 m in DIR/wrong_merges.md
+    that are turned more than 10 degrees or move a transmitter more than
+    2 m (the rest are placed right and fail 4.2 on an association)."""
+    path = os.path.join(directory, "wrong_merges.md")
+    try:
+        with open(path) as f:
+            lines = f.read().splitlines()
+    except OSError as e:
+        sys.exit(f"{PROGRAM}: {path}: {e.strerror}")
+    count = 0
+    for line in lines:
+        f = [c.strip() for c in line.split("|")]
+        if len(f) < 9 or "Check stage" not in f[1] or f[2] != "1 m":
+            continue
+        try:
+            turned, moved = float(f[6].rstrip("°")), float(f[7].rstrip(" m"))
+        except ValueError:
+            sys.exit(f"{PROGRAM}: {path}: row {line!r}: rotation error or displacement "
+                     "is not a number")
+        count += turned > 10 or moved > 2
+    return count
 
 PROGRAM = "slam_options_study.py"
 
@@ -42,19 +69,26 @@ def main():
     if not runs:
         sys.exit(__doc__)
     rows, maps, seeds, thesis = noise_study.summarize(runs)
+    placed = {}  # (group, config) -> {variant: count}
+    for group, variant, config, _, directory in runs:
+        cell = placed.setdefault((group, config), {})
+        cell[variant] = cell.get(variant, 0) + placed_wrong(directory)
     print("# The check stage against Channel-SLAM's options\n")
     print(
-        "Made by `scripts/run-slam-options-study.sh` (`fleetmap eval --seed S` on the "
-        "symmetric room's walks, with the SLAM options of each column). Rows: thesis "
+        "Made by `scripts/run-slam-options-study.sh` (`fleetmap eval --scenario FILE "
+        "--seed S`, with the SLAM options of each column). Rows: thesis "
         "Table 4.1's check-stage rows at 1 m, successful of total summed over the seeds, "
         "the wrong merges accepted in brackets, the evidence bound (docs/evaluation.md) "
         "after the slash, and after the second the successes that combined the maps "
-        "(\"Merged right\").\n"
+        "(\"Merged right\"); then how many of the four rows' wrong merges are placed "
+        "wrong.\n"
     )
-    for group in sorted(rows):
+    for group in rows:  # in the order given
         variants = [v for v in VARIANTS if v in maps[group]]
-        print(f"## Seeds {', '.join(sorted(seeds[group]))}\n")
-        noise_study.print_tables(maps[group], rows[group], thesis, variants, VARIANTS.get)
+        print(f"## {group} (seeds {', '.join(sorted(seeds[group]))})\n")
+        extra = {config: [(PLACED_WRONG, {v: str(n) for v, n in placed[(group, config)].items()})]
+                 for config in rows[group]}
+        noise_study.print_tables(maps[group], rows[group], thesis, variants, VARIANTS.get, extra)
 
 
 if __name__ == "__main__":

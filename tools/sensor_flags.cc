@@ -88,7 +88,7 @@ void AddTrackRunFlags(CLI::App& cmd, ThesisEvaluationOptions& options) {
   cmd.add_flag("--count-before-first-sighting,!--no-count-before-first-sighting",
                options.slam.count_before_first_sighting,
                "count a transmitter as not seen in the hexagons entered before its first "
-               "detection")
+               "detection (an idea measured in docs/evaluation.md; off by default)")
       ->capture_default_str();
 }
 

@@ -60,9 +60,10 @@ struct ChannelSlamOptions {
   std::vector<double> hex_sides_m = {2.0, 1.0, 0.5};
   // Count a transmitter as not seen in the hexagons entered before its first
   // detection (VisibilityRecorder; docs/method.md, "Counting visibility").
-  // Since 2026-12-24; false counts only the transmitters known at the time,
-  // as every result in docs/ made before that day.
-  bool count_before_first_sighting = true;
+  // Off by default: with it the merger's matching places merges wrong on the
+  // office floor (docs/evaluation.md, "Idea tried: counting before the first
+  // sighting"); off counts only the transmitters known at the time.
+  bool count_before_first_sighting = false;
   std::uint64_t seed = 1;
 
   Status Validate() const;

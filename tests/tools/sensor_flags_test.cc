@@ -56,12 +56,12 @@ TEST(SensorFlagsTest, ANegativeNoiseScaleIsRefusedWithItsValue) {
 }
 
 // The filter's flags (AddTrackRunFlags): counting before a transmitter's
-// first sighting is on unless turned off.
-TEST(TrackRunFlagsTest, CountingBeforeFirstSightingCanBeTurnedOff) {
+// first sighting is off unless asked for.
+TEST(TrackRunFlagsTest, CountingBeforeFirstSightingIsOffUnlessAskedFor) {
   for (const auto& [args, expected] : std::vector<std::pair<std::vector<std::string>, bool>>{
-           {{}, true},
-           {{"--no-count-before-first-sighting"}, false},
-           {{"--count-before-first-sighting"}, true}}) {
+           {{}, false},
+           {{"--count-before-first-sighting"}, true},
+           {{"--no-count-before-first-sighting"}, false}}) {
     ThesisEvaluationOptions options;
     CLI::App app{"test", "fleetmap"};
     AddTrackRunFlags(app, options);
