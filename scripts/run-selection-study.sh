@@ -13,9 +13,19 @@
 # compositions of transforms (docs/evaluation.md, "Fleet consistency") on
 # the same candidates: docs/evaluation/fleet_study.md. Two runs at a time,
 # ~40 s each, and about a minute for each script: about 10 minutes on 2 cores.
-#   scripts/run-selection-study.sh
+# Arguments are passed to every fleetmap eval run (SLAM options, e.g.
+# --count-before-first-sighting); with any, the two pages go to
+# docs/evaluation/selection-slam-options/ instead, with the arguments named
+# at their top, so that the shipped pages stay those of the defaults.
+#   scripts/run-selection-study.sh [FLEETMAP-EVAL-FLAG...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+extra=("$@")
+outdir=docs/evaluation
+if ((${#extra[@]})); then
+  outdir=docs/evaluation/selection-slam-options
+  mkdir -p "$outdir"
+fi
 scripts/build.sh build >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -30,7 +40,7 @@ for run in "${runs[@]}"; do
   read -r seed scene <<<"$run"
   start_eval "$scene, seed $seed" "$tmp/$scene-$seed" --scenario "config/scenarios/$scene.txtpb" \
     --seed "$seed" --config config/matching-informative.txtpb --association-margin 1.5 \
-    --duplicate-distance 3 --candidates
+    --duplicate-distance 3 --candidates "${extra[@]}"
 done
 wait_evals
 args=()
@@ -39,11 +49,14 @@ for seed in 1 2 3 4 5 6 7; do
   ((seed <= 3)) && set_name=train
   for scene in "${scenes[@]}"; do args+=("$set_name:$scene seed $seed=$tmp/$scene-$seed"); done
 done
-out=docs/evaluation/selection_study.md
-python3 scripts/selection_study.py "${args[@]}" >"$out.tmp"
-mv "$out.tmp" "$out"
-echo "wrote $out" >&2
-out=docs/evaluation/fleet_study.md
-python3 scripts/fleet_study.py "${args[@]}" >"$out.tmp"
-mv "$out.tmp" "$out"
-echo "wrote $out" >&2
+for page in selection_study fleet_study; do
+  out="$outdir/$page.md"
+  {
+    if ((${#extra[@]})); then
+      printf 'Every `fleetmap eval` run of this page also had: `%s`.\n\n' "${extra[*]}"
+    fi
+    python3 "scripts/$page.py" "${args[@]}"
+  } >"$out.tmp"
+  mv "$out.tmp" "$out"
+  echo "wrote $out" >&2
+done
