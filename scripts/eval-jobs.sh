@@ -7,6 +7,9 @@
 #                            while two run; under set -e a job that failed
 #                            ends the script
 #   wait_evals               waits for the jobs left; fails if one failed
+#   set_matching NAME        sets the array matching to the flags that pick
+#                            config/matching-NAME.txtpb, none for "defaults"
+#                            (the thesis' options)
 eval_jobs_started=0
 eval_jobs_total=${eval_jobs_total:-?}
 eval_jobs_pids=()
@@ -26,4 +29,9 @@ wait_evals() {
   # waiting on it again returns that status.
   local pid
   for pid in "${eval_jobs_pids[@]}"; do wait "$pid"; done
+}
+
+set_matching() {
+  matching=()
+  if [[ $1 != defaults ]]; then matching=(--config "config/matching-$1.txtpb"); fi
 }

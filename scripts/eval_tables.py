@@ -1,5 +1,5 @@
 """Reading what `fleetmap eval -o DIR` writes, for the study scripts
-(noise_study.py, fleet_study.py). Only the Python standard library.
+(noise_study.py, fleet_study.py, slam_options_study.py, run-eval-ideas.sh). Only the Python standard library.
 
 table_4_1.csv carries the thesis' own row beside ours (thesis_successful,
 thesis_total; empty where the thesis has none), so no script repeats the
@@ -39,3 +39,31 @@ def thesis_rows(directory, program, hex_side="1"):
         if row["thesis_successful"] and row["thesis_total"]:
             out[row["method"]] = (int(row["thesis_successful"]), int(row["thesis_total"]))
     return out
+
+
+def placed_wrong(directory, program):
+    """How many distinct wrong merges of the check-stage rows at 1 m in
+    DIR/wrong_merges.md are placed wrong: turned more than 10 degrees or
+    moving a transmitter more than 2 m (the rest are placed right and fail
+    4.2 on an association). Exits naming the file and the row when a row's
+    rotation error or displacement is not a number."""
+    path = os.path.join(directory, "wrong_merges.md")
+    try:
+        with open(path) as f:
+            lines = f.read().splitlines()
+    except OSError as e:
+        sys.exit(f"{program}: {path}: {e.strerror}")
+    count = 0
+    seen = set()
+    for line in lines:
+        f = [c.strip() for c in line.split("|")]
+        if len(f) < 9 or "Check stage" not in f[1] or f[2] != "1 m" or line in seen:
+            continue
+        seen.add(line)
+        try:
+            turned, moved = float(f[6].rstrip("°")), float(f[7].rstrip(" m"))
+        except ValueError:
+            sys.exit(f"{program}: {path}: row {line!r}: rotation error or displacement "
+                     "is not a number")
+        count += turned > 10 or moved > 2
+    return count

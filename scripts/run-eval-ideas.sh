@@ -108,6 +108,8 @@ for s in "${settings[@]}"; do
 done > "$labels"
 python3 - "$tmp" "$labels" "$(date -u +%F)" <<'PY'
 import csv, sys
+sys.path.insert(0, "scripts")
+import eval_tables
 tmp, labels, day = sys.argv[1], open(sys.argv[2]).read().splitlines(), sys.argv[3]
 rows = {"Standard, NT = 3 + Check stage": "NT = 3", "Standard, NT = 4 + Check stage": "NT = 4"}
 scenes = {"room": "The symmetric room (config/scenarios/symmetric_room.txtpb), 105 pairs",
@@ -140,13 +142,8 @@ for scene, title in scenes.items():
         wrong_all = 0
         placed_wrong = 0
         for seed in (1, 2, 3):
-            seen = set()
-            for line in open(f"{tmp}/s{i}-seed{seed}/wrong_merges.md"):
-                f = [x.strip() for x in line.split("|")]
-                if len(f) < 9 or f[2] != "1 m" or "Check stage" not in f[1] or line in seen:
-                    continue
-                seen.add(line)
-                placed_wrong += float(f[6].rstrip("°")) > 10 or float(f[7].rstrip(" m")) > 2
+            placed_wrong += eval_tables.placed_wrong(f"{tmp}/s{i}-seed{seed}",
+                                                     "run-eval-ideas.sh")
             with open(f"{tmp}/s{i}-seed{seed}/table_4_1.csv") as f:
                 for r in csv.DictReader(f):
                     if r["check_stage"] != "true":

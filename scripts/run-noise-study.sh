@@ -26,8 +26,7 @@ eval_jobs_total=${#runs[@]}
 args=()
 for run in "${runs[@]}"; do
   read -r scene factor config seed <<<"$run"
-  matching=()
-  [[ $config != defaults ]] && matching=(--config "config/matching-$config.txtpb")
+  set_matching "$config"
   dir="$tmp/$scene-$factor-$config-$seed"
   start_eval "$scene, noise x$factor, $config, seed $seed" "$dir" \
     --scenario "config/scenarios/$scene.txtpb" --seed "$seed" "${matching[@]}" \

@@ -40,8 +40,7 @@ eval_jobs_total=${#jobs_list[@]}
 args=()
 for job in "${jobs_list[@]}"; do
   IFS='|' read -r scene group variant config seed <<<"$job"
-  matching=()
-  [[ $config != defaults ]] && matching=(--config "config/matching-$config.txtpb")
+  set_matching "$config"
   dir="$tmp/$scene-$variant-$config-$seed"
   # shellcheck disable=SC2086  # the variant's flags are words
   start_eval "$scene, $variant, $config, seed $seed" "$dir" \

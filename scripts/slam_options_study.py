@@ -17,6 +17,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import eval_tables  # noqa: E402
 import noise_study  # noqa: E402
 
 # What the variant names of scripts/run-slam-options-study.sh stand for, in
@@ -30,29 +31,6 @@ VARIANTS = {
 PLACED_WRONG = ("placed wrong (turned more than 10° or a transmitter displaced more than "
                 "2 m), the four rows")
 
-
-def placed_wrong(directory):
-    """Wrong merges of the check-stage rows at 1 m in DIR/wrong_merges.md
-    that are turned more than 10 degrees or move a transmitter more than
-    2 m (the rest are placed right and fail 4.2 on an association)."""
-    path = os.path.join(directory, "wrong_merges.md")
-    try:
-        with open(path) as f:
-            lines = f.read().splitlines()
-    except OSError as e:
-        sys.exit(f"{PROGRAM}: {path}: {e.strerror}")
-    count = 0
-    for line in lines:
-        f = [c.strip() for c in line.split("|")]
-        if len(f) < 9 or "Check stage" not in f[1] or f[2] != "1 m":
-            continue
-        try:
-            turned, moved = float(f[6].rstrip("°")), float(f[7].rstrip(" m"))
-        except ValueError:
-            sys.exit(f"{PROGRAM}: {path}: row {line!r}: rotation error or displacement "
-                     "is not a number")
-        count += turned > 10 or moved > 2
-    return count
 
 PROGRAM = "slam_options_study.py"
 
@@ -72,7 +50,7 @@ def main():
     placed = {}  # (group, config) -> {variant: count}
     for group, variant, config, _, directory in runs:
         cell = placed.setdefault((group, config), {})
-        cell[variant] = cell.get(variant, 0) + placed_wrong(directory)
+        cell[variant] = cell.get(variant, 0) + eval_tables.placed_wrong(directory, PROGRAM)
     print("# The check stage against Channel-SLAM's options\n")
     print(
         "Made by `scripts/run-slam-options-study.sh` (`fleetmap eval --scenario FILE "
