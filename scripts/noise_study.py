@@ -77,10 +77,12 @@ def summarize(runs):
     maps = defaultdict(dict)
     seeds = defaultdict(set)
     seen_maps = set()
-    thesis = {}
+    # thesis[scene] = {method: (successful, total)}: empty for a scene that is
+    # not the thesis' room (fleetmap eval then writes no thesis row).
+    thesis = defaultdict(dict)
     for scene, factor, config, seed, directory in runs:
         seeds[scene].add(seed)
-        thesis.update(eval_tables.thesis_rows(directory, PROGRAM))
+        thesis[scene].update(eval_tables.thesis_rows(directory, PROGRAM))
         bounds = {
             r["method"]: int(r["evidence_bound"])
             for r in read_csv(directory, "evidence_bound.csv")
@@ -131,7 +133,7 @@ def main():
     for scene in sorted(rows):
         factors = sorted(maps[scene], reverse=True)
         print(f"## {scene} (seeds {', '.join(sorted(seeds[scene]))})\n")
-        print_tables(maps[scene], rows[scene], thesis, factors, factor_label)
+        print_tables(maps[scene], rows[scene], thesis[scene], factors, factor_label)
 
 
 def print_tables(maps, rows, thesis, columns, label, extra=None):

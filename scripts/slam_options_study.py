@@ -66,7 +66,7 @@ def main():
         print(f"## {group} (seeds {', '.join(sorted(seeds[group]))})\n")
         extra = {config: [(PLACED_WRONG, {v: str(n) for v, n in placed[(group, config)].items()})]
                  for config in rows[group]}
-        noise_study.print_tables(maps[group], rows[group], thesis, variants, VARIANTS.get, extra)
+        noise_study.print_tables(maps[group], rows[group], thesis[group], variants, VARIANTS.get, extra)
 
 
 if __name__ == "__main__":

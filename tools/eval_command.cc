@@ -52,20 +52,22 @@ const std::map<std::string, ThesisRow>& ThesisTable() {
 }
 
 // The thesis' row of the same method and hexagon side; nullptr where the
-// thesis has none.
-const ThesisRow* FindThesisRow(const TableRow& row) {
+// thesis has none, or the scenario is not the thesis' room
+// (Scenario::thesis_room): its numbers say nothing about another floor plan.
+const ThesisRow* FindThesisRow(const TableRow& row, bool thesis_room) {
+  if (!thesis_room) return nullptr;
   const auto it = ThesisTable().find(fmt::format("{:g}|{}", row.hex_side_m, row.label));
   return it == ThesisTable().end() ? nullptr : &it->second;
 }
 
-std::string ThesisCell(const TableRow& row) {
-  const ThesisRow* thesis = FindThesisRow(row);
+std::string ThesisCell(const TableRow& row, bool thesis_room) {
+  const ThesisRow* thesis = FindThesisRow(row, thesis_room);
   if (thesis == nullptr) return "-";
   return fmt::format("{}/{} ({:.2f}%)", thesis->successful, thesis->total,
                      100.0 * thesis->successful / thesis->total);
 }
 
-std::string MarkdownTable(const std::vector<TableRow>& rows, bool with_hex) {
+std::string MarkdownTable(const std::vector<TableRow>& rows, bool with_hex, bool thesis_room) {
   std::string out = with_hex ? "| NT | Hexagon side | " : "| Map matching method | ";
   out +=
       "Successful | Unsuccessful | Total | Success rate | Merged right | Wrong merges accepted | "
@@ -81,7 +83,7 @@ std::string MarkdownTable(const std::vector<TableRow>& rows, bool with_hex) {
     }
     out += fmt::format("{} | {} | {} | {:.2f}% | {} | {} | {} | {} |\n", r.successful,
                        r.unsuccessful, r.total(), 100.0 * r.success_rate(), r.merged_right(),
-                       r.wrong_merges, r.excluded, ThesisCell(r));
+                       r.wrong_merges, r.excluded, ThesisCell(r, thesis_room));
   }
   return out;
 }
@@ -108,15 +110,16 @@ std::string ReasonsTable(const std::vector<TableRow>& rows) {
   return out;
 }
 
-// The rows, the thesis' row beside each (empty where it has none, so that
-// scripts comparing with the thesis read its numbers from here) and the
-// successes that combined the maps. Columns are only ever appended.
-std::string Csv(const std::vector<TableRow>& rows) {
+// The rows, the thesis' row beside each (empty where it has none or the
+// scenario is not its room, so that scripts comparing with the thesis read
+// its numbers from here) and the successes that combined the maps. Columns
+// are only ever appended.
+std::string Csv(const std::vector<TableRow>& rows, bool thesis_room) {
   std::string out =
       "method,hex_side_m,check_stage,successful,unsuccessful,total,success_rate,wrong_merges,"
       "excluded,thesis_successful,thesis_total,merged_right\n";
   for (const TableRow& r : rows) {
-    const ThesisRow* thesis = FindThesisRow(r);
+    const ThesisRow* thesis = FindThesisRow(r, thesis_room);
     out += fmt::format("\"{}\",{:g},{},{},{},{},{:.4f},{},{},{},{},{}\n", r.label, r.hex_side_m,
                        r.check_stage, r.successful, r.unsuccessful, r.total(), r.success_rate(),
                        r.wrong_merges, r.excluded,
@@ -511,12 +514,15 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
     std::cerr << fmt::format("[{:6.1f} s] check-stage timing done\n", elapsed());
     const std::string header = fmt::format(
         "Scenario {}, seed {}, {} maps ({} tracks and the true map), {} pairs; "
-        "V_threshold {}, H_threshold {}, N_list {}. Made by `{}`.\n\n",
+        "V_threshold {}, H_threshold {}, N_list {}. Made by `{}`.{}\n\n",
         scenario->name, args->options.seed, maps.size(), maps.size() - 1, pairs,
         args->options.matching.v_threshold, args->options.matching.h_threshold,
-        args->options.matching.max_list_size, GivenCommandLine(*cmd, {"--out"}));
-    const std::string t41 = MarkdownTable(table_41, false);
-    const std::string t42 = MarkdownTable(table_42, true);
+        args->options.matching.max_list_size, GivenCommandLine(*cmd, {"--out"}),
+        scenario->thesis_room ? ""
+                              : " The thesis' rows are not shown beside ours: this scenario is "
+                                "not the thesis' room (`thesis_room`, idl/scenario.proto).");
+    const std::string t41 = MarkdownTable(table_41, false, scenario->thesis_room);
+    const std::string t42 = MarkdownTable(table_42, true, scenario->thesis_room);
     std::vector<TableRow> all = table_41;
     all.insert(all.end(), table_42.begin(), table_42.end());
     const std::string reasons = ReasonsTable(all);
@@ -549,8 +555,8 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
           {"fig_4_7.csv", sweep_csv},
           {"fig_4_8.md", header + fig48},
           {"fig_4_8.csv", fig48_csv},
-          {"table_4_1.csv", Csv(table_41)},
-          {"table_4_2.csv", Csv(table_42)},
+          {"table_4_1.csv", Csv(table_41, scenario->thesis_room)},
+          {"table_4_2.csv", Csv(table_42, scenario->thesis_room)},
           {"maps.md", header + maps_md},
           {"maps.csv", maps_csv}};
       if (args->options.record_candidates) {

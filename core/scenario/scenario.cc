@@ -40,6 +40,7 @@ Result<Scenario> FromProto(const proto::Scenario& m) {
   Scenario s;
   s.name = m.name();
   s.description = m.description();
+  s.thesis_room = m.thesis_room();
   absl::flat_hash_map<std::uint32_t, std::string> reflector_ids;
   const auto claim_reflector = [&](std::uint32_t id, const std::string& field) -> Status {
     const auto [it, inserted] = reflector_ids.try_emplace(id, field);

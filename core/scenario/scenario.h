@@ -50,6 +50,8 @@ struct Scenario {
   std::vector<ScenarioTransmitter> transmitters;
   std::vector<Eigen::Vector2d> walkable_area;
   std::vector<ScenarioTrack> tracks;
+  // Stands for the thesis' Fig. 4.1 room (idl/scenario.proto, thesis_room).
+  bool thesis_room = false;
 
   // The track with this id, or nullptr.
   const ScenarioTrack* FindTrack(std::uint32_t id) const;

@@ -118,6 +118,16 @@ class NoiseStudyTest(EvalDirsTestCase):
         text = run([f"room:1:defaults:1={self.path('a')}"])
         self.assertIn(f"| {NT3} | – | 60.0 % (1) / 80.0 % / 2 |", text)
 
+    def test_a_scene_without_thesis_rows_shows_none_of_another_scenes(self):
+        # fleetmap eval writes no thesis row for a scene that is not the
+        # thesis' room; the room's row must not stand beside the office's.
+        write_run(self.path("room"), 6, 10, 1, 8, [(5, 1.0, 1)])
+        write_run(self.path("office"), 7, 10, 0, 9, [(5, 1.0, 1)], thesis=",")
+        text = run([f"room:1:defaults:1={self.path('room')}",
+                    f"office:1:defaults:1={self.path('office')}"])
+        self.assertIn(f"| {NT3} | 70.00 % | 60.0 % (1) / 80.0 % / 2 |", text)
+        self.assertIn(f"| {NT3} | – | 70.0 % (0) / 90.0 % / 2 |", text)
+
     def test_bad_arguments_name_the_argument(self):
         write_run(self.path("old"), 6, 10, 1, 8, [(5, 1.0, 1)], thesis=None)
         write_run(self.path("bad"), 6, 10, 1, 8, [(5, 1.0, 1)], thesis="x,100")

@@ -26,6 +26,7 @@ namespace fleetmap {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::RunCommand;
 
 const std::string kCli = FLEETMAP_CLI;
@@ -569,20 +570,60 @@ std::vector<std::string> FieldsAfterQuotedName(const std::string& line) {
   return fields;
 }
 
+// The shipped room's text with its tracks replaced by `tracks`; without
+// its thesis_room line where `thesis_room` is false.
+std::string RoomWithTracks(const std::string& tracks, bool thesis_room) {
+  std::ifstream room(FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb");
+  std::string text, line;
+  bool had_thesis_room = false;
+  while (std::getline(room, line)) {
+    if (line.rfind("tracks", 0) == 0 || line.rfind("  waypoints", 0) == 0) continue;
+    if (line.rfind("thesis_room: true", 0) == 0) {
+      had_thesis_room = true;
+      if (!thesis_room) continue;
+    }
+    text += line + "\n";
+  }
+  EXPECT_TRUE(had_thesis_room);
+  return text + tracks;
+}
+
+// The thesis' rows stand beside ours only where the scenario is its room:
+// the same room without thesis_room gets none, in the tables and the CSV.
+TEST_F(FleetmapCliTest, EvalShowsTheThesisRowsOnlyForTheThesisRoom) {
+  const auto scenario = dir_ / "not_the_thesis_room.txtpb";
+  std::ofstream(scenario) << RoomWithTracks(
+      "tracks { id: 1 waypoints { x: 2 y: 2 } waypoints { x: 14 y: 2 } }\n", false);
+  const auto out = dir_ / "eval";
+  const auto r = RunCommand({kCli, "eval", "--scenario", scenario.string(), "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("this scenario is not the thesis' room"));
+  EXPECT_THAT(r.out, Not(HasSubstr("80/102")));
+  for (const char* name : {"table_4_1.csv", "table_4_2.csv"}) {
+    std::ifstream csv(out / name);
+    std::string line;
+    std::getline(csv, line);
+    int rows = 0;
+    while (std::getline(csv, line)) {
+      const std::vector<std::string> fields = FieldsAfterQuotedName(line);
+      ASSERT_EQ(fields.size(), 11u) << line;
+      EXPECT_EQ(fields[8], "") << name << ": " << line;
+      EXPECT_EQ(fields[9], "") << name << ": " << line;
+      ++rows;
+    }
+    EXPECT_GT(rows, 0) << name;
+  }
+}
+
 // The whole protocol on a small scenario: the room with two of its tracks,
 // so three maps (two SLAM maps and the truth) and three pairs.
 TEST_F(FleetmapCliTest, EvalWritesBothTablesForAScenario) {
-  std::ifstream room(FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb");
-  std::string text, line;
-  while (std::getline(room, line)) {
-    if (line.rfind("tracks", 0) == 0 || line.rfind("  waypoints", 0) == 0) continue;
-    text += line + "\n";
-  }
-  text +=
+  std::string line;
+  const std::string text = RoomWithTracks(
       "tracks { id: 1 waypoints { x: 2 y: 2 } waypoints { x: 14 y: 2 } waypoints { x: 14 y: 9 } "
-      "}\n";
-  text +=
-      "tracks { id: 2 waypoints { x: 2 y: 14 } waypoints { x: 2 y: 3 } waypoints { x: 9 y: 3 } }\n";
+      "}\n"
+      "tracks { id: 2 waypoints { x: 2 y: 14 } waypoints { x: 2 y: 3 } waypoints { x: 9 y: 3 } }\n",
+      /*thesis_room=*/true);
   const auto scenario = dir_ / "small.txtpb";
   std::ofstream(scenario) << text;
   // The candidates are written beside the tables, so need a directory.
