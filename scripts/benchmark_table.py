@@ -11,6 +11,7 @@ SLAM_VARIANTS = {  # the counter "variant" of bench/slam_benchmark.cc
     0: "defaults",
     1: "defaults, counting before the first sighting",
     2: "defaults, 30 particles per m of TOA",
+    3: "defaults, regularized resampling 0.5",
 }
 
 

@@ -15,15 +15,18 @@
 # ~40 s each, and about a minute for each script: about 10 minutes on 2 cores.
 # Arguments are passed to every fleetmap eval run (SLAM options, e.g.
 # --count-before-first-sighting); with any, the two pages go to
-# docs/evaluation/selection-slam-options/ instead, with the arguments named
-# at their top, so that the shipped pages stay those of the defaults.
+# docs/evaluation/selection-slam-options/NAME/ instead (NAME: the arguments
+# without their leading dashes, joined by "-", e.g. regularization-0.5),
+# with the arguments named at their top, so that the shipped pages stay
+# those of the defaults.
 #   scripts/run-selection-study.sh [FLEETMAP-EVAL-FLAG...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 extra=("$@")
 outdir=docs/evaluation
 if ((${#extra[@]})); then
-  outdir=docs/evaluation/selection-slam-options
+  name=$(printf '%s\n' "${extra[@]}" | sed 's/^-*//' | paste -sd- -)
+  outdir=docs/evaluation/selection-slam-options/$name
   mkdir -p "$outdir"
 fi
 scripts/build.sh build >/dev/null

@@ -90,6 +90,11 @@ void AddTrackRunFlags(CLI::App& cmd, ThesisEvaluationOptions& options) {
                "count a transmitter as not seen in the hexagons entered before its first "
                "detection (an idea measured in docs/evaluation.md; off by default)")
       ->capture_default_str();
+  cmd.add_option("--regularization", options.slam.regularization,
+                 "regularized resampling of the transmitter particles: copies move by this "
+                 "times the optimal kernel bandwidth, shaped by the cloud's covariance; 0: off")
+      ->check(AtLeast(0.0, true, "0 turns it off"))
+      ->capture_default_str();
 }
 
 Status ValidateTrackRunOptions(const ThesisEvaluationOptions& options) {

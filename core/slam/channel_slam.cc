@@ -7,6 +7,8 @@
 #include <sstream>
 #include <tuple>
 
+#include <Eigen/Eigenvalues>
+
 #include "core/matching/map_combiner.h"
 #include "core/transform/rigid2d.h"
 
@@ -85,6 +87,9 @@ Status ChannelSlamOptions::Validate() const {
                                 {"aoa_std_rad", aoa_std_rad},
                                 {"grid_cell_m", grid_cell_m}}) {
     if (!std::isfinite(v) || v <= 0.0) return Error(Violation(name, v, "must be finite and > 0"));
+  }
+  if (!std::isfinite(regularization) || regularization < 0.0) {
+    return Error(Violation("regularization", regularization, "must be finite and >= 0 (0: off)"));
   }
   if (particles_per_cell < 1) {
     return Error(Violation("particles_per_cell", particles_per_cell, "must be >= 1"));
@@ -174,23 +179,33 @@ double ChannelSlam::Update(const UserParticle& user, TransmitterFilter& tx,
   return log_likelihood;
 }
 
+template <typename ParticleAt>
+std::size_t ChannelSlam::GridResampledSize(std::size_t count, ParticleAt particle_at) const {
+  const double g = options_.grid_cell_m;
+  std::set<std::tuple<std::int64_t, std::int64_t, std::int64_t>> cells;
+  for (std::size_t k = 0; k < count; ++k) {
+    const TxParticle& p = particle_at(k);
+    cells.emplace(static_cast<std::int64_t>(std::floor(p.x / g)),
+                  static_cast<std::int64_t>(std::floor(p.y / g)),
+                  static_cast<std::int64_t>(std::floor(p.clock / g)));
+  }
+  return std::clamp<std::size_t>(
+      cells.size() * static_cast<std::size_t>(options_.particles_per_cell),
+      static_cast<std::size_t>(options_.min_transmitter_particles), count);
+}
+
 void ChannelSlam::ResampleTransmitter(TransmitterFilter& tx) {
+  if (options_.regularization > 0.0) {
+    ResampleTransmitterRegularized(tx);
+    return;
+  }
   std::vector<double> weights;
   for (const TxParticle& p : tx.particles) weights.push_back(p.weight);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   const auto picks = Systematic(weights, tx.particles.size(), u01(rng_));
   // Grid resampling (2.2.3): as many particles as the occupied cells allow.
-  const double g = options_.grid_cell_m;
-  std::set<std::tuple<std::int64_t, std::int64_t, std::int64_t>> cells;
-  for (const std::size_t i : picks) {
-    const TxParticle& p = tx.particles[i];
-    cells.emplace(static_cast<std::int64_t>(std::floor(p.x / g)),
-                  static_cast<std::int64_t>(std::floor(p.y / g)),
-                  static_cast<std::int64_t>(std::floor(p.clock / g)));
-  }
-  const std::size_t n = std::clamp<std::size_t>(
-      cells.size() * static_cast<std::size_t>(options_.particles_per_cell),
-      static_cast<std::size_t>(options_.min_transmitter_particles), tx.particles.size());
+  const std::size_t n = GridResampledSize(
+      picks.size(), [&](std::size_t k) -> const TxParticle& { return tx.particles[picks[k]]; });
   const auto keep = Systematic(weights, n, u01(rng_));
   std::vector<TxParticle> next;
   next.reserve(n);
@@ -201,6 +216,56 @@ void ChannelSlam::ResampleTransmitter(TransmitterFilter& tx) {
                     p.clock + jitter * unit_(rng_), 1.0 / static_cast<double>(n)});
   }
   tx.particles = std::move(next);
+}
+
+void ChannelSlam::ResampleTransmitterRegularized(TransmitterFilter& tx) {
+  const std::size_t m = tx.particles.size();
+  std::vector<double> weights;
+  weights.reserve(m);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const TxParticle& p : tx.particles) {
+    weights.push_back(p.weight);
+    mean += p.weight * Eigen::Vector3d(p.x, p.y, p.clock);
+  }
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const TxParticle& p : tx.particles) {
+    const Eigen::Vector3d d = Eigen::Vector3d(p.x, p.y, p.clock) - mean;
+    cov += p.weight * d * d.transpose();
+  }
+  // L with L L^T = cov, from the eigen decomposition: a collapsed cloud's
+  // covariance is singular, where a Cholesky factorization fails.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(cov);
+  const Eigen::Matrix3d root =
+      eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  constexpr double kDimensions = 3.0;
+  const double h =
+      options_.regularization *
+      std::pow(4.0 / (static_cast<double>(m) * (kDimensions + 2.0)), 1.0 / (kDimensions + 4.0));
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double jitter = options_.roughening_m;
+  std::vector<TxParticle> moved;
+  moved.reserve(m);
+  for (const std::size_t i : Systematic(weights, m, u01(rng_))) {
+    const TxParticle& p = tx.particles[i];
+    const Eigen::Vector3d e(unit_(rng_), unit_(rng_), unit_(rng_));
+    const Eigen::Vector3d kernel = h * root * e;
+    moved.push_back({p.x + kernel.x() + jitter * unit_(rng_),
+                     p.y + kernel.y() + jitter * unit_(rng_),
+                     p.clock + kernel.z() + jitter * unit_(rng_), 0.0});
+  }
+  // Grid resampling (2.2.3) on the moved copies, thinned evenly: they are
+  // in the order of their parents, so every (m / n)-th keeps the cloud's
+  // shape.
+  const std::size_t n =
+      GridResampledSize(m, [&](std::size_t k) -> const TxParticle& { return moved[k]; });
+  const double offset = u01(rng_);
+  tx.particles.clear();
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>((static_cast<double>(k) + offset) *
+                                            static_cast<double>(m) / static_cast<double>(n));
+    tx.particles.push_back(moved[std::min(i, m - 1)]);
+    tx.particles.back().weight = 1.0 / static_cast<double>(n);
+  }
 }
 
 void ChannelSlam::ResampleUsers(const std::vector<double>& weights) {

@@ -56,6 +56,20 @@ struct ChannelSlamOptions {
   int particles_per_cell = 4;
   int min_transmitter_particles = 30;
   double roughening_m = 0.02;
+  // Regularized resampling (Arulampalam et al. 2002, thesis ref. [25], the
+  // regularized particle filter; ours, docs/slam.md, "Regularized
+  // resampling"): with this > 0, every resampled copy also moves by
+  // regularization * h_opt * L * e, where L L^T is the weighted covariance of
+  // the cloud in (x, y, clock offset) before resampling, e a standard normal
+  // draw and h_opt = (4 / (N (d + 2)))^(1 / (d + 4)) the optimal bandwidth
+  // of a Gaussian kernel (d = 3, N the particles before resampling); the
+  // grid rule then counts the cells of the moved copies. Without it a cloud
+  // spread along its first ray, where the range is not yet observable, loses
+  // the ray's far part to resampling alone within a second and can settle on
+  // a wrong range with a small spread (seed 1, track 2 of the room: vTx3
+  // 5.3 m off, std 0.04 m). 0: off (the default, with which every result in
+  // docs/ was made).
+  double regularization = 0.0;
   // Hexagon sides of the visibility maps filled in the same run (4.1).
   std::vector<double> hex_sides_m = {2.0, 1.0, 0.5};
   // Count a transmitter as not seen in the hexagons entered before its first
@@ -124,7 +138,13 @@ class ChannelSlam {
   // Updates the transmitter filter and returns the log of its summed
   // weighted likelihood (2.30).
   double Update(const UserParticle& user, TransmitterFilter& tx, const SignalComponent& c);
+  // Grid resampling (2.2.3): particles_per_cell times the (x, y, clock
+  // offset) cells of grid_cell_m that the count particles particle_at(k)
+  // occupy, between min_transmitter_particles and count.
+  template <typename ParticleAt>
+  std::size_t GridResampledSize(std::size_t count, ParticleAt particle_at) const;
   void ResampleTransmitter(TransmitterFilter& tx);
+  void ResampleTransmitterRegularized(TransmitterFilter& tx);
   void ResampleUsers(const std::vector<double>& weights);
 
   ChannelSlamOptions options_;

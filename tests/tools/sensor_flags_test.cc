@@ -72,5 +72,28 @@ TEST(TrackRunFlagsTest, CountingBeforeFirstSightingIsOffUnlessAskedFor) {
   }
 }
 
+// Regularized resampling is off unless asked for; a negative factor is
+// refused with its value.
+TEST(TrackRunFlagsTest, RegularizationIsOffUnlessAskedFor) {
+  const auto parse = [](std::vector<std::string> args, std::string* error) {
+    ThesisEvaluationOptions options;
+    CLI::App app{"test", "fleetmap"};
+    AddTrackRunFlags(app, options);
+    std::reverse(args.begin(), args.end());
+    try {
+      app.parse(args);
+    } catch (const CLI::ParseError& e) {
+      *error = e.what();
+    }
+    return options.slam.regularization;
+  };
+  std::string error;
+  EXPECT_EQ(parse({}, &error), 0.0);
+  EXPECT_EQ(parse({"--regularization", "0.5"}, &error), 0.5);
+  EXPECT_EQ(error, "");
+  EXPECT_EQ(parse({"--regularization", "-1"}, &error), 0.0);
+  EXPECT_THAT(error, ::testing::HasSubstr("--regularization: value -1 must be >= 0"));
+}
+
 }  // namespace
 }  // namespace fleetmap::tools

@@ -1,5 +1,7 @@
 #include "core/slam/channel_slam.h"
 
+#include <numbers>
+#include <random>
 #include <set>
 #include <string>
 
@@ -54,6 +56,41 @@ TEST_F(ChannelSlamTest, ConvergesOnTheDiamondTour) {
     EXPECT_FALSE(t.particles.empty());
   }
   EXPECT_GE(reliable, 5);
+}
+
+// The reliable transmitters (std <= 1 m) more than 2 m from the truth in
+// the map of a run of the track.
+int ReliableOff(const HybridMap& map, const SimulatedRun& run, const ScenarioGeometry& geometry) {
+  const Eigen::Vector2d start = run.truth.front().position;
+  int off = 0;
+  for (const Transmitter& t : map.transmitters) {
+    if (PositionStdDev(t) > 1.0) continue;
+    if ((t.position + start - geometry.transmitters()[t.id].position).norm() > 2.0) ++off;
+  }
+  return off;
+}
+
+// Regularized resampling (docs/slam.md) on the room: track 2 (a straight
+// walk along the left wall, 14 m) on seeds 2-5. Without it the maps hold
+// transmitters that are sure of themselves (std <= 1 m) and more than 2 m
+// off (5 of them; seeds 1-8: 6 without, none with), which the success
+// criterion of 4.2 then counts against a merge.
+TEST_F(ChannelSlamTest, RegularizedResamplingLeavesFewerTransmittersSureAndWrong) {
+  int plain_off = 0, regularized_off = 0;
+  for (std::uint64_t seed = 2; seed <= 5; ++seed) {
+    const SimulatedRun run = Simulate(2, seed);
+    for (const double regularization : {0.0, 0.5}) {
+      ChannelSlamOptions options;
+      options.seed = seed;
+      options.regularization = regularization;
+      ChannelSlam slam(options);
+      for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
+      const int off = ReliableOff(slam.Maps("agent", 0.1)[1], run, *geometry_);
+      (regularization > 0.0 ? regularized_off : plain_off) += off;
+    }
+  }
+  EXPECT_GE(plain_off, 3);
+  EXPECT_LE(regularized_off, 1);
 }
 
 TEST_F(ChannelSlamTest, StartsAtTheOriginOfItsOwnFrame) {
@@ -183,6 +220,54 @@ TEST(ChannelSlamInitializationTest, ATransmittersParticlesFollowItsRayWhenAsked)
   EXPECT_EQ(InitialParticles(options), 1000u);
 }
 
+// One user particle walking east at 1 m/s for 5 s, 100 ms epochs, past a
+// transmitter 25 m away at 13 degrees to its left (track id 7, clock offset
+// 2 m), with the sensors' noise (TOA 0.1 m, AOA 0.035 rad; draws from
+// `noise_seed`): in 5 s the bearing turns by about its noise, so the range
+// stays open. The transmitter map of the run.
+HybridMap WalkPastFarTransmitter(const ChannelSlamOptions& base, std::uint64_t noise_seed) {
+  ChannelSlamOptions options = base;
+  options.user_particles = 1;  // one transmitter filter
+  options.hex_sides_m = {1.0};
+  ChannelSlam slam(options);
+  const double bearing = 13.0 * std::numbers::pi / 180.0;
+  const Eigen::Vector2d at = 25.0 * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
+  std::mt19937_64 rng(noise_seed);
+  std::normal_distribution<double> unit;
+  for (int k = 0; k <= 50; ++k) {
+    const double t = 0.1 * k;
+    const Eigen::Vector2d d = at - Eigen::Vector2d(t, 0.0);
+    MeasurementEpoch epoch;
+    epoch.time_s = t;
+    epoch.imu_speed_mps = 1.0;
+    epoch.components.push_back({.track_id = 7,
+                                .toa_m = d.norm() + 2.0 + 0.1 * unit(rng),
+                                .aoa_rad = std::atan2(d.y(), d.x()) + 0.035 * unit(rng)});
+    slam.Process(epoch);
+  }
+  return slam.Maps("agent", 1e-9)[0];
+}
+
+// Decision (docs/slam.md, "Regularized resampling"): where the measurements
+// leave the range open, resampling alone lets the cloud collapse onto a few
+// points of its ray with a small spread that claims a precision no
+// measurement gave; regularized resampling keeps it spread along the ray.
+TEST(ChannelSlamRegularizationTest, KeepsACloudSpreadWhereTheRangeIsUnobservable) {
+  int collapsed = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    ChannelSlamOptions options;
+    options.seed = seed;
+    const HybridMap plain = WalkPastFarTransmitter(options, seed);
+    options.regularization = 0.5;
+    const HybridMap regularized = WalkPastFarTransmitter(options, seed);
+    ASSERT_EQ(plain.transmitters.size(), 1u);
+    ASSERT_EQ(regularized.transmitters.size(), 1u);
+    if (PositionStdDev(plain.transmitters[0]) < 0.75) ++collapsed;
+    EXPECT_GT(PositionStdDev(regularized.transmitters[0]), 0.75) << "seed " << seed;
+  }
+  EXPECT_GE(collapsed, 2);  // 3 of the 8 (0.24-0.66 m)
+}
+
 TEST(ChannelSlamOptionsTest, EveryRuleNamesTheField) {
   EXPECT_TRUE(ChannelSlamOptions{}.Validate());
   const auto error = [](auto&& change) {
@@ -211,6 +296,7 @@ TEST(ChannelSlamOptionsTest, EveryRuleNamesTheField) {
   EXPECT_THAT(error([](auto& o) { o.heading_std_rad = -1; }), HasSubstr("heading_std_rad"));
   EXPECT_THAT(error([](auto& o) { o.resample_fraction = 1.5; }), HasSubstr("resample_fraction"));
   EXPECT_THAT(error([](auto& o) { o.particles_per_cell = 0; }), HasSubstr("particles_per_cell"));
+  EXPECT_THAT(error([](auto& o) { o.regularization = -1; }), HasSubstr("regularization: value -1"));
   EXPECT_THAT(error([](auto& o) { o.hex_sides_m = {}; }), HasSubstr("hex_sides_m"));
   EXPECT_THAT(error([](auto& o) {
                 o.hex_sides_m = {1.0, -2.0};
