@@ -196,6 +196,16 @@ def best_within(results, budget, counts):
     return max(fitting, key=lambda r: (counts(r)[0], -counts(r)[2], -counts(r)[3]))
 
 
+def check_cell(check, rule, params):
+    """The budget table's last cell: the rule replayed on the check set,
+    "successes (percent) (wrong merges, placed wrong)"; nothing without a
+    check set."""
+    if not check:
+        return ""
+    t = total(check, rule, **params)[0]
+    return f" {t[0]} ({100.0 * t[0] / t[1]:.2f} %) ({t[2]}, {t[3]}) |"
+
+
 def set_arguments(argv, program):
     """(set, label, directory) of each argument train:LABEL=DIR or
     check:LABEL=DIR."""
@@ -261,22 +271,26 @@ def main(argv):
           "stage itself accepted. Counted: the four check-stage rows at 1 m (rotation, NT = 2, "
           "3, 4); successes by the criterion of 4.2, wrong merges, and those placed wrong "
           f"(turned more than {PLACED_WRONG_DEG:g} degrees).\n")
+    check = sets["check"]
     print(f"## The grid, on {', '.join(train)} ({n_pairs} pairs)\n")
-    print(f"{len(results)} rules of two families (the script's docstring).\n")
-    print("| Wrong merges at most | Best rule | Successes | Wrong merges | Placed wrong |")
-    print("|---:|---|---:|---:|---:|")
+    print(f"{len(results)} rules of two families (the script's docstring)."
+          + (" Each rule chosen there is also replayed on the check set, "
+             f"{', '.join(check)}, which it was not chosen on." if check else "") + "\n")
+    print("| Wrong merges at most | Best rule | Successes | Wrong merges | Placed wrong |"
+          + (" Check set: successes (wrong merges, placed wrong) |" if check else ""))
+    print("|---:|---|---:|---:|---:|" + ("---:|" if check else ""))
     for name, rule, params in (INFORMATIVE, STUDY, CHOSEN):
         t = total(train, rule, **params)[0]
         print(f"| ({name}) | {describe('first passing:' if rule is first_passing else 'scored:', params)} "
-              f"| {t[0]} ({pct(t[0])}) | {t[2]} | {t[3]} |")
+              f"| {t[0]} ({pct(t[0])}) | {t[2]} | {t[3]} |" + check_cell(check, rule, params))
     for budget in [0, 5, 10, base[0][2], 20, 40, 80, 10 ** 6]:
         best = best_within(results, budget, lambda r: r[3])
         shown = "any" if budget == 10 ** 6 else budget
         if best is None:
-            print(f"| {shown} | none | | | |")
+            print(f"| {shown} | none | | | |" + (" |" if check else ""))
             continue
         print(f"| {shown} | {best[0]} | {best[3][0]} ({pct(best[3][0])}) | {best[3][2]} | "
-              f"{best[3][3]} |")
+              f"{best[3][3]} |" + check_cell(check, best[1], best[2]))
     dominating = [r for r in results
                   if r[3][0] >= base[0][0] and r[3][2] <= base[0][2] and r[3][3] <= base[0][3]
                   and r[3][:4] != base[0][:4]]

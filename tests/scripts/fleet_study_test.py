@@ -144,6 +144,26 @@ class ListEvidenceTest(unittest.TestCase):
         self.assertIn("| room | NT = 3 | 3 | 1 | 2 | 3 (2) | 1 (1) |", out.getvalue())
 
 
+class CheckSetTest(unittest.TestCase):
+    def test_a_rule_chosen_on_the_train_set_is_replayed_on_the_check_set(self):
+        # A weak pair (plain method wrong) whose turned candidate agrees more
+        # than the right one, and a strong pair (plain method right).
+        weak = pair("a", "b", [candidate(truth("a", "b"), True, 2),
+                               candidate(turned(truth("a", "b")), False, 3)], False)
+        check = {"room seed 4": {"NT = 3": [weak, strong("a", "c")]}}
+        # The merger's rule refuses the weak pair (a success: the plain
+        # method was wrong) and merges the strong one.
+        self.assertEqual(ss.check_cell(check, ss.CHOSEN[1], ss.CHOSEN[2]),
+                         " 2 (100.00 %) (0, 0) |")
+        # A rule that takes the best score with no minimum and no margin
+        # merges the weak pair's turned candidate: a wrong merge, placed wrong.
+        loose = {"w": 1.0, "smin": 1, "margin": 0, "delta": None, "gamma": 0, "v": 1.0,
+                 "clear": True, "of_all": False}
+        self.assertEqual(ss.check_cell(check, ss.scored, loose), " 1 (50.00 %) (1, 1) |")
+        # Without a check set, no cell.
+        self.assertEqual(ss.check_cell({}, ss.CHOSEN[1], ss.CHOSEN[2]), "")
+
+
 class ThesisRowsTest(unittest.TestCase):
     def test_the_thesis_rows_come_from_the_rooms_table(self):
         with tempfile.TemporaryDirectory() as tmp:
