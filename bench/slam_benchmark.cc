@@ -5,7 +5,8 @@
 // count_before_first_sighting (docs/method.md, "Counting visibility"); 2 the
 // defaults with transmitter_particles_per_m = 30 (docs/slam.md,
 // "Initialization"); 3 the defaults with regularization = 0.5 (docs/slam.md,
-// "Regularized resampling"). All are measured over the same stretch of time, to be
+// "Regularized resampling"); 4 that with 100 particles for a new transmitter
+// instead of 200. All are measured over the same stretch of time, to be
 // compared as ratios. Measurements are simulated once, outside the timing.
 // Each iteration runs the filter with kFilterSeeds seeds: its cost depends
 // on the random draws (how fast transmitter clouds converge and are
@@ -39,7 +40,8 @@ void BM_ChannelSlamTrack(benchmark::State& state) {
       options.seed = static_cast<std::uint64_t>(seed);
       if (state.range(1) == 1) options.count_before_first_sighting = true;
       if (state.range(1) == 2) options.transmitter_particles_per_m = 30.0;
-      if (state.range(1) == 3) options.regularization = 0.5;
+      if (state.range(1) >= 3) options.regularization = 0.5;
+      if (state.range(1) == 4) options.transmitter_particles = 100;
       ChannelSlam slam(options);
       for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
       benchmark::DoNotOptimize(slam.MeanPosition());
@@ -54,10 +56,10 @@ void BM_ChannelSlamTrack(benchmark::State& state) {
 }
 
 // Tracks 1 (straight, 14 s), 4 (loop, 24 s), 10 (diamond, 39 s), 12 (around
-// the box, all 7 transmitters, 25.5 s); each with the four variants.
+// the box, all 7 transmitters, 25.5 s); each with the five variants.
 BENCHMARK(BM_ChannelSlamTrack)
     ->ArgNames({"track", "variant"})
-    ->ArgsProduct({{1, 4, 10, 12}, {0, 1, 2, 3}})
+    ->ArgsProduct({{1, 4, 10, 12}, {0, 1, 2, 3, 4}})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

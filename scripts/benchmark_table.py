@@ -12,6 +12,7 @@ SLAM_VARIANTS = {  # the counter "variant" of bench/slam_benchmark.cc
     1: "defaults, counting before the first sighting",
     2: "defaults, 30 particles per m of TOA",
     3: "defaults, regularized resampling 0.5",
+    4: "defaults, regularized resampling 0.5, 100 particles per new transmitter",
 }
 
 

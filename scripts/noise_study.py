@@ -27,6 +27,7 @@ PROGRAM = "noise_study.py"
 CONFIG_NAMES = {
     "defaults": "The thesis' options (no --config)",
     "separated-clear": "The merger's options (config/matching-separated-clear.txtpb)",
+    "regularized": "config/matching-regularized.txtpb (for regularized maps)",
 }
 
 

@@ -11,7 +11,10 @@ scripts/noise_study.py, whose reading it shares). Prints Markdown: per group,
 the SLAM maps' errors per variant, and per configuration the check-stage
 rows summed over the seeds beside the thesis' row.
 
-  python3 scripts/slam_options_study.py 1-3:defaults:defaults:1=/tmp/a ...
+  python3 scripts/slam_options_study.py [--made-by=SCRIPT] 1-3:defaults:defaults:1=/tmp/a ...
+
+--made-by names the script in the page's first line (default
+scripts/run-slam-options-study.sh).
 """
 
 import os
@@ -45,7 +48,11 @@ def known_variant(name):
 
 
 def main():
-    runs = noise_study.parse_args(sys.argv[1:], variant=known_variant, name="variant",
+    argv = sys.argv[1:]
+    made_by = "scripts/run-slam-options-study.sh"
+    if argv and argv[0].startswith("--made-by="):
+        made_by = argv.pop(0).split("=", 1)[1]
+    runs = noise_study.parse_args(argv, variant=known_variant, name="variant",
                                   program=PROGRAM, scene="group")
     if not runs:
         sys.exit(__doc__)
@@ -56,7 +63,7 @@ def main():
         cell[variant] = cell.get(variant, 0) + eval_tables.placed_wrong(directory, PROGRAM)
     print("# The check stage against Channel-SLAM's options\n")
     print(
-        "Made by `scripts/run-slam-options-study.sh` (`fleetmap eval --scenario FILE "
+        f"Made by `{made_by}` (`fleetmap eval --scenario FILE "
         "--seed S`, with the SLAM options of each column). Rows: thesis "
         "Table 4.1's check-stage rows at 1 m, successful of total summed over the seeds, "
         "the wrong merges accepted in brackets, the evidence bound (docs/evaluation.md) "

@@ -63,6 +63,15 @@ class SlamOptionsStudyTest(EvalDirsTestCase):
         self.assertIn(f"| {NT3} | 70.00 % | 90.0 % (0) / 90.0 % / 5 |", text)
         self.assertIn(f"| {sos.PLACED_WRONG} | | 0 |", text)
 
+    def test_the_page_names_the_script_that_made_it(self):
+        write_run(self.path("d1"), 6, 10, 0, 8, [(5, 1.0, 1)], merged=3)
+        write_wrong_merges(self.path("d1"), [])
+        arg = f"room, seeds 1-3:reg-0.5:regularized:1={self.path('d1')}"
+        self.assertIn("Made by `scripts/run-slam-options-study.sh`", run([arg]))
+        text = run(["--made-by=scripts/run-regularized-check.sh", arg])
+        self.assertIn("Made by `scripts/run-regularized-check.sh`", text)
+        self.assertIn("config/matching-regularized.txtpb (for regularized maps):", text)
+
     def test_bad_input_is_named(self):
         with self.assertRaises(SystemExit) as e:
             run(["1-3:faster:defaults:1=/x"])
