@@ -1,13 +1,14 @@
 // One agent's Channel-SLAM run with the default options on tracks of the
 // symmetric room, as a real-time factor (simulated seconds per second of
 // computation; issue target: >= 20 on one core). The second argument picks
-// the options: 0 the defaults; 1 the defaults with
-// count_before_first_sighting (docs/method.md, "Counting visibility"); 2 the
-// defaults with transmitter_particles_per_m = 30 (docs/slam.md,
-// "Initialization"); 3 the defaults with regularization = 0.5 (docs/slam.md,
-// "Regularized resampling"); 4 that with 100 particles for a new transmitter
-// instead of 200. All are measured over the same stretch of time, to be
-// compared as ratios. Measurements are simulated once, outside the timing.
+// the options: 0 the defaults (regularized resampling 0.5, 100 particles
+// per new transmitter, since 2026-12-24); 1 the defaults until 2026-12-24
+// (no regularization, 200 particles); 2 the defaults with
+// count_before_first_sighting (docs/method.md, "Counting visibility"); 3
+// the defaults with transmitter_particles_per_m = 30 (docs/slam.md,
+// "Initialization"); 4 the defaults with 200 particles per new transmitter.
+// All are measured over the same stretch of time, to be compared as ratios.
+// Measurements are simulated once, outside the timing.
 // Each iteration runs the filter with kFilterSeeds seeds: its cost depends
 // on the random draws (how fast transmitter clouds converge and are
 // thinned), by up to 2x between seeds, so one seed would measure its luck as
@@ -38,10 +39,10 @@ void BM_ChannelSlamTrack(benchmark::State& state) {
     for (int seed = 1; seed <= kFilterSeeds; ++seed) {
       ChannelSlamOptions options;
       options.seed = static_cast<std::uint64_t>(seed);
-      if (state.range(1) == 1) options.count_before_first_sighting = true;
-      if (state.range(1) == 2) options.transmitter_particles_per_m = 30.0;
-      if (state.range(1) >= 3) options.regularization = 0.5;
-      if (state.range(1) == 4) options.transmitter_particles = 100;
+      if (state.range(1) == 1) options.regularization = 0.0;
+      if (state.range(1) == 1 || state.range(1) == 4) options.transmitter_particles = 200;
+      if (state.range(1) == 2) options.count_before_first_sighting = true;
+      if (state.range(1) == 3) options.transmitter_particles_per_m = 30.0;
       ChannelSlam slam(options);
       for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
       benchmark::DoNotOptimize(slam.MeanPosition());

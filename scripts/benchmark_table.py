@@ -7,12 +7,12 @@ import json
 import sys
 
 
-SLAM_VARIANTS = {  # the counter "variant" of bench/slam_benchmark.cc
-    0: "defaults",
-    1: "defaults, counting before the first sighting",
-    2: "defaults, 30 particles per m of TOA",
-    3: "defaults, regularized resampling 0.5",
-    4: "defaults, regularized resampling 0.5, 100 particles per new transmitter",
+SLAM_VARIANTS = {  # the counter "variant" of bench/slam_benchmark.cc (since the evening of 2026-12-24)
+    0: "defaults (regularized resampling 0.5, 100 particles per new transmitter)",
+    1: "the defaults until 2026-12-24 (no regularization, 200 particles)",
+    2: "defaults, counting before the first sighting",
+    3: "defaults, 30 particles per m of TOA",
+    4: "defaults, 200 particles per new transmitter",
 }
 
 

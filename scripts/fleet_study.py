@@ -7,7 +7,7 @@ a<-k<-b says where b lies in a's frame, with no look at a and b's own
 overlap. This script replays, on the candidates.jsonl files of
 `fleetmap eval --candidates` (scripts/run-selection-study.sh makes them),
 rules that use that evidence on top of the merger's own rule
-(config/matching-separated-clear.txtpb, replayed by
+(config/matching-regularized.txtpb, replayed by
 scripts/selection_study.py's `scored`):
 
   base: the merger's rule decides every pair of a configuration (one scene,
@@ -164,7 +164,7 @@ def fleet(pairs, tol=2.0, paths=1, min_common=3, v=1.0, veto=False, rounds=1, re
           confirm=None):
     """The decision (candidate index or None) of every pair of one row."""
     by_key = {(p.user, p.prior): p for p in pairs}
-    decision = {key: ss.scored(p, **ss.CHOSEN[2]) for key, p in by_key.items()}
+    decision = {key: ss.scored(p, **ss.MERGER[2]) for key, p in by_key.items()}
     if confirm is not None:
         decision.update(confirmed(pairs, decision, tol, confirm, min_common, v))
     for _ in range(rounds):
@@ -203,7 +203,7 @@ def per_row(data, params):
     for label, rows in data.items():
         for conf, pairs in rows.items():
             if params is None:
-                decision = {(p.user, p.prior): ss.scored(p, **ss.CHOSEN[2]) for p in pairs}
+                decision = {(p.user, p.prior): ss.scored(p, **ss.MERGER[2]) for p in pairs}
             else:
                 decision = fleet(pairs, **params)
             out[(label, conf)] = ss.count(pairs, lambda p: decision[(p.user, p.prior)])
@@ -242,7 +242,7 @@ def main(argv):
     print("Made by `scripts/run-selection-study.sh` (`fleetmap eval --candidates` on every "
           "scene and seed, then `scripts/fleet_study.py`; the rules are in the script's "
           "docstring). Base: the merger's rule, "
-          f"{ss.CHOSEN[0]}, replayed. Counted: the four check-stage rows at 1 m; successes by "
+          f"{ss.MERGER[0]}, replayed. Counted: the four check-stage rows at 1 m; successes by "
           "the criterion of 4.2, wrong merges, placed wrong (turned more than "
           f"{ss.PLACED_WRONG_DEG:g} degrees).\n")
     print(f"## The grid, on {', '.join(train)} ({base[1]} pairs)\n")
@@ -304,7 +304,7 @@ def main(argv):
             for conf, pairs in rows.items():
                 scene = label.rsplit(" seed ", 1)[0]
                 edges[(scene, conf)] = edges.get((scene, conf), 0) + sum(
-                    ss.scored(p, **ss.CHOSEN[2]) is not None for p in pairs)
+                    ss.scored(p, **ss.MERGER[2]) is not None for p in pairs)
         for (scene, conf), (a, b) in ss.by_scene(mine, theirs).items():
             thesis = thesis_of.get(conf) if scene == THESIS_SCENE else None
             print(f"| {scene} | {conf} | {edges[(scene, conf)]} of {a[1]} | "

@@ -26,8 +26,9 @@ PROGRAM = "noise_study.py"
 # What the configuration names of scripts/run-noise-study.sh stand for.
 CONFIG_NAMES = {
     "defaults": "The thesis' options (no --config)",
-    "separated-clear": "The merger's options (config/matching-separated-clear.txtpb)",
-    "regularized": "config/matching-regularized.txtpb (for regularized maps)",
+    "separated-clear": ("The merger's options until 2026-12-24 "
+                        "(config/matching-separated-clear.txtpb)"),
+    "regularized": "The merger's options (config/matching-regularized.txtpb)",
 }
 
 

@@ -10,11 +10,11 @@
 # (config/scenarios/office_tours.txtpb) with the informative options and the
 # separated selection; and on the symmetric room walked in long tours
 # (config/scenarios/room_tours.txtpb) with the informative options, with and
-# without informative_by_base_rate; and the merger's matching since
-# 2026-12-18 (late) on the room's walks and tours; and the room at the
-# thesis' scale (config/scenarios/symmetric_room_22m.txtpb) with the
-# thesis' options and, on seeds 1-3, the merger's. About 9 minutes on one
-# core.
+# without informative_by_base_rate; and the merger's matching from
+# 2026-12-18 (late) and the one since 2026-12-24 on the room's walks and
+# tours; and the room at the thesis' scale
+# (config/scenarios/symmetric_room_22m.txtpb) with the thesis' options and,
+# on seeds 1-3, both of the merger's. About 15 minutes on one core.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh build >/dev/null
@@ -53,19 +53,29 @@ build/tools/fleetmap eval --scenario "$room_tours" --seed 1 --config config/matc
   -o docs/evaluation/room-tours-informative
 build/tools/fleetmap eval --scenario "$room_tours" --seed 1 --config config/matching-informative.txtpb \
   --no-informative-by-base-rate -o docs/evaluation/room-tours-informative-no-base-rate
-# The merger's matching since 2026-12-18 (late), config/matching-separated-clear.txtpb,
+# The merger's matching from 2026-12-18 (late) to 2026-12-24,
+# config/matching-separated-clear.txtpb,
 # on the room's walks and tours (docs/evaluation.md, "Selection rules
 # replayed on recorded candidates").
 build/tools/fleetmap eval --seed 1 --config config/matching-separated-clear.txtpb \
   -o docs/evaluation/separated-clear
 build/tools/fleetmap eval --scenario "$room_tours" --seed 1 \
   --config config/matching-separated-clear.txtpb -o docs/evaluation/room-tours-separated-clear
+# The merger's matching since 2026-12-24, config/matching-regularized.txtpb,
+# on the room's walks and tours (docs/evaluation.md, "Regularized resampling
+# by default").
+build/tools/fleetmap eval --seed 1 --config config/matching-regularized.txtpb \
+  -o docs/evaluation/regularized
+build/tools/fleetmap eval --scenario "$room_tours" --seed 1 \
+  --config config/matching-regularized.txtpb -o docs/evaluation/room-tours-regularized
 # The room at the thesis' scale (about 40 hexagons of 2 m, thesis 4.2.2):
-# the thesis' options, and the merger's on seeds 1-3 (docs/evaluation.md,
-# "The room at the thesis' scale").
+# the thesis' options, and the merger's (until 2026-12-24 and since) on
+# seeds 1-3 (docs/evaluation.md, "The room at the thesis' scale").
 room22=config/scenarios/symmetric_room_22m.txtpb
 build/tools/fleetmap eval --scenario "$room22" --seed 1 -o docs/evaluation/room22m-defaults
 for seed in 1 2 3; do
   build/tools/fleetmap eval --scenario "$room22" --seed "$seed" \
     --config config/matching-separated-clear.txtpb -o "docs/evaluation/room22m-separated-clear-seed$seed"
+  build/tools/fleetmap eval --scenario "$room22" --seed "$seed" \
+    --config config/matching-regularized.txtpb -o "docs/evaluation/room22m-regularized-seed$seed"
 done

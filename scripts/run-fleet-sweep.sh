@@ -14,13 +14,16 @@ out=docs/evaluation/fleet_sweep.md
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # The merger's matching as shipped before (config/merger.txtpb with its
-# matching block replaced, "with-matching BLOCK"): until 2026-12-18 the
+# matching block replaced, "with-matching BLOCK"): until 2026-12-24
+# config/matching-separated-clear.txtpb; until 2026-12-18 the
 # informative options (config/matching-informative.txtpb); until 2026-12-17
 # without the outsupported rule and without informative_by_base_rate.
 informative='matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 }'
 no_base_rate='matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 }'
 until_17='matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 }'
 strict='matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 }'
+# Until 2026-12-24: config/matching-separated-clear.txtpb.
+separated_clear='matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 informative_by_base_rate: true v_threshold: 1.0 outsupported_distance_m: 2.0 association_margin: 1.5 duplicate_distance_m: 3.0 selection: CANDIDATE_SELECTION_SEPARATED separation_among_passing: true separation_marked_weight: 1.0 separation_min_score: 6.0 separation_margin: 5.0 separation_distance_m: 2.0 }'
 area='ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }'
 area_clear='ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }'
 # label|body ("shipped": config/merger.txtpb; "with-matching BLOCK": it
@@ -29,6 +32,7 @@ area_clear='ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 acc
 settings=(
   "shipped config/merger.txtpb|shipped|||fleet_merged.png"
   "shipped config/merger.txtpb, anchor agent12|shipped||agent12"
+  "config/matching-separated-clear.txtpb (shipped until 2026-12-24)|with-matching $separated_clear"
   "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative"
   "thesis check stage (matching.txtpb defaults)|matching { }"
   "strict matching, no informative minimum|$strict|||fleet_merged_loose.png"
@@ -39,6 +43,7 @@ settings=(
   "informative (until 2026-12-18) + area_weighted_move|$area"
   "informative (until 2026-12-18) + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|$area_clear"
   "shipped config/merger.txtpb|shipped|office_floor"
+  "config/matching-separated-clear.txtpb (shipped until 2026-12-24)|with-matching $separated_clear|office_floor"
   "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative|office_floor"
   "without outsupported_distance_m (shipped until 2026-12-17)|with-matching $until_17|office_floor"
   "shipped config/merger.txtpb, anchor agent02|shipped|office_floor|agent02"
@@ -49,12 +54,14 @@ settings=(
   "informative (until 2026-12-18) + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|$area_clear|office_floor"
   # The office floor walked in six long tours (docs/evaluation.md, "Long walks").
   "shipped config/merger.txtpb|shipped|office_tours"
+  "config/matching-separated-clear.txtpb (shipped until 2026-12-24)|with-matching $separated_clear|office_tours"
   "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative|office_tours"
   "informative (until 2026-12-18) + area_weighted_move|$area|office_tours"
   "strict matching, no informative minimum|$strict|office_tours"
   # The symmetric room walked in 14 long tours (docs/evaluation.md, "The room
   # walked in long tours").
   "shipped config/merger.txtpb|shipped|room_tours"
+  "config/matching-separated-clear.txtpb (shipped until 2026-12-24)|with-matching $separated_clear|room_tours"
   "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative|room_tours"
   "config/matching-informative.txtpb without informative_by_base_rate (shipped until 2026-12-18)|with-matching $no_base_rate|room_tours"
   "strict matching, no informative minimum|$strict|room_tours"

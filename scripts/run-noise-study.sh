@@ -3,7 +3,7 @@
 # "The sensors' noise" and "The room at the thesis' scale"): fleetmap eval on
 # the symmetric room's walks, its long tours and the room at the thesis'
 # scale (symmetric_room_22m), seeds 1-3, with the thesis' options (no --config) and the
-# merger's (config/matching-separated-clear.txtpb), every sensor noise scaled
+# merger's (config/matching-regularized.txtpb), every sensor noise scaled
 # by 1, 0.5, 0.25 and 0 (--noise-scale; the filter keeps its defaults); then
 # scripts/noise_study.py writes docs/evaluation/noise_study.md. Two runs at a
 # time, 15-60 s each: about 18 minutes on 2 cores.
@@ -16,7 +16,7 @@ trap 'rm -rf "$tmp"' EXIT
 runs=()
 for scene in symmetric_room room_tours symmetric_room_22m; do
   for factor in 1 0.5 0.25 0; do
-    for config in defaults separated-clear; do
+    for config in defaults regularized; do
       for seed in 1 2 3; do runs+=("$scene $factor $config $seed"); done
     done
   done

@@ -1,13 +1,12 @@
 #!/usr/bin/env bash
-# config/matching-regularized.txtpb checked with fleetmap eval itself on
-# maps made with regularized resampling (docs/evaluation.md, "Idea tried:
-# regularized resampling"): fleetmap eval --regularization 0.5 --config
-# config/matching-regularized.txtpb on the four scenes of the selection study
-# (the room's walks and tours, the office floor and its tours), seeds 1-3
-# (which the rule was chosen on, by replaying recorded candidates) and 4-7
-# (which it was not). Then scripts/slam_options_study.py writes
-# docs/evaluation/regularized_check.md. Two runs at a time, 15-90 s each:
-# about 12 minutes on 2 cores.
+# The merger's matching, config/matching-regularized.txtpb, checked with
+# fleetmap eval itself on the maps Channel-SLAM makes by default
+# (docs/evaluation.md, "Regularized resampling by default"): on the four
+# scenes of the selection study (the room's walks and tours, the office
+# floor and its tours), seeds 1-3 (which the rule was chosen on, by
+# replaying recorded candidates) and 4-7 (which it was not). Then
+# scripts/slam_options_study.py writes docs/evaluation/regularized_check.md.
+# Two runs at a time, 15-90 s each: about 12 minutes on 2 cores.
 #   scripts/run-regularized-check.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -24,8 +23,8 @@ for scene in "${scenes[@]}"; do
     ((seed <= 3)) && group="$scene, seeds 1-3"
     dir="$tmp/$scene-$seed"
     start_eval "$scene, seed $seed" "$dir" --scenario "config/scenarios/$scene.txtpb" \
-      --seed "$seed" --config config/matching-regularized.txtpb --regularization 0.5
-    args+=("$group:reg-0.5:regularized:$seed=$dir")
+      --seed "$seed" --config config/matching-regularized.txtpb
+    args+=("$group:defaults:regularized:$seed=$dir")
   done
 done
 wait_evals

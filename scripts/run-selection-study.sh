@@ -5,10 +5,12 @@
 # office floor and its long tours, seeds 1-7, with the informative options
 # plus association_margin 1.5 and duplicate_distance_m 3 (so that every
 # candidate's unclear association is recorded); then
-# scripts/selection_study.py sweeps two families of rules over seeds 1-3 and
-# compares config/matching-separated-clear.txtpb (the merger's since then)
-# with the informative options (the merger's until 2026-12-18) on seeds 1-3
-# and 4-7. Writes docs/evaluation/selection_study.md; then
+# scripts/selection_study.py sweeps two families of rules over seeds 1-3,
+# replays the merger's rules of before (config/matching-informative.txtpb,
+# until 2026-12-18; config/matching-separated-clear.txtpb, until
+# 2026-12-24) and of now (config/matching-regularized.txtpb) and compares the
+# last two per scene on seeds 1-3 and 4-7. Writes
+# docs/evaluation/selection_study.md; then
 # scripts/fleet_study.py replays rules that also use the fleet's
 # compositions of transforms (docs/evaluation.md, "Fleet consistency") on
 # the same candidates: docs/evaluation/fleet_study.md. Two runs at a time,
@@ -16,7 +18,7 @@
 # Arguments are passed to every fleetmap eval run (SLAM options, e.g.
 # --count-before-first-sighting); with any, the two pages go to
 # docs/evaluation/selection-slam-options/NAME/ instead (NAME: the arguments
-# without their leading dashes, joined by "-", e.g. regularization-0.5),
+# without their leading dashes, joined by "-", e.g. transmitter-particles-200),
 # with the arguments named at their top, so that the shipped pages stay
 # those of the defaults.
 #   scripts/run-selection-study.sh [FLEETMAP-EVAL-FLAG...]

@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
 # How the check stage's rows depend on Channel-SLAM's options (docs/evaluation.md,
-# "Idea tried: counting before the first sighting" and "Idea tried:
-# regularized resampling"): fleetmap eval with the SLAM defaults, with
-# --count-before-first-sighting, with --transmitter-particles-per-m 30 and
-# with --regularization 0.25 and 0.5, on the symmetric room's walks (seeds
-# 1-3 and 4-6; the thesis' options, no --config, and the merger's,
-# config/matching-separated-clear.txtpb); the defaults against
-# --count-before-first-sighting and --regularization 0.5 with the merger's
-# options on the office floor and on the room's long tours (seeds 1-3); and
-# the defaults against --regularization 0.5 with the merger's options on the
+# "Idea tried: counting before the first sighting", "Idea tried: regularized
+# resampling" and "Regularized resampling by default"): fleetmap eval with
+# the SLAM defaults (regularized resampling 0.5, 100 particles per new
+# transmitter), with the defaults until 2026-12-24 (--regularization 0
+# --transmitter-particles 200), with each of those two changes alone
+# (--regularization 0; --transmitter-particles 200) and with
+# --count-before-first-sighting, on the symmetric room's walks (seeds 1-3
+# and 4-6; the thesis' options, no --config, and the merger's,
+# config/matching-regularized.txtpb); the defaults against those until
+# 2026-12-24 and --count-before-first-sighting with the merger's options on
+# the office floor and on the room's long tours (seeds 1-3); and the
+# defaults against those until 2026-12-24 with the merger's options on the
 # room at the thesis' scale (seeds 1-3). Then scripts/slam_options_study.py
 # writes docs/evaluation/slam_options_study.md. Two runs at a time, 13-60 s
 # each: about 20 minutes on 2 cores.
@@ -19,16 +22,16 @@ scripts/build.sh build >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 declare -A variant_flags=([defaults]="" [count-before]="--count-before-first-sighting"
-  [30-per-m]="--transmitter-particles-per-m 30" [reg-0.25]="--regularization 0.25"
-  [reg-0.5]="--regularization 0.5")
+  [until-2026-12-24]="--regularization 0 --transmitter-particles 200"
+  [no-reg]="--regularization 0" [200-particles]="--transmitter-particles 200")
 runs=()  # scene, first and last seed, variants, configurations
 for seeds in 1-3 4-6; do
-  runs+=("symmetric_room $seeds defaults,count-before,30-per-m,reg-0.25,reg-0.5 defaults,separated-clear")
+  runs+=("symmetric_room $seeds defaults,until-2026-12-24,no-reg,200-particles,count-before defaults,regularized")
 done
 for scene in office_floor room_tours; do
-  runs+=("$scene 1-3 defaults,count-before,reg-0.5 separated-clear")
+  runs+=("$scene 1-3 defaults,until-2026-12-24,count-before regularized")
 done
-runs+=("symmetric_room_22m 1-3 defaults,reg-0.5 separated-clear")
+runs+=("symmetric_room_22m 1-3 defaults,until-2026-12-24 regularized")
 jobs_list=()
 for run in "${runs[@]}"; do
   read -r scene seeds variants configs <<<"$run"

@@ -32,8 +32,9 @@ Markdown to stdout (docs/evaluation/selection_study.md).
 
   selection_study.py train:LABEL=DIR ... [check:LABEL=DIR ...]
 
-The grid runs on the train set; config/matching-separated-clear.txtpb is
-compared with the merger's matching on both.
+The grid runs on the train set; the merger's matching
+(config/matching-regularized.txtpb) is compared with the one before it
+(config/matching-separated-clear.txtpb) on both.
 """
 
 import itertools
@@ -180,8 +181,11 @@ INFORMATIVE = ("config/matching-informative.txtpb (the merger's until 2026-12-18
                {"clear": False})
 STUDY = ("config/matching-informative.txtpb, association_margin 1.5, duplicate_distance_m 3",
          first_passing, {})
-CHOSEN = ("config/matching-separated-clear.txtpb", scored,
-          {"w": 1.0, "smin": 6, "margin": 5, "delta": 1, "gamma": 0, "v": 1.0, "clear": True,
+SEPARATED_CLEAR = ("config/matching-separated-clear.txtpb (the merger's until 2026-12-24)", scored,
+                   {"w": 1.0, "smin": 6, "margin": 5, "delta": 1, "gamma": 0, "v": 1.0,
+                    "clear": True, "of_all": False})
+MERGER = ("config/matching-regularized.txtpb (the merger's since 2026-12-24)", scored,
+          {"w": 2.0, "smin": 4, "margin": 5, "delta": 1, "gamma": 0, "v": 1.0, "clear": True,
            "of_all": False})
 
 
@@ -279,7 +283,7 @@ def main(argv):
     print("| Wrong merges at most | Best rule | Successes | Wrong merges | Placed wrong |"
           + (" Check set: successes (wrong merges, placed wrong) |" if check else ""))
     print("|---:|---|---:|---:|---:|" + ("---:|" if check else ""))
-    for name, rule, params in (INFORMATIVE, STUDY, CHOSEN):
+    for name, rule, params in (INFORMATIVE, STUDY, SEPARATED_CLEAR, MERGER):
         t = total(train, rule, **params)[0]
         print(f"| ({name}) | {describe('first passing:' if rule is first_passing else 'scored:', params)} "
               f"| {t[0]} ({pct(t[0])}) | {t[2]} | {t[3]} |" + check_cell(check, rule, params))
@@ -301,14 +305,13 @@ def main(argv):
     for which, data in sets.items():
         if not data:
             continue
-        print(f"\n## {CHOSEN[0]} against the informative options, {which} set: "
+        print(f"\n## The merger's rule against the one before it, {which} set: "
               f"{', '.join(data)}\n")
         print("Per scene, over the set's seeds: success rate (wrong merges, placed wrong).\n")
-        print("| Scene | Configuration | config/matching-informative.txtpb | "
-              "config/matching-separated-clear.txtpb |")
+        print(f"| Scene | Configuration | {SEPARATED_CLEAR[0]} | {MERGER[0]} |")
         print("|---|---|---:|---:|")
-        mine = total(data, INFORMATIVE[1], **INFORMATIVE[2])
-        theirs = total(data, CHOSEN[1], **CHOSEN[2])
+        mine = total(data, SEPARATED_CLEAR[1], **SEPARATED_CLEAR[2])
+        theirs = total(data, MERGER[1], **MERGER[2])
         for (scene, conf), (a, b) in by_scene(mine[1], theirs[1]).items():
             print(f"| {scene} | {conf} | {pct(a[0], a[1])} ({a[2]}, {a[3]}) | "
                   f"{pct(b[0], b[1])} ({b[2]}, {b[3]}) |")

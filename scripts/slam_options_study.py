@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How the check-stage rows of thesis Table 4.1 depend on Channel-SLAM's
 options (docs/evaluation.md, "Counting before the first sighting",
-"Regularized resampling").
+"Regularized resampling", "Regularized resampling by default").
 
 Reads `fleetmap eval -o DIR` directories named on the command line as
 GROUP:VARIANT:CONFIG:SEED=DIR, where GROUP names a set of seeds (it stands
@@ -31,7 +31,9 @@ VARIANTS = {
     "count-before": "`--count-before-first-sighting`",
     "30-per-m": "`--transmitter-particles-per-m 30`",
     "reg-0.25": "`--regularization 0.25`",
-    "reg-0.5": "`--regularization 0.5`",
+    "200-particles": "`--transmitter-particles 200`",
+    "no-reg": "`--regularization 0`",
+    "until-2026-12-24": "`--regularization 0 --transmitter-particles 200` (the defaults until 2026-12-24)",
 }
 
 PLACED_WRONG = ("placed wrong (turned more than 10° or a transmitter displaced more than "

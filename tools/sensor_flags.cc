@@ -92,7 +92,8 @@ void AddTrackRunFlags(CLI::App& cmd, ThesisEvaluationOptions& options) {
       ->capture_default_str();
   cmd.add_option("--regularization", options.slam.regularization,
                  "regularized resampling of the transmitter particles: copies move by this "
-                 "times the optimal kernel bandwidth, shaped by the cloud's covariance; 0: off")
+                 "times the optimal kernel bandwidth, shaped by the cloud's covariance; 0: off "
+                 "(the default until 2026-12-24)")
       ->check(AtLeast(0.0, true, "0 turns it off"))
       ->capture_default_str();
 }

@@ -21,14 +21,18 @@ namespace fleetmap {
 // only). The thesis gives no values; these are ours (docs/slam.md).
 struct ChannelSlamOptions {
   int user_particles = 100;         // N_p,u
-  int transmitter_particles = 200;  // N_p,TX when a transmitter is first seen
+  // N_p,TX when a transmitter is first seen. 100 since 2026-12-24 (200
+  // before): with regularized resampling (below) a cloud keeps more
+  // particles under the grid rule, and 100 keeps the filter within the 20x
+  // real-time target (docs/BENCHMARKS.md) at maps as good (docs/slam.md).
+  int transmitter_particles = 100;
   // A transmitter first seen is spread along a ray as long as its TOA
   // (Initialize); with this > 0 it gets max(transmitter_particles,
   // ceil(transmitter_particles_per_m * TOA)) particles, at most
   // max_transmitter_particles (which must then be >= transmitter_particles),
   // so a far one is covered as densely as a near one. 0: always
-  // transmitter_particles, and the maximum is not used (the default, with
-  // which every result in docs/ was made; docs/slam.md, "Initialization").
+  // transmitter_particles, and the maximum is not used (the default;
+  // docs/slam.md, "Initialization").
   double transmitter_particles_per_m = 0.0;
   int max_transmitter_particles = 2000;
   // Motion model (2.18-2.21): each user particle draws its velocity from the
@@ -67,9 +71,10 @@ struct ChannelSlamOptions {
   // spread along its first ray, where the range is not yet observable, loses
   // the ray's far part to resampling alone within a second and can settle on
   // a wrong range with a small spread (seed 1, track 2 of the room: vTx3
-  // 5.3 m off, std 0.04 m). 0: off (the default, with which every result in
-  // docs/ was made).
-  double regularization = 0.0;
+  // 5.3 m off, std 0.04 m). 0: off (the default until 2026-12-24, with
+  // 200 transmitter particles; docs/evaluation.md, "Regularized resampling
+  // by default").
+  double regularization = 0.5;
   // Hexagon sides of the visibility maps filled in the same run (4.1).
   std::vector<double> hex_sides_m = {2.0, 1.0, 0.5};
   // Count a transmitter as not seen in the hexagons entered before its first

@@ -93,16 +93,16 @@ TEST(ShippedConfigsTest, EveryConfigFileLoads) {
   EXPECT_GE(loaded, 10);
 }
 
-// The merger's matching is config/matching-separated-clear.txtpb, the rule
-// docs/evaluation.md measures for it ("Selection rules replayed"), field for
-// field: the evaluation's figures are the merger's.
+// The merger's matching is config/matching-regularized.txtpb, the rule
+// docs/evaluation.md measures for it ("Regularized resampling by default"),
+// field for field: the evaluation's figures are the merger's.
 TEST(ShippedConfigsTest, TheMergersMatchingIsTheMeasuredOne) {
   proto::MergerConfig config;
   ASSERT_TRUE(ReadTextProtoFile(FLEETMAP_SOURCE_DIR "/config/merger.txtpb", config));
   const auto merger = MergerOptionsFromProto(config, "config/merger.txtpb");
   ASSERT_TRUE(merger) << merger.error();
   const auto measured =
-      ReadMatchingOptionsFile(FLEETMAP_SOURCE_DIR "/config/matching-separated-clear.txtpb");
+      ReadMatchingOptionsFile(FLEETMAP_SOURCE_DIR "/config/matching-regularized.txtpb");
   ASSERT_TRUE(measured) << measured.error();
   EXPECT_EQ(ToProto(merger->matching).DebugString(), ToProto(*measured).DebugString());
   EXPECT_EQ(merger->matching.selection, MatchingOptions::Selection::kSeparated);

@@ -161,10 +161,11 @@ std::filesystem::path PermissiveConfig(const std::filesystem::path& dir) {
 ChildProcess StartMerger(std::uint32_t domain, const std::string& partition,
                          const std::filesystem::path& dir, const std::string& log_name,
                          std::optional<std::filesystem::path> state = std::nullopt,
-                         const std::string& config = kMergerConfig) {
+                         const std::string& config = kMergerConfig,
+                         const std::string& anchor = "agent01") {
   std::vector<std::string> argv = {
       kMerger,       "--config", config,     "--domain", std::to_string(domain),
-      "--partition", partition,  "--anchor", "agent01"};
+      "--partition", partition,  "--anchor", anchor};
   if (state) {
     argv.push_back("--state-dir");
     argv.push_back(state->string());
@@ -508,18 +509,20 @@ TEST(FleetIntegrationTest, ALateMergerStillGetsEveryAgentsLatestMap) {
   EXPECT_EQ(merger.Stop(), 0) << Slurp(dir.path() / "merger.log");
 }
 
-// The merged map after agents of tracks 1..3 ran to their end, with or without
-// a merger killed by SIGKILL on the way.
+// The merged map after agents of tracks 4..6 ran to their end (anchor
+// agent04; with the permissive matching, 6 merges onto 4 and 5 onto 6), with
+// or without a merger killed by SIGKILL on the way.
 std::string FleetRun(std::uint32_t domain, const std::string& name, bool kill_merger) {
   testing::ScopedTempDir dir;
   const std::string partition = UniquePartition(name);
   Bus bus(domain, partition);
   const auto state = dir.path() / "state";
   const std::string config = PermissiveConfig(dir.path()).string();
+  constexpr const char* kAnchor = "agent04";
   std::optional<ChildProcess> merger =
-      StartMerger(domain, partition, dir.path(), "merger.log", state, config);
+      StartMerger(domain, partition, dir.path(), "merger.log", state, config, kAnchor);
   std::vector<ChildProcess> agents;
-  for (int track : {1, 2, 3})
+  for (int track : {4, 5, 6})
     agents.push_back(StartAgent(domain, partition, track, 10.0, dir.path()));
   if (kill_merger) {
     // Mid-run: after the merger has merged something and written its state.
@@ -530,7 +533,7 @@ std::string FleetRun(std::uint32_t domain, const std::string& name, bool kill_me
     EXPECT_TRUE(WaitFor([&] { return merger->Poll().has_value(); }, std::chrono::seconds(5)));
     EXPECT_EQ(*merger->Poll(), 128 + SIGKILL);
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    merger = StartMerger(domain, partition, dir.path(), "merger2.log", state, config);
+    merger = StartMerger(domain, partition, dir.path(), "merger2.log", state, config, kAnchor);
   }
   ExpectAgentsSucceed(agents, dir.path(), bus);
   // Every agent's last report is in; the merged map that follows them is final.

@@ -81,7 +81,7 @@ class FleetRuleTest(unittest.TestCase):
     def test_the_base_rule_alone_refuses_the_weak_pair(self):
         pairs = self.row([candidate(turned(truth("a", "c")), False, 2),
                           candidate(truth("a", "c"), True, 2)], False)
-        decision = {(p.user, p.prior): ss.scored(p, **ss.CHOSEN[2]) for p in pairs}
+        decision = {(p.user, p.prior): ss.scored(p, **ss.MERGER[2]) for p in pairs}
         self.assertEqual(decision, {("a", "b"): 0, ("b", "c"): 0, ("a", "c"): None})
         self.assertEqual(judged(pairs, decision), (3, 3, 0, 0))
 
@@ -153,7 +153,7 @@ class CheckSetTest(unittest.TestCase):
         check = {"room seed 4": {"NT = 3": [weak, strong("a", "c")]}}
         # The merger's rule refuses the weak pair (a success: the plain
         # method was wrong) and merges the strong one.
-        self.assertEqual(ss.check_cell(check, ss.CHOSEN[1], ss.CHOSEN[2]),
+        self.assertEqual(ss.check_cell(check, ss.MERGER[1], ss.MERGER[2]),
                          " 2 (100.00 %) (0, 0) |")
         # A rule that takes the best score with no minimum and no margin
         # merges the weak pair's turned candidate: a wrong merge, placed wrong.
@@ -161,7 +161,7 @@ class CheckSetTest(unittest.TestCase):
                  "clear": True, "of_all": False}
         self.assertEqual(ss.check_cell(check, ss.scored, loose), " 1 (50.00 %) (1, 1) |")
         # Without a check set, no cell.
-        self.assertEqual(ss.check_cell({}, ss.CHOSEN[1], ss.CHOSEN[2]), "")
+        self.assertEqual(ss.check_cell({}, ss.MERGER[1], ss.MERGER[2]), "")
 
 
 class ThesisRowsTest(unittest.TestCase):

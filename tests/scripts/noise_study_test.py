@@ -92,8 +92,8 @@ class NoiseStudyTest(EvalDirsTestCase):
         write_run(self.path("c1"), 10, 10, 0, 10, [(5, 0.25, 0), (0, 0.0, 0)], merged=7)
         text = run([
             f"room:1:defaults:1={self.path('a1')}", f"room:1:defaults:2={self.path('a2')}",
-            f"room:1:separated-clear:1={self.path('b1')}",
-            f"room:1:separated-clear:2={self.path('b2')}",
+            f"room:1:regularized:1={self.path('b1')}",
+            f"room:1:regularized:2={self.path('b2')}",
             f"room:0:defaults:1={self.path('c1')}"])
         self.assertIn("## room (seeds 1, 2)", text)
         # Maps: per factor, the mean over maps with a reliable transmitter
@@ -109,7 +109,7 @@ class NoiseStudyTest(EvalDirsTestCase):
                       "100.0 % (0) / 100.0 % / 7 |", text)
         self.assertIn(f"| {NT3} | 70.00 % | 55.0 % (6) / 75.0 % / 4 | - |", text)
         self.assertIn("The thesis' options (no --config):", text)
-        self.assertIn("The merger's options (config/matching-separated-clear.txtpb):", text)
+        self.assertIn("The merger's options (config/matching-regularized.txtpb):", text)
         # Only check-stage rows are reported.
         self.assertNotIn("| Standard, NT = 3 |", text)
 

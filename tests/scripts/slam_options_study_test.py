@@ -66,11 +66,11 @@ class SlamOptionsStudyTest(EvalDirsTestCase):
     def test_the_page_names_the_script_that_made_it(self):
         write_run(self.path("d1"), 6, 10, 0, 8, [(5, 1.0, 1)], merged=3)
         write_wrong_merges(self.path("d1"), [])
-        arg = f"room, seeds 1-3:reg-0.5:regularized:1={self.path('d1')}"
+        arg = f"room, seeds 1-3:defaults:regularized:1={self.path('d1')}"
         self.assertIn("Made by `scripts/run-slam-options-study.sh`", run([arg]))
         text = run(["--made-by=scripts/run-regularized-check.sh", arg])
         self.assertIn("Made by `scripts/run-regularized-check.sh`", text)
-        self.assertIn("config/matching-regularized.txtpb (for regularized maps):", text)
+        self.assertIn("The merger's options (config/matching-regularized.txtpb):", text)
 
     def test_bad_input_is_named(self):
         with self.assertRaises(SystemExit) as e:

@@ -64,10 +64,18 @@ double TrackPair::TurnDeg(const MatchResult& match) const {
          std::numbers::pi;
 }
 
+ChannelSlamOptions SlamDefaultsUntil20261224() {
+  ChannelSlamOptions options = ThesisEvaluationOptions{}.slam;
+  options.regularization = 0.0;
+  options.transmitter_particles = 200;
+  return options;
+}
+
 TrackPair BuildTrackPair(const Scenario& scenario, std::uint32_t user_track,
-                         std::uint32_t prior_track) {
+                         std::uint32_t prior_track, const ChannelSlamOptions& slam) {
   const ScenarioGeometry geometry(scenario);
-  const ThesisEvaluationOptions options;
+  ThesisEvaluationOptions options;
+  options.slam = slam;
   EXPECT_EQ(options.slam.hex_sides_m[1], 1.0);
   TrackPair pair;
   const ScenarioTrack* user = scenario.FindTrack(user_track);

@@ -36,9 +36,15 @@ Scenario ShippedScenario(const std::string& name);
 // not load; the defaults are returned then).
 MatchingOptions ShippedMatchingOptions(const std::string& name);
 
+// Channel-SLAM's defaults until 2026-12-24: no regularized resampling, 200
+// particles for a new transmitter (docs/slam.md, "Regularized resampling").
+// The maps that regression tests of that time were found on.
+ChannelSlamOptions SlamDefaultsUntil20261224();
+
 // The maps of two tracks of a scenario as fleetmap eval builds them (seed
-// 1, hexagons of 2, 1 and 0.5 m: per_hex[1] is 1 m), and the true transform
-// between their frames.
+// 1, hexagons of 2, 1 and 0.5 m: per_hex[1] is 1 m; `slam` the filter's
+// options, the defaults unless given), and the true transform between their
+// frames.
 struct TrackPair {
   EvaluationMap user, prior;
   Rigid2d truth;  // user_from_prior
@@ -49,7 +55,8 @@ struct TrackPair {
   const HybridMap& Prior1m() const { return prior.per_hex.at(1); }
 };
 TrackPair BuildTrackPair(const Scenario& scenario, std::uint32_t user_track,
-                         std::uint32_t prior_track);
+                         std::uint32_t prior_track,
+                         const ChannelSlamOptions& slam = ThesisEvaluationOptions{}.slam);
 
 // Expects two scenarios to be the same world: walls, obstacles, transmitters
 // and walkable area equal (a scene shipped twice with other tracks).

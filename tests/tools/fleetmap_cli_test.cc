@@ -509,7 +509,7 @@ TEST_F(FleetmapCliTest, SlamTakesTheSensorsAndTheFiltersSettings) {
                                                           {"--filter-speed-std", "0.1"},
                                                           {"--filter-heading-std", "0.03"},
                                                           {"--user-particles", "40"},
-                                                          {"--transmitter-particles", "100"},
+                                                          {"--transmitter-particles", "150"},
                                                           {"--transmitter-particles-per-m", "40"}};
   for (std::size_t i = 0; i < variants.size(); ++i) {
     const std::string name = "v" + std::to_string(i);
@@ -528,9 +528,9 @@ TEST_F(FleetmapCliTest, SlamTakesTheSensorsAndTheFiltersSettings) {
   EXPECT_NE(few.exit_code, 0);
   EXPECT_THAT(few.err, HasSubstr("--transmitter-particles: value 10 must be >= 30"));
   const auto capped =
-      slam("bad", {"--transmitter-particles-per-m", "40", "--max-transmitter-particles", "100"});
+      slam("bad", {"--transmitter-particles-per-m", "40", "--max-transmitter-particles", "50"});
   EXPECT_NE(capped.exit_code, 0);
-  EXPECT_THAT(capped.err, HasSubstr("max_transmitter_particles: value 100"));
+  EXPECT_THAT(capped.err, HasSubstr("max_transmitter_particles: value 50"));
   EXPECT_FALSE(std::filesystem::exists(dir_ / "bad"));
 }
 

@@ -72,9 +72,9 @@ TEST(TrackRunFlagsTest, CountingBeforeFirstSightingIsOffUnlessAskedFor) {
   }
 }
 
-// Regularized resampling is off unless asked for; a negative factor is
-// refused with its value.
-TEST(TrackRunFlagsTest, RegularizationIsOffUnlessAskedFor) {
+// Regularized resampling is on by default (0.5, since 2026-12-24), 0 turns
+// it off, and a negative factor is refused with its value.
+TEST(TrackRunFlagsTest, RegularizationIsOnUnlessTurnedOff) {
   const auto parse = [](std::vector<std::string> args, std::string* error) {
     ThesisEvaluationOptions options;
     CLI::App app{"test", "fleetmap"};
@@ -88,10 +88,11 @@ TEST(TrackRunFlagsTest, RegularizationIsOffUnlessAskedFor) {
     return options.slam.regularization;
   };
   std::string error;
-  EXPECT_EQ(parse({}, &error), 0.0);
-  EXPECT_EQ(parse({"--regularization", "0.5"}, &error), 0.5);
+  EXPECT_EQ(parse({}, &error), 0.5);
+  EXPECT_EQ(parse({"--regularization", "0"}, &error), 0.0);
+  EXPECT_EQ(parse({"--regularization", "0.25"}, &error), 0.25);
   EXPECT_EQ(error, "");
-  EXPECT_EQ(parse({"--regularization", "-1"}, &error), 0.0);
+  EXPECT_EQ(parse({"--regularization", "-1"}, &error), 0.5);
   EXPECT_THAT(error, ::testing::HasSubstr("--regularization: value -1 must be >= 0"));
 }
 

@@ -1,7 +1,7 @@
 // The wrong merge that made the outsupported rule (docs/evaluation.md, "A
 // scene without symmetry"): on the shipped office floor, seed 1, the maps of
 // tracks 2 and 4 at 1 m hexagons. Real Channel-SLAM maps, built as
-// fleetmap eval builds them.
+// fleetmap eval built them then (the filter's defaults until 2026-12-24).
 
 #include <gtest/gtest.h>
 
@@ -15,8 +15,8 @@ namespace {
 TEST(OfficeFloorTest, TheOutsupportedRuleRefusesTheWronglyTurnedMerge) {
   const MatchingOptions shipped = testing::ShippedMatchingOptions("matching-informative");
   ASSERT_GT(shipped.outsupported_distance_m, 0.0);
-  const testing::TrackPair maps =
-      testing::BuildTrackPair(testing::ShippedScenario("office_floor"), 2, 4);
+  const testing::TrackPair maps = testing::BuildTrackPair(
+      testing::ShippedScenario("office_floor"), 2, 4, testing::SlamDefaultsUntil20261224());
   const HybridMap& user = maps.User1m();
   const HybridMap& prior = maps.Prior1m();
 

@@ -73,7 +73,8 @@ TEST(RoomAtTheThesisScaleTest, IsTheRoomScaledToFortyHexagonsOfTwoMetres) {
   EXPECT_LT(hexagons(room), 25u);
 }
 
-// Tracks 2 ("rows") and 10 ("spiral") of seed 1 at 1 m, the standard
+// Tracks 2 ("rows") and 10 ("spiral") of seed 1 at 1 m (maps of the
+// filter's defaults until 2026-12-24), the standard
 // method with NT = 2: without informative_by_base_rate a candidate
 // turned by a quarter turn passes the check stage. Its informative hexagons
 // were those where vTx5 and vTx6, which both maps rarely see, are not seen;
@@ -82,8 +83,8 @@ TEST(RoomAtTheThesisScaleTest, IsTheRoomScaledToFortyHexagonsOfTwoMetres) {
 TEST(RoomToursTest, TheBaseRateRefusesTheQuarterTurnedMerge) {
   const MatchingOptions shipped = testing::ShippedMatchingOptions("matching-informative");
   ASSERT_TRUE(shipped.informative_by_base_rate);
-  const testing::TrackPair maps =
-      testing::BuildTrackPair(testing::ShippedScenario("room_tours"), 2, 10);
+  const testing::TrackPair maps = testing::BuildTrackPair(testing::ShippedScenario("room_tours"), 2,
+                                                          10, testing::SlamDefaultsUntil20261224());
   const HybridMap& user = maps.User1m();
   const HybridMap& prior = maps.Prior1m();
   MatchingOptions before = shipped;
@@ -108,9 +109,9 @@ TEST(RoomToursTest, TheBaseRateRefusesTheQuarterTurnedMerge) {
 }
 
 // Tracks 4 ("diamond and square") and 6 ("zigzag and back") of seed 1 at
-// 1 m, the merger's matching: the candidate that scores highest (6 agreeing
-// informative hexagons, the least the rule asks) is turned by a half turn,
-// and the full
+// 1 m (maps of the filter's defaults until 2026-12-24), the merger's
+// matching of that time (config/matching-separated-clear.txtpb): the candidate that scores highest
+// (6 agreeing informative hexagons, the least the rule asks) is turned by a half turn, and the full
 // match refuses it for want of a lead over the candidates elsewhere. Had an
 // earlier revision merged on it, the merger's fast path re-verifies it:
 // alone it passes, which is what the fast path asked until 2026-12-18; with
@@ -119,8 +120,8 @@ TEST(RoomToursTest, TheBaseRateRefusesTheQuarterTurnedMerge) {
 TEST(RoomToursTest, TheFastPathAsksForTheLeadAsTheFullMatchDoes) {
   const MatchingOptions merger = testing::ShippedMatchingOptions("matching-separated-clear");
   ASSERT_EQ(merger.selection, MatchingOptions::Selection::kSeparated);
-  const testing::TrackPair maps =
-      testing::BuildTrackPair(testing::ShippedScenario("room_tours"), 4, 6);
+  const testing::TrackPair maps = testing::BuildTrackPair(testing::ShippedScenario("room_tours"), 4,
+                                                          6, testing::SlamDefaultsUntil20261224());
   const HybridMap& user = maps.User1m();
   const HybridMap& prior = maps.Prior1m();
   const auto full = MatchMaps(user, prior, merger);

@@ -615,24 +615,28 @@ TEST(CheckStageAreaTest, AreaWeightedMoveMarksASmallerShareOfTheRightAlignment) 
 }
 
 // The same two views, every transmitter bounded, through the whole matcher
-// with the merger's matching (config/matching-separated-clear.txtpb, since
-// 2026-12-18): it judges by how many informative hexagons agree, not by the
-// share that disagrees, so the 14 % that re-binning marks no longer refuse
-// the right alignment (docs/merger.md, "Many transmitters").
+// with the merger's matchings since 2026-12-18
+// (config/matching-separated-clear.txtpb; config/matching-regularized.txtpb
+// since 2026-12-24): they judge by how many informative hexagons agree, not
+// by the share that disagrees, so the 14 % that re-binning marks no longer
+// refuse the right alignment (docs/merger.md, "Many transmitters").
 TEST(CheckStageAreaTest, TheMergersMatchingMergesViewsWhereEveryTransmitterIsBounded) {
   const BoundedViews v = MakeBoundedViews();
   const HybridMap& a = v.a;
   const HybridMap& b = v.b;
-  const auto options =
-      ReadMatchingOptionsFile(FLEETMAP_SOURCE_DIR "/config/matching-separated-clear.txtpb");
-  ASSERT_TRUE(options) << options.error();
-  const auto r = MatchMaps(a, b, *options);
-  ASSERT_TRUE(r) << r.error();
-  ASSERT_EQ(r->verdict, MatchVerdict::kMerged) << r->reason;
-  EXPECT_GT(*r->mismatch.v_ratio(), 0.1);  // the old V_threshold would refuse it
-  EXPECT_LT(FarthestDisplacement(r->user_from_prior, v.a_from_world * v.b_from_world.inverse(),
-                                 b.transmitters),
-            0.5);
+  for (const char* config : {"matching-separated-clear", "matching-regularized"}) {
+    SCOPED_TRACE(config);
+    const auto options =
+        ReadMatchingOptionsFile(std::string(FLEETMAP_SOURCE_DIR "/config/") + config + ".txtpb");
+    ASSERT_TRUE(options) << options.error();
+    const auto r = MatchMaps(a, b, *options);
+    ASSERT_TRUE(r) << r.error();
+    ASSERT_EQ(r->verdict, MatchVerdict::kMerged) << r->reason;
+    EXPECT_GT(*r->mismatch.v_ratio(), 0.1);  // the old V_threshold would refuse it
+    EXPECT_LT(FarthestDisplacement(r->user_from_prior, v.a_from_world * v.b_from_world.inverse(),
+                                   b.transmitters),
+              0.5);
+  }
 }
 
 }  // namespace

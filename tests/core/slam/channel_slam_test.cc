@@ -70,23 +70,24 @@ int ReliableOff(const HybridMap& map, const SimulatedRun& run, const ScenarioGeo
   return off;
 }
 
-// Regularized resampling (docs/slam.md) on the room: track 2 (a straight
-// walk along the left wall, 14 m) on seeds 2-5. Without it the maps hold
-// transmitters that are sure of themselves (std <= 1 m) and more than 2 m
-// off (5 of them; seeds 1-8: 6 without, none with), which the success
-// criterion of 4.2 then counts against a merge.
+// Regularized resampling (docs/slam.md), the default since 2026-12-24, on
+// the room: track 2 (a straight walk along the left wall, 14 m) on seeds
+// 2-5. With the defaults until then (no regularization, 200 particles) the
+// maps hold transmitters that are sure of themselves (std <= 1 m) and more
+// than 2 m off, which the success criterion of 4.2 then counts against a
+// merge.
 TEST_F(ChannelSlamTest, RegularizedResamplingLeavesFewerTransmittersSureAndWrong) {
   int plain_off = 0, regularized_off = 0;
   for (std::uint64_t seed = 2; seed <= 5; ++seed) {
     const SimulatedRun run = Simulate(2, seed);
-    for (const double regularization : {0.0, 0.5}) {
-      ChannelSlamOptions options;
+    for (const bool regularized : {false, true}) {
+      ChannelSlamOptions options =
+          regularized ? ChannelSlamOptions{} : testing::SlamDefaultsUntil20261224();
       options.seed = seed;
-      options.regularization = regularization;
       ChannelSlam slam(options);
       for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
       const int off = ReliableOff(slam.Maps("agent", 0.1)[1], run, *geometry_);
-      (regularization > 0.0 ? regularized_off : plain_off) += off;
+      (regularized ? regularized_off : plain_off) += off;
     }
   }
   EXPECT_GE(plain_off, 3);
@@ -210,11 +211,11 @@ std::size_t InitialParticles(const ChannelSlamOptions& base) {
 // one, never fewer than transmitter_particles nor more than the maximum.
 TEST(ChannelSlamInitializationTest, ATransmittersParticlesFollowItsRayWhenAsked) {
   ChannelSlamOptions options;
-  EXPECT_EQ(InitialParticles(options), 200u);
+  EXPECT_EQ(InitialParticles(options), 100u);
   options.transmitter_particles_per_m = 50.0;
   EXPECT_EQ(InitialParticles(options), 1500u);
-  options.transmitter_particles_per_m = 1.0;  // 30 < 200
-  EXPECT_EQ(InitialParticles(options), 200u);
+  options.transmitter_particles_per_m = 1.0;  // 30 < 100
+  EXPECT_EQ(InitialParticles(options), 100u);
   options.transmitter_particles_per_m = 50.0;
   options.max_transmitter_particles = 1000;
   EXPECT_EQ(InitialParticles(options), 1000u);
@@ -255,10 +256,11 @@ HybridMap WalkPastFarTransmitter(const ChannelSlamOptions& base, std::uint64_t n
 TEST(ChannelSlamRegularizationTest, KeepsACloudSpreadWhereTheRangeIsUnobservable) {
   int collapsed = 0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
-    ChannelSlamOptions options;
+    ChannelSlamOptions options = testing::SlamDefaultsUntil20261224();
     options.seed = seed;
     const HybridMap plain = WalkPastFarTransmitter(options, seed);
-    options.regularization = 0.5;
+    options = ChannelSlamOptions{};  // regularization 0.5, 100 particles
+    options.seed = seed;
     const HybridMap regularized = WalkPastFarTransmitter(options, seed);
     ASSERT_EQ(plain.transmitters.size(), 1u);
     ASSERT_EQ(regularized.transmitters.size(), 1u);
@@ -285,9 +287,9 @@ TEST(ChannelSlamOptionsTest, EveryRuleNamesTheField) {
               HasSubstr("transmitter_particles_per_m: value -1"));
   EXPECT_THAT(error([](auto& o) {
                 o.transmitter_particles_per_m = 10;
-                o.max_transmitter_particles = 100;
+                o.max_transmitter_particles = 50;  // below transmitter_particles (100)
               }),
-              HasSubstr("max_transmitter_particles: value 100"));
+              HasSubstr("max_transmitter_particles: value 50"));
   // Without the density the maximum is not used: more particles than it are fine.
   ChannelSlamOptions many;
   many.transmitter_particles = 3000;
