@@ -51,11 +51,15 @@ TEST_F(FleetmapCliTest, EverySubcommandHasHelp) {
 }
 
 // The shipped city block end to end, briefly (3 iterations): the tables are
-// written, and a bad scene is an error naming the field.
+// written, and a bad scene is an error naming the field. Each run takes
+// 10-50 s under ASan on 2 cores, more when the machine is busy: the
+// default 60 s limit of RunCommand killed one (2026-12-24).
+constexpr int kGnssEvalTimeoutS = 300;
 TEST_F(FleetmapCliTest, GnssEvalWritesAccuracyTablesAndRejectsBadScenes) {
   const std::string scene = FLEETMAP_SOURCE_DIR "/config/gnss/city_block.txtpb";
   const auto r = RunCommand({kCli, "gnss", "eval", scene, "--iterations", "3", "--particles", "4",
-                             "-o", (dir_ / "eval").string()});
+                             "-o", (dir_ / "eval").string()},
+                            kGnssEvalTimeoutS);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("| all |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("raw fixes"), std::string::npos);
@@ -85,21 +89,23 @@ TEST_F(FleetmapCliTest, GnssEvalWritesAccuracyTablesAndRejectsBadScenes) {
 
   const std::filesystem::path bad = dir_ / "bad.txtpb";
   std::ofstream(bad) << "name: \"x\" cell_m: -2\n";
-  const auto b = RunCommand({kCli, "gnss", "eval", bad.string()});
+  const auto b = RunCommand({kCli, "gnss", "eval", bad.string()}, kGnssEvalTimeoutS);
   EXPECT_EQ(b.exit_code, 1);
   EXPECT_NE(b.err.find("bad.txtpb"), std::string::npos) << b.err;
 
   // --damping reaches loopy BP (three iterations end elsewhere), and a
   // value outside [0, 0.99] is refused.
   const auto damped = RunCommand({kCli, "gnss", "eval", scene, "--iterations", "3", "--particles",
-                                  "4", "--damping", "0.9", "-o", (dir_ / "damped").string()});
+                                  "4", "--damping", "0.9", "-o", (dir_ / "damped").string()},
+                                 kGnssEvalTimeoutS);
   ASSERT_EQ(damped.exit_code, 0) << damped.err;
   const auto slurp = [](const std::filesystem::path& path) {
     std::ifstream in(path);
     return std::string(std::istreambuf_iterator<char>(in), {});
   };
   EXPECT_NE(slurp(dir_ / "damped" / "accuracy.csv"), slurp(dir_ / "eval" / "accuracy.csv"));
-  const auto refused = RunCommand({kCli, "gnss", "eval", scene, "--damping", "1"});
+  const auto refused =
+      RunCommand({kCli, "gnss", "eval", scene, "--damping", "1"}, kGnssEvalTimeoutS);
   EXPECT_NE(refused.exit_code, 0);
   EXPECT_NE(refused.err.find("--damping"), std::string::npos) << refused.err;
 
@@ -107,7 +113,8 @@ TEST_F(FleetmapCliTest, GnssEvalWritesAccuracyTablesAndRejectsBadScenes) {
   // in the command accuracy.md gives; a prior of 1 is refused.
   const auto priors =
       RunCommand({kCli, "gnss", "eval", scene, "--iterations", "3", "--particles", "4",
-                  "--prior-top", "0.3", "--coupling", "0.5", "-o", (dir_ / "priors").string()});
+                  "--prior-top", "0.3", "--coupling", "0.5", "-o", (dir_ / "priors").string()},
+                 kGnssEvalTimeoutS);
   ASSERT_EQ(priors.exit_code, 0) << priors.err;
   const std::string md = slurp(dir_ / "priors" / "accuracy.md");
   EXPECT_NE(md.find("Made by `fleetmap gnss eval " + scene +
@@ -121,7 +128,8 @@ TEST_F(FleetmapCliTest, GnssEvalWritesAccuracyTablesAndRejectsBadScenes) {
   // The merger's joint loopy BP mode takes the prior falling with height
   // too, and names it; the default run's title names no prior.
   const auto top = RunCommand({kCli, "gnss", "eval", scene, "--iterations", "3", "--particles", "4",
-                               "--prior-top", "0.3", "-o", (dir_ / "top").string()});
+                               "--prior-top", "0.3", "-o", (dir_ / "top").string()},
+                              kGnssEvalTimeoutS);
   ASSERT_EQ(top.exit_code, 0) << top.err;
   const auto joint_all = [&](const std::filesystem::path& csv_path) {
     std::ifstream in(csv_path);
@@ -143,7 +151,8 @@ TEST_F(FleetmapCliTest, GnssEvalWritesAccuracyTablesAndRejectsBadScenes) {
   EXPECT_EQ(joint_flat.find("prior"), std::string::npos) << joint_flat;
   EXPECT_NE(joint_top.substr(joint_top.find("\",all,")),
             joint_flat.substr(joint_flat.find("\",all,")));
-  const auto top_refused = RunCommand({kCli, "gnss", "eval", scene, "--prior-top", "1"});
+  const auto top_refused =
+      RunCommand({kCli, "gnss", "eval", scene, "--prior-top", "1"}, kGnssEvalTimeoutS);
   EXPECT_NE(top_refused.exit_code, 0);
   EXPECT_NE(top_refused.err.find("--prior-top"), std::string::npos) << top_refused.err;
 }
