@@ -22,8 +22,8 @@ informative='matching { association_distance_m: 2.0 accept_first_without_overlap
 no_base_rate='matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 outsupported_distance_m: 2.0 }'
 until_17='matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 v_threshold: 0.1 }'
 strict='matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 }'
-# Until 2026-12-24: config/matching-separated-clear.txtpb.
-separated_clear='matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 informative_by_base_rate: true v_threshold: 1.0 outsupported_distance_m: 2.0 association_margin: 1.5 duplicate_distance_m: 3.0 selection: CANDIDATE_SELECTION_SEPARATED separation_among_passing: true separation_marked_weight: 1.0 separation_min_score: 6.0 separation_margin: 5.0 separation_distance_m: 2.0 }'
+# Until 2026-12-24: config/matching-separated-clear.txtpb, read from the file.
+separated_clear="matching { $(grep -v '^#' config/matching-separated-clear.txtpb | tr '\n' ' ' | sed 's/ *$//') }"
 area='ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }'
 area_clear='ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }'
 # label|body ("shipped": config/merger.txtpb; "with-matching BLOCK": it
