@@ -10,6 +10,11 @@
 #   set_matching NAME        sets the array matching to the flags that pick
 #                            config/matching-NAME.txtpb, none for "defaults"
 #                            (the thesis' options)
+#   flags_name FLAG...       prints the name of a page directory for runs
+#                            with extra flags: the flags without their
+#                            leading dashes, joined by "-"
+#                            (--transmitter-particles 200:
+#                            transmitter-particles-200)
 eval_jobs_started=0
 eval_jobs_total=${eval_jobs_total:-?}
 eval_jobs_pids=()
@@ -34,4 +39,8 @@ wait_evals() {
 set_matching() {
   matching=()
   if [[ $1 != defaults ]]; then matching=(--config "config/matching-$1.txtpb"); fi
+}
+
+flags_name() {
+  printf '%s\n' "$@" | sed 's/^-*//' | paste -sd- -
 }

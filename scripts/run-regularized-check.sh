@@ -7,13 +7,29 @@
 # replaying recorded candidates) and 4-7 (which it was not). Then
 # scripts/slam_options_study.py writes docs/evaluation/regularized_check.md.
 # Two runs at a time, 15-90 s each: about 12 minutes on 2 cores.
-#   scripts/run-regularized-check.sh
+# Arguments are passed to every fleetmap eval run (SLAM options, e.g.
+# --count-before-first-sighting); with any, the page goes to
+# docs/evaluation/selection-slam-options/NAME/regularized_check.md instead,
+# beside the selection study's pages of the same arguments (NAME as
+# scripts/run-selection-study.sh makes it), its column named by them.
+#   scripts/run-regularized-check.sh [FLEETMAP-EVAL-FLAG...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/eval-jobs.sh
+extra=("$@")
+out=docs/evaluation/regularized_check.md
+variant=defaults
+variant_label=()
+if ((${#extra[@]})); then
+  name=$(flags_name "${extra[@]}")
+  mkdir -p "docs/evaluation/selection-slam-options/$name"
+  out=docs/evaluation/selection-slam-options/$name/regularized_check.md
+  variant=$name
+  variant_label=("--variant=$name=\`${extra[*]}\`")
+fi
 scripts/build.sh build >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-source scripts/eval-jobs.sh
 scenes=(symmetric_room room_tours office_floor office_tours)
 eval_jobs_total=$((${#scenes[@]} * 7))
 args=()
@@ -23,12 +39,12 @@ for scene in "${scenes[@]}"; do
     ((seed <= 3)) && group="$scene, seeds 1-3"
     dir="$tmp/$scene-$seed"
     start_eval "$scene, seed $seed" "$dir" --scenario "config/scenarios/$scene.txtpb" \
-      --seed "$seed" --config config/matching-regularized.txtpb
-    args+=("$group:defaults:regularized:$seed=$dir")
+      --seed "$seed" --config config/matching-regularized.txtpb "${extra[@]}"
+    args+=("$group:$variant:regularized:$seed=$dir")
   done
 done
 wait_evals
-out=docs/evaluation/regularized_check.md
-python3 scripts/slam_options_study.py --made-by=scripts/run-regularized-check.sh "${args[@]}" >"$out.tmp"
+python3 scripts/slam_options_study.py --made-by="scripts/run-regularized-check.sh${extra[*]:+ ${extra[*]}}" \
+  "${variant_label[@]}" "${args[@]}" >"$out.tmp"
 mv "$out.tmp" "$out"
 echo "wrote $out" >&2

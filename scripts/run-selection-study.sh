@@ -24,10 +24,11 @@
 #   scripts/run-selection-study.sh [FLEETMAP-EVAL-FLAG...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/eval-jobs.sh
 extra=("$@")
 outdir=docs/evaluation
 if ((${#extra[@]})); then
-  name=$(printf '%s\n' "${extra[@]}" | sed 's/^-*//' | paste -sd- -)
+  name=$(flags_name "${extra[@]}")
   outdir=docs/evaluation/selection-slam-options/$name
   mkdir -p "$outdir"
 fi
@@ -39,7 +40,6 @@ runs=()
 for seed in 1 2 3 4 5 6 7; do
   for scene in "${scenes[@]}"; do runs+=("$seed $scene"); done
 done
-source scripts/eval-jobs.sh
 eval_jobs_total=${#runs[@]}
 for run in "${runs[@]}"; do
   read -r seed scene <<<"$run"

@@ -11,10 +11,13 @@ scripts/noise_study.py, whose reading it shares). Prints Markdown: per group,
 the SLAM maps' errors per variant, and per configuration the check-stage
 rows summed over the seeds beside the thesis' row.
 
-  python3 scripts/slam_options_study.py [--made-by=SCRIPT] 1-3:defaults:defaults:1=/tmp/a ...
+  python3 scripts/slam_options_study.py [--made-by=SCRIPT] [--variant=NAME=LABEL...]
+      1-3:defaults:defaults:1=/tmp/a ...
 
 --made-by names the script in the page's first line (default
-scripts/run-slam-options-study.sh).
+scripts/run-slam-options-study.sh); --variant adds a variant NAME, shown as
+LABEL after those of VARIANTS (scripts/run-regularized-check.sh names its
+runs' flags so).
 """
 
 import os
@@ -43,10 +46,12 @@ PLACED_WRONG = ("placed wrong (turned more than 10° or a transmitter displaced 
 PROGRAM = "slam_options_study.py"
 
 
-def known_variant(name):
-    if name not in VARIANTS:
-        raise ValueError("is not one of " + ", ".join(VARIANTS))
-    return name
+def known_variant(variants):
+    def check(name):
+        if name not in variants:
+            raise ValueError("is not one of " + ", ".join(variants))
+        return name
+    return check
 
 
 def main():
@@ -54,7 +59,14 @@ def main():
     made_by = "scripts/run-slam-options-study.sh"
     if argv and argv[0].startswith("--made-by="):
         made_by = argv.pop(0).split("=", 1)[1]
-    runs = noise_study.parse_args(argv, variant=known_variant, name="variant",
+    variants = dict(VARIANTS)
+    while argv and argv[0].startswith("--variant="):
+        name, sep, label = argv.pop(0)[len("--variant="):].partition("=")
+        if not name or not sep or not label or ":" in name:
+            sys.exit(f"{PROGRAM}: --variant wants NAME=LABEL (NAME without ':'), not "
+                     f"'{name}{sep}{label}'")
+        variants[name] = label
+    runs = noise_study.parse_args(argv, variant=known_variant(variants), name="variant",
                                   program=PROGRAM, scene="group")
     if not runs:
         sys.exit(__doc__)
@@ -74,11 +86,11 @@ def main():
         "wrong.\n"
     )
     for group in rows:  # in the order given
-        variants = [v for v in VARIANTS if v in maps[group]]
+        shown = [v for v in variants if v in maps[group]]
         print(f"## {group} (seeds {', '.join(sorted(seeds[group]))})\n")
         extra = {config: [(PLACED_WRONG, {v: str(n) for v, n in placed[(group, config)].items()})]
                  for config in rows[group]}
-        noise_study.print_tables(maps[group], rows[group], thesis[group], variants, VARIANTS.get, extra)
+        noise_study.print_tables(maps[group], rows[group], thesis[group], shown, variants.get, extra)
 
 
 if __name__ == "__main__":

@@ -72,6 +72,21 @@ class SlamOptionsStudyTest(EvalDirsTestCase):
         self.assertIn("Made by `scripts/run-regularized-check.sh`", text)
         self.assertIn("The merger's options (config/matching-regularized.txtpb):", text)
 
+    def test_a_variant_named_on_the_command_line(self):
+        write_run(self.path("d1"), 6, 10, 0, 8, [(5, 1.0, 1)], merged=3)
+        write_wrong_merges(self.path("d1"), [])
+        text = run(["--made-by=scripts/run-regularized-check.sh --slow",
+                    "--variant=slow=`--slow`",
+                    f"room, seeds 1-3:slow:regularized:1={self.path('d1')}"])
+        self.assertIn("Made by `scripts/run-regularized-check.sh --slow`", text)
+        self.assertIn("| SLAM maps | `--slow` |", text)
+        self.assertIn(f"| {NT3} | 70.00 % | 60.0 % (0) / 80.0 % / 3 |", text)
+        self.assertNotIn("slow", run([f"room:defaults:regularized:1={self.path('d1')}"]))
+        with self.assertRaises(SystemExit) as e:
+            run(["--variant=slow", f"room:slow:regularized:1={self.path('d1')}"])
+        self.assertIn("--variant wants NAME=LABEL (NAME without ':'), not 'slow'",
+                      str(e.exception.code))
+
     def test_bad_input_is_named(self):
         with self.assertRaises(SystemExit) as e:
             run(["1-3:faster:defaults:1=/x"])
