@@ -2,9 +2,11 @@
 // symmetric room, as a real-time factor (simulated seconds per second of
 // computation; issue target: >= 20 on one core). The second argument picks
 // the options: 0 the defaults (regularized resampling 0.5, 100 particles
-// per new transmitter, since 2026-12-24); 1 the defaults until 2026-12-24
-// (no regularization, 200 particles); 2 the defaults with
-// count_before_first_sighting (docs/method.md, "Counting visibility"); 3
+// per new transmitter, counting before a transmitter's first sighting; all
+// three since 2026-12-24); 1 the first defaults, until 2026-12-24 (no
+// regularization, 200 particles, no counting before the first sighting); 2
+// the defaults without count_before_first_sighting (docs/method.md,
+// "Counting visibility"; the defaults of 2026-12-24, evening, to late); 3
 // the defaults with transmitter_particles_per_m = 30 (docs/slam.md,
 // "Initialization"); 4 the defaults with 200 particles per new transmitter.
 // All are measured over the same stretch of time, to be compared as ratios.
@@ -41,7 +43,7 @@ void BM_ChannelSlamTrack(benchmark::State& state) {
       options.seed = static_cast<std::uint64_t>(seed);
       if (state.range(1) == 1) options.regularization = 0.0;
       if (state.range(1) == 1 || state.range(1) == 4) options.transmitter_particles = 200;
-      if (state.range(1) == 2) options.count_before_first_sighting = true;
+      if (state.range(1) == 1 || state.range(1) == 2) options.count_before_first_sighting = false;
       if (state.range(1) == 3) options.transmitter_particles_per_m = 30.0;
       ChannelSlam slam(options);
       for (const MeasurementEpoch& m : run.measurements) slam.Process(m);

@@ -7,10 +7,11 @@ import json
 import sys
 
 
-SLAM_VARIANTS = {  # the counter "variant" of bench/slam_benchmark.cc (since the evening of 2026-12-24)
-    0: "defaults (regularized resampling 0.5, 100 particles per new transmitter)",
-    1: "the defaults until 2026-12-24 (no regularization, 200 particles)",
-    2: "defaults, counting before the first sighting",
+SLAM_VARIANTS = {  # the counter "variant" of bench/slam_benchmark.cc (since 2026-12-24, late)
+    0: "defaults (regularized resampling 0.5, 100 particles per new transmitter, "
+       "counting before the first sighting)",
+    1: "the first defaults (no regularization, 200 particles, no counting before the first sighting)",
+    2: "defaults without counting before the first sighting",
     3: "defaults, 30 particles per m of TOA",
     4: "defaults, 200 particles per new transmitter",
 }

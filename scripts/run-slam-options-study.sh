@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
 # How the check stage's rows depend on Channel-SLAM's options (docs/evaluation.md,
 # "Idea tried: counting before the first sighting", "Idea tried: regularized
-# resampling" and "Regularized resampling by default"): fleetmap eval with
-# the SLAM defaults (regularized resampling 0.5, 100 particles per new
-# transmitter), with the defaults until 2026-12-24 (--regularization 0
-# --transmitter-particles 200), with each of those two changes alone
-# (--regularization 0; --transmitter-particles 200) and with
-# --count-before-first-sighting, on the symmetric room's walks (seeds 1-3
+# resampling", "Regularized resampling by default" and "Counting before the
+# first sighting by default"): fleetmap eval with the SLAM defaults
+# (regularized resampling 0.5, 100 particles per new transmitter, counting
+# before a transmitter's first sighting), with the first defaults
+# (--regularization 0 --transmitter-particles 200
+# --no-count-before-first-sighting), with each of those three changes alone
+# (--regularization 0; --transmitter-particles 200;
+# --no-count-before-first-sighting), on the symmetric room's walks (seeds 1-3
 # and 4-6; the thesis' options, no --config, and the merger's,
-# config/matching-regularized.txtpb); the defaults against those until
-# 2026-12-24 and --count-before-first-sighting with the merger's options on
+# config/matching-regularized.txtpb); the defaults against the first ones
+# and --no-count-before-first-sighting with the merger's options on
 # the office floor and on the room's long tours (seeds 1-3); and the
-# defaults against those until 2026-12-24 with the merger's options on the
+# defaults against the first ones with the merger's options on the
 # room at the thesis' scale (seeds 1-3). Then scripts/slam_options_study.py
 # writes docs/evaluation/slam_options_study.md. Two runs at a time, 13-60 s
 # each: about 20 minutes on 2 cores.
@@ -21,15 +23,15 @@ cd "$(dirname "$0")/.."
 scripts/build.sh build >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-declare -A variant_flags=([defaults]="" [count-before]="--count-before-first-sighting"
-  [until-2026-12-24]="--regularization 0 --transmitter-particles 200"
+declare -A variant_flags=([defaults]="" [no-count-before]="--no-count-before-first-sighting"
+  [until-2026-12-24]="--regularization 0 --transmitter-particles 200 --no-count-before-first-sighting"
   [no-reg]="--regularization 0" [200-particles]="--transmitter-particles 200")
 runs=()  # scene, first and last seed, variants, configurations
 for seeds in 1-3 4-6; do
-  runs+=("symmetric_room $seeds defaults,until-2026-12-24,no-reg,200-particles,count-before defaults,regularized")
+  runs+=("symmetric_room $seeds defaults,until-2026-12-24,no-reg,200-particles,no-count-before defaults,regularized")
 done
 for scene in office_floor room_tours; do
-  runs+=("$scene 1-3 defaults,until-2026-12-24,count-before regularized")
+  runs+=("$scene 1-3 defaults,until-2026-12-24,no-count-before regularized")
 done
 runs+=("symmetric_room_22m 1-3 defaults,until-2026-12-24 regularized")
 jobs_list=()

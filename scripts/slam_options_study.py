@@ -31,12 +31,13 @@ import noise_study  # noqa: E402
 # the order shown.
 VARIANTS = {
     "defaults": "defaults",
-    "count-before": "`--count-before-first-sighting`",
+    "no-count-before": "`--no-count-before-first-sighting` (the defaults of 2026-12-24, evening)",
     "30-per-m": "`--transmitter-particles-per-m 30`",
     "reg-0.25": "`--regularization 0.25`",
     "200-particles": "`--transmitter-particles 200`",
     "no-reg": "`--regularization 0`",
-    "until-2026-12-24": "`--regularization 0 --transmitter-particles 200` (the defaults until 2026-12-24)",
+    "until-2026-12-24": "`--regularization 0 --transmitter-particles 200 "
+                        "--no-count-before-first-sighting` (the defaults until 2026-12-24)",
 }
 
 PLACED_WRONG = ("placed wrong (turned more than 10° or a transmitter displaced more than "

@@ -88,7 +88,7 @@ void AddTrackRunFlags(CLI::App& cmd, ThesisEvaluationOptions& options) {
   cmd.add_flag("--count-before-first-sighting,!--no-count-before-first-sighting",
                options.slam.count_before_first_sighting,
                "count a transmitter as not seen in the hexagons entered before its first "
-               "detection (an idea measured in docs/evaluation.md; off by default)")
+               "detection (docs/method.md; on by default since 2026-12-24)")
       ->capture_default_str();
   cmd.add_option("--regularization", options.slam.regularization,
                  "regularized resampling of the transmitter particles: copies move by this "

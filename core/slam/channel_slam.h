@@ -79,10 +79,13 @@ struct ChannelSlamOptions {
   std::vector<double> hex_sides_m = {2.0, 1.0, 0.5};
   // Count a transmitter as not seen in the hexagons entered before its first
   // detection (VisibilityRecorder; docs/method.md, "Counting visibility").
-  // Off by default: with it the merger's matching places merges wrong on the
-  // office floor (docs/evaluation.md, "Idea tried: counting before the first
-  // sighting"); off counts only the transmitters known at the time.
-  bool count_before_first_sighting = false;
+  // On by default since 2026-12-24 (late; docs/evaluation.md, "Counting
+  // before the first sighting by default"): the merger's rule, chosen again
+  // on maps counted so, merges no pair wrongly on the seeds it was chosen on
+  // and places none wrong on the others. Off counts only the transmitters
+  // known at the time (the thesis' words read literally; the default until
+  // then).
+  bool count_before_first_sighting = true;
   std::uint64_t seed = 1;
 
   Status Validate() const;

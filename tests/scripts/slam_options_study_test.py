@@ -47,14 +47,15 @@ class SlamOptionsStudyTest(EvalDirsTestCase):
         write_wrong_merges(self.path("h4"), [])
         # Given before the defaults: the columns still come in VARIANTS' order;
         # the groups come in the order given.
-        text = run([f"room, seeds 1-2:count-before:defaults:1={self.path('b1')}",
+        text = run([f"room, seeds 1-2:no-count-before:defaults:1={self.path('b1')}",
                     f"room, seeds 1-2:defaults:defaults:1={self.path('d1')}",
                     f"room, seeds 1-2:defaults:defaults:2={self.path('d2')}",
                     f"office, seed 4:defaults:defaults:4={self.path('h4')}"])
         self.assertIn("## room, seeds 1-2 (seeds 1, 2)\n", text)
         self.assertIn("## office, seed 4 (seeds 4)\n", text)
         self.assertLess(text.index("## room"), text.index("## office"))
-        self.assertIn("| SLAM maps | defaults | `--count-before-first-sighting` |", text)
+        self.assertIn("| SLAM maps | defaults | `--no-count-before-first-sighting` (the defaults of "
+                      "2026-12-24, evening) |", text)
         self.assertIn("| mean error of the reliable transmitters, mean over maps (m) | "
                       "0.75 | 2.00 |", text)
         self.assertIn(f"| {NT3} | 70.00 % | 65.0 % (1) / 80.0 % / 7 | "
@@ -90,7 +91,7 @@ class SlamOptionsStudyTest(EvalDirsTestCase):
     def test_bad_input_is_named(self):
         with self.assertRaises(SystemExit) as e:
             run(["1-3:faster:defaults:1=/x"])
-        self.assertIn("variant 'faster' is not one of defaults, count-before, 30-per-m",
+        self.assertIn("variant 'faster' is not one of defaults, no-count-before, 30-per-m",
                       str(e.exception.code))
         with self.assertRaises(SystemExit) as e:
             run(["1-3:defaults:1=/x"])

@@ -68,6 +68,7 @@ ChannelSlamOptions SlamDefaultsUntil20261224() {
   ChannelSlamOptions options = ThesisEvaluationOptions{}.slam;
   options.regularization = 0.0;
   options.transmitter_particles = 200;
+  options.count_before_first_sighting = false;
   return options;
 }
 

@@ -36,9 +36,11 @@ Scenario ShippedScenario(const std::string& name);
 // not load; the defaults are returned then).
 MatchingOptions ShippedMatchingOptions(const std::string& name);
 
-// Channel-SLAM's defaults until 2026-12-24: no regularized resampling, 200
-// particles for a new transmitter (docs/slam.md, "Regularized resampling").
-// The maps that regression tests of that time were found on.
+// Channel-SLAM's first defaults, until 2026-12-24: no regularized
+// resampling, 200 particles for a new transmitter (docs/slam.md,
+// "Regularized resampling"), no counting before a transmitter's first
+// sighting (docs/method.md, "Counting visibility"). The maps that regression
+// tests of that time were found on.
 ChannelSlamOptions SlamDefaultsUntil20261224();
 
 // The maps of two tracks of a scenario as fleetmap eval builds them (seed

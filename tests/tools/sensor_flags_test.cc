@@ -56,10 +56,10 @@ TEST(SensorFlagsTest, ANegativeNoiseScaleIsRefusedWithItsValue) {
 }
 
 // The filter's flags (AddTrackRunFlags): counting before a transmitter's
-// first sighting is off unless asked for.
-TEST(TrackRunFlagsTest, CountingBeforeFirstSightingIsOffUnlessAskedFor) {
+// first sighting is on (since 2026-12-24) unless turned off.
+TEST(TrackRunFlagsTest, CountingBeforeFirstSightingIsOnUnlessTurnedOff) {
   for (const auto& [args, expected] : std::vector<std::pair<std::vector<std::string>, bool>>{
-           {{}, false},
+           {{}, true},
            {{"--count-before-first-sighting"}, true},
            {{"--no-count-before-first-sighting"}, false}}) {
     ThesisEvaluationOptions options;
