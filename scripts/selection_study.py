@@ -34,7 +34,9 @@ Markdown to stdout (docs/evaluation/selection_study.md).
 
 The grid runs on the train set; the merger's matching
 (config/matching-regularized.txtpb) is compared with the one before it
-(config/matching-separated-clear.txtpb) on both.
+(config/matching-separated-clear.txtpb) on both, each replayed as the
+scored rule its file gives (rule_of_config reads the file; a field the
+recorded candidates cannot replay ends the script naming it).
 """
 
 import itertools
@@ -181,12 +183,96 @@ INFORMATIVE = ("config/matching-informative.txtpb (the merger's until 2026-12-18
                {"clear": False})
 STUDY = ("config/matching-informative.txtpb, association_margin 1.5, duplicate_distance_m 3",
          first_passing, {})
-SEPARATED_CLEAR = ("config/matching-separated-clear.txtpb (the merger's until 2026-12-24)", scored,
-                   {"w": 1.0, "smin": 6, "margin": 5, "delta": 1, "gamma": 0, "v": 1.0,
-                    "clear": True, "of_all": False})
-MERGER = ("config/matching-regularized.txtpb (the merger's since 2026-12-24)", scored,
-          {"w": 2.0, "smin": 4, "margin": 5, "delta": 1, "gamma": 0, "v": 1.0, "clear": True,
-           "of_all": False})
+HERE = os.path.dirname(os.path.abspath(__file__))
+# What the recorded candidates fix (the dumps' options, as
+# config/matching-informative.txtpb has them): a replayed config must have
+# the same, or the replay is not its rule.
+RECORDED = {"association_distance_m": "2.0", "accept_first_without_overlap": "false",
+            "min_common_cells": str(MIN_COMMON), "informative_by_base_rate": "true",
+            "separation_distance_m": str(APART_M)}
+UNCLEAR = {"association_margin": "1.5", "duplicate_distance_m": "3.0"}  # as recorded
+
+
+def number(text):
+    """4.0 -> 4 (as the grid writes its least scores and margins), 2.5 -> 2.5."""
+    value = float(text)
+    return int(value) if value.is_integer() else value
+
+
+def rule_of_config(path):
+    """The scored rule's parameters that a shipped matching config with the
+    separated selection among the passing candidates stands for, read from
+    the config itself (so that the page replays the file, not a copy of it).
+    Exits naming the file, the field and its value where the config is not a
+    rule the recorded candidates can replay."""
+    fields = {}
+    with open(path) as f:
+        for n, line in enumerate(f, 1):
+            line = line.split("#", 1)[0].strip()
+            if not line:
+                continue
+            key, sep, value = (part.strip() for part in line.partition(":"))
+            if not sep or not value:
+                sys.exit(f"{path}:{n}: expected 'field: value', not '{line}'")
+            fields[key] = value
+    shown = os.path.relpath(path, os.path.join(HERE, ".."))
+    if shown.startswith(".."):
+        shown = path
+
+    def refuse(key, why):
+        sys.exit(f"selection_study.py: {shown}: {key}: {fields.get(key, '(unset)')} {why}")
+
+    def take(key, cast=number):
+        if key not in fields:
+            refuse(key, "is needed to replay the rule")
+        try:
+            value = cast(fields[key])
+        except ValueError:
+            sys.exit(f"selection_study.py: {shown}: {key}: '{fields[key]}' is not a number")
+        del fields[key]
+        return value
+
+    if fields.get("selection") != "CANDIDATE_SELECTION_SEPARATED":
+        refuse("selection", "is not the separated selection")
+    del fields["selection"]
+    def same(key, want):
+        try:
+            return number(fields[key]) == number(want)
+        except ValueError:  # true, false
+            return fields[key] == want
+
+    for key, want in RECORDED.items():
+        if key not in fields or not same(key, want):
+            refuse(key, f"differs from the recorded candidates' {want}")
+        del fields[key]
+    clear = all(key in fields for key in UNCLEAR)  # unclear associations refused
+    for key, want in UNCLEAR.items():
+        if key in fields and not same(key, want):
+            refuse(key, f"differs from the recorded candidates' {want}")
+        fields.pop(key, None)
+    delta = None
+    if "outsupported_distance_m" in fields:
+        if not same("outsupported_distance_m", str(APART_M)):
+            refuse("outsupported_distance_m", f"is not the recorded {APART_M}")
+        del fields["outsupported_distance_m"]
+        delta = 1
+    params = {"w": float(take("separation_marked_weight")), "smin": take("separation_min_score"),
+              "margin": take("separation_margin"), "delta": delta, "gamma": 0,
+              "v": float(take("v_threshold")), "clear": clear,
+              "of_all": take("separation_among_passing", str) != "true"}
+    if fields:
+        key = sorted(fields)[0]
+        refuse(key, "is not a field the replay knows")
+    return params
+
+
+def shipped(name, label):
+    path = os.path.join(HERE, "..", "config", f"matching-{name}.txtpb")
+    return (f"config/matching-{name}.txtpb ({label})", scored, rule_of_config(path))
+
+
+SEPARATED_CLEAR = shipped("separated-clear", "the merger's until 2026-12-24")
+MERGER = shipped("regularized", "the merger's since 2026-12-24")
 
 
 def best_within(results, budget, counts):

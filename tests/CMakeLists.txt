@@ -68,6 +68,10 @@ add_dependencies(fleetmap_cli_test fleetmap)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME FleetStudyScript.HandMadeRows
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/fleet_study_test.py)
+# The selection study reads the rules it replays from the shipped configs
+# (scripts/selection_study.py rule_of_config), on hand-made configs.
+add_test(NAME SelectionStudyScript.RulesReadFromConfigs
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/selection_study_test.py)
 # The noise study's sums (scripts/noise_study.py), on hand-made eval directories.
 add_test(NAME NoiseStudyScript.HandMadeRuns
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/noise_study_test.py)

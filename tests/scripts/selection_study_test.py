@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+"""scripts/selection_study.py reads the rules it replays for the shipped
+matching configs from the configs themselves (rule_of_config): hand-made
+config files, and the refusals that name the file, field and value."""
+
+import os
+import sys
+import tempfile
+import unittest
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                "scripts"))
+import selection_study as ss  # noqa: E402
+
+MERGER_LIKE = """# a comment
+association_distance_m: 2.0
+accept_first_without_overlap: false
+min_common_cells: 3
+informative_by_base_rate: true
+v_threshold: 1.0
+outsupported_distance_m: 2.0
+association_margin: 1.5
+duplicate_distance_m: 3.0
+selection: CANDIDATE_SELECTION_SEPARATED
+separation_among_passing: true
+separation_marked_weight: 2.5
+separation_min_score: 4.0
+separation_margin: 5.0  # trailing comment
+separation_distance_m: 2.0
+"""
+
+
+class RuleOfConfigTest(unittest.TestCase):
+    def setUp(self):
+        self.dir = tempfile.TemporaryDirectory()
+        self.addCleanup(self.dir.cleanup)
+
+    def rule(self, text):
+        path = os.path.join(self.dir.name, "matching-x.txtpb")
+        with open(path, "w") as f:
+            f.write(text)
+        return ss.rule_of_config(path)
+
+    def refused(self, text):
+        with self.assertRaises(SystemExit) as e:
+            self.rule(text)
+        return str(e.exception.code)
+
+    def test_fields_become_the_scored_rules_parameters(self):
+        self.assertEqual(self.rule(MERGER_LIKE),
+                         {"w": 2.5, "smin": 4, "margin": 5, "delta": 1, "gamma": 0, "v": 1.0,
+                          "clear": True, "of_all": False})
+        # Integral scores print as the grid prints them ("smin 4", not 4.0).
+        self.assertIsInstance(self.rule(MERGER_LIKE)["smin"], int)
+        # Without the unclear-association fields, unclear candidates pass;
+        # without the outsupported rule, delta is off; the whole list's best
+        # must pass when the selection is not among the passing.
+        text = (MERGER_LIKE.replace("association_margin: 1.5\n", "")
+                .replace("duplicate_distance_m: 3.0\n", "")
+                .replace("outsupported_distance_m: 2.0\n", "")
+                .replace("separation_among_passing: true", "separation_among_passing: false"))
+        rule = self.rule(text)
+        self.assertFalse(rule["clear"])
+        self.assertIsNone(rule["delta"])
+        self.assertTrue(rule["of_all"])
+
+    def test_a_rule_the_candidates_cannot_replay_is_refused_by_field_and_value(self):
+        self.assertIn("matching-x.txtpb: min_common_cells: 4 differs from the recorded "
+                      "candidates' 3",
+                      self.refused(MERGER_LIKE.replace("min_common_cells: 3",
+                                                       "min_common_cells: 4")))
+        self.assertIn("selection: CANDIDATE_SELECTION_FIRST is not the separated selection",
+                      self.refused(MERGER_LIKE.replace("CANDIDATE_SELECTION_SEPARATED",
+                                                       "CANDIDATE_SELECTION_FIRST")))
+        self.assertIn("association_margin: 2.0 differs from the recorded candidates' 1.5",
+                      self.refused(MERGER_LIKE.replace("association_margin: 1.5",
+                                                       "association_margin: 2.0")))
+        self.assertIn("area_weighted_move: true is not a field the replay knows",
+                      self.refused(MERGER_LIKE + "area_weighted_move: true\n"))
+        self.assertIn("separation_margin: (unset) is needed to replay the rule",
+                      self.refused(MERGER_LIKE.replace("separation_margin: 5.0  # trailing "
+                                                       "comment\n", "")))
+        self.assertIn("separation_margin: 'five' is not a number",
+                      self.refused(MERGER_LIKE.replace("separation_margin: 5.0",
+                                                       "separation_margin: five")))
+        self.assertIn("expected 'field: value', not 'separation_margin'",
+                      self.refused(MERGER_LIKE.replace("separation_margin: 5.0",
+                                                       "separation_margin")))
+
+    def test_the_shipped_rules_are_read_from_their_configs(self):
+        here = os.path.dirname(os.path.abspath(__file__))
+        config = os.path.join(here, "..", "..", "config")
+        for name, (label, rule, params) in (("regularized", ss.MERGER),
+                                            ("separated-clear", ss.SEPARATED_CLEAR)):
+            self.assertTrue(label.startswith(f"config/matching-{name}.txtpb ("))
+            self.assertIs(rule, ss.scored)
+            self.assertEqual(params,
+                             ss.rule_of_config(os.path.join(config, f"matching-{name}.txtpb")))
+
+
+if __name__ == "__main__":
+    unittest.main()
