@@ -14,7 +14,9 @@
 # 2026-12-18 (late) and the one since 2026-12-24 on the room's walks and
 # tours; and the room at the thesis' scale
 # (config/scenarios/symmetric_room_22m.txtpb) with the thesis' options and,
-# on seeds 1-3, both of the merger's. About 15 minutes on one core.
+# on seeds 1-3, both of the merger's. Then the tables docs/evaluation.md
+# quotes from these directories are spliced in (scripts/splice_tables.py).
+# About 15 minutes on one core.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh build >/dev/null
@@ -79,3 +81,7 @@ for seed in 1 2 3; do
   build/tools/fleetmap eval --scenario "$room22" --seed "$seed" \
     --config config/matching-regularized.txtpb -o "docs/evaluation/room22m-regularized-seed$seed"
 done
+# The tables docs/evaluation.md quotes from these directories (each marked
+# "<!-- table: FILE ... -->"): replaced by the new ones. The figures its
+# prose quotes are not; read the diff.
+python3 scripts/splice_tables.py docs/evaluation.md

@@ -72,6 +72,9 @@ add_test(NAME FleetStudyScript.HandMadeRows
 # (scripts/selection_study.py rule_of_config), on hand-made configs.
 add_test(NAME SelectionStudyScript.RulesReadFromConfigs
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/selection_study_test.py)
+# Quoted tables of docs pages replaced by their files' (scripts/splice_tables.py).
+add_test(NAME SpliceTablesScript.HandMadePages
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/splice_tables_test.py)
 # The noise study's sums (scripts/noise_study.py), on hand-made eval directories.
 add_test(NAME NoiseStudyScript.HandMadeRuns
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/noise_study_test.py)
