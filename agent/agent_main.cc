@@ -76,6 +76,7 @@ class Agent {
     const ScenarioGeometry geometry(*scenario);
     ThesisEvaluationOptions eval;
     eval.seed = options_.seed;
+    eval.slam = options_.slam;
     eval.slam.hex_sides_m = {options_.hex_side_m};
     const TrackRun track_run = MakeTrackRun(eval, *track);
     const SimulatedRun run = SimulateTrack(geometry, *track, track_run.simulation);

@@ -1,6 +1,8 @@
 #include "agent/agent_options.h"
 
 #include <cmath>
+#include <string>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -56,6 +58,13 @@ Status AgentOptions::Validate() const {
   if (Status s = NonNegativeFinite("hex_side_m", hex_side_m); !s) return s;
   if (hex_side_m == 0.0) return std::unexpected(std::string("hex_side_m: value 0 must be > 0"));
   if (Status s = NonNegativeFinite("wait_for_merge_s", wait_for_merge_s); !s) return s;
+  if (Status s = slam.Validate(); !s) {
+    // "ChannelSlamOptions.FIELD: ..." names the field as the config does.
+    constexpr std::string_view kStruct = "ChannelSlamOptions.";
+    std::string error = s.error();
+    if (error.starts_with(kStruct)) error.erase(0, kStruct.size());
+    return std::unexpected("slam." + error);
+  }
   return dds.Validate();
 }
 
@@ -85,6 +94,21 @@ Result<AgentOptions> AgentOptionsFromProto(const proto::AgentConfig& config,
     if (g.has_publish_readings()) gnss.publish_readings = g.publish_readings();
     o.gnss = gnss;
     if (!config.has_agent_id()) o.agent_id = gnss.receiver.empty() ? "gnss" : gnss.receiver;
+  }
+  if (config.has_slam()) {
+    const proto::SlamAgentConfig& s = config.slam();
+    if (s.has_user_particles()) o.slam.user_particles = s.user_particles();
+    if (s.has_transmitter_particles()) o.slam.transmitter_particles = s.transmitter_particles();
+    if (s.has_transmitter_particles_per_m()) {
+      o.slam.transmitter_particles_per_m = s.transmitter_particles_per_m();
+    }
+    if (s.has_max_transmitter_particles()) {
+      o.slam.max_transmitter_particles = s.max_transmitter_particles();
+    }
+    if (s.has_regularization()) o.slam.regularization = s.regularization();
+    if (s.has_count_before_first_sighting()) {
+      o.slam.count_before_first_sighting = s.count_before_first_sighting();
+    }
   }
   Result<dds::DdsOptions> dds_options = dds::DdsOptionsFromProto(config.dds(), source);
   if (!dds_options) return std::unexpected(dds_options.error());

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/common/result.h"
+#include "core/slam/channel_slam.h"
 #include "idl/fleet.pb.h"
 #include "transport/dds_options.h"
 
@@ -35,6 +36,9 @@ struct AgentOptions {
   double wait_for_merge_s = 10.0;
   dds::DdsOptions dds;
   std::optional<GnssAgentOptions> gnss;  // set: GNSS mode
+  // Channel-SLAM's options (config slam { ... }); the agent sets the hexagon
+  // side (hex_side_m) and the seed (from seed and the track, as MakeTrackRun).
+  ChannelSlamOptions slam;
 
   Status Validate() const;
 };

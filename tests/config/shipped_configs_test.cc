@@ -161,5 +161,41 @@ TEST(AgentOptionsTest, GnssRulesNameTheField) {
               ::testing::HasSubstr("gnss.origin"));
 }
 
+// The agent's Channel-SLAM options: unset fields keep the filter's
+// defaults, set ones reach ChannelSlamOptions, and a bad value is refused
+// naming slam.FIELD and the value.
+TEST(AgentOptionsTest, SlamOptionsReachTheFilterAndNameTheirField) {
+  const auto parse = [](const std::string& text) {
+    proto::AgentConfig config;
+    const Status parsed = ParseTextProto(text, "agent.txtpb", config);
+    EXPECT_TRUE(parsed) << parsed.error();
+    return AgentOptionsFromProto(config, "agent.txtpb");
+  };
+  const auto plain = parse("scenario: \"s.txtpb\" track: 2");
+  ASSERT_TRUE(plain) << plain.error();
+  EXPECT_EQ(plain->slam.regularization, ChannelSlamOptions{}.regularization);
+  EXPECT_EQ(plain->slam.transmitter_particles, ChannelSlamOptions{}.transmitter_particles);
+  EXPECT_EQ(plain->slam.count_before_first_sighting,
+            ChannelSlamOptions{}.count_before_first_sighting);
+  const auto set = parse(
+      "scenario: \"s.txtpb\" track: 2 slam { user_particles: 50 transmitter_particles: 200 "
+      "transmitter_particles_per_m: 30 max_transmitter_particles: 900 regularization: 0 "
+      "count_before_first_sighting: false }");
+  ASSERT_TRUE(set) << set.error();
+  EXPECT_EQ(set->slam.user_particles, 50);
+  EXPECT_EQ(set->slam.transmitter_particles, 200);
+  EXPECT_EQ(set->slam.transmitter_particles_per_m, 30.0);
+  EXPECT_EQ(set->slam.max_transmitter_particles, 900);
+  EXPECT_EQ(set->slam.regularization, 0.0);
+  EXPECT_FALSE(set->slam.count_before_first_sighting);
+  const auto bad = parse("scenario: \"s.txtpb\" track: 2 slam { regularization: -1 }");
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), ::testing::HasSubstr("agent.txtpb: slam.regularization"));
+  EXPECT_THAT(bad.error(), ::testing::HasSubstr("-1"));
+  const auto few = parse("scenario: \"s.txtpb\" track: 2 slam { user_particles: 0 }");
+  ASSERT_FALSE(few);
+  EXPECT_THAT(few.error(), ::testing::HasSubstr("slam.user_particles"));
+}
+
 }  // namespace
 }  // namespace fleetmap
