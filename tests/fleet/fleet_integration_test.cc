@@ -260,7 +260,13 @@ struct GnssWatch {
   }
 };
 
-// The city block's walker1 and walker2 as GNSS agents, unthrottled.
+// The city block's walker1 and walker2 as GNSS agents at 60 times real
+// time: their 178 s take about 3 s, so that the test's own readers have
+// discovered an agent before it publishes its last map. Unthrottled (rate
+// 0) an agent published everything within milliseconds of starting and left
+// once the merger had fused it, and on a loaded machine (CI beside the
+// results scripts, 2026-12-24) the test's reader had not matched it by then
+// and never saw its maps.
 std::vector<ChildProcess> StartGnssAgents(std::uint32_t domain, const std::string& partition,
                                           const std::filesystem::path& dir,
                                           const std::vector<std::string>& extra) {
@@ -272,7 +278,7 @@ std::vector<ChildProcess> StartGnssAgents(std::uint32_t domain, const std::strin
                                      "--gnss-receiver",
                                      walker,
                                      "--rate",
-                                     "0",
+                                     "60",
                                      "--domain",
                                      std::to_string(domain),
                                      "--partition",
