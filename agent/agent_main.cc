@@ -86,6 +86,16 @@ class Agent {
     const double duration_s = run.measurements.empty() ? 0.0 : run.measurements.back().time_s;
     spdlog::info("{}: track {} \"{}\", {:.1f} m, {:.1f} s simulated at rate {}", options_.agent_id,
                  track->id, track->name, track->LengthM(), duration_s, options_.rate);
+    const ChannelSlamOptions& so = track_run.slam;
+    spdlog::info(
+        "{}: Channel-SLAM: {} user particles, {} particles per new transmitter{}, regularization "
+        "{}, counting before the first sighting {}",
+        options_.agent_id, so.user_particles, so.transmitter_particles,
+        so.transmitter_particles_per_m > 0.0
+            ? fmt::format(" ({} per metre of TOA, at most {})", so.transmitter_particles_per_m,
+                          so.max_transmitter_particles)
+            : "",
+        so.regularization, so.count_before_first_sighting ? "on" : "off");
 
     // Revisions continue across restarts of an agent: they start above the
     // wall-clock time in milliseconds (times 1000), so that a merger that
@@ -398,34 +408,30 @@ class Agent {
 int Main(int argc, char** argv) {
   (void)KeepLargeBlocksInHeap();  // maps of megabytes encoded per publication
   std::string config_path = std::string(FLEETMAP_CONFIG_DIR) + "/agent.txtpb";
-  std::optional<std::string> scenario, agent_id, partition;
-  std::optional<std::uint32_t> track, domain;
-  std::optional<double> rate, period, hex, wait;
-  std::optional<std::uint64_t> seed;
-  std::optional<std::string> gnss_scene, gnss_receiver, gnss_log;
-  bool gnss_publish_readings = false;
+  AgentOverrides o;
   std::string log_level = "info";
   CLI::App app(
       "fleetmap-agent: Channel-SLAM of one scenario track, its map published on DDS "
       "(docs/agent.md).");
   app.add_option("-c,--config", config_path, "agent config (proto AgentConfig, text format)")
       ->capture_default_str();
-  app.add_option("--scenario", scenario, "scenario file (overrides scenario)");
-  app.add_option("--track", track, "track id (overrides track)");
-  app.add_option("--agent-id", agent_id, "agent id, the DDS key (default agentNN)");
-  app.add_option("--rate", rate, "simulated seconds per second; 0: as fast as possible");
-  app.add_option("--publish-period", period, "simulated seconds between publications");
-  app.add_option("--hex-side", hex, "hexagon side of the published map, metres");
-  app.add_option("--seed", seed, "simulation and filter seed");
-  app.add_option("--wait-for-merge", wait, "seconds to wait for the last revision's report");
-  app.add_option("--gnss-scene", gnss_scene, "GNSS mode: a simulated scene (config/gnss/)");
-  app.add_option("--gnss-receiver", gnss_receiver, "GNSS mode: the scene's receiver id");
-  app.add_option("--gnss-log", gnss_log, "GNSS mode: a real NMEA 0183 log");
-  app.add_flag("--gnss-publish-readings", gnss_publish_readings,
+  app.add_option("--scenario", o.scenario, "scenario file (overrides scenario)");
+  app.add_option("--track", o.track, "track id (overrides track)");
+  app.add_option("--agent-id", o.agent_id, "agent id, the DDS key (default agentNN)");
+  app.add_option("--rate", o.rate, "simulated seconds per second; 0: as fast as possible");
+  app.add_option("--publish-period", o.publish_period_s, "simulated seconds between publications");
+  app.add_option("--hex-side", o.hex_side_m, "hexagon side of the published map, metres");
+  app.add_option("--seed", o.seed, "simulation and filter seed");
+  app.add_option("--wait-for-merge", o.wait_for_merge_s,
+                 "seconds to wait for the last revision's report");
+  app.add_option("--gnss-scene", o.gnss_scene, "GNSS mode: a simulated scene (config/gnss/)");
+  app.add_option("--gnss-receiver", o.gnss_receiver, "GNSS mode: the scene's receiver id");
+  app.add_option("--gnss-log", o.gnss_log, "GNSS mode: a real NMEA 0183 log");
+  app.add_flag("--gnss-publish-readings", o.gnss_publish_readings,
                "GNSS mode: also publish the fixes and SNR readings (fleetmap/gnss_readings), for a "
                "merger in joint loopy BP mode");
-  app.add_option("--domain", domain, "DDS domain id");
-  app.add_option("--partition", partition, "DDS partition");
+  app.add_option("--domain", o.domain, "DDS domain id");
+  app.add_option("--partition", o.partition, "DDS partition");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
@@ -438,23 +444,7 @@ int Main(int argc, char** argv) {
     std::cerr << "fleetmap-agent: " << s.error() << "\n";
     return 2;
   }
-  if (scenario) config.set_scenario(*scenario);
-  if (track) {
-    config.set_track(*track);
-    config.clear_agent_id();  // follows the track unless --agent-id says otherwise
-  }
-  if (agent_id) config.set_agent_id(*agent_id);
-  if (rate) config.set_rate(*rate);
-  if (period) config.set_publish_period_s(*period);
-  if (hex) config.set_hex_side_m(*hex);
-  if (seed) config.set_seed(*seed);
-  if (wait) config.set_wait_for_merge_s(*wait);
-  if (gnss_scene) config.mutable_gnss()->set_scene(*gnss_scene);
-  if (gnss_receiver) config.mutable_gnss()->set_receiver(*gnss_receiver);
-  if (gnss_log) config.mutable_gnss()->set_log(*gnss_log);
-  if (gnss_publish_readings) config.mutable_gnss()->set_publish_readings(true);
-  if (domain) config.mutable_dds()->set_domain_id(*domain);
-  if (partition) config.mutable_dds()->set_partition(*partition);
+  o.ApplyTo(config);
   Result<AgentOptions> options = AgentOptionsFromProto(config, config_path);
   if (!options) {
     std::cerr << "fleetmap-agent: " << options.error() << "\n";

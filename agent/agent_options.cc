@@ -117,4 +117,49 @@ Result<AgentOptions> AgentOptionsFromProto(const proto::AgentConfig& config,
   return o;
 }
 
+void AgentOverrides::ApplyTo(proto::AgentConfig& config) const {
+  if (scenario) config.set_scenario(*scenario);
+  if (track) {
+    config.set_track(*track);
+    config.clear_agent_id();  // follows the track unless --agent-id says otherwise
+  }
+  if (agent_id) config.set_agent_id(*agent_id);
+  if (rate) config.set_rate(*rate);
+  if (publish_period_s) config.set_publish_period_s(*publish_period_s);
+  if (hex_side_m) config.set_hex_side_m(*hex_side_m);
+  if (seed) config.set_seed(*seed);
+  if (wait_for_merge_s) config.set_wait_for_merge_s(*wait_for_merge_s);
+  if (gnss_scene) config.mutable_gnss()->set_scene(*gnss_scene);
+  if (gnss_receiver) config.mutable_gnss()->set_receiver(*gnss_receiver);
+  if (gnss_log) config.mutable_gnss()->set_log(*gnss_log);
+  if (gnss_publish_readings) config.mutable_gnss()->set_publish_readings(true);
+  if (domain) config.mutable_dds()->set_domain_id(*domain);
+  if (partition) config.mutable_dds()->set_partition(*partition);
+}
+
+std::vector<std::string> AgentOverrides::Flags() const {
+  std::vector<std::string> flags;
+  const auto add = [&flags](const char* flag, const auto& value) {
+    if (value) {
+      flags.push_back(flag);
+      flags.push_back(fmt::format("{}", *value));
+    }
+  };
+  add("--scenario", scenario);
+  add("--track", track);
+  add("--agent-id", agent_id);
+  add("--rate", rate);
+  add("--publish-period", publish_period_s);
+  add("--hex-side", hex_side_m);
+  add("--seed", seed);
+  add("--wait-for-merge", wait_for_merge_s);
+  add("--gnss-scene", gnss_scene);
+  add("--gnss-receiver", gnss_receiver);
+  add("--gnss-log", gnss_log);
+  if (gnss_publish_readings) flags.push_back("--gnss-publish-readings");
+  add("--domain", domain);
+  add("--partition", partition);
+  return flags;
+}
+
 }  // namespace fleetmap

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/common/result.h"
 #include "core/slam/channel_slam.h"
@@ -47,6 +48,26 @@ struct AgentOptions {
 // source and name the field.
 Result<AgentOptions> AgentOptionsFromProto(const proto::AgentConfig& config,
                                            const std::string& source);
+
+// What fleetmap-agent's command line sets over its config file, each flag
+// named after its field (docs/agent.md); fleetmap fleet gives every agent
+// its track's the same way. Unset: the config file's value.
+struct AgentOverrides {
+  std::optional<std::string> scenario;
+  std::optional<std::uint32_t> track;  // also clears agent_id unless agent_id is set
+  std::optional<std::string> agent_id;
+  std::optional<double> rate, publish_period_s, hex_side_m;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> wait_for_merge_s;
+  std::optional<std::string> gnss_scene, gnss_receiver, gnss_log;
+  bool gnss_publish_readings = false;
+  std::optional<std::uint32_t> domain;
+  std::optional<std::string> partition;
+
+  void ApplyTo(proto::AgentConfig& config) const;
+  // The fleetmap-agent flags that set these (without the program's name).
+  std::vector<std::string> Flags() const;
+};
 
 }  // namespace fleetmap
 

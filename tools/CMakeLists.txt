@@ -13,7 +13,7 @@ add_library(fleetmap_tools STATIC report.cc command_line.cc matching_flags.cc ma
                                   scenario_command.cc render_command.cc simulate_command.cc eval_command.cc
                                   slam_command.cc sensor_flags.cc fleet_command.cc gnss_command.cc
                                   export/octomap_export.cc)
-target_link_libraries(fleetmap_tools PUBLIC fleetmap_core fleetmap_render fleetmap_merger_dds
+target_link_libraries(fleetmap_tools PUBLIC fleetmap_core fleetmap_render fleetmap_merger_dds fleetmap_agent
                                            fleetmap_process CLI11::CLI11
                                            nlohmann_json::nlohmann_json fmt::fmt
                                     PRIVATE ${OCTOMAP_LIBRARIES})

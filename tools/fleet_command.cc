@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "agent/agent_options.h"
 #include "core/evaluation/thesis_evaluation.h"
 #include "core/io/atomic_file.h"
 #include "core/io/map_file.h"
@@ -50,6 +51,7 @@ struct FleetArgs {
   std::string partition = "fleetmap";
   std::string out_dir = "out/fleet";
   std::string merger_config = std::string(FLEETMAP_CONFIG_DIR) + "/merger.txtpb";
+  std::string agent_config = std::string(FLEETMAP_CONFIG_DIR) + "/agent.txtpb";
   std::string agent_bin = FLEETMAP_AGENT_BIN;
   std::string merger_bin = FLEETMAP_MERGER_BIN;
   double timeout_s = 600.0;
@@ -130,6 +132,44 @@ struct AgentRun {
   std::optional<ChildProcess> process;
 };
 
+// What every agent is told over its config (agent_config): the fleet's
+// scenario, track, pace, hexagon, seed and DDS.
+AgentOverrides AgentFlags(const FleetArgs& args, const ScenarioTrack& track, double hex_side_m) {
+  AgentOverrides o;
+  o.scenario = args.scenario;
+  o.track = track.id;
+  o.rate = args.rate;
+  o.publish_period_s = args.publish_period_s;
+  o.hex_side_m = hex_side_m;
+  o.seed = args.seed;
+  o.wait_for_merge_s = 20.0;
+  o.domain = args.domain;
+  o.partition = args.partition;
+  return o;
+}
+
+// The agents' config as every agent will read it, so that a bad one fails
+// before anything starts. The fleet runs Channel-SLAM agents of the
+// scenario's tracks: a gnss block is refused.
+Status CheckAgentConfig(const FleetArgs& args, const Scenario& scenario, double hex_side_m) {
+  proto::AgentConfig config;
+  if (Status s = ReadTextProtoFile(args.agent_config, config); !s) return s;
+  if (config.has_gnss()) {
+    return std::unexpected(fmt::format(
+        "{}: gnss: fleetmap fleet runs Channel-SLAM agents on the tracks of {}; a GNSS agent "
+        "config cannot be used here",
+        args.agent_config, args.scenario));
+  }
+  for (const ScenarioTrack& track : scenario.tracks) {
+    proto::AgentConfig c = config;
+    AgentFlags(args, track, hex_side_m).ApplyTo(c);
+    if (Result<AgentOptions> o = AgentOptionsFromProto(c, args.agent_config); !o) {
+      return std::unexpected(o.error());
+    }
+  }
+  return {};
+}
+
 std::string Seconds(Clock::time_point since) {
   return fmt::format("{:6.1f} s", std::chrono::duration<double>(Clock::now() - since).count());
 }
@@ -162,6 +202,10 @@ int RunFleet(const FleetArgs& args) {
     return 2;
   }
   const double hex_side_m = merger_options->hex_side_m;
+  if (Status s = CheckAgentConfig(args, *scenario, hex_side_m); !s) {
+    std::cerr << "fleetmap fleet: --agent-config: " << s.error() << "\n";
+    return 2;
+  }
   const std::filesystem::path out = args.out_dir;
   const std::filesystem::path logs = out / "logs";
   const std::filesystem::path state = out / "merger-state";
@@ -199,12 +243,9 @@ int RunFleet(const FleetArgs& args) {
     run.world_from_map = world_from_filter * MakeTrackRun(eval, track).stored_from_filter.inverse();
     run.log = logs / (run.id + ".log");
     std::filesystem::remove(run.log, ec);
-    auto p = ChildProcess::Spawn(
-        {args.agent_bin, "--scenario", args.scenario, "--track", std::to_string(track.id), "--rate",
-         fmt::format("{}", args.rate), "--publish-period", fmt::format("{}", args.publish_period_s),
-         "--hex-side", fmt::format("{}", hex_side_m), "--seed", std::to_string(args.seed),
-         "--wait-for-merge", "20", "--domain", domain, "--partition", args.partition},
-        run.log);
+    std::vector<std::string> argv = {args.agent_bin, "--config", args.agent_config};
+    for (std::string& f : AgentFlags(args, track, hex_side_m).Flags()) argv.push_back(std::move(f));
+    auto p = ChildProcess::Spawn(argv, run.log);
     if (!p) {
       std::cerr << "fleetmap fleet: " << p.error() << "\n";
       return 1;  // the destructors stop what was started
@@ -305,6 +346,7 @@ int RunFleet(const FleetArgs& args) {
   nlohmann::json summary;
   summary["command"] = args.command_line;
   summary["scenario"] = args.scenario;
+  summary["agent_config"] = args.agent_config;
   summary["anchor"] = o.merged->anchor_agent_id;
   summary["merged_revision"] = o.merged->map.revision;
   std::cout << fmt::format("{:<9} {:>17} {:<34} {:>8} {:>8} {:>10} {:>16}\n", "agent", "revision",
@@ -423,6 +465,10 @@ void RegisterFleetCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("-o,--out", args->out_dir, "output directory (merged map, picture, logs)")
       ->capture_default_str();
   cmd->add_option("--merger-config", args->merger_config, "config of fleetmap-merger")
+      ->capture_default_str();
+  cmd->add_option("--agent-config", args->agent_config,
+                  "config of every fleetmap-agent (its slam { ... } options; the fleet sets the "
+                  "scenario, track, pace, hexagon side, seed and DDS)")
       ->capture_default_str();
   cmd->add_option("--agent-bin", args->agent_bin, "fleetmap-agent binary")->capture_default_str();
   cmd->add_option("--merger-bin", args->merger_bin, "fleetmap-merger binary")

@@ -197,5 +197,43 @@ TEST(AgentOptionsTest, SlamOptionsReachTheFilterAndNameTheirField) {
   EXPECT_THAT(few.error(), ::testing::HasSubstr("slam.user_particles"));
 }
 
+// The agent's command line over its config: every override set reaches
+// its field, Flags() spells the flags fleetmap fleet passes, --track clears
+// the config's agent_id, and what is unset stays the file's.
+TEST(AgentOptionsTest, OverridesSetTheirFieldsAndSpellTheirFlags) {
+  proto::AgentConfig config;
+  const Status parsed = ParseTextProto(
+      "scenario: \"a.txtpb\" track: 1 agent_id: \"x\" seed: 4 rate: 1 slam { regularization: 0 }",
+      "agent.txtpb", config);
+  ASSERT_TRUE(parsed) << parsed.error();
+  AgentOverrides o;
+  EXPECT_TRUE(o.Flags().empty());
+  o.scenario = "b.txtpb";
+  o.track = 7;
+  o.rate = 0.5;
+  o.hex_side_m = 2.0;
+  o.domain = 51;
+  o.partition = "p";
+  o.ApplyTo(config);
+  EXPECT_EQ(config.scenario(), "b.txtpb");
+  EXPECT_EQ(config.track(), 7u);
+  EXPECT_FALSE(config.has_agent_id());
+  EXPECT_EQ(config.seed(), 4u);
+  EXPECT_EQ(config.rate(), 0.5);
+  EXPECT_EQ(config.hex_side_m(), 2.0);
+  EXPECT_EQ(config.dds().domain_id(), 51u);
+  EXPECT_EQ(config.dds().partition(), "p");
+  EXPECT_EQ(config.slam().regularization(), 0.0);
+  EXPECT_THAT(o.Flags(),
+              ::testing::ElementsAre("--scenario", "b.txtpb", "--track", "7", "--rate", "0.5",
+                                     "--hex-side", "2", "--domain", "51", "--partition", "p"));
+  o.agent_id = "y";
+  o.gnss_publish_readings = true;
+  o.ApplyTo(config);
+  EXPECT_EQ(config.agent_id(), "y");
+  EXPECT_TRUE(config.gnss().publish_readings());
+  EXPECT_THAT(o.Flags(), ::testing::Contains("--gnss-publish-readings"));
+}
+
 }  // namespace
 }  // namespace fleetmap

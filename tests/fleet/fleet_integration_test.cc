@@ -440,6 +440,56 @@ TEST(FleetIntegrationTest, FleetCommandRunsMergesAndStopsEveryProcess) {
   for (const pid_t p : pids) EXPECT_NE(kill(p, 0), 0) << "pid " << p << " still running";
 }
 
+// --agent-config reaches every agent (its Channel-SLAM options, logged at
+// its start), while the fleet still sets each agent's track, seed and DDS;
+// a bad agent config or a GNSS one is refused before anything starts.
+TEST(FleetIntegrationTest, FleetCommandGivesEveryAgentItsConfig) {
+  testing::ScopedTempDir dir;
+  const auto config = dir.path() / "agents.txtpb";
+  std::ofstream(config) << "scenario: \"elsewhere.txtpb\" track: 9 seed: 5\n"
+                           "slam { transmitter_particles: 60 regularization: 0.25 "
+                           "count_before_first_sighting: false }\n"
+                           "dds { domain_id: 3 partition: \"other\" }\n";
+  const std::string partition = UniquePartition("fleetcfg");
+  const auto r = testing::RunCommand(
+      {kCli, "fleet", "--scenario", kScenario, "--agents", "2", "--rate", "0", "--domain", "60",
+       "--partition", partition, "--out", (dir.path() / "out").string(), "--merger-config",
+       kMergerConfig, "--agent-config", config.string()},
+      180);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(Slurp(dir.path() / "out/summary.json"));
+  EXPECT_EQ(summary["agent_config"], config.string());
+  ASSERT_EQ(summary["agents"].size(), 2u);
+  for (const char* id : {"agent01", "agent02"}) {
+    const std::string log = Slurp(dir.path() / "out/logs" / (std::string(id) + ".log"));
+    EXPECT_THAT(log, HasSubstr(std::string(id) +
+                               ": Channel-SLAM: 100 user particles, 60 particles per new "
+                               "transmitter, regularization 0.25, counting before the first "
+                               "sighting off"))
+        << log;
+  }
+  EXPECT_GE(summary["agents_merged"].get<int>(), 1);
+
+  // A refused config: exit 2 with the message, and no process started.
+  const auto refused = [&](const std::string& name, const std::string& text) {
+    const auto path = dir.path() / name;
+    if (!text.empty()) std::ofstream(path) << text;
+    const auto run = testing::RunCommand(
+        {kCli, "fleet", "--scenario", kScenario, "--agents", "2", "--domain", "60", "--partition",
+         partition, "--out", (dir.path() / "refused").string(), "--agent-config", path.string()});
+    EXPECT_EQ(run.exit_code, 2) << name;
+    EXPECT_TRUE(AnnouncedPids(run.err).empty()) << run.err;
+    return run.err;
+  };
+  const std::string bad = refused("bad.txtpb", "slam { regularization: -1 }\n");
+  EXPECT_THAT(bad, HasSubstr("--agent-config: " + (dir.path() / "bad.txtpb").string() +
+                             ": slam.regularization"));
+  EXPECT_THAT(bad, HasSubstr("-1"));
+  EXPECT_THAT(refused("gnss.txtpb", "gnss { log: \"x.nmea\" }\n"),
+              HasSubstr((dir.path() / "gnss.txtpb").string() + ": gnss:"));
+  EXPECT_THAT(refused("none.txtpb", ""), HasSubstr("none.txtpb"));
+}
+
 TEST(FleetIntegrationTest, CtrlCStopsEveryProcessTheFleetStarted) {
   testing::ScopedTempDir dir;
   const auto log = dir.path() / "fleet.log";
