@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <string>
-#include <string_view>
 
 #include <fmt/format.h>
 
@@ -58,13 +57,8 @@ Status AgentOptions::Validate() const {
   if (Status s = NonNegativeFinite("hex_side_m", hex_side_m); !s) return s;
   if (hex_side_m == 0.0) return std::unexpected(std::string("hex_side_m: value 0 must be > 0"));
   if (Status s = NonNegativeFinite("wait_for_merge_s", wait_for_merge_s); !s) return s;
-  if (Status s = slam.Validate(); !s) {
-    // "ChannelSlamOptions.FIELD: ..." names the field as the config does.
-    constexpr std::string_view kStruct = "ChannelSlamOptions.";
-    std::string error = s.error();
-    if (error.starts_with(kStruct)) error.erase(0, kStruct.size());
-    return std::unexpected("slam." + error);
-  }
+  // Named as the config names them: "slam.FIELD".
+  if (Status s = slam.Validate("slam."); !s) return s;
   return dds.Validate();
 }
 

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <tuple>
 
 #include <Eigen/Eigenvalues>
@@ -15,9 +16,10 @@
 namespace fleetmap {
 namespace {
 
-std::string Violation(const std::string& field, double value, const char* rule) {
+std::string Violation(std::string_view prefix, const std::string& field, double value,
+                      const char* rule) {
   std::ostringstream out;
-  out << "ChannelSlamOptions." << field << ": value " << value << " " << rule;
+  out << prefix << field << ": value " << value << " " << rule;
   return out.str();
 }
 
@@ -55,23 +57,24 @@ std::vector<std::size_t> Systematic(const std::vector<double>& weights, std::siz
 
 }  // namespace
 
-Status ChannelSlamOptions::Validate() const {
-  if (user_particles < 1) return Error(Violation("user_particles", user_particles, "must be >= 1"));
+Status ChannelSlamOptions::Validate(std::string_view prefix) const {
+  if (user_particles < 1)
+    return Error(Violation(prefix, "user_particles", user_particles, "must be >= 1"));
   if (transmitter_particles < 1) {
-    return Error(Violation("transmitter_particles", transmitter_particles, "must be >= 1"));
+    return Error(Violation(prefix, "transmitter_particles", transmitter_particles, "must be >= 1"));
   }
   if (min_transmitter_particles < 1 || min_transmitter_particles > transmitter_particles) {
-    return Error(Violation("min_transmitter_particles", min_transmitter_particles,
+    return Error(Violation(prefix, "min_transmitter_particles", min_transmitter_particles,
                            "must be in [1, transmitter_particles]"));
   }
   if (!std::isfinite(transmitter_particles_per_m) || transmitter_particles_per_m < 0.0) {
-    return Error(Violation("transmitter_particles_per_m", transmitter_particles_per_m,
+    return Error(Violation(prefix, "transmitter_particles_per_m", transmitter_particles_per_m,
                            "must be finite and >= 0"));
   }
   // The maximum bounds the count by the ray only; without it,
   // transmitter_particles alone counts, however large.
   if (transmitter_particles_per_m > 0.0 && max_transmitter_particles < transmitter_particles) {
-    return Error(Violation("max_transmitter_particles", max_transmitter_particles,
+    return Error(Violation(prefix, "max_transmitter_particles", max_transmitter_particles,
                            "must be >= transmitter_particles when transmitter_particles_per_m "
                            "is set"));
   }
@@ -81,26 +84,29 @@ Status ChannelSlamOptions::Validate() const {
                                 {"transmitter_std_m", transmitter_std_m},
                                 {"clock_std_m", clock_std_m},
                                 {"roughening_m", roughening_m}}) {
-    if (!std::isfinite(v) || v < 0.0) return Error(Violation(name, v, "must be finite and >= 0"));
+    if (!std::isfinite(v) || v < 0.0)
+      return Error(Violation(prefix, name, v, "must be finite and >= 0"));
   }
   for (const auto& [name, v] : {std::pair{"toa_std_m", toa_std_m},
                                 {"aoa_std_rad", aoa_std_rad},
                                 {"grid_cell_m", grid_cell_m}}) {
-    if (!std::isfinite(v) || v <= 0.0) return Error(Violation(name, v, "must be finite and > 0"));
+    if (!std::isfinite(v) || v <= 0.0)
+      return Error(Violation(prefix, name, v, "must be finite and > 0"));
   }
   if (!std::isfinite(regularization) || regularization < 0.0) {
-    return Error(Violation("regularization", regularization, "must be finite and >= 0 (0: off)"));
+    return Error(
+        Violation(prefix, "regularization", regularization, "must be finite and >= 0 (0: off)"));
   }
   if (particles_per_cell < 1) {
-    return Error(Violation("particles_per_cell", particles_per_cell, "must be >= 1"));
+    return Error(Violation(prefix, "particles_per_cell", particles_per_cell, "must be >= 1"));
   }
   if (!(resample_fraction > 0.0 && resample_fraction <= 1.0)) {
-    return Error(Violation("resample_fraction", resample_fraction, "is outside (0, 1]"));
+    return Error(Violation(prefix, "resample_fraction", resample_fraction, "is outside (0, 1]"));
   }
-  if (hex_sides_m.empty()) return Error("ChannelSlamOptions.hex_sides_m: empty, need one size");
+  if (hex_sides_m.empty()) return Error(std::string(prefix) + "hex_sides_m: empty, need one size");
   for (std::size_t i = 0; i < hex_sides_m.size(); ++i) {
     if (!std::isfinite(hex_sides_m[i]) || hex_sides_m[i] <= 0.0) {
-      return Error(Violation("hex_sides_m[" + std::to_string(i) + "]", hex_sides_m[i],
+      return Error(Violation(prefix, "hex_sides_m[" + std::to_string(i) + "]", hex_sides_m[i],
                              "must be finite and > 0"));
     }
   }

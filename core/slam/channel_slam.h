@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -88,7 +89,9 @@ struct ChannelSlamOptions {
   bool count_before_first_sighting = true;
   std::uint64_t seed = 1;
 
-  Status Validate() const;
+  // Errors name the field after prefix: "ChannelSlamOptions.FIELD: value
+  // ...", or as a config names the block (the agent's "slam.").
+  Status Validate(std::string_view prefix = "ChannelSlamOptions.") const;
 };
 
 // The position-estimation stage of Channel-SLAM as a Rao-Blackwellized
