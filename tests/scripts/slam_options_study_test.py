@@ -88,6 +88,31 @@ class SlamOptionsStudyTest(EvalDirsTestCase):
         self.assertIn("--variant wants NAME=LABEL (NAME without ':'), not 'slow'",
                       str(e.exception.code))
 
+    def test_title_columns_and_totals(self):
+        # Two thresholds of a matching option over two seeds: the totals row
+        # sums each column's pairs, the heading and first line say what the
+        # columns are.
+        write_run(self.path("a1"), 6, 10, 0, 8, [(5, 1.0, 1)], merged=3)
+        write_run(self.path("a2"), 5, 9, 0, 8, [(5, 1.0, 1)], merged=3)
+        write_run(self.path("b1"), 4, 6, 0, 5, [(5, 1.0, 1)], merged=1)
+        for d in ("a1", "a2", "b1"):
+            write_wrong_merges(self.path(d), [])
+        text = run(["--made-by=scripts/run-reliability-sweep.sh", "--title=the threshold",
+                    "--columns=the threshold of each column", "--totals",
+                    "--variant=t1=`t: 1`", "--variant=t05=`t: 0.5`",
+                    f"room:t1:regularized:1={self.path('a1')}",
+                    f"room:t1:regularized:2={self.path('a2')}",
+                    f"room:t05:regularized:1={self.path('b1')}"])
+        self.assertTrue(text.startswith("# The check stage against the threshold\n"), text)
+        self.assertIn("Made by `scripts/run-reliability-sweep.sh` (`fleetmap eval --scenario "
+                      "FILE --seed S`, with the threshold of each column).", text)
+        self.assertIn("| Row | Thesis | `t: 1` | `t: 0.5` |", text)
+        self.assertIn(f"| {sos.COUNTED} | | 19 | 6 |", text)
+        self.assertNotIn(sos.COUNTED, run([f"room:defaults:regularized:1={self.path('a1')}"]))
+        with self.assertRaises(SystemExit) as e:
+            run(["--total", f"room:defaults:regularized:1={self.path('a1')}"])
+        self.assertIn("unknown option '--total'", str(e.exception.code))
+
     def test_bad_input_is_named(self):
         with self.assertRaises(SystemExit) as e:
             run(["1-3:faster:defaults:1=/x"])
