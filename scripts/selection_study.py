@@ -8,6 +8,7 @@ candidates and their evidence), replays the rule the dumps were made with
 duplicate_distance_m 3) and checks that it picks exactly the candidate the
 real check stage accepted, then
 replays two families of rules over a grid of their parameters and reports
+(overall, and the best rule of each scene)
 the successes (the criterion of thesis 4.2: a merge succeeds if its candidate
 is right, a rejection if the plain method was wrong), the wrong merges and
 those placed wrong (turned more than 10 degrees) of each, at 1 m, over every
@@ -331,6 +332,32 @@ def by_scene(mine, theirs):
     return out
 
 
+def scene_counts(per):
+    """{scene: [successes, pairs, wrong merges, placed wrong]} of a rule's
+    counts per (label, configuration), labels "SCENE seed N", summed over
+    the seeds and configurations."""
+    out = {}
+    for (label, _), c in per.items():
+        sums = out.setdefault(label.rsplit(" seed ", 1)[0], [0] * 4)
+        for k in range(4):
+            sums[k] += c[k]
+    return out
+
+
+def best_per_scene(results):
+    """{scene: (result, its scene_counts)}: per scene, the rule with the most
+    successes there among those with no wrong merge there (ties: the
+    earlier). results are (name, rule, params, totals, per), as main builds
+    them."""
+    best = {}
+    for r in results:
+        counts = scene_counts(r[4])
+        for scene, c in counts.items():
+            if c[2] == 0 and (scene not in best or c[0] > best[scene][1][scene][0]):
+                best[scene] = (r, counts)
+    return best
+
+
 def main(argv):
     sets = load_sets(argv, "selection_study.py")
     # The study's rule replayed must pick what the check stage picked.
@@ -388,6 +415,25 @@ def main(argv):
           f"one: {len(dominating)}; the ten with the most successes:\n")
     for r in sorted(dominating, key=lambda r: (-r[3][0], r[3][2], r[3][3]))[:10]:
         print(f"- {r[0]}: {r[3][0]} successes, {r[3][2]} wrong merges, {r[3][3]} placed wrong")
+    scenes = list(scene_counts(base[1]))
+    print("\n## The best rule of each scene\n")
+    print("Per scene, over the seeds of the train set: of the grid's rules, the one with the most "
+          "successes on that scene among those with no wrong merge there, and what it does on "
+          "every scene over the same seeds: success rate (wrong merges, placed wrong). A rule "
+          "best for one scene that merges wrongly on another is one no merger can use for "
+          "both: it does not know which scene its maps come from.\n")
+    print("| Best for | Rule | " + " | ".join(scenes) + " |")
+    print("|---|---|" + "---:|" * len(scenes))
+    merger_counts = scene_counts(total(train, MERGER[1], **MERGER[2])[1])
+    shown_rows = [(f"({MERGER[0]})", describe("scored:", MERGER[2]), merger_counts)]
+    best = best_per_scene(results)
+    for scene in scenes:
+        if scene in best:
+            shown_rows.append((scene, best[scene][0][0], best[scene][1]))
+    for name, rule_name, counts in shown_rows:
+        print(f"| {name} | {rule_name} | " + " | ".join(
+            f"{pct(counts[sc][0], counts[sc][1])} ({counts[sc][2]}, {counts[sc][3]})"
+            for sc in scenes) + " |")
     for which, data in sets.items():
         if not data:
             continue

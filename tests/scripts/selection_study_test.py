@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """scripts/selection_study.py reads the rules it replays for the shipped
 matching configs from the configs themselves (rule_of_config): hand-made
-config files, and the refusals that name the file, field and value."""
+config files, and the refusals that name the file, field and value; and it
+finds the best rule of each scene (best_per_scene) on hand-made counts."""
 
 import os
 import sys
@@ -96,6 +97,26 @@ class RuleOfConfigTest(unittest.TestCase):
             self.assertIs(rule, ss.scored)
             self.assertEqual(params,
                              ss.rule_of_config(os.path.join(config, f"matching-{name}.txtpb")))
+
+
+class BestPerSceneTest(unittest.TestCase):
+    def test_counts_sum_per_scene_and_the_best_has_no_wrong_merge_there(self):
+        def result(name, per):
+            return (name, None, {}, None, per)
+        def counts(room1, room2, office):
+            return {("room seed 1", "NT 3"): room1, ("room seed 2", "NT 3"): room2,
+                    ("office seed 1", "NT 3"): office}
+        a = result("a", counts((5, 10, 0, 0), (4, 10, 1, 1), (6, 8, 0, 0)))
+        b = result("b", counts((6, 10, 0, 0), (6, 10, 0, 0), (7, 8, 2, 0)))
+        c = result("c", counts((6, 10, 0, 0), (6, 10, 0, 0), (5, 8, 0, 0)))
+        self.assertEqual(ss.scene_counts(a[4]), {"room": [9, 20, 1, 1], "office": [6, 8, 0, 0]})
+        best = ss.best_per_scene([a, b, c])
+        # room: a merges wrongly there; b and c tie, the earlier wins.
+        self.assertEqual(best["room"][0][0], "b")
+        self.assertEqual(best["room"][1]["office"], [7, 8, 2, 0])
+        # office: b merges wrongly there; a beats c.
+        self.assertEqual(best["office"][0][0], "a")
+        self.assertEqual(ss.best_per_scene([b]), {"room": (b, ss.scene_counts(b[4]))})
 
 
 if __name__ == "__main__":
