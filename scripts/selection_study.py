@@ -344,14 +344,16 @@ def scene_counts(per):
     return out
 
 
-def best_per_scene(results):
+def best_per_scene(results, everywhere=False):
     """{scene: (result, its scene_counts)}: per scene, the rule with the most
-    successes there among those with no wrong merge there (ties: the
-    earlier). results are (name, rule, params, totals, per), as main builds
-    them."""
+    successes there among those with no wrong merge there (with everywhere:
+    on any scene; ties: the earlier). results are (name, rule, params,
+    totals, per), as main builds them."""
     best = {}
     for r in results:
         counts = scene_counts(r[4])
+        if everywhere and any(c[2] for c in counts.values()):
+            continue
         for scene, c in counts.items():
             if c[2] == 0 and (scene not in best or c[0] > best[scene][1][scene][0]):
                 best[scene] = (r, counts)
@@ -421,15 +423,17 @@ def main(argv):
           "successes on that scene among those with no wrong merge there, and what it does on "
           "every scene over the same seeds: success rate (wrong merges, placed wrong). A rule "
           "best for one scene that merges wrongly on another is one no merger can use for "
-          "both: it does not know which scene its maps come from.\n")
+          "both: it does not know which scene its maps come from. The rows \"no wrong merge on any "
+          "scene\" choose among the rules that merge no pair of the train set wrongly.\n")
     print("| Best for | Rule | " + " | ".join(scenes) + " |")
     print("|---|---|" + "---:|" * len(scenes))
     merger_counts = scene_counts(total(train, MERGER[1], **MERGER[2])[1])
     shown_rows = [(f"({MERGER[0]})", describe("scored:", MERGER[2]), merger_counts)]
-    best = best_per_scene(results)
-    for scene in scenes:
-        if scene in best:
-            shown_rows.append((scene, best[scene][0][0], best[scene][1]))
+    for everywhere, suffix in ((False, ""), (True, ", no wrong merge on any scene")):
+        best = best_per_scene(results, everywhere)
+        for scene in scenes:
+            if scene in best:
+                shown_rows.append((scene + suffix, best[scene][0][0], best[scene][1]))
     for name, rule_name, counts in shown_rows:
         print(f"| {name} | {rule_name} | " + " | ".join(
             f"{pct(counts[sc][0], counts[sc][1])} ({counts[sc][2]}, {counts[sc][3]})"

@@ -117,6 +117,10 @@ class BestPerSceneTest(unittest.TestCase):
         # office: b merges wrongly there; a beats c.
         self.assertEqual(best["office"][0][0], "a")
         self.assertEqual(ss.best_per_scene([b]), {"room": (b, ss.scene_counts(b[4]))})
+        # Everywhere: b merges wrongly on office and a on room; c alone is left.
+        everywhere = ss.best_per_scene([a, b, c], everywhere=True)
+        self.assertEqual({scene: r[0][0] for scene, r in everywhere.items()},
+                         {"room": "c", "office": "c"})
 
 
 if __name__ == "__main__":
