@@ -8,7 +8,8 @@ candidates and their evidence), replays the rule the dumps were made with
 duplicate_distance_m 3) and checks that it picks exactly the candidate the
 real check stage accepted, then
 replays two families of rules over a grid of their parameters and reports
-(overall, and the best rule of each scene)
+(overall, and the best rule of each scene), and the merger's rule loosened
+where the plain method lists no rival (loosened),
 the successes (the criterion of thesis 4.2: a merge succeeds if its candidate
 is right, a rejection if the plain method was wrong), the wrong merges and
 those placed wrong (turned more than 10 degrees) of each, at 1 m, over every
@@ -116,6 +117,18 @@ def scored(pair, w=3.0, smin=3, margin=5, delta=1, gamma=0, v=1.0, clear=True, o
                 score[j] > score[best] - margin):
             return None
     return best
+
+
+def loosened(pair, loose, gamma_r=0):
+    """The merger's rule made looser where the geometry is unambiguous: the
+    candidate the scored rule with the `loose` parameters picks is taken if
+    the plain method lists no candidate elsewhere that associates at least
+    (its associations - gamma_r); otherwise the merger's rule decides."""
+    i = scored(pair, **loose)
+    if i is not None and not any(pair.far[i][j] and pair.a[j] >= pair.a[i] - gamma_r
+                                 for j in range(len(pair.candidates))):
+        return i
+    return scored(pair, **MERGER[2])
 
 
 def load(directory):
@@ -438,6 +451,22 @@ def main(argv):
         print(f"| {name} | {rule_name} | " + " | ".join(
             f"{pct(counts[sc][0], counts[sc][1])} ({counts[sc][2]}, {counts[sc][3]})"
             for sc in scenes) + " |")
+    print("\n## The merger's rule loosened where no rival is listed\n")
+    print("The scored rule with a smaller weight w and least score smin (the rest as the "
+          "merger's) takes its candidate when the plain method lists no candidate elsewhere "
+          "that associates at least as many transmitters, less gamma; otherwise the merger's "
+          "rule decides. Per scene, over the seeds of the train set, success rate (wrong "
+          "merges, placed wrong); then the train set's and the check set's totals.\n")
+    print("| Rule | " + " | ".join(scenes) + " | Train set | Check set |")
+    print("|---|" + "---:|" * (len(scenes) + 2))
+    for p in grid(w=[1.0, 2.0], smin=[1, 2, 3, 4], gamma=[0, 1]):
+        params = {"loose": dict(MERGER[2], w=p["w"], smin=p["smin"]), "gamma_r": p["gamma"]}
+        t = total(train, loosened, **params)
+        counts = scene_counts(t[1])
+        print(f"| loosened: w {p['w']:g}, smin {p['smin']}, gamma {p['gamma']} | " + " | ".join(
+            f"{pct(counts[sc][0], counts[sc][1])} ({counts[sc][2]}, {counts[sc][3]})"
+            for sc in scenes) + f" | {t[0][0]} ({pct(t[0][0])}) ({t[0][2]}, {t[0][3]}) |"
+            + (check_cell(check, loosened, params) or " |"))
     for which, data in sets.items():
         if not data:
             continue

@@ -11,7 +11,9 @@ import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
                                 "scripts"))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import selection_study as ss  # noqa: E402
+from fleet_study_test import candidate, pair  # noqa: E402
 
 MERGER_LIKE = """# a comment
 association_distance_m: 2.0
@@ -121,6 +123,29 @@ class BestPerSceneTest(unittest.TestCase):
         everywhere = ss.best_per_scene([a, b, c], everywhere=True)
         self.assertEqual({scene: r[0][0] for scene, r in everywhere.items()},
                          {"room": "c", "office": "c"})
+
+
+class LoosenedTest(unittest.TestCase):
+    # The right candidate has 2 agreeing informative hexagons: below the
+    # merger's least score 4, above a loosened least score of 1.
+    RIGHT = (0.0, 0.0, 0.0)
+    ELSEWHERE = (1.5707963, 0.0, 0.0)  # a quarter turn: far on every point
+
+    def test_taken_only_where_no_rival_elsewhere_associates_as_many(self):
+        loose = dict(ss.MERGER[2], w=1.0, smin=1)
+        alone = pair("a", "b", [candidate(self.RIGHT, True, 2, associations=4),
+                                candidate(self.ELSEWHERE, False, 0, associations=3)], True)
+        self.assertIsNone(ss.scored(alone, **ss.MERGER[2]))
+        self.assertEqual(ss.loosened(alone, loose), 0)
+        # With gamma 1 the rival of 3 associations counts: the merger decides.
+        self.assertIsNone(ss.loosened(alone, loose, gamma_r=1))
+        rival = pair("a", "b", [candidate(self.RIGHT, True, 2, associations=4),
+                                candidate(self.ELSEWHERE, False, 0, associations=4)], True)
+        self.assertIsNone(ss.loosened(rival, loose))
+        # Where the merger's rule takes a candidate, so does the loosened one.
+        strong = pair("a", "b", [candidate(self.RIGHT, True, 20, associations=4),
+                                 candidate(self.ELSEWHERE, False, 0, associations=4)], True)
+        self.assertEqual(ss.loosened(strong, loose), 0)
 
 
 if __name__ == "__main__":
