@@ -9,7 +9,8 @@ duplicate_distance_m 3) and checks that it picks exactly the candidate the
 real check stage accepted, then
 replays two families of rules over a grid of their parameters and reports
 (overall, and the best rule of each scene), and the merger's rule loosened
-where the plain method lists no rival (loosened),
+where the plain method lists no rival (loosened) or where the prior map's
+transmitters do not repeat under a rigid move (constellation),
 the successes (the criterion of thesis 4.2: a merge succeeds if its candidate
 is right, a rejection if the plain method was wrong), the wrong merges and
 those placed wrong (turned more than 10 degrees) of each, at 1 m, over every
@@ -41,8 +42,10 @@ scored rule its file gives (rule_of_config reads the file; a field the
 recorded candidates cannot replay ends the script naming it).
 """
 
+import functools
 import itertools
 import json
+import math
 import os
 import sys
 
@@ -129,6 +132,39 @@ def loosened(pair, loose, gamma_r=0):
                                  for j in range(len(pair.candidates))):
         return i
     return scored(pair, **MERGER[2])
+
+
+@functools.lru_cache(maxsize=None)
+def repeats(points, share, tol_m=1.0):
+    """Whether the constellation repeats: a rigid move that displaces some
+    point more than APART_M (defined by two points onto two others of about
+    the same distance) puts at least max(3, ceil(share * n)) of the n points
+    within tol_m of one of them, as the room's quarter turn does. points is
+    a tuple of (x, y)."""
+    n = len(points)
+    need = max(3, math.ceil(share * n))
+    for i, j, k, l in itertools.product(range(n), repeat=4):
+        if i == j or k == l or (i, j) == (k, l):
+            continue
+        if abs(math.dist(points[k], points[l]) - math.dist(points[i], points[j])) > tol_m:
+            continue
+        a = (math.atan2(points[l][1] - points[k][1], points[l][0] - points[k][0]) -
+             math.atan2(points[j][1] - points[i][1], points[j][0] - points[i][0]))
+        c, s = math.cos(a), math.sin(a)
+        tx = points[k][0] - (c * points[i][0] - s * points[i][1])
+        ty = points[k][1] - (s * points[i][0] + c * points[i][1])
+        moved = [(c * x - s * y + tx, s * x + c * y + ty) for x, y in points]
+        if max(math.dist(m, q) for m, q in zip(moved, points)) <= APART_M:
+            continue
+        if sum(min(math.dist(m, q) for q in points) < tol_m for m in moved) >= need:
+            return True
+    return False
+
+
+def constellation(pair, loose, share):
+    """The merger's rule where the prior map's transmitters repeat (repeats),
+    the scored rule with the `loose` parameters where they do not."""
+    return scored(pair, **(MERGER[2] if repeats(tuple(pair.positions), share) else loose))
 
 
 def load(directory):
@@ -467,6 +503,34 @@ def main(argv):
             f"{pct(counts[sc][0], counts[sc][1])} ({counts[sc][2]}, {counts[sc][3]})"
             for sc in scenes) + f" | {t[0][0]} ({pct(t[0][0])}) ({t[0][2]}, {t[0][3]}) |"
             + (check_cell(check, loosened, params) or " |"))
+    print("\n## The merger's rule loosened where the prior map does not repeat\n")
+    print("The scored rule with a smaller weight w and least score smin (the rest as the "
+          "merger's) decides where the prior map's transmitters do not repeat under a rigid "
+          f"move of more than {APART_M:g} m (`repeats`: at least the share of them, and 3, "
+          "within 1 m of one of them after the move); the merger's rule decides where they "
+          "do. First the share of the train set's pairs whose prior map repeats, then per "
+          "scene, over the seeds of the train set, success rate (wrong merges, placed "
+          "wrong), and the train set's and the check set's totals.\n")
+    print("| Rule | " + " | ".join(scenes) + " | Train set | Check set |")
+    print("|---|" + "---:|" * (len(scenes) + 2))
+    for share in (0.6, 0.8):
+        flagged = {}
+        for label, rows in train.items():
+            cell = flagged.setdefault(label.rsplit(" seed ", 1)[0], [0, 0])
+            for pairs in rows.values():
+                cell[0] += sum(repeats(tuple(p.positions), share) for p in pairs)
+                cell[1] += len(pairs)
+        print(f"| prior map repeats, share {share:g} | " + " | ".join(
+            pct(flagged[sc][0], flagged[sc][1]) for sc in scenes) + " | | |")
+        for p in grid(w=[1.0, 2.0], smin=[2, 4]):
+            params = {"loose": dict(MERGER[2], w=p["w"], smin=p["smin"]), "share": share}
+            t = total(train, constellation, **params)
+            counts = scene_counts(t[1])
+            print(f"| constellation: share {share:g}, w {p['w']:g}, smin {p['smin']} | " +
+                  " | ".join(f"{pct(counts[sc][0], counts[sc][1])} ({counts[sc][2]}, "
+                             f"{counts[sc][3]})" for sc in scenes) +
+                  f" | {t[0][0]} ({pct(t[0][0])}) ({t[0][2]}, {t[0][3]}) |"
+                  + (check_cell(check, constellation, params) or " |"))
     for which, data in sets.items():
         if not data:
             continue

@@ -148,5 +148,27 @@ class LoosenedTest(unittest.TestCase):
         self.assertEqual(ss.loosened(strong, loose), 0)
 
 
+class ConstellationTest(unittest.TestCase):
+    # The room's kind: a centre and four points a quarter turn apart.
+    SQUARE = ((0.0, 0.0), (5.0, 0.0), (0.0, 5.0), (-5.0, 0.0), (0.0, -5.0))
+    # No rigid move maps three of these near three of them.
+    IRREGULAR = ((0.0, 0.0), (3.0, 0.0), (0.0, 8.0), (12.0, 5.0), (-6.0, -10.0))
+
+    def test_a_constellation_that_repeats_under_a_rigid_move(self):
+        self.assertTrue(ss.repeats(self.SQUARE, 1.0))
+        self.assertFalse(ss.repeats(self.IRREGULAR, 0.6))
+        # Three points of five is the least: two alone never count.
+        self.assertFalse(ss.repeats(((0.0, 0.0), (4.0, 0.0)), 0.0))
+
+    def test_the_merger_decides_where_the_prior_repeats(self):
+        loose = dict(ss.MERGER[2], w=1.0, smin=1)
+        weak = pair("a", "b", [candidate((0.0, 0.0, 0.0), True, 2),
+                               candidate((1.5707963, 0.0, 0.0), False, 0, associations=3)], True)
+        weak.positions = list(self.SQUARE)
+        self.assertIsNone(ss.constellation(weak, loose, 0.6))
+        weak.positions = list(self.IRREGULAR)
+        self.assertEqual(ss.constellation(weak, loose, 0.6), 0)
+
+
 if __name__ == "__main__":
     unittest.main()
