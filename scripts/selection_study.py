@@ -409,6 +409,21 @@ def best_per_scene(results, everywhere=False):
     return best
 
 
+def scene_cells(counts, scenes):
+    """"rate (wrong merges, placed wrong)" per scene, joined as table cells."""
+    return " | ".join(f"{100.0 * counts[sc][0] / counts[sc][1]:.2f} % ({counts[sc][2]}, "
+                      f"{counts[sc][3]})" for sc in scenes)
+
+
+def print_rule_row(name, train, check, rule, params, scenes):
+    """A table row of a rule replayed: per scene of the train set, then the
+    train set's and the check set's totals."""
+    t = total(train, rule, **params)
+    print(f"| {name} | {scene_cells(scene_counts(t[1]), scenes)} | {t[0][0]} "
+          f"({100.0 * t[0][0] / t[0][1]:.2f} %) ({t[0][2]}, {t[0][3]}) |"
+          + (check_cell(check, rule, params) or " |"))
+
+
 def main(argv):
     sets = load_sets(argv, "selection_study.py")
     # The study's rule replayed must pick what the check stage picked.
@@ -484,9 +499,7 @@ def main(argv):
             if scene in best:
                 shown_rows.append((scene + suffix, best[scene][0][0], best[scene][1]))
     for name, rule_name, counts in shown_rows:
-        print(f"| {name} | {rule_name} | " + " | ".join(
-            f"{pct(counts[sc][0], counts[sc][1])} ({counts[sc][2]}, {counts[sc][3]})"
-            for sc in scenes) + " |")
+        print(f"| {name} | {rule_name} | {scene_cells(counts, scenes)} |")
     print("\n## The merger's rule loosened where no rival is listed\n")
     print("The scored rule with a smaller weight w and least score smin (the rest as the "
           "merger's) takes its candidate when the plain method lists no candidate elsewhere "
@@ -497,12 +510,8 @@ def main(argv):
     print("|---|" + "---:|" * (len(scenes) + 2))
     for p in grid(w=[1.0, 2.0], smin=[1, 2, 3, 4], gamma=[0, 1]):
         params = {"loose": dict(MERGER[2], w=p["w"], smin=p["smin"]), "gamma_r": p["gamma"]}
-        t = total(train, loosened, **params)
-        counts = scene_counts(t[1])
-        print(f"| loosened: w {p['w']:g}, smin {p['smin']}, gamma {p['gamma']} | " + " | ".join(
-            f"{pct(counts[sc][0], counts[sc][1])} ({counts[sc][2]}, {counts[sc][3]})"
-            for sc in scenes) + f" | {t[0][0]} ({pct(t[0][0])}) ({t[0][2]}, {t[0][3]}) |"
-            + (check_cell(check, loosened, params) or " |"))
+        print_rule_row(f"loosened: w {p['w']:g}, smin {p['smin']}, gamma {p['gamma']}", train,
+                       check, loosened, params, scenes)
     print("\n## The merger's rule loosened where the prior map does not repeat\n")
     print("The scored rule with a smaller weight w and least score smin (the rest as the "
           "merger's) decides where the prior map's transmitters do not repeat under a rigid "
@@ -524,13 +533,8 @@ def main(argv):
             pct(flagged[sc][0], flagged[sc][1]) for sc in scenes) + " | | |")
         for p in grid(w=[1.0, 2.0], smin=[2, 4]):
             params = {"loose": dict(MERGER[2], w=p["w"], smin=p["smin"]), "share": share}
-            t = total(train, constellation, **params)
-            counts = scene_counts(t[1])
-            print(f"| constellation: share {share:g}, w {p['w']:g}, smin {p['smin']} | " +
-                  " | ".join(f"{pct(counts[sc][0], counts[sc][1])} ({counts[sc][2]}, "
-                             f"{counts[sc][3]})" for sc in scenes) +
-                  f" | {t[0][0]} ({pct(t[0][0])}) ({t[0][2]}, {t[0][3]}) |"
-                  + (check_cell(check, constellation, params) or " |"))
+            print_rule_row(f"constellation: share {share:g}, w {p['w']:g}, smin {p['smin']}",
+                           train, check, constellation, params, scenes)
     for which, data in sets.items():
         if not data:
             continue
