@@ -3,8 +3,8 @@
 # a transmitter's position standard deviation at most this; 1 m by default)
 # against the check-stage rows: the merger's matching,
 # config/matching-regularized.txtpb, with each threshold, on the room's
-# walks, seeds 1-3 and 4-7 (docs/evaluation.md, "Which transmitters are
-# reliable"). A smaller threshold leaves more maps with too few reliable
+# walks, seeds 1-3 and 4-7 (docs/evaluation.md, "The reliability
+# threshold"). A smaller threshold leaves more maps with too few reliable
 # transmitters, so the page also counts the pairs each row could match.
 # Two runs at a time, about 20 s each: about 6 minutes on 2 cores. Writes
 # docs/evaluation/reliability_sweep.md.

@@ -415,6 +415,12 @@ def scene_cells(counts, scenes):
                       f"{counts[sc][3]})" for sc in scenes)
 
 
+def print_rule_header(scenes):
+    """The header of a table of print_rule_row rows."""
+    print("| Rule | " + " | ".join(scenes) + " | Train set | Check set |")
+    print("|---|" + "---:|" * (len(scenes) + 2))
+
+
 def print_rule_row(name, train, check, rule, params, scenes):
     """A table row of a rule replayed: per scene of the train set, then the
     train set's and the check set's totals."""
@@ -506,8 +512,7 @@ def main(argv):
           "that associates at least as many transmitters, less gamma; otherwise the merger's "
           "rule decides. Per scene, over the seeds of the train set, success rate (wrong "
           "merges, placed wrong); then the train set's and the check set's totals.\n")
-    print("| Rule | " + " | ".join(scenes) + " | Train set | Check set |")
-    print("|---|" + "---:|" * (len(scenes) + 2))
+    print_rule_header(scenes)
     for p in grid(w=[1.0, 2.0], smin=[1, 2, 3, 4], gamma=[0, 1]):
         params = {"loose": dict(MERGER[2], w=p["w"], smin=p["smin"]), "gamma_r": p["gamma"]}
         print_rule_row(f"loosened: w {p['w']:g}, smin {p['smin']}, gamma {p['gamma']}", train,
@@ -520,8 +525,7 @@ def main(argv):
           "do. First the share of the train set's pairs whose prior map repeats, then per "
           "scene, over the seeds of the train set, success rate (wrong merges, placed "
           "wrong), and the train set's and the check set's totals.\n")
-    print("| Rule | " + " | ".join(scenes) + " | Train set | Check set |")
-    print("|---|" + "---:|" * (len(scenes) + 2))
+    print_rule_header(scenes)
     for share in (0.6, 0.8):
         flagged = {}
         for label, rows in train.items():

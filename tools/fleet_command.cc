@@ -148,10 +148,12 @@ AgentOverrides AgentFlags(const FleetArgs& args, const ScenarioTrack& track, dou
   return o;
 }
 
-// The agents' config as every agent will read it, so that a bad one fails
+// The agents' config as each of the first num_agents agents will read it
+// (one per track in order), so that a bad one fails
 // before anything starts. The fleet runs Channel-SLAM agents of the
 // scenario's tracks: a gnss block is refused.
-Status CheckAgentConfig(const FleetArgs& args, const Scenario& scenario, double hex_side_m) {
+Status CheckAgentConfig(const FleetArgs& args, const Scenario& scenario, int num_agents,
+                        double hex_side_m) {
   proto::AgentConfig config;
   if (Status s = ReadTextProtoFile(args.agent_config, config); !s) return s;
   if (config.has_gnss()) {
@@ -160,9 +162,9 @@ Status CheckAgentConfig(const FleetArgs& args, const Scenario& scenario, double 
         "config cannot be used here",
         args.agent_config, args.scenario));
   }
-  for (const ScenarioTrack& track : scenario.tracks) {
+  for (int i = 0; i < num_agents; ++i) {
     proto::AgentConfig c = config;
-    AgentFlags(args, track, hex_side_m).ApplyTo(c);
+    AgentFlags(args, scenario.tracks[i], hex_side_m).ApplyTo(c);
     if (Result<AgentOptions> o = AgentOptionsFromProto(c, args.agent_config); !o) {
       return std::unexpected(o.error());
     }
@@ -202,7 +204,7 @@ int RunFleet(const FleetArgs& args) {
     return 2;
   }
   const double hex_side_m = merger_options->hex_side_m;
-  if (Status s = CheckAgentConfig(args, *scenario, hex_side_m); !s) {
+  if (Status s = CheckAgentConfig(args, *scenario, n, hex_side_m); !s) {
     std::cerr << "fleetmap fleet: --agent-config: " << s.error() << "\n";
     return 2;
   }
