@@ -82,6 +82,9 @@ add_test(NAME NoiseStudyScript.HandMadeRuns
 add_test(NAME SlamOptionsStudyScript.HandMadeRuns
          COMMAND Python3::Interpreter
                  ${CMAKE_CURRENT_SOURCE_DIR}/scripts/slam_options_study_test.py)
+# The run-to-run spread of the rows (scripts/seed_spread.py), on hand-made eval directories.
+add_test(NAME SeedSpreadScript.HandMadeRuns
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/seed_spread_test.py)
 
 if(FLEETMAP_BUILD_BENCHMARKS)
   fleetmap_test(bench_baseline_test bench/thesis_check_stage_test.cc)

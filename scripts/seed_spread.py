@@ -1,0 +1,196 @@
+#!/usr/bin/env python3
+"""How much the check-stage rows of thesis Tables 4.1 and 4.2 move from one
+run of the protocol to the next (docs/evaluation.md, "From one run to the
+next"): the thesis gives one run, one number per row; every `fleetmap eval
+--seed S` is another run on the same scene (other sensor noise, other
+random start poses), so the seeds show how far apart two runs land and
+whether the thesis' row lies among ours.
+
+Reads `fleetmap eval -o DIR` directories named on the command line as
+CONFIG:SEED=DIR (CONFIG names the matching options; one page section per
+CONFIG, in the order first named). Prints Markdown: per configuration and
+check-stage row (every hexagon side), the thesis' row, ours summed over the
+seeds, the mean and standard deviation of the per-seed rates, the lowest
+and highest seed, the seeds that reach the thesis' row and the share of runs that would
+reach it if the per-seed rates were normal, the wrong merges accepted and
+the merged right; then the rate of every seed.
+
+  python3 scripts/seed_spread.py [--made-by=SCRIPT] [--label=CONFIG=TEXT...]
+      CONFIG:SEED=DIR ...
+
+--label shows CONFIG as TEXT in the headings; --made-by names the script in
+the page's first line (default scripts/run-seed-spread.sh). Only the Python
+standard library.
+"""
+
+import os
+import statistics
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import eval_tables  # noqa: E402
+
+PROGRAM = "seed_spread.py"
+
+# Hexagon sides in the order of thesis Table 4.2, as the CSVs spell them.
+SIDES = ("1", "2", "0.5")
+
+
+def parse_args(argv):
+    """(made_by, labels, runs): runs as (config, seed, directory) in the
+    order given; exits naming the argument that is not CONFIG:SEED=DIR, a
+    seed that is not a number, an unknown option or a seed named twice."""
+    made_by = "scripts/run-seed-spread.sh"
+    labels = {}
+    runs = []
+    seen = set()
+    for arg in argv:
+        if arg.startswith("--made-by="):
+            made_by = arg.split("=", 1)[1]
+            continue
+        if arg.startswith("--label="):
+            name, sep, text = arg[len("--label="):].partition("=")
+            if not sep or not name or not text:
+                sys.exit(f"{PROGRAM}: {arg}: expected --label=CONFIG=TEXT")
+            labels[name] = text
+            continue
+        if arg.startswith("-"):
+            sys.exit(f"{PROGRAM}: {arg}: unknown option")
+        spec, sep, directory = arg.partition("=")
+        config, colon, seed = spec.rpartition(":")
+        if not sep or not colon or not config or not directory:
+            sys.exit(f"{PROGRAM}: {arg}: expected CONFIG:SEED=DIR")
+        if not seed.isdigit():
+            sys.exit(f"{PROGRAM}: {arg}: seed {seed!r} is not a number")
+        if (config, int(seed)) in seen:
+            sys.exit(f"{PROGRAM}: {arg}: {config} seed {seed} named twice")
+        seen.add((config, int(seed)))
+        runs.append((config, int(seed), directory))
+    return made_by, labels, runs
+
+
+def check_stage_rows(directory):
+    """[(method, side, successful, total, wrong merges, merged right)] of the
+    check-stage rows of DIR/table_4_1.csv (1 m) and DIR/table_4_2.csv (its
+    other sides), and {(method, side): (thesis successful, thesis total)};
+    exits naming the file when a column is missing."""
+    rows = []
+    thesis = {}
+    for name, sides in (("table_4_1.csv", ("1",)), ("table_4_2.csv", ("2", "0.5"))):
+        path = os.path.join(directory, name)
+        for r in eval_tables.read_csv(directory, name, PROGRAM):
+            if r.get("check_stage") != "true" or r.get("hex_side_m") not in sides:
+                continue
+            for field in ("successful", "total", "wrong_merges", "merged_right",
+                          "thesis_successful", "thesis_total"):
+                if field not in r:
+                    sys.exit(f"{PROGRAM}: {path}: no column {field} (made by an older "
+                             "fleetmap eval?)")
+            for field in ("successful", "total", "wrong_merges", "merged_right"):
+                if not r[field].isdigit():
+                    sys.exit(f"{PROGRAM}: {path}: {r['method']}: {field} {r[field]!r} is not "
+                             "a count")
+            key = (r["method"], r["hex_side_m"])
+            rows.append((*key, int(r["successful"]), int(r["total"]), int(r["wrong_merges"]),
+                         int(r["merged_right"])))
+            if r["thesis_successful"] and r["thesis_total"]:
+                thesis[key] = (int(r["thesis_successful"]), int(r["thesis_total"]))
+    return rows, thesis
+
+
+def summarize(runs):
+    """{config: {(method, side): {seed: (successful, total, wrong, merged)}}}
+    in the order first seen, and the thesis' rows."""
+    table = {}
+    thesis = {}
+    for config, seed, directory in runs:
+        rows, theirs = check_stage_rows(directory)
+        thesis.update(theirs)
+        by_row = table.setdefault(config, {})
+        for method, side, successful, total, wrong, merged in rows:
+            by_row.setdefault((method, side), {})[seed] = (successful, total, wrong, merged)
+    return table, thesis
+
+
+def rate(successful, total):
+    return 100.0 * successful / total if total else 0.0
+
+
+def row_order(keys):
+    """Rows as the thesis' tables give them: Table 4.1 (1 m), then Table
+    4.2's other sides, 2 m before 0.5 m, each in the order first seen."""
+    return sorted(keys, key=lambda k: SIDES.index(k[1]) if k[1] in SIDES else len(SIDES))
+
+
+def spread(per_seed):
+    """Per-seed rates of a row as (mean, standard deviation, lowest,
+    highest); the deviation is 0 for one seed."""
+    rates = [rate(s, t) for s, t, _, _ in per_seed.values()]
+    sd = statistics.stdev(rates) if len(rates) > 1 else 0.0
+    return statistics.mean(rates), sd, min(rates), max(rates)
+
+
+def reaching(per_seed, theirs):
+    """How many seeds' rates are at least the thesis' rate."""
+    target = rate(*theirs)
+    return sum(1 for s, t, _, _ in per_seed.values() if rate(s, t) >= target - 1e-9)
+
+
+def normal_share(mean, sd, target):
+    """The share of runs at or above TARGET (percent) if the per-seed rates
+    were normal with MEAN and SD; None for a deviation of 0."""
+    if sd <= 0:
+        return None
+    return 100.0 * (1.0 - statistics.NormalDist(mean, sd).cdf(target))
+
+
+def main():
+    made_by, labels, runs = parse_args(sys.argv[1:])
+    if not runs:
+        sys.exit(__doc__)
+    table, thesis = summarize(runs)
+    print("# The check-stage rows from one run to the next\n")
+    print(f"Made by `{made_by}` (`fleetmap eval --seed S`, the symmetric room's walks, one run "
+          "per seed: other sensor noise and other random start poses on the same tracks). "
+          "The thesis reports one run per row. With n seeds, another run lands between "
+          "the lowest and the highest seed with probability (n − 1)/(n + 1) (for n = 12, "
+          "85 %), whatever the distribution of the rates.\n")
+    for config, rows in table.items():
+        seeds = sorted({s for per_seed in rows.values() for s in per_seed})
+        n = len(seeds)
+        plural = "s" if n != 1 else ""
+        print(f"## {labels.get(config, config)} ({n} seed{plural}: {seeds[0]}–{seeds[-1]})\n")
+        print("| Row | Hexagon side | Thesis | Ours, summed over the seeds | Mean per seed "
+              "(standard deviation) | Lowest–highest seed | Seeds at or above the thesis | "
+              "Runs at or above the thesis, normal fit | Wrong merges accepted | Merged right |")
+        print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+        for key in row_order(rows):
+            per_seed = rows[key]
+            successful = sum(v[0] for v in per_seed.values())
+            total = sum(v[1] for v in per_seed.values())
+            wrong = sum(v[2] for v in per_seed.values())
+            merged = sum(v[3] for v in per_seed.values())
+            mean, sd, low, high = spread(per_seed)
+            theirs = thesis.get(key)
+            thesis_cell = f"{rate(*theirs):.2f} %" if theirs else ""
+            reach = f"{reaching(per_seed, theirs)} of {len(per_seed)}" if theirs else ""
+            share = normal_share(mean, sd, rate(*theirs)) if theirs else None
+            share_cell = f"{share:.1f} %" if share is not None else ""
+            print(f"| {key[0]} | {key[1]} m | {thesis_cell} | {successful}/{total} "
+                  f"({rate(successful, total):.1f} %) | {mean:.1f} % ({sd:.1f}) | "
+                  f"{low:.1f}–{high:.1f} % | {reach} | {share_cell} | {wrong} | {merged} |")
+        print()
+        print("Success rate of every seed:\n")
+        print("| Row | Hexagon side | " + " | ".join(str(s) for s in seeds) + " |")
+        print("|---|---:|" + "---:|" * n)
+        for key in row_order(rows):
+            cells = []
+            for s in seeds:
+                v = rows[key].get(s)
+                cells.append(f"{rate(v[0], v[1]):.1f}" if v else "")
+            print(f"| {key[0]} | {key[1]} m | " + " | ".join(cells) + " |")
+        print()
+
+
+if __name__ == "__main__":
+    main()

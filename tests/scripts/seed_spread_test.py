@@ -1,0 +1,119 @@
+#!/usr/bin/env python3
+"""scripts/seed_spread.py on hand-made `fleetmap eval` directories: sums,
+mean and spread over the seeds, the seeds that reach the thesis' row, rows
+in the thesis' order, configurations apart, bad input refused."""
+
+import os
+import sys
+import unittest
+
+here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(here, "..", "..", "scripts"))
+sys.path.insert(0, here)
+import seed_spread as ss  # noqa: E402
+from noise_study_test import NT3, EvalDirsTestCase, run_main  # noqa: E402
+
+HEADER = ("method,hex_side_m,check_stage,successful,unsuccessful,total,success_rate,"
+          "wrong_merges,excluded,thesis_successful,thesis_total,merged_right\n")
+
+
+def write_tables(directory, rows, thesis="80,100"):
+    """DIR/table_4_1.csv and table_4_2.csv: every (side, successful, total,
+    wrong, merged) of ROWS as the NT = 3 check-stage row of that side (1 m
+    in Table 4.1, the others in 4.2), beside a plain row that must be
+    ignored; THESIS "successful,total" or "," for none."""
+    os.makedirs(directory)
+    with open(os.path.join(directory, "table_4_1.csv"), "w") as f1, \
+            open(os.path.join(directory, "table_4_2.csv"), "w") as f2:
+        f1.write(HEADER)
+        f2.write(HEADER)
+        f1.write(f'"Standard, NT = 3",1,false,99,1,100,0.99,1,0,{thesis},99\n')
+        for side, successful, total, wrong, merged in rows:
+            f = f1 if side == "1" else f2
+            f.write(f'"{NT3}",{side},true,{successful},{total - successful},{total},0,'
+                    f'{wrong},0,{thesis},{merged}\n')
+
+
+def run(args):
+    return run_main(ss, args)
+
+
+def table_row(text, start):
+    """The cells of the first Markdown row of TEXT after START that begins
+    with | NT3 |."""
+    rest = text[text.index(start):]
+    line = next(ln for ln in rest.splitlines() if ln.startswith(f"| {NT3} | 1 m"))
+    return [c.strip() for c in line.strip("|").split("|")]
+
+
+class SeedSpreadTest(EvalDirsTestCase):
+    def test_sums_spread_and_seeds_reaching_the_thesis(self):
+        # Thesis 80/100 = 80 %; seed 1 70 %, seed 2 80 % (reaches it), seed 3 90 %.
+        write_tables(self.path("a1"), [("1", 7, 10, 1, 2), ("2", 5, 10, 0, 0)])
+        write_tables(self.path("a2"), [("1", 8, 10, 0, 3), ("2", 6, 10, 0, 1)])
+        write_tables(self.path("a3"), [("1", 9, 10, 2, 4), ("2", 7, 10, 1, 0)])
+        text = run([f"merger:{s}={self.path('a' + str(s))}" for s in (1, 2, 3)] +
+                   ["--label=merger=The merger's matching"])
+        self.assertIn("## The merger's matching (3 seeds: 1–3)", text)
+        cells = table_row(text, "## The merger's")
+        self.assertEqual(cells[2], "80.00 %")
+        self.assertEqual(cells[3], "24/30 (80.0 %)")
+        self.assertEqual(cells[4], "80.0 % (10.0)")
+        self.assertEqual(cells[5], "70.0–90.0 %")
+        self.assertEqual(cells[6], "2 of 3")
+        self.assertEqual(cells[7], "50.0 %")  # the thesis' 80 % is the mean
+        self.assertEqual(cells[8], "3")
+        self.assertEqual(cells[9], "9")
+        # 1 m (Table 4.1) before 2 m (Table 4.2); the plain row is not shown.
+        self.assertLess(text.index(f"| {NT3} | 1 m"), text.index(f"| {NT3} | 2 m"))
+        self.assertNotIn("99/", text)
+        # 2 m: 50, 60, 70 %, two deviations below the thesis' 80 %.
+        line = next(ln for ln in text.splitlines() if ln.startswith(f"| {NT3} | 2 m | 80.00"))
+        self.assertIn("| 0 of 3 | 2.3 % |", line)
+        # Every seed's rate, in seed order.
+        self.assertIn(f"| {NT3} | 2 m | 50.0 | 60.0 | 70.0 |", text)
+
+    def test_configurations_apart_in_the_order_named_and_no_thesis_row(self):
+        write_tables(self.path("b1"), [("1", 5, 10, 0, 0)], thesis=",")
+        write_tables(self.path("a1"), [("1", 9, 10, 0, 0)], thesis=",")
+        write_tables(self.path("a2"), [("1", 7, 10, 0, 0)], thesis=",")
+        text = run([f"strict:1={self.path('b1')}", f"loose:2={self.path('a2')}",
+                    f"loose:1={self.path('a1')}"])
+        self.assertLess(text.index("## strict (1 seed: 1–1)"), text.index("## loose (2 seeds: 1–2)"))
+        strict = table_row(text, "## strict")
+        self.assertEqual(strict[2], "")   # no thesis row: nothing to reach
+        self.assertEqual(strict[6], "")
+        self.assertEqual(strict[7], "")
+        self.assertEqual(strict[4], "50.0 % (0.0)")
+        loose = table_row(text, "## loose")
+        self.assertEqual(loose[3], "16/20 (80.0 %)")
+        self.assertIn(f"| {NT3} | 1 m | 90.0 | 70.0 |", text)
+
+    def test_bad_input_is_refused_by_name(self):
+        write_tables(self.path("a1"), [("1", 7, 10, 1, 2)])
+        for args, message in [
+            (["merger=" + self.path("a1")], "expected CONFIG:SEED=DIR"),
+            (["merger:x=" + self.path("a1")], "seed 'x' is not a number"),
+            (["merger:1=" + self.path("a1"), "merger:1=" + self.path("a1")], "named twice"),
+            (["--seeds=3"], "--seeds=3: unknown option"),
+            (["--label=merger"], "expected --label=CONFIG=TEXT"),
+            (["merger:1=" + self.path("none")], os.path.join(self.path("none"), "table_4_1.csv")),
+        ]:
+            with self.subTest(args=args):
+                with self.assertRaises(SystemExit) as e:
+                    run(args)
+                self.assertIn(message, str(e.exception))
+        # A table of an older fleetmap eval, without merged_right.
+        os.makedirs(self.path("old"))
+        for name in ("table_4_1.csv", "table_4_2.csv"):
+            with open(os.path.join(self.path("old"), name), "w") as f:
+                f.write("method,hex_side_m,check_stage,successful,total,wrong_merges,"
+                        "thesis_successful,thesis_total\n")
+                f.write(f'"{NT3}",1,true,7,10,0,80,100\n')
+        with self.assertRaises(SystemExit) as e:
+            run(["merger:1=" + self.path("old")])
+        self.assertIn("table_4_1.csv: no column merged_right", str(e.exception))
+
+
+if __name__ == "__main__":
+    unittest.main()
