@@ -5,7 +5,7 @@
 # merger's matching (config/matching-regularized.txtpb) and with the
 # thesis' options, each row per seed beside the thesis' one run.
 # Two runs at a time, about 20 s each: about 4 minutes on 2 cores. Writes
-# docs/evaluation/seed_spread.md.
+# docs/evaluation/seed_spread.md and its picture docs/images/seed_spread.svg.
 #   scripts/run-seed-spread.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,7 +27,7 @@ for seed in $seeds; do
   done
 done
 wait_evals
-python3 scripts/seed_spread.py \
+python3 scripts/seed_spread.py --svg=docs/images/seed_spread.svg \
   "--label=regularized=The merger's matching, config/matching-regularized.txtpb" \
   "--label=defaults=The thesis' options, no --config" \
   "${args[@]}" >"$out.tmp"

@@ -16,16 +16,19 @@ reach it if the per-seed rates were normal, the wrong merges accepted and
 the merged right; then the rate of every seed.
 
   python3 scripts/seed_spread.py [--made-by=SCRIPT] [--label=CONFIG=TEXT...]
-      CONFIG:SEED=DIR ...
+      [--svg=FILE] CONFIG:SEED=DIR ...
 
 --label shows CONFIG as TEXT in the headings; --made-by names the script in
-the page's first line (default scripts/run-seed-spread.sh). Only the Python
+the page's first line (default scripts/run-seed-spread.sh); --svg also draws
+every seed's rate of every row as a dot, one colour per configuration, with
+the thesis' row marked, into FILE (written atomically). Only the Python
 standard library.
 """
 
 import os
 import statistics
 import sys
+from xml.sax.saxutils import escape
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import eval_tables  # noqa: E402
@@ -37,16 +40,22 @@ SIDES = ("1", "2", "0.5")
 
 
 def parse_args(argv):
-    """(made_by, labels, runs): runs as (config, seed, directory) in the
+    """(made_by, labels, svg, runs): runs as (config, seed, directory) in the
     order given; exits naming the argument that is not CONFIG:SEED=DIR, a
     seed that is not a number, an unknown option or a seed named twice."""
     made_by = "scripts/run-seed-spread.sh"
+    svg = None
     labels = {}
     runs = []
     seen = set()
     for arg in argv:
         if arg.startswith("--made-by="):
             made_by = arg.split("=", 1)[1]
+            continue
+        if arg.startswith("--svg="):
+            svg = arg.split("=", 1)[1]
+            if not svg:
+                sys.exit(f"{PROGRAM}: {arg}: expected --svg=FILE")
             continue
         if arg.startswith("--label="):
             name, sep, text = arg[len("--label="):].partition("=")
@@ -66,7 +75,7 @@ def parse_args(argv):
             sys.exit(f"{PROGRAM}: {arg}: {config} seed {seed} named twice")
         seen.add((config, int(seed)))
         runs.append((config, int(seed), directory))
-    return made_by, labels, runs
+    return made_by, labels, svg, runs
 
 
 def check_stage_rows(directory):
@@ -144,11 +153,84 @@ def normal_share(mean, sd, target):
     return 100.0 * (1.0 - statistics.NormalDist(mean, sd).cdf(target))
 
 
+# Dot colours of the configurations, in the order first named.
+COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd")
+
+
+def draw_svg(table, thesis, labels):
+    """An SVG strip plot: per row (the order of row_order over every
+    configuration's rows) one band, per configuration one line of dots, one
+    dot per seed at its success rate (0-100 %), and a black tick at the
+    thesis' rate."""
+    keys = row_order(list(dict.fromkeys(k for rows in table.values() for k in rows)))
+    configs = list(table)
+    left, right, top, line_h = 250, 20, 50, 14
+    band_h = line_h * len(configs) + 10
+    width = 900
+    plot_w = width - left - right
+    height = top + band_h * len(keys) + 40 + 18 * len(configs)
+
+    def x(percent):
+        return left + plot_w * percent / 100.0
+
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
+           f'font-family="sans-serif" font-size="12">',
+           f'<rect width="{width}" height="{height}" fill="white"/>',
+           f'<text x="{left}" y="20" font-size="14">Success rate of every run (seed) '
+           'of each check-stage row; black tick: the thesis\' one run</text>']
+    for tick in range(0, 101, 10):
+        out.append(f'<line x1="{x(tick):.1f}" y1="{top - 5}" x2="{x(tick):.1f}" '
+                   f'y2="{top + band_h * len(keys)}" stroke="#dddddd"/>')
+        out.append(f'<text x="{x(tick):.1f}" y="{top + band_h * len(keys) + 15}" '
+                   f'text-anchor="middle">{tick} %</text>')
+    for i, key in enumerate(keys):
+        y0 = top + band_h * i
+        if i % 2:
+            out.append(f'<rect x="0" y="{y0}" width="{width}" height="{band_h}" '
+                       'fill="#f4f4f4" fill-opacity="0.6"/>')
+        out.append(f'<text x="{left - 8}" y="{y0 + band_h / 2 + 4:.1f}" text-anchor="end">'
+                   f'{escape(key[0].replace(" + Check stage", ""))}, {escape(key[1])} m</text>')
+        theirs = thesis.get(key)
+        if theirs:
+            tx = x(rate(*theirs))
+            out.append(f'<line class="thesis" x1="{tx:.1f}" y1="{y0 + 2}" x2="{tx:.1f}" '
+                       f'y2="{y0 + band_h - 2}" stroke="black" stroke-width="2"/>')
+        for c, config in enumerate(configs):
+            cy = y0 + 5 + line_h * c + line_h / 2
+            for seed, (successful, total, _, _) in sorted(table[config].get(key, {}).items()):
+                out.append(f'<circle class="run" cx="{x(rate(successful, total)):.1f}" '
+                           f'cy="{cy:.1f}" r="4" fill="{COLOURS[c % len(COLOURS)]}" '
+                           f'fill-opacity="0.6"><title>{escape(labels.get(config, config))}, '
+                           f'seed {seed}: {rate(successful, total):.1f} %</title></circle>')
+    legend_y = top + band_h * len(keys) + 35
+    for c, config in enumerate(configs):
+        y = legend_y + 18 * c
+        out.append(f'<circle cx="{left}" cy="{y - 4}" r="4" '
+                   f'fill="{COLOURS[c % len(COLOURS)]}"/>')
+        out.append(f'<text x="{left + 10}" y="{y}">{escape(labels.get(config, config))}</text>')
+    out.append("</svg>")
+    return "\n".join(out) + "\n"
+
+
+def write_atomically(path, text):
+    """Writes TEXT to PATH through a temporary file beside it and a rename;
+    exits naming the file when it cannot be written."""
+    tmp = f"{path}.tmp"
+    try:
+        with open(tmp, "w") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except OSError as e:
+        sys.exit(f"{PROGRAM}: {path}: {e.strerror}")
+
+
 def main():
-    made_by, labels, runs = parse_args(sys.argv[1:])
+    made_by, labels, svg, runs = parse_args(sys.argv[1:])
     if not runs:
         sys.exit(__doc__)
     table, thesis = summarize(runs)
+    if svg:
+        write_atomically(svg, draw_svg(table, thesis, labels))
     print("# The check-stage rows from one run to the next\n")
     print(f"Made by `{made_by}` (`fleetmap eval --seed S`, the symmetric room's walks, one run "
           "per seed: other sensor noise and other random start poses on the same tracks). "

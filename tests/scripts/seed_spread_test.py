@@ -6,6 +6,7 @@ in the thesis' order, configurations apart, bad input refused."""
 import os
 import sys
 import unittest
+import xml.etree.ElementTree as ET
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(here, "..", "..", "scripts"))
@@ -89,6 +90,27 @@ class SeedSpreadTest(EvalDirsTestCase):
         self.assertEqual(loose[3], "16/20 (80.0 %)")
         self.assertIn(f"| {NT3} | 1 m | 90.0 | 70.0 |", text)
 
+    def test_picture_has_a_dot_per_run_and_a_tick_per_thesis_row(self):
+        write_tables(self.path("a1"), [("1", 7, 10, 1, 2), ("0.5", 5, 10, 0, 0)])
+        write_tables(self.path("a2"), [("1", 8, 10, 0, 3), ("0.5", 6, 10, 0, 1)])
+        write_tables(self.path("b1"), [("1", 2, 10, 5, 1), ("0.5", 1, 10, 6, 0)])
+        svg = self.path("spread.svg")
+        run([f"--svg={svg}", f"mine:1={self.path('a1')}", f"mine:2={self.path('a2')}",
+             f"theirs:1={self.path('b1')}", "--label=theirs=The <thesis'> options"])
+        self.assertFalse(os.path.exists(svg + ".tmp"))
+        root = ET.parse(svg).getroot()  # well-formed, the label escaped
+        ns = "{http://www.w3.org/2000/svg}"
+        dots = [c for c in root.iter(ns + "circle") if c.get("class") == "run"]
+        self.assertEqual(len(dots), 6)  # 2 rows x (2 seeds + 1 seed)
+        ticks = [t for t in root.iter(ns + "line") if t.get("class") == "thesis"]
+        self.assertEqual(len(ticks), 2)
+        titles = sorted(d.find(ns + "title").text for d in dots)
+        self.assertIn("mine, seed 2: 80.0 %", titles)
+        self.assertIn("The <thesis'> options, seed 1: 10.0 %", titles)
+        # 0-100 % spans the plot: 80 % lies right of 70 %.
+        x = {d.find(ns + "title").text: float(d.get("cx")) for d in dots}
+        self.assertLess(x["mine, seed 1: 70.0 %"], x["mine, seed 2: 80.0 %"])
+
     def test_bad_input_is_refused_by_name(self):
         write_tables(self.path("a1"), [("1", 7, 10, 1, 2)])
         for args, message in [
@@ -97,6 +119,9 @@ class SeedSpreadTest(EvalDirsTestCase):
             (["merger:1=" + self.path("a1"), "merger:1=" + self.path("a1")], "named twice"),
             (["--seeds=3"], "--seeds=3: unknown option"),
             (["--label=merger"], "expected --label=CONFIG=TEXT"),
+            (["--svg="], "expected --svg=FILE"),
+            (["--svg=" + os.path.join(self.path("none"), "x.svg"), "merger:1=" + self.path("a1")],
+             os.path.join(self.path("none"), "x.svg")),
             (["merger:1=" + self.path("none")], os.path.join(self.path("none"), "table_4_1.csv")),
         ]:
             with self.subTest(args=args):
