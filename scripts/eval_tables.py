@@ -1,5 +1,7 @@
 """Reading what `fleetmap eval -o DIR` writes, for the study scripts
-(noise_study.py, fleet_study.py, slam_options_study.py, run-eval-ideas.sh). Only the Python standard library.
+(noise_study.py, fleet_study.py, slam_options_study.py, seed_spread.py,
+run-eval-ideas.sh), and writing their files atomically (also for
+splice_tables.py). Only the Python standard library.
 
 table_4_1.csv carries the thesis' own row beside ours (thesis_successful,
 thesis_total; empty where the thesis has none), so no script repeats the
@@ -9,6 +11,19 @@ thesis' numbers.
 import csv
 import os
 import sys
+
+
+def write_atomically(path, text, program):
+    """Writes TEXT to PATH through a temporary file beside it and a rename,
+    so that PATH holds the old text or the new, never part of it; exits
+    naming the file when it cannot be written."""
+    tmp = f"{path}.tmp"
+    try:
+        with open(tmp, "w") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except OSError as e:
+        sys.exit(f"{program}: {path}: {e.strerror}")
 
 
 def read_csv(directory, name, program):

@@ -212,25 +212,13 @@ def draw_svg(table, thesis, labels):
     return "\n".join(out) + "\n"
 
 
-def write_atomically(path, text):
-    """Writes TEXT to PATH through a temporary file beside it and a rename;
-    exits naming the file when it cannot be written."""
-    tmp = f"{path}.tmp"
-    try:
-        with open(tmp, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except OSError as e:
-        sys.exit(f"{PROGRAM}: {path}: {e.strerror}")
-
-
 def main():
     made_by, labels, svg, runs = parse_args(sys.argv[1:])
     if not runs:
         sys.exit(__doc__)
     table, thesis = summarize(runs)
     if svg:
-        write_atomically(svg, draw_svg(table, thesis, labels))
+        eval_tables.write_atomically(svg, draw_svg(table, thesis, labels), PROGRAM)
     print("# The check-stage rows from one run to the next\n")
     print(f"Made by `{made_by}` (`fleetmap eval --seed S`, the symmetric room's walks, one run "
           "per seed: other sensor noise and other random start poses on the same tracks). "

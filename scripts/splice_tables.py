@@ -25,6 +25,9 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import eval_tables  # noqa: E402
+
 PROGRAM = "splice_tables.py"
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 MARKER = re.compile(r"^<!-- table: (\S+)((?: \w+=\S+)*) -->$")
@@ -104,10 +107,7 @@ def splice(page):
         out.extend(new)
         i = end
     if changed:
-        tmp = page + ".tmp"
-        with open(tmp, "w") as f:
-            f.write("\n".join(out))
-        os.replace(tmp, page)
+        eval_tables.write_atomically(page, "\n".join(out), PROGRAM)
     return changed
 
 
