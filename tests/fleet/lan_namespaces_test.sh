@@ -29,10 +29,19 @@ if [[ $(id -u) != 0 ]] || ! command -v ip >/dev/null; then
   exit 77
 fi
 
-# Names unique to this run (interface names at most 15 characters).
+# Names unique to this run: namespaces fleetmap-lan-PID-*, interfaces
+# (at most 15 characters) fmPID*.
 tag="fm$$"
-sw="$tag-sw"
-hosts=("$tag-a" "$tag-b" "$tag-c")
+prefix="fleetmap-lan-$$"
+sw="$prefix-sw"
+hosts=("$prefix-a" "$prefix-b" "$prefix-c")
+# Namespaces an earlier run of this test left behind when it was killed
+# (SIGKILL leaves no time for the cleanup below): their PID is gone.
+for ns in $(ip netns list 2>/dev/null | awk '{print $1}' | grep -E '^fleetmap-lan-[0-9]+-' || true); do
+  pid=${ns#fleetmap-lan-}
+  pid=${pid%%-*}
+  kill -0 "$pid" 2>/dev/null || ip netns del "$ns" 2>/dev/null || true
+done
 addresses=(10.213.77.1 10.213.77.2 10.213.77.3)
 work=${3:-$(mktemp -d)}
 mkdir -p "$work"
