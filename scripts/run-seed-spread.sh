@@ -1,35 +1,46 @@
 #!/usr/bin/env bash
 # The check-stage rows of thesis Tables 4.1 and 4.2 from one run of the
 # protocol to the next (docs/evaluation.md, "From one run to the next"):
-# fleetmap eval on the symmetric room's walks with seeds 1-12, with the
+# fleetmap eval with seeds 1-12 on the symmetric room's walks, with the
 # merger's matching (config/matching-regularized.txtpb) and with the
-# thesis' options, each row per seed beside the thesis' one run.
-# Two runs at a time, about 20 s each: about 4 minutes on 2 cores. Writes
+# thesis' options, each row per seed beside the thesis' one run; and the
+# merger's matching on the three other shipped scenes (the room's tours, the
+# office floor and its tours), seeds 1-12: does a rule that merged nothing
+# wrongly on the seeds it was chosen and checked on (1-7) do so on 8-12?
+# Two runs at a time, 20-40 s each: about 15 minutes on 2 cores. Writes
 # docs/evaluation/seed_spread.md and its picture docs/images/seed_spread.svg.
 #   scripts/run-seed-spread.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/eval-jobs.sh
 out=docs/evaluation/seed_spread.md
-seeds=$(seq 1 12)
-configs=(regularized defaults)
+# scene:matching, in the page's order.
+runs=(symmetric_room:regularized symmetric_room:defaults room_tours:regularized
+  office_floor:regularized office_tours:regularized)
 scripts/build.sh build >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-eval_jobs_total=$((${#configs[@]} * 12))
+eval_jobs_total=$((${#runs[@]} * 12))
 args=()
-for seed in $seeds; do
-  for config in "${configs[@]}"; do
-    set_matching "$config"
-    dir="$tmp/$config-$seed"
-    start_eval "$config, seed $seed" "$dir" --seed "$seed" "${matching[@]}"
-    args+=("$config:$seed=$dir")
+for run in "${runs[@]}"; do
+  scene=${run%%:*}
+  config=${run#*:}
+  set_matching "$config"
+  for seed in $(seq 1 12); do
+    dir="$tmp/$scene-$config-$seed"
+    start_eval "$scene, $config, seed $seed" "$dir" \
+      --scenario "config/scenarios/$scene.txtpb" --seed "$seed" "${matching[@]}"
+    args+=("$scene-$config:$seed=$dir")
   done
 done
 wait_evals
+merger="the merger's matching, config/matching-regularized.txtpb"
 python3 scripts/seed_spread.py --svg=docs/images/seed_spread.svg \
-  "--label=regularized=The merger's matching, config/matching-regularized.txtpb" \
-  "--label=defaults=The thesis' options, no --config" \
+  "--label=symmetric_room-regularized=symmetric_room, $merger" \
+  "--label=symmetric_room-defaults=symmetric_room, the thesis' options, no --config" \
+  "--label=room_tours-regularized=room_tours, $merger" \
+  "--label=office_floor-regularized=office_floor, $merger" \
+  "--label=office_tours-regularized=office_tours, $merger" \
   "${args[@]}" >"$out.tmp"
 mv "$out.tmp" "$out"
 echo "wrote $out" >&2

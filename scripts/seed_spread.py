@@ -3,8 +3,9 @@
 run of the protocol to the next (docs/evaluation.md, "From one run to the
 next"): the thesis gives one run, one number per row; every `fleetmap eval
 --seed S` is another run on the same scene (other sensor noise, other
-random start poses), so the seeds show how far apart two runs land and
-whether the thesis' row lies among ours.
+random start poses), so the seeds show how far apart two runs land, whether
+the thesis' row lies among ours, and whether a rule that merged no pair
+wrongly on some seeds does so on others.
 
 Reads `fleetmap eval -o DIR` directories named on the command line as
 CONFIG:SEED=DIR (CONFIG names the matching options; one page section per
@@ -13,7 +14,8 @@ check-stage row (every hexagon side), the thesis' row, ours summed over the
 seeds, the mean and standard deviation of the per-seed rates, the lowest
 and highest seed, the seeds that reach the thesis' row and the share of runs that would
 reach it if the per-seed rates were normal, the wrong merges accepted and
-the merged right; then the rate of every seed.
+the merged right, and how many of the wrong merges at 1 m are placed wrong
+(eval_tables.placed_wrong); then the rate of every seed.
 
   python3 scripts/seed_spread.py [--made-by=SCRIPT] [--label=CONFIG=TEXT...]
       [--svg=FILE] CONFIG:SEED=DIR ...
@@ -109,16 +111,20 @@ def check_stage_rows(directory):
 
 def summarize(runs):
     """{config: {(method, side): {seed: (successful, total, wrong, merged)}}}
-    in the order first seen, and the thesis' rows."""
+    in the order first seen, {config: the thesis' rows} (empty for a scene
+    that is not the thesis' room), and {config: the wrong merges of the rows
+    at 1 m placed wrong, summed over the seeds}."""
     table = {}
     thesis = {}
+    placed = {}
     for config, seed, directory in runs:
         rows, theirs = check_stage_rows(directory)
-        thesis.update(theirs)
+        thesis.setdefault(config, {}).update(theirs)
         by_row = table.setdefault(config, {})
         for method, side, successful, total, wrong, merged in rows:
             by_row.setdefault((method, side), {})[seed] = (successful, total, wrong, merged)
-    return table, thesis
+        placed[config] = placed.get(config, 0) + eval_tables.placed_wrong(directory, PROGRAM)
+    return table, thesis, placed
 
 
 def rate(successful, total):
@@ -158,12 +164,13 @@ COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd")
 
 
 def draw_svg(table, thesis, labels):
-    """An SVG strip plot: per row (the order of row_order over every
-    configuration's rows) one band, per configuration one line of dots, one
-    dot per seed at its success rate (0-100 %), and a black tick at the
-    thesis' rate."""
-    keys = row_order(list(dict.fromkeys(k for rows in table.values() for k in rows)))
-    configs = list(table)
+    """An SVG strip plot of the configurations run on the thesis' room (with
+    a thesis row; the others are left out): per row (the order of row_order)
+    one band, per configuration one line of dots, one dot per seed at its
+    success rate (0-100 %), and a black tick at the thesis' rate."""
+    configs = [c for c in table if thesis.get(c)]
+    keys = row_order(list(dict.fromkeys(k for c in configs for k in table[c])))
+    theirs_of = {k: v for c in configs for k, v in thesis[c].items()}
     left, right, top, line_h = 250, 20, 50, 14
     band_h = line_h * len(configs) + 10
     width = 900
@@ -190,7 +197,7 @@ def draw_svg(table, thesis, labels):
                        'fill="#f4f4f4" fill-opacity="0.6"/>')
         out.append(f'<text x="{left - 8}" y="{y0 + band_h / 2 + 4:.1f}" text-anchor="end">'
                    f'{escape(key[0].replace(" + Check stage", ""))}, {escape(key[1])} m</text>')
-        theirs = thesis.get(key)
+        theirs = theirs_of.get(key)
         if theirs:
             tx = x(rate(*theirs))
             out.append(f'<line class="thesis" x1="{tx:.1f}" y1="{y0 + 2}" x2="{tx:.1f}" '
@@ -216,12 +223,12 @@ def main():
     made_by, labels, svg, runs = parse_args(sys.argv[1:])
     if not runs:
         sys.exit(__doc__)
-    table, thesis = summarize(runs)
+    table, thesis, placed = summarize(runs)
     if svg:
         eval_tables.write_atomically(svg, draw_svg(table, thesis, labels), PROGRAM)
     print("# The check-stage rows from one run to the next\n")
-    print(f"Made by `{made_by}` (`fleetmap eval --seed S`, the symmetric room's walks, one run "
-          "per seed: other sensor noise and other random start poses on the same tracks). "
+    print(f"Made by `{made_by}` (`fleetmap eval --scenario FILE --seed S`, one run per seed: "
+          "other sensor noise and other random start poses on the same tracks). "
           "The thesis reports one run per row. With n seeds, another run lands between "
           "the lowest and the highest seed with probability (n − 1)/(n + 1) (for n = 12, "
           "85 %), whatever the distribution of the rates.\n")
@@ -241,7 +248,7 @@ def main():
             wrong = sum(v[2] for v in per_seed.values())
             merged = sum(v[3] for v in per_seed.values())
             mean, sd, low, high = spread(per_seed)
-            theirs = thesis.get(key)
+            theirs = thesis[config].get(key)
             thesis_cell = f"{rate(*theirs):.2f} %" if theirs else ""
             reach = f"{reaching(per_seed, theirs)} of {len(per_seed)}" if theirs else ""
             share = normal_share(mean, sd, rate(*theirs)) if theirs else None
@@ -250,14 +257,18 @@ def main():
                   f"({rate(successful, total):.1f} %) | {mean:.1f} % ({sd:.1f}) | "
                   f"{low:.1f}–{high:.1f} % | {reach} | {share_cell} | {wrong} | {merged} |")
         print()
-        print("Success rate of every seed:\n")
+        print(f"Of the wrong merges at 1 m, {placed[config]} placed wrong (turned more than 10° or "
+              "a transmitter displaced more than 2 m; the rest are placed right and fail 4.2 on "
+              "an association).\n")
+        print("Success rate of every seed (wrong merges accepted in brackets):\n")
         print("| Row | Hexagon side | " + " | ".join(str(s) for s in seeds) + " |")
         print("|---|---:|" + "---:|" * n)
         for key in row_order(rows):
             cells = []
             for s in seeds:
                 v = rows[key].get(s)
-                cells.append(f"{rate(v[0], v[1]):.1f}" if v else "")
+                cells.append("" if not v else f"{rate(v[0], v[1]):.1f}" +
+                             (f" ({v[2]})" if v[2] else ""))
             print(f"| {key[0]} | {key[1]} m | " + " | ".join(cells) + " |")
         print()
 

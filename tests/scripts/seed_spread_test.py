@@ -13,17 +13,20 @@ sys.path.insert(0, os.path.join(here, "..", "..", "scripts"))
 sys.path.insert(0, here)
 import seed_spread as ss  # noqa: E402
 from noise_study_test import NT3, EvalDirsTestCase, run_main  # noqa: E402
+from slam_options_study_test import write_wrong_merges  # noqa: E402
 
 HEADER = ("method,hex_side_m,check_stage,successful,unsuccessful,total,success_rate,"
           "wrong_merges,excluded,thesis_successful,thesis_total,merged_right\n")
 
 
-def write_tables(directory, rows, thesis="80,100"):
+def write_tables(directory, rows, thesis="80,100", wrong_merges=()):
     """DIR/table_4_1.csv and table_4_2.csv: every (side, successful, total,
     wrong, merged) of ROWS as the NT = 3 check-stage row of that side (1 m
     in Table 4.1, the others in 4.2), beside a plain row that must be
-    ignored; THESIS "successful,total" or "," for none."""
+    ignored; THESIS "successful,total" or "," for none; DIR/wrong_merges.md
+    with the WRONG_MERGES rows of write_wrong_merges."""
     os.makedirs(directory)
+    write_wrong_merges(directory, wrong_merges)
     with open(os.path.join(directory, "table_4_1.csv"), "w") as f1, \
             open(os.path.join(directory, "table_4_2.csv"), "w") as f2:
         f1.write(HEADER)
@@ -50,9 +53,14 @@ def table_row(text, start):
 class SeedSpreadTest(EvalDirsTestCase):
     def test_sums_spread_and_seeds_reaching_the_thesis(self):
         # Thesis 80/100 = 80 %; seed 1 70 %, seed 2 80 % (reaches it), seed 3 90 %.
-        write_tables(self.path("a1"), [("1", 7, 10, 1, 2), ("2", 5, 10, 0, 0)])
+        # Wrong merges at 1 m: seed 1 one turned 90°, seed 3 one placed right
+        # and one moved 2.5 m; a 2 m row's and a placed-right one do not count.
+        write_tables(self.path("a1"), [("1", 7, 10, 1, 2), ("2", 5, 10, 0, 0)],
+                     wrong_merges=[(NT3, "1 m", "90.0°", "0.4 m")])
         write_tables(self.path("a2"), [("1", 8, 10, 0, 3), ("2", 6, 10, 0, 1)])
-        write_tables(self.path("a3"), [("1", 9, 10, 2, 4), ("2", 7, 10, 1, 0)])
+        write_tables(self.path("a3"), [("1", 9, 10, 2, 4), ("2", 7, 10, 1, 0)],
+                     wrong_merges=[(NT3, "1 m", "0.5°", "0.3 m"), (NT3, "1 m", "1.0°", "2.5 m"),
+                                   (NT3, "2 m", "90.0°", "0.1 m")])
         text = run([f"merger:{s}={self.path('a' + str(s))}" for s in (1, 2, 3)] +
                    ["--label=merger=The merger's matching"])
         self.assertIn("## The merger's matching (3 seeds: 1–3)", text)
@@ -71,8 +79,10 @@ class SeedSpreadTest(EvalDirsTestCase):
         # 2 m: 50, 60, 70 %, two deviations below the thesis' 80 %.
         line = next(ln for ln in text.splitlines() if ln.startswith(f"| {NT3} | 2 m | 80.00"))
         self.assertIn("| 0 of 3 | 2.3 % |", line)
-        # Every seed's rate, in seed order.
-        self.assertIn(f"| {NT3} | 2 m | 50.0 | 60.0 | 70.0 |", text)
+        self.assertIn("Of the wrong merges at 1 m, 2 placed wrong", text)
+        # Every seed's rate, in seed order, its wrong merges in brackets.
+        self.assertIn(f"| {NT3} | 2 m | 50.0 | 60.0 | 70.0 (1) |", text)
+        self.assertIn(f"| {NT3} | 1 m | 70.0 (1) | 80.0 | 90.0 (2) |", text)
 
     def test_configurations_apart_in_the_order_named_and_no_thesis_row(self):
         write_tables(self.path("b1"), [("1", 5, 10, 0, 0)], thesis=",")
@@ -94,9 +104,13 @@ class SeedSpreadTest(EvalDirsTestCase):
         write_tables(self.path("a1"), [("1", 7, 10, 1, 2), ("0.5", 5, 10, 0, 0)])
         write_tables(self.path("a2"), [("1", 8, 10, 0, 3), ("0.5", 6, 10, 0, 1)])
         write_tables(self.path("b1"), [("1", 2, 10, 5, 1), ("0.5", 1, 10, 6, 0)])
+        # Another scene, not the thesis' room: on the page, not in the picture.
+        write_tables(self.path("o1"), [("1", 9, 10, 0, 5)], thesis=",")
         svg = self.path("spread.svg")
-        run([f"--svg={svg}", f"mine:1={self.path('a1')}", f"mine:2={self.path('a2')}",
-             f"theirs:1={self.path('b1')}", "--label=theirs=The <thesis'> options"])
+        text = run([f"--svg={svg}", f"mine:1={self.path('a1')}", f"mine:2={self.path('a2')}",
+                    f"theirs:1={self.path('b1')}", "--label=theirs=The <thesis'> options",
+                    f"office:1={self.path('o1')}"])
+        self.assertIn("## office (1 seed: 1–1)", text)
         self.assertFalse(os.path.exists(svg + ".tmp"))
         root = ET.parse(svg).getroot()  # well-formed, the label escaped
         ns = "{http://www.w3.org/2000/svg}"
