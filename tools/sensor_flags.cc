@@ -90,6 +90,11 @@ void AddTrackRunFlags(CLI::App& cmd, ThesisEvaluationOptions& options) {
                "count a transmitter as not seen in the hexagons entered before its first "
                "detection (docs/method.md; on by default since 2026-12-24)")
       ->capture_default_str();
+  cmd.add_flag("--nonnegative-clock-offset,!--no-nonnegative-clock-offset",
+               options.slam.nonnegative_clock_offset,
+               "keep every transmitter particle's clock offset >= 0 (a move below 0 is "
+               "reflected; docs/slam.md; off by default)")
+      ->capture_default_str();
   cmd.add_option("--regularization", options.slam.regularization,
                  "regularized resampling of the transmitter particles: copies move by this "
                  "times the optimal kernel bandwidth, shaped by the cloud's covariance; 0: off "

@@ -160,7 +160,7 @@ double ChannelSlam::Update(const UserParticle& user, TransmitterFilter& tx,
     TxParticle& p = tx.particles[l];
     p.x += options_.transmitter_std_m * unit_(rng_);  // 2.17
     p.y += options_.transmitter_std_m * unit_(rng_);
-    p.clock += options_.clock_std_m * unit_(rng_);
+    p.clock = ClockInRange(p.clock + options_.clock_std_m * unit_(rng_));
     const double dx = p.x - user.position.x();
     const double dy = p.y - user.position.y();
     const double toa = std::sqrt(dx * dx + dy * dy) + p.clock;  // 2.28
@@ -219,7 +219,7 @@ void ChannelSlam::ResampleTransmitter(TransmitterFilter& tx) {
   for (const std::size_t i : keep) {
     const TxParticle& p = tx.particles[i];
     next.push_back({p.x + jitter * unit_(rng_), p.y + jitter * unit_(rng_),
-                    p.clock + jitter * unit_(rng_), 1.0 / static_cast<double>(n)});
+                    ClockInRange(p.clock + jitter * unit_(rng_)), 1.0 / static_cast<double>(n)});
   }
   tx.particles = std::move(next);
 }
@@ -257,7 +257,7 @@ void ChannelSlam::ResampleTransmitterRegularized(TransmitterFilter& tx) {
     const Eigen::Vector3d kernel = h * root * e;
     moved.push_back({p.x + kernel.x() + jitter * unit_(rng_),
                      p.y + kernel.y() + jitter * unit_(rng_),
-                     p.clock + kernel.z() + jitter * unit_(rng_), 0.0});
+                     ClockInRange(p.clock + kernel.z() + jitter * unit_(rng_)), 0.0});
   }
   // Grid resampling (2.2.3) on the moved copies, thinned evenly: they are
   // in the order of their parents, so every (m / n)-th keeps the cloud's

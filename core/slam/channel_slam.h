@@ -1,6 +1,7 @@
 #ifndef FLEETMAP_CORE_SLAM_CHANNEL_SLAM_H_
 #define FLEETMAP_CORE_SLAM_CHANNEL_SLAM_H_
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -87,6 +88,15 @@ struct ChannelSlamOptions {
   // known at the time (the thesis' words read literally; the default until
   // then).
   bool count_before_first_sighting = true;
+  // Keep every transmitter particle's clock offset >= 0, the range that
+  // initialization assumes (2.2.3: a direct path or a reflection adds no
+  // delay, a scatterer adds some, so a transmitter never lies beyond its
+  // TOA): a move of the static model (2.17), the roughening or the
+  // regularization kernel that would take it below 0 is reflected at 0
+  // (|c tau_0|), which keeps a random walk's density on the half line without
+  // piling particles up at 0. Off by default: the moves may leave the range,
+  // as until 2026-12-24 (docs/slam.md, "Clock offsets below 0").
+  bool nonnegative_clock_offset = false;
   std::uint64_t seed = 1;
 
   // Errors name the field after prefix: "ChannelSlamOptions.FIELD: value
@@ -156,6 +166,10 @@ class ChannelSlam {
   std::size_t GridResampledSize(std::size_t count, ParticleAt particle_at) const;
   void ResampleTransmitter(TransmitterFilter& tx);
   void ResampleTransmitterRegularized(TransmitterFilter& tx);
+  // A moved clock offset, reflected at 0 with nonnegative_clock_offset.
+  double ClockInRange(double clock) const {
+    return options_.nonnegative_clock_offset ? std::abs(clock) : clock;
+  }
   void ResampleUsers(const std::vector<double>& weights);
 
   ChannelSlamOptions options_;

@@ -55,21 +55,33 @@ TEST(SensorFlagsTest, ANegativeNoiseScaleIsRefusedWithItsValue) {
   EXPECT_EQ(o.toa_std_m, SimulationOptions{}.toa_std_m);
 }
 
-// The filter's flags (AddTrackRunFlags): counting before a transmitter's
-// first sighting is on (since 2026-12-24) unless turned off.
+// The filter's on/off flags (AddTrackRunFlags), parsed alone.
+ChannelSlamOptions ParseTrackRunFlags(const std::vector<std::string>& args) {
+  ThesisEvaluationOptions options;
+  CLI::App app{"test", "fleetmap"};
+  AddTrackRunFlags(app, options);
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  app.parse(reversed);
+  return options.slam;
+}
+
+// An on/off flag: its default without it, on with --FLAG, off with --no-FLAG.
+void ExpectOnOffFlag(const std::string& flag, bool ChannelSlamOptions::*field, bool by_default) {
+  EXPECT_EQ(ParseTrackRunFlags({}).*field, by_default) << "(no flag)";
+  EXPECT_TRUE(ParseTrackRunFlags({"--" + flag}).*field) << "--" << flag;
+  EXPECT_FALSE(ParseTrackRunFlags({"--no-" + flag}).*field) << "--no-" << flag;
+}
+
+// Counting before a transmitter's first sighting is on (since 2026-12-24)
+// unless turned off.
 TEST(TrackRunFlagsTest, CountingBeforeFirstSightingIsOnUnlessTurnedOff) {
-  for (const auto& [args, expected] : std::vector<std::pair<std::vector<std::string>, bool>>{
-           {{}, true},
-           {{"--count-before-first-sighting"}, true},
-           {{"--no-count-before-first-sighting"}, false}}) {
-    ThesisEvaluationOptions options;
-    CLI::App app{"test", "fleetmap"};
-    AddTrackRunFlags(app, options);
-    std::vector<std::string> reversed(args.rbegin(), args.rend());
-    app.parse(reversed);
-    EXPECT_EQ(options.slam.count_before_first_sighting, expected)
-        << (args.empty() ? "(no flag)" : args[0]);
-  }
+  ExpectOnOffFlag("count-before-first-sighting", &ChannelSlamOptions::count_before_first_sighting,
+                  true);
+}
+
+// Clock offsets are kept >= 0 only when asked (measured worse, docs/slam.md).
+TEST(TrackRunFlagsTest, NonnegativeClockOffsetIsOffUnlessAsked) {
+  ExpectOnOffFlag("nonnegative-clock-offset", &ChannelSlamOptions::nonnegative_clock_offset, false);
 }
 
 // Regularized resampling is on by default (0.5, since 2026-12-24), 0 turns

@@ -270,6 +270,33 @@ TEST(ChannelSlamRegularizationTest, KeepsACloudSpreadWhereTheRangeIsUnobservable
   EXPECT_GE(collapsed, 2);  // 3 of the 8 (0.24-0.66 m)
 }
 
+// Decision (docs/slam.md, "Clock offsets below 0"): by default the moves of
+// the static model, the roughening and the regularization kernel may take a
+// clock offset below 0, where the true offsets of the simulated room are 0;
+// nonnegative_clock_offset reflects them at 0, so no estimate is negative.
+TEST_F(ChannelSlamTest, NonnegativeClockOffsetKeepsEveryOffsetAtOrAboveZero) {
+  const SimulatedRun run = Simulate(10, 5);
+  int negative_by_default = 0;
+  for (const bool nonnegative : {false, true}) {
+    ChannelSlamOptions options;
+    options.nonnegative_clock_offset = nonnegative;
+    ChannelSlam slam(options);
+    for (const MeasurementEpoch& m : run.measurements) slam.Process(m);
+    const std::vector<HybridMap> maps = slam.Maps("agent", 0.1);
+    ASSERT_FALSE(maps.empty());
+    ASSERT_GE(maps[0].transmitters.size(), 5u);
+    for (const Transmitter& t : maps[0].transmitters) {
+      ASSERT_TRUE(t.clock_offset_m.has_value());
+      if (nonnegative) {
+        EXPECT_GE(*t.clock_offset_m, 0.0) << "transmitter " << t.id;
+      } else if (*t.clock_offset_m < 0.0) {
+        ++negative_by_default;
+      }
+    }
+  }
+  EXPECT_GE(negative_by_default, 1);
+}
+
 TEST(ChannelSlamOptionsTest, EveryRuleNamesTheField) {
   EXPECT_TRUE(ChannelSlamOptions{}.Validate());
   const auto error = [](auto&& change) {
