@@ -20,8 +20,6 @@ packages=(
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   # Tests and benchmarks (OctoMap: the ray tracing baseline).
   libgtest-dev libgmock-dev libbenchmark-dev liboctomap-dev
-  # The LAN test's hosts: network namespaces, veth pairs and a bridge (ip).
-  iproute2
 )
 
 SUDO=""

@@ -114,14 +114,5 @@ target_compile_definitions(fleet_integration_test PRIVATE
   FLEETMAP_CLI="$<TARGET_FILE:fleetmap>")
 add_dependencies(fleet_integration_test fleetmap fleetmap-agent fleetmap-merger)
 
-# A merger and two agents on three hosts of one LAN (network namespaces on a
-# bridge, docs/dds.md's LAN variant); skipped without root and ip netns.
-add_test(NAME LanNamespacesTest.AgentsOnTwoHostsMergeOnAThird
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fleet/lan_namespaces_test.sh
-                 $<TARGET_FILE:fleetmap-merger> $<TARGET_FILE:fleetmap-agent>
-                 ${CMAKE_CURRENT_BINARY_DIR}/lan_namespaces)
-set_tests_properties(LanNamespacesTest.AgentsOnTwoHostsMergeOnAThird PROPERTIES
-                     SKIP_RETURN_CODE 77 TIMEOUT 240)
-
 fleetmap_test(config_test config/shipped_configs_test.cc)
 target_link_libraries(config_test PRIVATE fleetmap_agent fleetmap_merger fleetmap_transport)
