@@ -13,6 +13,11 @@ import os
 import sys
 
 
+def percent(successful, total):
+    """successful of total in percent; 0 for no total."""
+    return 100.0 * successful / total if total else 0.0
+
+
 def write_atomically(path, text, program):
     """Writes TEXT to PATH through a temporary file beside it and a rename,
     so that PATH holds the old text or the new, never part of it; exits

@@ -64,8 +64,7 @@ def read_csv(directory, name):
     return eval_tables.read_csv(directory, name, PROGRAM)
 
 
-def percent(successful, total):
-    return 100.0 * successful / total if total else 0.0
+percent = eval_tables.percent
 
 
 def factor_label(factor):

@@ -127,8 +127,7 @@ def summarize(runs):
     return table, thesis, placed
 
 
-def rate(successful, total):
-    return 100.0 * successful / total if total else 0.0
+rate = eval_tables.percent
 
 
 def row_order(keys):
