@@ -32,6 +32,7 @@
 #include "core/slam/channel_slam.h"
 #include "core/visibility/visibility_metric.h"
 #include "merger/merger_messages.h"
+#include "tools/cli_checks.h"
 #include "transport/shutdown.h"
 #include "transport/topics.h"
 
@@ -421,7 +422,7 @@ int Main(int argc, char** argv) {
   app.add_option("--rate", o.rate, "simulated seconds per second; 0: as fast as possible");
   app.add_option("--publish-period", o.publish_period_s, "simulated seconds between publications");
   app.add_option("--hex-side", o.hex_side_m, "hexagon side of the published map, metres");
-  app.add_option("--seed", o.seed, "simulation and filter seed");
+  app.add_option("--seed", o.seed, "simulation and filter seed")->check(tools::Seed());
   app.add_option("--wait-for-merge", o.wait_for_merge_s,
                  "seconds to wait for the last revision's report");
   app.add_option("--gnss-scene", o.gnss_scene, "GNSS mode: a simulated scene (config/gnss/)");

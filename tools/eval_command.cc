@@ -17,6 +17,7 @@
 #include "core/io/atomic_file.h"
 #include "core/scenario/scenario.h"
 #include "core/visibility/mismatch_evaluator.h"
+#include "tools/cli_checks.h"
 #include "tools/command_line.h"
 #include "tools/commands.h"
 #include "tools/matching_flags.h"
@@ -400,7 +401,9 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
       "pairs matched by the rotation and standard (NT = 2, 3, 4) methods with and without the "
       "check stage, judged by the success criterion; prints and writes Tables 4.1 and 4.2.");
   cmd->add_option("--scenario", args->scenario_path, "scenario file")->capture_default_str();
-  cmd->add_option("--seed", args->options.seed, "seed of the whole run")->capture_default_str();
+  cmd->add_option("--seed", args->options.seed, "seed of the whole run")
+      ->check(Seed())
+      ->capture_default_str();
   cmd->add_option(
       "-o,--out", args->out_dir,
       "write the tables (table_4_1, table_4_2, failure_reasons, evidence_bound, fig_4_7, fig_4_8, "

@@ -27,6 +27,7 @@
 #include "core/scenario/scenario.h"
 #include "core/scenario/scenario_geometry.h"
 #include "merger/merger_messages.h"
+#include "tools/cli_checks.h"
 #include "tools/command_line.h"
 #include "tools/commands.h"
 #include "tools/process/child_process.h"
@@ -461,7 +462,9 @@ void RegisterFleetCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--publish-period", args->publish_period_s,
                   "simulated seconds between an agent's publications")
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "simulation seed of every agent")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "simulation seed of every agent")
+      ->check(Seed())
+      ->capture_default_str();
   cmd->add_option("--domain", args->domain, "DDS domain id")->capture_default_str();
   cmd->add_option("--partition", args->partition, "DDS partition")->capture_default_str();
   cmd->add_option("-o,--out", args->out_dir, "output directory (merged map, picture, logs)")
@@ -476,6 +479,7 @@ void RegisterFleetCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("--merger-bin", args->merger_bin, "fleetmap-merger binary")
       ->capture_default_str();
   cmd->add_option("--timeout", args->timeout_s, "seconds before everything is stopped")
+      ->check(AtLeast(0.0, false, "the fleet needs some time"))
       ->capture_default_str();
   cmd->callback([cmd, args, &exit_code] {
     args->command_line = GivenCommandLine(*cmd, {"--out"});

@@ -4,6 +4,7 @@
 
 #include "core/io/map_file.h"
 #include "core/matching/matching_options.h"
+#include "tools/cli_checks.h"
 #include "tools/commands.h"
 #include "tools/report.h"
 
@@ -20,6 +21,7 @@ void RegisterInspectCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("MAP", args->path, "map file (.fmap or .txtpb)")->required();
   cmd->add_option("--reliable-std", args->reliable_std,
                   "std threshold used to flag transmitters as reliable, m")
+      ->check(AtLeast(0.0, false, "as reliable_max_std_m of the matching options"))
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "print the summary as JSON");
   cmd->callback([args, &exit_code] {

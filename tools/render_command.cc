@@ -4,11 +4,14 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "core/io/map_file.h"
 #include "core/matching/map_combiner.h"
 #include "core/matching/map_matcher.h"
 #include "core/scenario/scenario.h"
 #include "core/scenario/scenario_geometry.h"
+#include "tools/cli_checks.h"
 #include "tools/commands.h"
 #include "tools/matching_flags.h"
 #include "tools/render/map_renderer.h"
@@ -44,6 +47,14 @@ int Finish(std::span<const render::Panel> panels, const RenderArgs& args) {
   return 0;
 }
 
+// --transmitter names one of the map's transmitters, or is not given.
+Status CheckTransmitter(const HybridMap& map, const std::string& path,
+                        std::optional<TransmitterId> id) {
+  if (!id || map.FindTransmitter(*id) != nullptr) return {};
+  return Error(fmt::format("{}: --transmitter: no transmitter with id {} (see fleetmap inspect)",
+                           path, *id));
+}
+
 int RenderScenario(const RenderArgs& args) {
   Result<Scenario> scenario = ReadScenarioFile(args.scenario_path);
   if (!scenario) return Fail(scenario.error());
@@ -69,6 +80,8 @@ int RenderScenario(const RenderArgs& args) {
 int RenderMap(const RenderArgs& args) {
   Result<HybridMap> map = ReadMapFile(args.map_path);
   if (!map) return Fail(map.error());
+  if (Status s = CheckTransmitter(*map, args.map_path, args.transmitter); !s)
+    return Fail(s.error());
   render::Panel panel{args.map_path, nullptr, &*map, args.transmitter, false};
   return Finish(std::span(&panel, 1), args);
 }
@@ -78,6 +91,8 @@ int RenderMatch(const RenderArgs& args, const CLI::App& cmd) {
   if (!options) return Fail(options.error());
   Result<HybridMap> user = ReadMapFile(args.user_path);
   if (!user) return Fail(user.error());
+  if (Status s = CheckTransmitter(*user, args.user_path, args.transmitter); !s)
+    return Fail(s.error());
   Result<HybridMap> prior = ReadMapFile(args.prior_path);
   if (!prior) return Fail(prior.error());
   const Result<MatchResult> result = MatchMaps(*user, *prior, *options);
@@ -126,7 +141,7 @@ void RegisterRenderCommand(CLI::App& app, int& exit_code) {
   scenario->add_option("--transmitter", args->transmitter_name, "e.g. vTx3");
   scenario->add_option("--hex-side", args->hex_side_m, "hexagon side, m")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(AtLeast(0.0, false, "a hexagon needs a size"));
   common(scenario);
   scenario->callback([args, &exit_code] { exit_code = RenderScenario(*args); });
 

@@ -8,6 +8,7 @@
 #include "core/io/map_file.h"
 #include "core/scenario/scenario.h"
 #include "core/scenario/scenario_geometry.h"
+#include "tools/cli_checks.h"
 #include "tools/commands.h"
 
 namespace fleetmap::tools {
@@ -27,7 +28,7 @@ void RegisterScenarioCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("SCENARIO", args->path, "scenario file (config/scenarios/*.txtpb)")->required();
   cmd->add_option("--hex-side", args->hex_side_m, "hexagon side of the true map, m")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(AtLeast(0.0, false, "a hexagon needs a size"));
   cmd->add_option("--true-map", args->true_map_path,
                   "write the true hybrid map (ideal visibility, true positions) here");
   cmd->add_flag("--json", args->json, "print the summary as JSON");

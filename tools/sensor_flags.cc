@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "tools/cli_checks.h"
+
 namespace fleetmap::tools {
 namespace {
 
@@ -24,19 +26,6 @@ constexpr NoiseFlag kNoiseFlags[] = {
     {"--heading-std", "IMU heading noise, rad", &SimulationOptions::heading_std_rad,
      &ChannelSlamOptions::heading_std_rad},
 };
-
-// A check that names the value and what it must be (CLI11's PositiveNumber
-// prints its range up to DBL_MAX).
-CLI::Validator AtLeast(double low, bool inclusive, std::string why) {
-  return CLI::Validator(
-      [low, inclusive, why](std::string& text) -> std::string {
-        double value = 0.0;
-        if (!CLI::detail::lexical_cast(text, value)) return fmt::format("{} is not a number", text);
-        if (inclusive ? value >= low : value > low) return {};
-        return fmt::format("value {} must be {} {:g} ({})", text, inclusive ? ">=" : ">", low, why);
-      },
-      "", "AtLeast");
-}
 
 }  // namespace
 

@@ -7,6 +7,7 @@
 #include "core/io/atomic_file.h"
 #include "core/scenario/scenario.h"
 #include "core/simulation/measurement_simulator.h"
+#include "tools/cli_checks.h"
 #include "tools/commands.h"
 #include "tools/sensor_flags.h"
 
@@ -27,7 +28,9 @@ void RegisterSimulateCommand(CLI::App& app, int& exit_code) {
       "IMU speed and heading, with AWGN, as JSON lines, one per epoch.");
   cmd->add_option("SCENARIO", args->scenario_path, "scenario file")->required();
   cmd->add_option("--track", args->track, "track id")->required();
-  cmd->add_option("--seed", args->options.seed, "random seed")->capture_default_str();
+  cmd->add_option("--seed", args->options.seed, "random seed")
+      ->check(Seed())
+      ->capture_default_str();
   cmd->add_option("--epoch", args->options.epoch_s, "measurement period, s")->capture_default_str();
   AddSensorNoiseFlags(*cmd, args->options);
   cmd->add_flag("--truth", args->truth,

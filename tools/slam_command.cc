@@ -12,6 +12,7 @@
 #include "core/io/map_file.h"
 #include "core/io/text_proto.h"
 #include "idl/map_truth.pb.h"
+#include "tools/cli_checks.h"
 #include "tools/commands.h"
 #include "tools/sensor_flags.h"
 
@@ -32,6 +33,7 @@ void RegisterSlamCommand(CLI::App& app, int& exit_code) {
   cmd->add_option("SCENARIO", args->scenario_path, "scenario file")->required();
   cmd->add_option("--track", args->track, "track id")->required();
   cmd->add_option("--seed", args->options.seed, "seed (the same as fleetmap eval's)")
+      ->check(Seed())
       ->capture_default_str();
   cmd->add_option("-o,--out", args->out_dir,
                   "directory for trackNN_hexS.fmap and trackNN.truth.txtpb (evaluation only)")

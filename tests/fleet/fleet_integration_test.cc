@@ -524,6 +524,10 @@ TEST(FleetIntegrationTest, BadCommandLinesAndConfigsFailClearly) {
   const auto agent = testing::RunCommand({kAgent, "--rate", "-1", "--domain", "52"});
   EXPECT_EQ(agent.exit_code, 2);
   EXPECT_THAT(agent.err, HasSubstr("rate: value -1 must be finite and >= 0"));
+  // An unsigned seed would take "-1" as 2^64 - 1 (CLI11's conversion).
+  const auto seed = testing::RunCommand({kAgent, "--seed", "-1", "--domain", "52"});
+  EXPECT_NE(seed.exit_code, 0);
+  EXPECT_THAT(seed.err, HasSubstr("--seed: value -1 is not a seed"));
   // A state file that is not a state is an error, and is left as it was.
   const auto state_dir = dir.path() / "state";
   std::filesystem::create_directories(state_dir);

@@ -7,10 +7,12 @@
 #include <iterator>
 #include <map>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -447,6 +449,52 @@ TEST_F(FleetmapCliTest, RenderRejectsBadArguments) {
   r = RunCommand({kCli, "render", "map", kUser});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.err, HasSubstr("--output"));
+  // A transmitter the map does not have would colour nothing.
+  for (const std::vector<std::string>& command :
+       {std::vector<std::string>{"map", kUser}, std::vector<std::string>{"match", kUser, kPrior}}) {
+    std::vector<std::string> args = {kCli, "render"};
+    args.insert(args.end(), command.begin(), command.end());
+    for (const char* more : {"--transmitter", "99", "-o"}) args.push_back(more);
+    args.push_back((dir_ / "t.png").string());
+    r = RunCommand(args);
+    EXPECT_NE(r.exit_code, 0) << command[0];
+    EXPECT_THAT(r.err, HasSubstr(kUser + ": --transmitter: no transmitter with id 99"))
+        << command[0];
+    EXPECT_FALSE(std::filesystem::exists(dir_ / "t.png")) << command[0];
+  }
+}
+
+// Numbers out of range end the command before it does anything, naming the
+// flag, the value and what it must be.
+TEST_F(FleetmapCliTest, NumbersOutOfRangeAreRefusedWithTheirValue) {
+  const std::string scenario = FLEETMAP_SOURCE_DIR "/config/scenarios/symmetric_room.txtpb";
+  const std::string out = (dir_ / "out").string();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"eval", "--seed", "-3", "-o", out}, "--seed: value -3 is not a seed"},
+      {{"eval", "--seed", "1.5", "-o", out}, "--seed: value 1.5 is not a seed"},
+      {{"slam", scenario, "--track", "1", "--seed", "-1", "-o", out},
+       "--seed: value -1 is not a seed"},
+      {{"simulate", scenario, "--track", "1", "--seed", "18446744073709551616"},
+       "--seed: value 18446744073709551616 is not a seed"},
+      {{"fleet", "--seed", "-1", "-o", out}, "--seed: value -1 is not a seed"},
+      {{"fleet", "--timeout", "0", "-o", out}, "--timeout: value 0 must be > 0"},
+      {{"scenario", scenario, "--hex-side", "-1"}, "--hex-side: value -1 must be > 0"},
+      {{"render", "scenario", scenario, "--hex-side", "0", "-o", out + ".png"},
+       "--hex-side: value 0 must be > 0"},
+      {{"inspect", kUser, "--reliable-std", "0"}, "--reliable-std: value 0 must be > 0"},
+  };
+  for (const auto& [args, message] : cases) {
+    std::vector<std::string> command = {kCli};
+    command.insert(command.end(), args.begin(), args.end());
+    const auto r = RunCommand(command);
+    EXPECT_NE(r.exit_code, 0) << fmt::format("{}", fmt::join(args, " "));
+    EXPECT_THAT(r.err, HasSubstr(message)) << fmt::format("{}", fmt::join(args, " "));
+  }
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // The largest seed is a seed.
+  const auto r =
+      RunCommand({kCli, "simulate", scenario, "--track", "13", "--seed", "18446744073709551615"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
 TEST_F(FleetmapCliTest, SimulatePrintsOneJsonLinePerEpoch) {
