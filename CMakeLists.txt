@@ -70,6 +70,13 @@ endfunction()
 # The directory every config, example and DDS profile is looked up in when a
 # binary is run from the build tree.
 set(FLEETMAP_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+# Installed (cmake --install BUILD --prefix PREFIX; docs/install.md): the
+# binaries in PREFIX/bin, the shipped configuration in
+# PREFIX/share/fleetmap/config, found from the binaries' own directory.
+include(GNUInstallDirs)
+set(FLEETMAP_INSTALL_CONFIG_DIR ${CMAKE_INSTALL_DATADIR}/fleetmap/config)
+file(RELATIVE_PATH FLEETMAP_CONFIG_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/fleetmap/config)
 
 add_subdirectory(idl)
 add_subdirectory(core)
@@ -85,3 +92,11 @@ endif()
 if(FLEETMAP_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+install(TARGETS fleetmap fleetmap-agent fleetmap-merger RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY config/ DESTINATION ${FLEETMAP_INSTALL_CONFIG_DIR})
+# The DDS types and the map and config schemas, for programs of one's own.
+install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fleetmap/idl
+        FILES_MATCHING PATTERN "*.idl" PATTERN "*.proto")
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)

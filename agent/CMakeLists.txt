@@ -6,6 +6,4 @@ fleetmap_warnings(fleetmap_agent)
 add_executable(fleetmap-agent agent_main.cc)
 target_link_libraries(fleetmap-agent PRIVATE fleetmap_agent fleetmap_merger_dds fleetmap_cli CLI11::CLI11
                                              spdlog::spdlog)
-target_compile_definitions(fleetmap-agent PRIVATE
-  FLEETMAP_CONFIG_DIR="${FLEETMAP_SOURCE_DIR}/config")
 fleetmap_warnings(fleetmap-agent)

@@ -21,6 +21,7 @@
 #include "core/common/malloc_tuning.h"
 #include "core/evaluation/thesis_evaluation.h"
 #include "core/gnss/nmea.h"
+#include "core/io/install_paths.h"
 #include "core/io/text_proto.h"
 #include "core/matching/matching_options.h"
 #include "core/occupancy/gnss_mapper.h"
@@ -408,12 +409,13 @@ class Agent {
 
 int Main(int argc, char** argv) {
   (void)KeepLargeBlocksInHeap();  // maps of megabytes encoded per publication
-  std::string config_path = std::string(FLEETMAP_CONFIG_DIR) + "/agent.txtpb";
+  std::string config_path = (ConfigDir() / "agent.txtpb").string();
   AgentOverrides o;
   std::string log_level = "info";
   CLI::App app(
       "fleetmap-agent: Channel-SLAM of one scenario track, its map published on DDS "
       "(docs/agent.md).");
+  app.set_version_flag("--version", VersionText("fleetmap-agent"));
   app.add_option("-c,--config", config_path, "agent config (proto AgentConfig, text format)")
       ->capture_default_str();
   app.add_option("--scenario", o.scenario, "scenario file (overrides scenario)");
@@ -440,11 +442,12 @@ int Main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_st("agent"));
   spdlog::set_level(spdlog::level::from_str(log_level));
 
-  proto::AgentConfig config;
-  if (Status s = ReadTextProtoFile(config_path, config); !s) {
-    std::cerr << "fleetmap-agent: " << s.error() << "\n";
+  Result<proto::AgentConfig> read = ReadAgentConfigFile(config_path);
+  if (!read) {
+    std::cerr << "fleetmap-agent: " << read.error() << "\n";
     return 2;
   }
+  proto::AgentConfig config = *std::move(read);
   o.ApplyTo(config);
   Result<AgentOptions> options = AgentOptionsFromProto(config, config_path);
   if (!options) {

@@ -5,6 +5,9 @@
 
 #include <fmt/format.h>
 
+#include "core/io/install_paths.h"
+#include "core/io/text_proto.h"
+
 namespace fleetmap {
 namespace {
 
@@ -60,6 +63,20 @@ Status AgentOptions::Validate() const {
   // Named as the config names them: "slam.FIELD".
   if (Status s = slam.Validate("slam."); !s) return s;
   return dds.Validate();
+}
+
+Result<proto::AgentConfig> ReadAgentConfigFile(const std::string& path) {
+  proto::AgentConfig config;
+  if (Status s = ReadTextProtoFile(path, config); !s) return std::unexpected(s.error());
+  if (config.has_scenario()) {
+    config.set_scenario(ResolveAgainstConfigFile(config.scenario(), path));
+  }
+  if (config.has_gnss()) {
+    proto::GnssAgentConfig& gnss = *config.mutable_gnss();
+    if (gnss.has_scene()) gnss.set_scene(ResolveAgainstConfigFile(gnss.scene(), path));
+    if (gnss.has_log()) gnss.set_log(ResolveAgainstConfigFile(gnss.log(), path));
+  }
+  return config;
 }
 
 Result<AgentOptions> AgentOptionsFromProto(const proto::AgentConfig& config,

@@ -44,6 +44,13 @@ struct AgentOptions {
   Status Validate() const;
 };
 
+// An agent config file (text format), its paths (scenario, gnss.scene,
+// gnss.log) resolved: a relative one is relative to the file's own
+// directory, so that a config means the same from any working directory
+// (docs/agent.md). Paths given on the command line stay relative to the
+// working directory.
+Result<proto::AgentConfig> ReadAgentConfigFile(const std::string& path);
+
 // The fields set in config over the defaults, validated; errors start with
 // source and name the field.
 Result<AgentOptions> AgentOptionsFromProto(const proto::AgentConfig& config,

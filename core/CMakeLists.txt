@@ -9,6 +9,7 @@ add_library(fleetmap_core STATIC
   hexgrid/hex_grid.cc
   hexgrid/hex_overlap.cc
   io/atomic_file.cc
+  io/install_paths.cc
   io/map_file.cc
   io/options_file.cc
   io/text_proto.cc
@@ -47,6 +48,9 @@ add_library(fleetmap_core STATIC
   visibility/visibility_recorder.cc
 )
 target_include_directories(fleetmap_core PUBLIC ${CMAKE_SOURCE_DIR})
+# The build tree's shipped configuration (core/io/install_paths.h).
+set_source_files_properties(io/install_paths.cc PROPERTIES
+  COMPILE_DEFINITIONS "FLEETMAP_CONFIG_DIR=\"${CMAKE_SOURCE_DIR}/config\";FLEETMAP_CONFIG_FROM_BIN=\"${FLEETMAP_CONFIG_FROM_BIN}\";FLEETMAP_VERSION=\"${PROJECT_VERSION}\"")
 target_link_libraries(fleetmap_core
   PUBLIC fleetmap_idl Eigen3::Eigen absl::flat_hash_map absl::flat_hash_set
          absl::inlined_vector absl::random_distributions

@@ -12,6 +12,4 @@ fleetmap_warnings(fleetmap_merger_dds)
 
 add_executable(fleetmap-merger merger_main.cc)
 target_link_libraries(fleetmap-merger PRIVATE fleetmap_merger_dds CLI11::CLI11 spdlog::spdlog)
-target_compile_definitions(fleetmap-merger PRIVATE
-  FLEETMAP_CONFIG_DIR="${FLEETMAP_SOURCE_DIR}/config")
 fleetmap_warnings(fleetmap-merger)

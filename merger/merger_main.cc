@@ -15,6 +15,7 @@
 
 #include "core/common/malloc_tuning.h"
 #include "core/io/atomic_file.h"
+#include "core/io/install_paths.h"
 #include "core/io/text_proto.h"
 #include "merger/fleet_merger.h"
 #include "merger/joint_occupancy_worker.h"
@@ -31,7 +32,7 @@ namespace {
 constexpr char kStateFile[] = "merger_state.pb";
 
 struct Args {
-  std::string config = std::string(FLEETMAP_CONFIG_DIR) + "/merger.txtpb";
+  std::string config = (ConfigDir() / "merger.txtpb").string();
   std::optional<std::string> state_dir;
   std::optional<std::uint32_t> domain;
   std::optional<std::string> partition;
@@ -327,6 +328,7 @@ int Main(int argc, char** argv) {
   CLI::App app(
       "fleetmap-merger: aligns every agent's map into one global map and publishes it "
       "(docs/merger.md).");
+  app.set_version_flag("--version", VersionText("fleetmap-merger"));
   app.add_option("-c,--config", args.config, "merger config (proto MergerConfig, text format)")
       ->capture_default_str();
   app.add_option("--state-dir", args.state_dir,

@@ -25,6 +25,7 @@ fleetmap_test(core_test
   core/hexgrid/cell_mover_test.cc
   core/hexgrid/hex_grid_test.cc
   core/hexgrid/hex_overlap_test.cc
+  core/io/install_paths_test.cc
   core/io/map_file_test.cc
   core/io/options_file_test.cc
   core/matching/check_stage_test.cc
@@ -85,6 +86,10 @@ add_test(NAME SlamOptionsStudyScript.HandMadeRuns
 # The run-to-run spread of the rows (scripts/seed_spread.py), on hand-made eval directories.
 add_test(NAME SeedSpreadScript.HandMadeRuns
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/seed_spread_test.py)
+# The installed tree runs from anywhere (cmake --install into a temporary
+# prefix; a two-agent fleet over DDS on loopback, domain 61).
+add_test(NAME InstallScript.TheInstalledTreeRunsFromAnywhere
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/install_test.sh ${CMAKE_BINARY_DIR})
 
 if(FLEETMAP_BUILD_BENCHMARKS)
   fleetmap_test(bench_baseline_test bench/thesis_check_stage_test.cc)

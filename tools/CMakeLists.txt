@@ -28,8 +28,6 @@ fleetmap_warnings(fleetmap_tools)
 # Default scenario of `fleetmap eval`, relative to the working directory (the
 # repository root, as in the README).
 target_compile_definitions(fleetmap_tools PRIVATE
-  FLEETMAP_DEFAULT_SCENARIO="config/scenarios/symmetric_room.txtpb"
-  FLEETMAP_CONFIG_DIR="${FLEETMAP_SOURCE_DIR}/config"
   FLEETMAP_AGENT_BIN="$<TARGET_FILE:fleetmap-agent>"
   FLEETMAP_MERGER_BIN="$<TARGET_FILE:fleetmap-merger>")
 

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <string_view>
 
+#include "core/io/install_paths.h"
+
 namespace fleetmap::tools {
 namespace {
 
@@ -75,6 +77,10 @@ std::string GivenCommandLine(const CLI::App& cmd, const std::vector<std::string>
     }
   }
   return line;
+}
+
+std::string DefaultScenarioPath() {
+  return (ConfigDir() / "scenarios" / "symmetric_room.txtpb").string();
 }
 
 }  // namespace fleetmap::tools

@@ -19,6 +19,11 @@ namespace fleetmap::tools {
 // single-quoted.
 std::string GivenCommandLine(const CLI::App& cmd, const std::vector<std::string>& leave_out = {});
 
+// The scenario of `fleetmap eval` and `fleetmap fleet` when none is given:
+// the shipped symmetric room of thesis Fig. 4.1 (ConfigDir(),
+// core/io/install_paths.h), wherever the command runs from.
+std::string DefaultScenarioPath();
+
 }  // namespace fleetmap::tools
 
 #endif  // FLEETMAP_TOOLS_COMMAND_LINE_H_

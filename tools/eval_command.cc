@@ -389,7 +389,7 @@ Status DrawFigures(const std::filesystem::path& dir, const std::vector<SweepPoin
 
 void RegisterEvalCommand(CLI::App& app, int& exit_code) {
   struct Args {
-    std::string scenario_path = FLEETMAP_DEFAULT_SCENARIO;
+    std::string scenario_path = DefaultScenarioPath();
     std::string out_dir;
     ThesisEvaluationOptions options;
     MatchingFlags matching;

@@ -22,6 +22,7 @@
 #include "agent/agent_options.h"
 #include "core/evaluation/thesis_evaluation.h"
 #include "core/io/atomic_file.h"
+#include "core/io/install_paths.h"
 #include "core/io/map_file.h"
 #include "core/io/text_proto.h"
 #include "core/scenario/scenario.h"
@@ -43,7 +44,7 @@ using Clock = std::chrono::steady_clock;
 constexpr double kWrongMergeM = 2.0;
 
 struct FleetArgs {
-  std::string scenario = FLEETMAP_DEFAULT_SCENARIO;
+  std::string scenario = DefaultScenarioPath();
   int agents = 0;  // 0: one per track
   double rate = 20.0;
   double publish_period_s = 5.0;
@@ -51,10 +52,11 @@ struct FleetArgs {
   std::uint32_t domain = 0;
   std::string partition = "fleetmap";
   std::string out_dir = "out/fleet";
-  std::string merger_config = std::string(FLEETMAP_CONFIG_DIR) + "/merger.txtpb";
-  std::string agent_config = std::string(FLEETMAP_CONFIG_DIR) + "/agent.txtpb";
-  std::string agent_bin = FLEETMAP_AGENT_BIN;
-  std::string merger_bin = FLEETMAP_MERGER_BIN;
+  std::string merger_config = (ConfigDir() / "merger.txtpb").string();
+  std::string agent_config = (ConfigDir() / "agent.txtpb").string();
+  // Installed, the binaries beside this one; in the build tree, its own.
+  std::string agent_bin = CompanionBinary("fleetmap-agent", FLEETMAP_AGENT_BIN).string();
+  std::string merger_bin = CompanionBinary("fleetmap-merger", FLEETMAP_MERGER_BIN).string();
   double timeout_s = 600.0;
   std::string command_line;  // for summary.json (GivenCommandLine, -o left out)
 };
@@ -155,8 +157,9 @@ AgentOverrides AgentFlags(const FleetArgs& args, const ScenarioTrack& track, dou
 // scenario's tracks: a gnss block is refused.
 Status CheckAgentConfig(const FleetArgs& args, const Scenario& scenario, int num_agents,
                         double hex_side_m) {
-  proto::AgentConfig config;
-  if (Status s = ReadTextProtoFile(args.agent_config, config); !s) return s;
+  Result<proto::AgentConfig> read = ReadAgentConfigFile(args.agent_config);
+  if (!read) return std::unexpected(read.error());
+  const proto::AgentConfig& config = *read;
   if (config.has_gnss()) {
     return std::unexpected(fmt::format(
         "{}: gnss: fleetmap fleet runs Channel-SLAM agents on the tracks of {}; a GNSS agent "
@@ -350,6 +353,8 @@ int RunFleet(const FleetArgs& args) {
   summary["command"] = args.command_line;
   summary["scenario"] = args.scenario;
   summary["agent_config"] = args.agent_config;
+  summary["agent_bin"] = args.agent_bin;
+  summary["merger_bin"] = args.merger_bin;
   summary["anchor"] = o.merged->anchor_agent_id;
   summary["merged_revision"] = o.merged->map.revision;
   std::cout << fmt::format("{:<9} {:>17} {:<34} {:>8} {:>8} {:>10} {:>16}\n", "agent", "revision",

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/common/malloc_tuning.h"
+#include "core/io/install_paths.h"
 #include "tools/commands.h"
 
 int main(int argc, char** argv) {
@@ -11,6 +12,7 @@ int main(int argc, char** argv) {
       "visibility check stage, and map files.",
       "fleetmap"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", fleetmap::VersionText("fleetmap"));
   int exit_code = 0;
   fleetmap::tools::RegisterMatchCommand(app, exit_code);
   fleetmap::tools::RegisterInspectCommand(app, exit_code);

@@ -3,6 +3,4 @@
 add_library(fleetmap_transport STATIC dds_entity.cc topics.cc convert.cc shutdown.cc dds_options.cc)
 target_link_libraries(fleetmap_transport PUBLIC fleetmap_core fleetmap_idl fleetmap_dds_types
                                                 CycloneDDS::ddsc PRIVATE fmt::fmt)
-target_compile_definitions(fleetmap_transport PRIVATE
-  FLEETMAP_CONFIG_DIR="${FLEETMAP_SOURCE_DIR}/config")
 fleetmap_warnings(fleetmap_transport)

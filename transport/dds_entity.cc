@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "core/io/install_paths.h"
+
 namespace fleetmap::dds {
 
 std::string DdsError(std::string_view call, dds_return_t rc) {
@@ -30,8 +32,7 @@ std::string UseDefaultDdsConfig() {
   if (const char* uri = std::getenv("CYCLONEDDS_URI"); uri != nullptr && *uri != '\0') {
     return uri;
   }
-  const std::filesystem::path path =
-      std::filesystem::path(FLEETMAP_CONFIG_DIR) / "cyclonedds-localhost.xml";
+  const std::filesystem::path path = ConfigDir() / "cyclonedds-localhost.xml";
   const std::string uri = "file://" + path.string();
   ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
   return uri;

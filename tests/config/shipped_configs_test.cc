@@ -14,6 +14,7 @@
 #include "core/occupancy/gnss_scene.h"
 #include "core/scenario/scenario.h"
 #include "merger/fleet_merger.h"
+#include "tests/testing/temp_dir.h"
 #include "transport/dds_entity.h"
 
 namespace fleetmap {
@@ -61,23 +62,21 @@ TEST(ShippedConfigsTest, EveryConfigFileLoads) {
       const auto options = MergerOptionsFromProto(config, path.string());
       EXPECT_TRUE(options) << options.error();
     } else if (relative == "agent-gnss.txtpb") {
-      proto::AgentConfig config;
-      const Status s = ReadTextProtoFile(path, config);
-      ASSERT_TRUE(s) << s.error();
-      const auto options = AgentOptionsFromProto(config, path.string());
+      const auto config = ReadAgentConfigFile(path.string());
+      ASSERT_TRUE(config) << config.error();
+      const auto options = AgentOptionsFromProto(*config, path.string());
       ASSERT_TRUE(options) << options.error();
       ASSERT_TRUE(options->gnss);
       EXPECT_EQ(options->agent_id, "walker1");
-      EXPECT_TRUE(occupancy::ReadGnssSceneFile(std::filesystem::path(FLEETMAP_SOURCE_DIR) /
-                                               options->gnss->scene));
+      // Its scene is a shipped one, named relative to the config file.
+      EXPECT_TRUE(occupancy::ReadGnssSceneFile(options->gnss->scene));
     } else if (relative == "agent.txtpb") {
-      proto::AgentConfig config;
-      const Status s = ReadTextProtoFile(path, config);
-      ASSERT_TRUE(s) << s.error();
-      const auto options = AgentOptionsFromProto(config, path.string());
+      const auto config = ReadAgentConfigFile(path.string());
+      ASSERT_TRUE(config) << config.error();
+      const auto options = AgentOptionsFromProto(*config, path.string());
       ASSERT_TRUE(options) << options.error();
-      // Its scenario is a shipped one (relative to the repository root).
-      EXPECT_TRUE(ReadScenarioFile(std::filesystem::path(FLEETMAP_SOURCE_DIR) / options->scenario));
+      // Its scenario is a shipped one, named relative to the config file.
+      EXPECT_TRUE(ReadScenarioFile(options->scenario));
     } else if (relative == "cyclonedds-localhost.xml") {
       EXPECT_NE(localhost.find("<NetworkInterface name=\"lo\"/>"), std::string::npos);
       EXPECT_NE(localhost.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos);
@@ -233,6 +232,38 @@ TEST(AgentOptionsTest, OverridesSetTheirFieldsAndSpellTheirFlags) {
   EXPECT_EQ(config.agent_id(), "y");
   EXPECT_TRUE(config.gnss().publish_readings());
   EXPECT_THAT(o.Flags(), ::testing::Contains("--gnss-publish-readings"));
+}
+
+// A config file's paths are relative to the file (the same config from any
+// working directory); absolute ones stay, and a flag set over the file
+// stays as given (relative to the working directory).
+TEST(AgentOptionsTest, AConfigFilesPathsAreRelativeToTheFile) {
+  testing::ScopedTempDir dir;
+  std::filesystem::create_directories(dir / "site");
+  const std::string path = (dir / "site" / "agent.txtpb").string();
+  std::ofstream(path)
+      << "scenario: \"rooms/a.txtpb\" track: 1\n"
+         "gnss { scene: \"../scenes/s.txtpb\" receiver: \"r\" log: \"/logs/x.nmea\" }\n";
+  const auto config = ReadAgentConfigFile(path);
+  ASSERT_TRUE(config) << config.error();
+  EXPECT_EQ(config->scenario(), (dir / "site" / "rooms" / "a.txtpb").string());
+  EXPECT_EQ(config->gnss().scene(), (dir / "scenes" / "s.txtpb").string());
+  EXPECT_EQ(config->gnss().log(), "/logs/x.nmea");
+  proto::AgentConfig with_flag = *config;
+  AgentOverrides o;
+  o.scenario = "here.txtpb";
+  o.ApplyTo(with_flag);
+  EXPECT_EQ(with_flag.scenario(), "here.txtpb");
+  // Unset paths stay unset, and a file that is not a config names itself.
+  std::ofstream(path) << "track: 2\n";
+  const auto bare = ReadAgentConfigFile(path);
+  ASSERT_TRUE(bare) << bare.error();
+  EXPECT_FALSE(bare->has_scenario());
+  EXPECT_FALSE(bare->has_gnss());
+  std::ofstream(path) << "no_such_field: 1\n";
+  const auto bad = ReadAgentConfigFile(path);
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), ::testing::HasSubstr(path));
 }
 
 }  // namespace
