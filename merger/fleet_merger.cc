@@ -325,8 +325,7 @@ std::vector<AlignmentReport> FleetMerger::Submit(std::vector<PreparedAgentMap> m
   if (mode == SubmitMode::kFast && FastUpdate(stored)) {
     provisional_ = true;
   } else {
-    Rebuild();
-    provisional_ = false;
+    RebuildCanonical();
   }
   prior_tables_.clear();
   retired_.clear();
@@ -338,13 +337,19 @@ std::vector<AlignmentReport> FleetMerger::Submit(std::vector<PreparedAgentMap> m
 std::vector<AlignmentReport> FleetMerger::Settle() {
   if (!provisional_) return {};
   const std::map<std::string, AlignmentReport> before = reports_;
+  RebuildCanonical();
+  return ChangedReports(before, {});
+}
+
+void FleetMerger::RebuildCanonical() {
+  const bool was_provisional = provisional_;
   const std::uint64_t revision = merged_revision_;
   Rebuild();
   provisional_ = false;
-  // A new revision even when nothing moved: the sums are made afresh and the
-  // map is no longer provisional.
-  if (merged_revision_ == revision) merged_.revision = ++merged_revision_;
-  return ChangedReports(before, {});
+  // From a provisional map, a new revision even when nothing moved: the sums
+  // are made afresh and the map is no longer provisional, and subscribers
+  // (who get the merged map when its revision changes) must learn that.
+  if (was_provisional && merged_revision_ == revision) merged_.revision = ++merged_revision_;
 }
 
 std::vector<AlignmentReport> FleetMerger::ChangedReports(

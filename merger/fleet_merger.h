@@ -209,6 +209,9 @@ class FleetMerger {
   std::optional<std::string> Check(const HybridMap& map) const;
   // The canonical derivation, steps 1 and 2, then Fuse.
   void Rebuild();
+  // Rebuild() as the canonical map: no longer provisional, and from a
+  // provisional map a new revision even when nothing moved.
+  void RebuildCanonical();
   // The kFast update of the stored agents; false (nothing changed) when it
   // does not apply.
   bool FastUpdate(const std::set<std::string>& stored);

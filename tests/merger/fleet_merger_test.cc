@@ -473,6 +473,43 @@ TEST_F(FleetMergerTest, FastUpdatesFallBackToTheFullMatchWhenTheyDoNotApply) {
   EXPECT_TRUE(Content(merger.merged()) == Content(fresh.merged()));
 }
 
+// A provisional map that a fallback to the full match makes canonical again
+// gets a new revision, as Settle() gives it, even when the full match moves
+// nothing: the service publishes the merged map when its revision changes,
+// so subscribers would otherwise keep the provisional one (and wait for a
+// settled map that never comes).
+TEST_F(FleetMergerTest, AFallbackToTheFullMatchSettlesAProvisionalMapUnderANewRevision) {
+  options_.matching.accept_first_without_overlap = false;
+  FleetMerger merger(options_);
+  // The anchor alone, then its next revision on the fast path: provisional.
+  merger.Submit({View(0, 1)});
+  merger.Submit({View(0, 2, 0.8)}, SubmitMode::kFast);
+  ASSERT_TRUE(merger.provisional());
+  const std::uint64_t provisional_revision = merger.merged_revision();
+  // An agent that matches nothing: the fast path does not apply, the full
+  // match rejects it and the placement stays as it was.
+  std::mt19937 rng(99);
+  HybridMap stranger = testing::RandomWorldMap(rng, 8, 20.0, 4.0, 15.0, 1.0);
+  stranger.agent_id = "a2";
+  stranger.revision = 1;
+  const auto reports = merger.Submit({stranger}, SubmitMode::kFast);
+  ASSERT_NE(merger.reports().at("a2").verdict, AgentVerdict::kMerged);
+  EXPECT_THAT(merger.placement(), ElementsAre(Pair("a0", 2u)));
+  EXPECT_FALSE(merger.provisional());
+  EXPECT_GT(merger.merged_revision(), provisional_revision);
+  EXPECT_EQ(merger.merged().revision, merger.merged_revision());
+  for (const auto& [id, r] : merger.reports()) EXPECT_FALSE(r.provisional) << id;
+  // The anchor's report loses its provisional mark, and says so.
+  EXPECT_TRUE(std::any_of(reports.begin(), reports.end(),
+                          [](const AlignmentReport& r) { return r.agent_id == "a0"; }));
+  EXPECT_TRUE(merger.Settle().empty());
+  // From a canonical map a submission that moves nothing keeps the revision.
+  const std::uint64_t settled = merger.merged_revision();
+  stranger.revision = 2;
+  merger.Submit({stranger}, SubmitMode::kFast);
+  EXPECT_EQ(merger.merged_revision(), settled);
+}
+
 TEST(MergerOptionsTest, ValidatesEveryField) {
   proto::MergerConfig config;
   config.set_hex_side_m(-1.0);
