@@ -17,7 +17,8 @@ fleetmap_warnings(fleetmap_cli)
 
 add_library(fleetmap_tools STATIC report.cc command_line.cc matching_flags.cc match_command.cc inspect_command.cc
                                   scenario_command.cc render_command.cc simulate_command.cc eval_command.cc
-                                  slam_command.cc sensor_flags.cc fleet_command.cc gnss_command.cc
+                                  slam_command.cc sensor_flags.cc fleet_command.cc fleet_observer.cc watch_command.cc
+                                  gnss_command.cc
                                   export/octomap_export.cc)
 target_link_libraries(fleetmap_tools PUBLIC fleetmap_core fleetmap_render fleetmap_merger_dds fleetmap_agent
                                            fleetmap_process fleetmap_cli CLI11::CLI11

@@ -15,6 +15,7 @@ void RegisterSimulateCommand(CLI::App& app, int& exit_code);
 void RegisterEvalCommand(CLI::App& app, int& exit_code);
 void RegisterSlamCommand(CLI::App& app, int& exit_code);
 void RegisterFleetCommand(CLI::App& app, int& exit_code);
+void RegisterWatchCommand(CLI::App& app, int& exit_code);
 void RegisterGnssCommand(CLI::App& app, int& exit_code);
 
 }  // namespace fleetmap::tools

@@ -31,6 +31,7 @@
 #include "tools/cli_checks.h"
 #include "tools/command_line.h"
 #include "tools/commands.h"
+#include "tools/fleet_observer.h"
 #include "tools/process/child_process.h"
 #include "tools/render/map_renderer.h"
 #include "transport/shutdown.h"
@@ -59,72 +60,6 @@ struct FleetArgs {
   std::string merger_bin = CompanionBinary("fleetmap-merger", FLEETMAP_MERGER_BIN).string();
   double timeout_s = 600.0;
   std::string command_line;  // for summary.json (GivenCommandLine, -o left out)
-};
-
-// What the fleet tool hears on DDS.
-struct Observer {
-  std::unique_ptr<dds::Node> node;
-  dds::Reader<fleetmap_dds_MergedMap> merged_reader;
-  dds::Reader<fleetmap_dds_AlignmentReport> report_reader;
-  dds::Reader<fleetmap_dds_AgentStatus> status_reader;
-  std::optional<MergedMapMessage> merged;
-  std::map<std::string, AlignmentReport> reports;
-  std::map<std::string, double> progress;
-
-  static Result<std::unique_ptr<Observer>> Open(std::uint32_t domain,
-                                                const std::string& partition) {
-    auto o = std::make_unique<Observer>();
-    auto node = dds::Node::Open(domain, partition);
-    if (!node) return std::unexpected(node.error());
-    o->node = std::move(*node);
-    for (Status s :
-         {o->node->endpoints.Open(o->merged_reader), o->node->endpoints.Open(o->report_reader),
-          o->node->endpoints.Open(o->status_reader)}) {
-      if (!s) return std::unexpected(s.error());
-    }
-    return o;
-  }
-
-  Status Poll() {
-    auto m =
-        merged_reader.Take([this](const fleetmap_dds_MergedMap& s, const dds::SampleMeta& meta) {
-          if (!meta.valid_data) return;
-          Result<MergedMapMessage> message = MergedMapFromIdl(s);
-          if (!message) {
-            std::cerr << "fleetmap fleet: merged map rejected: " << message.error() << "\n";
-            return;
-          }
-          merged = std::move(*message);
-        });
-    if (!m) return std::unexpected(m.error());
-    auto r = report_reader.Take(
-        [this](const fleetmap_dds_AlignmentReport& s, const dds::SampleMeta& meta) {
-          if (!meta.valid_data) return;
-          AlignmentReport report = ReportFromIdl(s);
-          reports[report.agent_id] = std::move(report);
-        });
-    if (!r) return std::unexpected(r.error());
-    auto st =
-        status_reader.Take([this](const fleetmap_dds_AgentStatus& s, const dds::SampleMeta& meta) {
-          if (meta.valid_data) progress[dds::IdlString(s.agent_id)] = s.progress;
-        });
-    if (!st) return std::unexpected(st.error());
-    return {};
-  }
-
-  // Whether the merged map holds every merged agent at its reported revision.
-  bool MergedMatchesReports() const {
-    if (!merged || merged->provisional) return false;
-    for (const auto& [id, r] : reports) {
-      if (r.provisional) return false;
-      const bool in = r.verdict == AgentVerdict::kMerged || r.verdict == AgentVerdict::kAnchor;
-      const bool found =
-          std::any_of(merged->agents.begin(), merged->agents.end(),
-                      [&](const auto& a) { return a == std::pair(id, r.merged_revision); });
-      if (in != found) return false;
-    }
-    return true;
-  }
 };
 
 struct AgentRun {
@@ -225,7 +160,7 @@ int RunFleet(const FleetArgs& args) {
   std::filesystem::remove(logs / "merger.log", ec);
 
   InstallStopHandlers();
-  auto observer = Observer::Open(args.domain, args.partition);
+  auto observer = FleetObserver::Open(args.domain, args.partition, "fleetmap fleet");
   if (!observer) {
     std::cerr << "fleetmap fleet: " << observer.error() << "\n";
     return 1;
@@ -335,7 +270,7 @@ int RunFleet(const FleetArgs& args) {
                              merger_status, (logs / "merger.log").string());
     return 1;
   }
-  const Observer& o = **observer;
+  const FleetObserver& o = **observer;
   if (!o.merged) {
     std::cerr << "fleetmap fleet: no merged map was received\n";
     return 1;

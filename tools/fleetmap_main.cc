@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   fleetmap::tools::RegisterSlamCommand(app, exit_code);
   fleetmap::tools::RegisterEvalCommand(app, exit_code);
   fleetmap::tools::RegisterFleetCommand(app, exit_code);
+  fleetmap::tools::RegisterWatchCommand(app, exit_code);
   fleetmap::tools::RegisterGnssCommand(app, exit_code);
   CLI11_PARSE(app, argc, argv);
   return exit_code;

@@ -490,6 +490,58 @@ TEST(FleetIntegrationTest, FleetCommandGivesEveryAgentItsConfig) {
   EXPECT_THAT(refused("none.txtpb", ""), HasSubstr("none.txtpb"));
 }
 
+// fleetmap watch follows a fleet it did not start: every agent's reports and
+// the merged map as they change, the latest kept in -o DIR; with
+// --until-finished it ends when the agents have finished and the merged map
+// is settled. With nothing on its partition it ends at --timeout, status 1.
+TEST(FleetIntegrationTest, WatchFollowsAFleetAndKeepsItsMergedMap) {
+  testing::ScopedTempDir dir;
+  const std::string partition = UniquePartition("watch");
+  ChildProcess merger = StartMerger(62, partition, dir.path(), "merger.log");
+  std::vector<ChildProcess> agents;
+  agents.push_back(StartAgent(62, partition, 1, 0.0, dir.path()));
+  agents.push_back(StartAgent(62, partition, 10, 0.0, dir.path()));
+  const auto out = dir.path() / "watched";
+  const auto r = testing::RunCommand({kCli, "watch", "--domain", "62", "--partition", partition,
+                                      "-o", out.string(), "--until-finished", "--timeout", "120"},
+                                     150);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  for (const char* id : {"agent01", "agent10"}) {
+    EXPECT_THAT(r.out, HasSubstr(std::string(id) + " finished"));
+    EXPECT_THAT(r.out, HasSubstr(std::string(id) + " revision "));
+  }
+  EXPECT_THAT(r.out, HasSubstr("agent01 revision"));
+  EXPECT_THAT(r.out, HasSubstr(": anchor: defines the global frame"));
+  EXPECT_THAT(r.out, HasSubstr("merged map revision"));
+  // The files hold the settled merged map and the last reports.
+  const nlohmann::json merged = nlohmann::json::parse(Slurp(out / "merged.json"));
+  EXPECT_EQ(merged["anchor"], "agent01");
+  EXPECT_FALSE(merged["provisional"].get<bool>());
+  const Result<HybridMap> map = ReadMapFile(out / "merged.fmap");
+  ASSERT_TRUE(map) << map.error();
+  EXPECT_EQ(map->revision, merged["revision"].get<std::uint64_t>());
+  EXPECT_EQ(map->transmitters.size(), merged["transmitters"].get<std::size_t>());
+  EXPECT_GT(std::filesystem::file_size(out / "merged.png"), 1000u);
+  const nlohmann::json reports = nlohmann::json::parse(Slurp(out / "reports.json"));
+  ASSERT_EQ(reports.size(), 2u) << reports.dump();
+  EXPECT_EQ(reports[0]["agent"], "agent01");
+  EXPECT_EQ(reports[0]["verdict"], "anchor");
+  EXPECT_FALSE(reports[1]["provisional"].get<bool>());
+  // The merged map's agents are the ones the reports call merged or anchor.
+  std::size_t in = 0;
+  for (const auto& rep : reports) in += rep["verdict"] == "anchor" || rep["verdict"] == "merged";
+  EXPECT_EQ(merged["agents"].size(), in);
+  Bus bus(62, partition);
+  ExpectAgentsSucceed(agents, dir.path(), bus);
+  EXPECT_EQ(merger.Stop(), 0);
+
+  const auto empty = testing::RunCommand({kCli, "watch", "--domain", "62", "--partition",
+                                          UniquePartition("nobody"), "--timeout", "1.5"},
+                                         30);
+  EXPECT_EQ(empty.exit_code, 1);
+  EXPECT_THAT(empty.err, HasSubstr("no merged map on domain 62"));
+}
+
 TEST(FleetIntegrationTest, CtrlCStopsEveryProcessTheFleetStarted) {
   testing::ScopedTempDir dir;
   const auto log = dir.path() / "fleet.log";

@@ -45,6 +45,7 @@ TEST_F(FleetmapCliTest, EverySubcommandHasHelp) {
                                                {kCli, "match", "--help"},
                                                {kCli, "inspect", "--help"},
                                                {kCli, "scenario", "--help"},
+                                               {kCli, "watch", "--help"},
                                                {kCli, "gnss", "decode", "--help"}}) {
     const auto r = RunCommand(args);
     EXPECT_EQ(r.exit_code, 0) << args.back();

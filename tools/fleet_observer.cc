@@ -1,0 +1,74 @@
+#include "tools/fleet_observer.h"
+
+#include <algorithm>
+#include <iostream>
+#include <utility>
+
+#include "transport/convert.h"
+
+namespace fleetmap::tools {
+
+Result<std::unique_ptr<FleetObserver>> FleetObserver::Open(std::uint32_t domain,
+                                                           const std::string& partition,
+                                                           std::string program) {
+  auto o = std::make_unique<FleetObserver>();
+  o->program = std::move(program);
+  auto node = dds::Node::Open(domain, partition);
+  if (!node) return std::unexpected(node.error());
+  o->node = std::move(*node);
+  for (Status s :
+       {o->node->endpoints.Open(o->merged_reader), o->node->endpoints.Open(o->report_reader),
+        o->node->endpoints.Open(o->status_reader)}) {
+    if (!s) return std::unexpected(s.error());
+  }
+  return o;
+}
+
+Status FleetObserver::Poll() {
+  auto m = merged_reader.Take([this](const fleetmap_dds_MergedMap& s, const dds::SampleMeta& meta) {
+    if (!meta.valid_data) return;
+    Result<MergedMapMessage> message = MergedMapFromIdl(s);
+    if (!message) {
+      std::cerr << program << ": merged map rejected: " << message.error() << "\n";
+      return;
+    }
+    merged = std::move(*message);
+  });
+  if (!m) return std::unexpected(m.error());
+  auto r = report_reader.Take(
+      [this](const fleetmap_dds_AlignmentReport& s, const dds::SampleMeta& meta) {
+        if (!meta.valid_data) return;
+        AlignmentReport report = ReportFromIdl(s);
+        reports[report.agent_id] = std::move(report);
+      });
+  if (!r) return std::unexpected(r.error());
+  auto st =
+      status_reader.Take([this](const fleetmap_dds_AgentStatus& s, const dds::SampleMeta& meta) {
+        if (!meta.valid_data) return;
+        const std::string id = dds::IdlString(s.agent_id);
+        progress[id] = s.progress;
+        finished[id] = s.state == fleetmap_dds_kAgentFinished;
+      });
+  if (!st) return std::unexpected(st.error());
+  return {};
+}
+
+bool FleetObserver::MergedMatchesReports() const {
+  if (!merged || merged->provisional) return false;
+  for (const auto& [id, r] : reports) {
+    if (r.provisional) return false;
+    const bool in = r.verdict == AgentVerdict::kMerged || r.verdict == AgentVerdict::kAnchor;
+    const bool found =
+        std::any_of(merged->agents.begin(), merged->agents.end(),
+                    [&](const auto& a) { return a == std::pair(id, r.merged_revision); });
+    if (in != found) return false;
+  }
+  return true;
+}
+
+bool FleetObserver::AgentsFinished() const {
+  return !finished.empty() &&
+         std::all_of(finished.begin(), finished.end(), [](const auto& f) { return f.second; });
+}
+
+}  // namespace fleetmap::tools

@@ -1,0 +1,49 @@
+#ifndef FLEETMAP_TOOLS_FLEET_OBSERVER_H_
+#define FLEETMAP_TOOLS_FLEET_OBSERVER_H_
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/common/result.h"
+#include "merger/fleet_merger.h"
+#include "merger/merger_messages.h"
+#include "transport/topics.h"
+
+namespace fleetmap::tools {
+
+// What a tool hears of a fleet on one DDS domain and partition (fleetmap
+// fleet, fleetmap watch): the latest merged map, every agent's latest
+// alignment report and its progress. Reads only; writes nothing on DDS.
+struct FleetObserver {
+  std::unique_ptr<dds::Node> node;
+  dds::Reader<fleetmap_dds_MergedMap> merged_reader;
+  dds::Reader<fleetmap_dds_AlignmentReport> report_reader;
+  dds::Reader<fleetmap_dds_AgentStatus> status_reader;
+  std::string program;  // names the tool in the message of a refused sample
+  std::optional<MergedMapMessage> merged;
+  std::map<std::string, AlignmentReport> reports;
+  std::map<std::string, double> progress;
+  std::map<std::string, bool> finished;  // per agent heard of: its last status said finished
+
+  static Result<std::unique_ptr<FleetObserver>> Open(std::uint32_t domain,
+                                                     const std::string& partition,
+                                                     std::string program);
+
+  // Takes every sample that has arrived. A merged map that fails validation
+  // is refused with a message on stderr, and the one before it stays.
+  Status Poll();
+
+  // Whether the merged map is settled and holds every merged agent at its
+  // reported revision, with no report provisional.
+  bool MergedMatchesReports() const;
+
+  // Whether some agent was heard of and every one heard of has finished.
+  bool AgentsFinished() const;
+};
+
+}  // namespace fleetmap::tools
+
+#endif  // FLEETMAP_TOOLS_FLEET_OBSERVER_H_
