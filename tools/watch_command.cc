@@ -187,7 +187,12 @@ int RunWatch(const WatchArgs& args) {
         (!args.until_finished || o.AgentsFinished())) {
       return 0;
     }
-    if (StopRequested()) return received ? 0 : 1;
+    if (StopRequested()) {
+      if (received) return 0;
+      std::cerr << fmt::format("fleetmap watch: interrupted; no merged map on domain {} partition {}\n",
+                               args.domain, args.partition);
+      return 1;
+    }
     if (args.timeout_s > 0.0 &&
         Clock::now() - start > std::chrono::duration<double>(args.timeout_s)) {
       const bool waiting = args.once || args.until_finished;
