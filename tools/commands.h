@@ -9,6 +9,7 @@ namespace fleetmap::tools {
 // the command and sets the process exit code through the returned int.
 void RegisterMatchCommand(CLI::App& app, int& exit_code);
 void RegisterInspectCommand(CLI::App& app, int& exit_code);
+void RegisterConvertCommand(CLI::App& app, int& exit_code);
 void RegisterScenarioCommand(CLI::App& app, int& exit_code);
 void RegisterRenderCommand(CLI::App& app, int& exit_code);
 void RegisterSimulateCommand(CLI::App& app, int& exit_code);

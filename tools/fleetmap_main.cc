@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   fleetmap::tools::RegisterMatchCommand(app, exit_code);
   fleetmap::tools::RegisterInspectCommand(app, exit_code);
+  fleetmap::tools::RegisterConvertCommand(app, exit_code);
   fleetmap::tools::RegisterScenarioCommand(app, exit_code);
   fleetmap::tools::RegisterRenderCommand(app, exit_code);
   fleetmap::tools::RegisterSimulateCommand(app, exit_code);

@@ -96,7 +96,7 @@ nlohmann::json ReportJson(const AlignmentReport& r) {
   return j;
 }
 
-// DIR/merged.fmap, merged.json and merged.png, each written atomically.
+// DIR/merged.fmap, merged_summary.json and merged.png, each written atomically.
 Status WriteMerged(const MergedMapMessage& m, const std::filesystem::path& dir) {
   if (Status s = WriteMapFile(m.map, dir / "merged.fmap"); !s) return s;
   nlohmann::json j;
@@ -109,7 +109,7 @@ Status WriteMerged(const MergedMapMessage& m, const std::filesystem::path& dir) 
   }
   j["transmitters"] = m.map.transmitters.size();
   j["hexagons"] = m.map.visibility.num_cells();
-  if (Status s = WriteFileAtomically(dir / "merged.json", j.dump(2) + "\n"); !s) return s;
+  if (Status s = WriteFileAtomically(dir / "merged_summary.json", j.dump(2) + "\n"); !s) return s;
   const render::Panel panel{fmt::format("merged map revision {}, global frame ({} agents)",
                                         m.map.revision, m.agents.size()),
                             nullptr, &m.map, std::nullopt, false};
@@ -217,12 +217,14 @@ void RegisterWatchCommand(CLI::App& app, int& exit_code) {
       "watch",
       "Follow a running fleet over DDS (its merger and agents on one domain and partition): print "
       "every alignment report and merged map revision as it arrives; with -o DIR keep the latest "
-      "merged map (merged.fmap, merged.json, merged.png) and reports (reports.json) there.");
+      "merged map (merged.fmap, merged_summary.json, merged.png) and reports (reports.json) "
+      "there.");
   cmd->add_option("--domain", args->domain, "DDS domain id")->capture_default_str();
   cmd->add_option("--partition", args->partition, "DDS partition")->capture_default_str();
-  cmd->add_option("-o,--out", args->out_dir,
-                  "directory for merged.fmap, merged.json, merged.png and reports.json, each "
-                  "rewritten atomically when it changes");
+  cmd->add_option(
+      "-o,--out", args->out_dir,
+      "directory for merged.fmap, merged_summary.json, merged.png and reports.json, each "
+      "rewritten atomically when it changes");
   cmd->add_flag("--once", args->once,
                 "end (status 0) at the first settled merged map that every report agrees with");
   cmd->add_flag("--until-finished", args->until_finished,

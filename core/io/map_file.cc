@@ -13,6 +13,7 @@
 #include <absl/container/flat_hash_map.h>
 #include <absl/container/flat_hash_set.h>
 #include <absl/container/inlined_vector.h>
+#include <google/protobuf/util/json_util.h>
 
 #include "core/io/atomic_file.h"
 #include "core/io/text_proto.h"
@@ -361,12 +362,20 @@ Result<HybridMap> ReadMapFile(const std::filesystem::path& path) {
     }
   } else {
     const std::string ext = path.extension().string();
-    if (ext != ".txtpb") {
+    if (ext == ".json") {
+      google::protobuf::util::JsonParseOptions options;
+      options.ignore_unknown_fields = false;  // unknown keys are errors, as in text
+      const auto status = google::protobuf::util::JsonStringToMessage(data, &message, options);
+      if (!status.ok()) {
+        return Error(name + ": not a HybridMap in JSON: " + std::string(status.message()));
+      }
+    } else if (ext == ".txtpb") {
+      if (Status s = ParseTextProto(data, name, message); !s) return Error(s.error());
+    } else {
       return Error(name +
                    ": not a fleetmap map file (no FLEETMAP header, and text-format "
-                   "maps must end in .txtpb)");
+                   "maps must end in .txtpb, JSON ones in .json)");
     }
-    if (Status s = ParseTextProto(data, name, message); !s) return Error(s.error());
   }
   Result<HybridMap> map = FromProto(message);
   if (!map) return Error(name + ": " + map.error());
@@ -375,8 +384,24 @@ Result<HybridMap> ReadMapFile(const std::filesystem::path& path) {
 
 Status WriteMapFile(const HybridMap& map, const std::filesystem::path& path) {
   const proto::HybridMap message = ToProto(map);
-  const std::string contents =
-      path.extension() == ".txtpb" ? PrintTextProto(message) : EncodeMapFile(message);
+  std::string contents;
+  if (path.extension() == ".txtpb") {
+    contents = PrintTextProto(message);
+  } else if (path.extension() == ".json") {
+    // The proto3 JSON mapping with the .proto's field names; fields at their
+    // default are written too, so that every cell lists all its counters
+    // (64-bit integers are strings, as the mapping has them).
+    google::protobuf::util::JsonPrintOptions options;
+    options.add_whitespace = true;
+    options.always_print_primitive_fields = true;
+    options.preserve_proto_field_names = true;
+    const auto status = google::protobuf::util::MessageToJsonString(message, &contents, options);
+    if (!status.ok()) {
+      return Error(path.string() + ": cannot write JSON: " + std::string(status.message()));
+    }
+  } else {
+    contents = EncodeMapFile(message);
+  }
   return WriteFileAtomically(path, contents);
 }
 

@@ -55,13 +55,13 @@ Status AddCellRecords(std::size_t num_cells,
 // counter naming a transmitter of the map, at most once per cell.
 Result<HybridMap> FromProto(const proto::HybridMap& message);
 
-// Reads a map file, binary (fleetmap envelope) or text format; see
-// docs/map-format.md. Truncated, corrupt or invalid files give an error that
-// starts with the file name.
+// Reads a map file, binary (fleetmap envelope), text format (.txtpb) or the
+// protobuf JSON mapping (.json); see docs/map-format.md. Truncated, corrupt or invalid files give
+// an error that starts with the file name.
 Result<HybridMap> ReadMapFile(const std::filesystem::path& path);
 
 // Writes atomically (temporary file + rename): text format when the name ends
-// in .txtpb, else binary with the envelope.
+// in .txtpb, JSON when it ends in .json, else binary with the envelope.
 Status WriteMapFile(const HybridMap& map, const std::filesystem::path& path);
 
 // The binary envelope: "FLEETMAP", version, CRC-32, payload length, payload.

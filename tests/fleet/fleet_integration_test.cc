@@ -514,7 +514,7 @@ TEST(FleetIntegrationTest, WatchFollowsAFleetAndKeepsItsMergedMap) {
   EXPECT_THAT(r.out, HasSubstr(": anchor: defines the global frame"));
   EXPECT_THAT(r.out, HasSubstr("merged map revision"));
   // The files hold the settled merged map and the last reports.
-  const nlohmann::json merged = nlohmann::json::parse(Slurp(out / "merged.json"));
+  const nlohmann::json merged = nlohmann::json::parse(Slurp(out / "merged_summary.json"));
   EXPECT_EQ(merged["anchor"], "agent01");
   EXPECT_FALSE(merged["provisional"].get<bool>());
   const Result<HybridMap> map = ReadMapFile(out / "merged.fmap");

@@ -44,6 +44,7 @@ TEST_F(FleetmapCliTest, EverySubcommandHasHelp) {
   for (const std::vector<std::string>& args : {std::vector<std::string>{kCli, "--help"},
                                                {kCli, "match", "--help"},
                                                {kCli, "inspect", "--help"},
+                                               {kCli, "convert", "--help"},
                                                {kCli, "scenario", "--help"},
                                                {kCli, "watch", "--help"},
                                                {kCli, "gnss", "decode", "--help"}}) {
@@ -310,6 +311,35 @@ TEST_F(FleetmapCliTest, MatchPrintsJsonAndWritesTheCombinedMap) {
   const auto inspect = RunCommand({kCli, "inspect", out});
   EXPECT_EQ(inspect.exit_code, 0);
   EXPECT_THAT(inspect.out, HasSubstr("transmitters: 4"));
+}
+
+// convert: text -> binary -> JSON -> binary gives the same bytes, and the
+// JSON is plain JSON a script can read (field names of the .proto).
+TEST_F(FleetmapCliTest, ConvertMovesAMapBetweenItsThreeForms) {
+  const std::string fmap = (dir_ / "user.fmap").string();
+  const std::string json = (dir_ / "user.json").string();
+  const std::string again = (dir_ / "again.fmap").string();
+  for (const auto& [in, out] :
+       {std::pair(kUser, fmap), std::pair(fmap, json), std::pair(json, again)}) {
+    const auto r = RunCommand({kCli, "convert", in, out});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("wrote " + out));
+  }
+  std::ifstream a(fmap, std::ios::binary), b(again, std::ios::binary);
+  EXPECT_TRUE(std::equal(std::istreambuf_iterator<char>(a), std::istreambuf_iterator<char>(),
+                         std::istreambuf_iterator<char>(b), std::istreambuf_iterator<char>()));
+  std::ifstream in(json);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["agent_id"], "alice");
+  EXPECT_EQ(j["transmitters"].size(), 3u);
+  EXPECT_EQ(j["visibility"]["cells"].size(), 85u);
+  EXPECT_EQ(j["visibility"]["hex_side_m"], 1.0);
+  // A bad input names itself, and the output is not written.
+  const auto bad =
+      RunCommand({kCli, "convert", (dir_ / "none.fmap").string(), (dir_ / "out.json").string()});
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.err, HasSubstr("none.fmap: cannot open"));
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "out.json"));
 }
 
 TEST_F(FleetmapCliTest, NoCheckTakesTheWrongFirstCandidate) {

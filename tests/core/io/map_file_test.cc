@@ -47,7 +47,7 @@ class MapFileTest : public ::testing::Test {
 };
 
 TEST_F(MapFileTest, BinaryAndTextRoundTrip) {
-  for (const std::string name : {"map.fmap", "map.txtpb"}) {
+  for (const std::string name : {"map.fmap", "map.txtpb", "map.json"}) {
     ASSERT_TRUE(WriteMapFile(map_, Path(name)));
     const Result<HybridMap> back = ReadMapFile(Path(name));
     ASSERT_TRUE(back) << back.error();
@@ -57,6 +57,28 @@ TEST_F(MapFileTest, BinaryAndTextRoundTrip) {
     EXPECT_FALSE(back->transmitters[0].clock_offset_m.has_value());
   }
   EXPECT_THAT(Contents(Path("map.fmap")), StartsWith("FLEETMAP"));
+  // JSON: the .proto's field names, 64-bit integers as strings, and fields
+  // at their default written too.
+  const std::string json = Contents(Path("map.json"));
+  EXPECT_THAT(json, HasSubstr("\"hex_side_m\": 0.5"));
+  EXPECT_THAT(json, HasSubstr("\"revision\": \"42\""));
+  EXPECT_THAT(json, HasSubstr("\"creation_time_unix_ns\": \"1765584000123456789\""));
+  EXPECT_THAT(json, HasSubstr("\"not_seen\": ["));
+}
+
+TEST_F(MapFileTest, JsonErrorsNameTheFileAndTheValidationRulesApply) {
+  Put(Path("bad.json"), "{\"frame_id\": \"a\", \"visibility\": {\"hex_side_m\": }}");
+  EXPECT_THAT(ReadMapFile(Path("bad.json")).error(),
+              StartsWith(Path("bad.json").string() + ": not a HybridMap in JSON: "));
+  Put(Path("unknown.json"), "{\"frame_id\": \"a\", \"colour\": 3}");
+  const std::string unknown = ReadMapFile(Path("unknown.json")).error();
+  EXPECT_THAT(unknown, StartsWith(Path("unknown.json").string() + ": "));
+  EXPECT_THAT(unknown, HasSubstr("colour"));
+  // Well-formed JSON of an invalid map: the same rule as every form.
+  Put(Path("invalid.json"), "{\"visibility\": {\"hex_side_m\": -1}}");
+  EXPECT_EQ(
+      ReadMapFile(Path("invalid.json")).error(),
+      Path("invalid.json").string() + ": visibility.hex_side_m: value -1 must be finite and > 0");
 }
 
 TEST_F(MapFileTest, EqualMapsSerializeEqually) {
