@@ -100,3 +100,20 @@ install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fleetmap/idl
         FILES_MATCHING PATTERN "*.idl" PATTERN "*.proto")
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs)
+
+# A Debian package of the installed tree (docs/install.md):
+#   cpack --config build/CPackConfig.cmake -G DEB -B OUTDIR
+# Its dependencies are the shared libraries the binaries link, found by
+# dpkg-shlibdeps.
+set(CPACK_PACKAGE_NAME fleetmap)
+set(CPACK_PACKAGE_VENDOR "fleetmap")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "Fleets of agents that map transmitters and their visibility and merge the maps over DDS")
+set(CPACK_PACKAGE_CONTACT "fleetmap developers")
+set(CPACK_PACKAGE_INSTALL_DIRECTORY /usr)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+include(CPack)

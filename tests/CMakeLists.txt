@@ -87,9 +87,15 @@ add_test(NAME SlamOptionsStudyScript.HandMadeRuns
 add_test(NAME SeedSpreadScript.HandMadeRuns
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/seed_spread_test.py)
 # The installed tree runs from anywhere (cmake --install into a temporary
-# prefix; a two-agent fleet over DDS on loopback, domain 61).
+# prefix; a two-agent fleet over DDS on loopback, domain 61), and so does the
+# Debian package's, unpacked (domain 63; not in the sanitizer build, whose
+# binaries are not what a package ships).
 add_test(NAME InstallScript.TheInstalledTreeRunsFromAnywhere
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/install_test.sh ${CMAKE_BINARY_DIR})
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/install_test.sh ${CMAKE_BINARY_DIR} cmake 61)
+if(NOT FLEETMAP_SANITIZE)
+  add_test(NAME InstallScript.TheDebianPackageRunsFromAnywhere
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/install_test.sh ${CMAKE_BINARY_DIR} deb 63)
+endif()
 
 if(FLEETMAP_BUILD_BENCHMARKS)
   fleetmap_test(bench_baseline_test bench/thesis_check_stage_test.cc)

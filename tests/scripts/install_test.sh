@@ -4,18 +4,38 @@
 # outside the source and build trees, must find everything in P: their
 # version and configuration directory, the default scenario and configs of
 # `fleetmap fleet`, the agent and merger binaries beside it, and the loopback
-# DDS configuration; a short fleet (two agents, DDS domain 61, its own
-# partition) must run to the end.
-#   tests/scripts/install_test.sh BUILD_DIR
+# DDS configuration; a short fleet (two agents, DDS domain DOMAIN, its own
+# partition) must run to the end. With `deb`, the tree is the Debian
+# package's instead (cpack -G DEB, unpacked with dpkg-deb -x; its prefix is
+# /usr), whose dependencies must name the shared libraries it links.
+#   tests/scripts/install_test.sh BUILD_DIR cmake|deb DOMAIN
 set -euo pipefail
 build=$(cd "$1" && pwd)
+how=$2
+domain=$3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-prefix=$tmp/prefix
-config=$prefix/share/fleetmap/config
 fail() { echo "install_test: $*" >&2; exit 1; }
 
-cmake --install "$build" --prefix "$prefix" > "$tmp/install.log"
+case $how in
+  cmake)
+    prefix=$tmp/prefix
+    cmake --install "$build" --prefix "$prefix" > "$tmp/install.log"
+    ;;
+  deb)
+    cpack --config "$build/CPackConfig.cmake" -G DEB -B "$tmp/deb" > "$tmp/cpack.log" ||
+      fail "cpack failed: $(tail -5 "$tmp/cpack.log")"
+    deb=$(ls "$tmp"/deb/fleetmap_*.deb)
+    depends=$(dpkg-deb -f "$deb" Depends)
+    for lib in libddsc0 libprotobuf libcairo2 libspdlog; do
+      case $depends in *"$lib"*) ;; *) fail "$deb does not depend on $lib: $depends" ;; esac
+    done
+    dpkg-deb -x "$deb" "$tmp/root"
+    prefix=$tmp/root/usr
+    ;;
+  *) fail "unknown mode $how (cmake or deb)" ;;
+esac
+config=$prefix/share/fleetmap/config
 for f in bin/fleetmap bin/fleetmap-agent bin/fleetmap-merger share/fleetmap/config/merger.txtpb \
          share/fleetmap/config/cyclonedds-localhost.xml \
          share/fleetmap/config/scenarios/symmetric_room.txtpb share/fleetmap/idl/fleetmap.idl \
@@ -33,7 +53,7 @@ for b in fleetmap fleetmap-agent fleetmap-merger; do
 done
 
 # CYCLONEDDS_URI unset: the binaries must use the installed loopback config.
-env -u CYCLONEDDS_URI timeout 300 "$prefix/bin/fleetmap" fleet --agents 2 --rate 0 --domain 61 \
+env -u CYCLONEDDS_URI timeout 300 "$prefix/bin/fleetmap" fleet --agents 2 --rate 0 --domain "$domain" \
   --partition "install-test-$$" -o out > "$tmp/fleet.out" 2> "$tmp/fleet.err" ||
   fail "the installed fleet failed: $(tail -5 "$tmp/fleet.err")"
 python3 - "$prefix" out/summary.json <<'PY'
