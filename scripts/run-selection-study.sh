@@ -13,7 +13,10 @@
 # docs/evaluation/selection_study.md; then
 # scripts/fleet_study.py replays rules that also use the fleet's
 # compositions of transforms (docs/evaluation.md, "Fleet consistency") on
-# the same candidates: docs/evaluation/fleet_study.md. Two runs at a time,
+# the same candidates: docs/evaluation/fleet_study.md; and
+# scripts/posterior_study.py replays a posterior over the listed placements
+# (docs/evaluation.md, "Idea tried: a posterior over the listed
+# placements"): docs/evaluation/posterior_study.md. Two runs at a time,
 # ~40 s each, and about a minute for each script: about 10 minutes on 2 cores.
 # Arguments are passed to every fleetmap eval run (SLAM options, e.g.
 # --count-before-first-sighting); with any, the two pages go to
@@ -54,7 +57,7 @@ for seed in 1 2 3 4 5 6 7; do
   ((seed <= 3)) && set_name=train
   for scene in "${scenes[@]}"; do args+=("$set_name:$scene seed $seed=$tmp/$scene-$seed"); done
 done
-for page in selection_study fleet_study; do
+for page in selection_study fleet_study posterior_study; do
   out="$outdir/$page.md"
   {
     if ((${#extra[@]})); then

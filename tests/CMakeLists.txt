@@ -86,6 +86,9 @@ add_test(NAME SlamOptionsStudyScript.HandMadeRuns
 # The run-to-run spread of the rows (scripts/seed_spread.py), on hand-made eval directories.
 add_test(NAME SeedSpreadScript.HandMadeRuns
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/seed_spread_test.py)
+# The posterior over listed placements (scripts/posterior_study.py), on hand-made pairs.
+add_test(NAME PosteriorStudyScript.HandMadePairs
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/scripts/posterior_study_test.py)
 # The installed tree runs from anywhere (cmake --install into a temporary
 # prefix; a two-agent fleet over DDS on loopback, domain 61), and so does the
 # Debian package's, unpacked (domain 63; not in the sanitizer build, whose
