@@ -18,7 +18,7 @@ Result<std::unique_ptr<FleetObserver>> FleetObserver::Open(std::uint32_t domain,
   o->node = std::move(*node);
   for (Status s :
        {o->node->endpoints.Open(o->merged_reader), o->node->endpoints.Open(o->report_reader),
-        o->node->endpoints.Open(o->status_reader)}) {
+        o->node->endpoints.Open(o->status_reader), o->node->endpoints.Open(o->occupancy_reader)}) {
     if (!s) return std::unexpected(s.error());
   }
   return o;
@@ -48,8 +48,28 @@ Status FleetObserver::Poll() {
         const std::string id = dds::IdlString(s.agent_id);
         progress[id] = s.progress;
         finished[id] = s.state == fleetmap_dds_kAgentFinished;
+        published[id] = s.revision;
       });
   if (!st) return std::unexpected(st.error());
+  auto oc = occupancy_reader.Take(
+      [this](const fleetmap_dds_MergedOccupancy& s, const dds::SampleMeta& meta) {
+        if (!meta.valid_data) return;
+        Result<occupancy::SparseOccupancyMap> map = dds::FromIdl(s.occupancy);
+        if (!map || s.agent_ids._length != s.agent_revisions._length) {
+          std::cerr << program << ": merged occupancy rejected: "
+                    << (map ? std::string("agent ids and revisions differ in length") : map.error())
+                    << "\n";
+          return;
+        }
+        MergedOccupancyMessage message;
+        message.map = std::move(*map);
+        for (std::uint32_t i = 0; i < s.agent_ids._length; ++i) {
+          message.agents.emplace_back(dds::IdlString(s.agent_ids._buffer[i]),
+                                      s.agent_revisions._buffer[i]);
+        }
+        occupancy = std::move(message);
+      });
+  if (!oc) return std::unexpected(oc.error());
   return {};
 }
 
@@ -62,6 +82,16 @@ bool FleetObserver::MergedMatchesReports() const {
         std::any_of(merged->agents.begin(), merged->agents.end(),
                     [&](const auto& a) { return a == std::pair(id, r.merged_revision); });
     if (in != found) return false;
+  }
+  return true;
+}
+
+bool FleetObserver::OccupancyMatchesAgents() const {
+  if (!occupancy) return false;
+  for (const auto& [id, revision] : published) {
+    const bool found = std::any_of(occupancy->agents.begin(), occupancy->agents.end(),
+                                   [&](const auto& a) { return a == std::pair(id, revision); });
+    if (!found) return false;
   }
   return true;
 }

@@ -8,25 +8,37 @@
 #include <string>
 
 #include "core/common/result.h"
+#include "core/occupancy/sparse_occupancy.h"
 #include "merger/fleet_merger.h"
 #include "merger/merger_messages.h"
 #include "transport/topics.h"
 
 namespace fleetmap::tools {
 
+// The merger's fused occupancy map (GNSS agents, fleetmap/merged_occupancy)
+// and the agent revisions it holds.
+struct MergedOccupancyMessage {
+  std::vector<std::pair<std::string, std::uint64_t>> agents;
+  occupancy::SparseOccupancyMap map;
+};
+
 // What a tool hears of a fleet on one DDS domain and partition (fleetmap
-// fleet, fleetmap watch): the latest merged map, every agent's latest
-// alignment report and its progress. Reads only; writes nothing on DDS.
+// fleet, fleetmap watch): the latest merged map and merged occupancy, every
+// agent's latest alignment report, progress and last published revision.
+// Reads only; writes nothing on DDS.
 struct FleetObserver {
   std::unique_ptr<dds::Node> node;
   dds::Reader<fleetmap_dds_MergedMap> merged_reader;
   dds::Reader<fleetmap_dds_AlignmentReport> report_reader;
   dds::Reader<fleetmap_dds_AgentStatus> status_reader;
+  dds::Reader<fleetmap_dds_MergedOccupancy> occupancy_reader;
   std::string program;  // names the tool in the message of a refused sample
   std::optional<MergedMapMessage> merged;
   std::map<std::string, AlignmentReport> reports;
   std::map<std::string, double> progress;
   std::map<std::string, bool> finished;  // per agent heard of: its last status said finished
+  std::map<std::string, std::uint64_t> published;  // per agent: its status's last revision
+  std::optional<MergedOccupancyMessage> occupancy;
 
   static Result<std::unique_ptr<FleetObserver>> Open(std::uint32_t domain,
                                                      const std::string& partition,
@@ -39,6 +51,10 @@ struct FleetObserver {
   // Whether the merged map is settled and holds every merged agent at its
   // reported revision, with no report provisional.
   bool MergedMatchesReports() const;
+
+  // Whether the merged occupancy holds, for every agent heard of, the
+  // revision its status last named.
+  bool OccupancyMatchesAgents() const;
 
   // Whether some agent was heard of and every one heard of has finished.
   bool AgentsFinished() const;

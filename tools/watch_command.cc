@@ -21,6 +21,7 @@
 #include "core/io/map_file.h"
 #include "tools/cli_checks.h"
 #include "tools/commands.h"
+#include "tools/export/octomap_export.h"
 #include "tools/fleet_observer.h"
 #include "tools/render/map_renderer.h"
 #include "transport/dds_entity.h"
@@ -47,6 +48,20 @@ auto ReportKey(const AlignmentReport& r) {
 
 auto MergedKey(const MergedMapMessage& m) {
   return std::tuple(m.map.revision, m.provisional, m.agents, m.anchor_agent_id);
+}
+
+auto OccupancyKey(const MergedOccupancyMessage& m) {
+  return std::tuple(m.map.revision, m.agents, m.map.keys.size());
+}
+
+std::string OccupancyLine(const MergedOccupancyMessage& m) {
+  std::string agents;
+  for (const auto& [id, revision] : m.agents) {
+    agents += fmt::format("{}{}@{}", agents.empty() ? "" : ", ", id, revision);
+  }
+  return fmt::format("merged occupancy revision {}: {} agents ({}), {} voxels of {:g} m in {}",
+                     m.map.revision, m.agents.size(), agents, m.map.keys.size(), m.map.resolution_m,
+                     m.map.frame_id);
 }
 
 std::string ReportLine(const AlignmentReport& r) {
@@ -142,6 +157,7 @@ int RunWatch(const WatchArgs& args) {
   const Clock::time_point start = Clock::now();
   std::map<std::string, decltype(ReportKey(AlignmentReport{}))> shown_reports;
   std::optional<decltype(MergedKey(MergedMapMessage{}))> shown_merged;
+  std::optional<decltype(OccupancyKey(MergedOccupancyMessage{}))> shown_occupancy;
   std::map<std::string, bool> shown_finished;
   bool received = false;
   for (;;) {
@@ -174,6 +190,17 @@ int RunWatch(const WatchArgs& args) {
         }
       }
     }
+    if (o.occupancy && (!shown_occupancy || *shown_occupancy != OccupancyKey(*o.occupancy))) {
+      shown_occupancy = OccupancyKey(*o.occupancy);
+      received = true;
+      std::cout << Seconds(start) << " " << OccupancyLine(*o.occupancy) << "\n";
+      if (!out.empty() && !o.occupancy->map.keys.empty()) {
+        if (Status s = exporting::WriteOctomap(o.occupancy->map, out / "merged_occupancy.bt"); !s) {
+          std::cerr << "fleetmap watch: " << s.error() << "\n";
+          return 1;
+        }
+      }
+    }
     if (reports_changed && !out.empty()) {
       nlohmann::json j = nlohmann::json::array();
       for (const auto& [id, r] : o.reports) j.push_back(ReportJson(r));
@@ -183,7 +210,12 @@ int RunWatch(const WatchArgs& args) {
       }
     }
     std::cout << std::flush;
-    if ((args.once || args.until_finished) && o.MergedMatchesReports() &&
+    // Settled: the merged map with every report, or, in a fleet of GNSS
+    // agents only (no merged map or report heard of), the merged occupancy
+    // with every agent's last revision.
+    const bool settled =
+        o.merged || !o.reports.empty() ? o.MergedMatchesReports() : o.OccupancyMatchesAgents();
+    if ((args.once || args.until_finished) && settled &&
         (!args.until_finished || o.AgentsFinished())) {
       return 0;
     }
@@ -218,13 +250,13 @@ void RegisterWatchCommand(CLI::App& app, int& exit_code) {
       "Follow a running fleet over DDS (its merger and agents on one domain and partition): print "
       "every alignment report and merged map revision as it arrives; with -o DIR keep the latest "
       "merged map (merged.fmap, merged_summary.json, merged.png) and reports (reports.json) "
-      "there.");
+      "there, and of GNSS agents the merged occupancy (merged_occupancy.bt, OctoMap).");
   cmd->add_option("--domain", args->domain, "DDS domain id")->capture_default_str();
   cmd->add_option("--partition", args->partition, "DDS partition")->capture_default_str();
-  cmd->add_option(
-      "-o,--out", args->out_dir,
-      "directory for merged.fmap, merged_summary.json, merged.png and reports.json, each "
-      "rewritten atomically when it changes");
+  cmd->add_option("-o,--out", args->out_dir,
+                  "directory for merged.fmap, merged_summary.json, merged.png, reports.json and "
+                  "merged_occupancy.bt, each "
+                  "rewritten atomically when it changes");
   cmd->add_flag("--once", args->once,
                 "end (status 0) at the first settled merged map that every report agrees with");
   cmd->add_flag("--until-finished", args->until_finished,

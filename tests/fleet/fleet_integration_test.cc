@@ -34,6 +34,7 @@ namespace fleetmap {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using Clock = std::chrono::steady_clock;
 
 const std::string kAgent = FLEETMAP_AGENT_BIN;
@@ -540,6 +541,34 @@ TEST(FleetIntegrationTest, WatchFollowsAFleetAndKeepsItsMergedMap) {
                                          30);
   EXPECT_EQ(empty.exit_code, 1);
   EXPECT_THAT(empty.err, HasSubstr("no merged map on domain 62"));
+}
+
+// fleetmap watch on a fleet of GNSS agents: the merged occupancy as it
+// changes, kept as an OctoMap file, until both agents have finished and it
+// holds their last revisions.
+TEST(FleetIntegrationTest, WatchKeepsTheMergedOccupancyOfGnssAgents) {
+  testing::ScopedTempDir dir;
+  const std::string partition = UniquePartition("watch-gnss");
+  ChildProcess merger = StartMerger(64, partition, dir.path(), "merger.log");
+  std::vector<ChildProcess> agents = StartGnssAgents(64, partition, dir.path(), {});
+  const auto out = dir.path() / "watched";
+  const auto r = testing::RunCommand({kCli, "watch", "--domain", "64", "--partition", partition,
+                                      "-o", out.string(), "--until-finished", "--timeout", "120"},
+                                     150);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("walker1 finished"));
+  EXPECT_THAT(r.out, HasSubstr("walker2 finished"));
+  EXPECT_THAT(r.out, HasSubstr("merged occupancy revision"));
+  EXPECT_THAT(r.out, HasSubstr("2 agents (walker1@"));
+  EXPECT_THAT(r.out, HasSubstr("voxels of 5 m in enu:"));
+  EXPECT_THAT(r.err, Not(HasSubstr("done.")));  // OctoMap's writer kept quiet
+  EXPECT_THAT(Slurp(out / "merged_occupancy.bt"),
+              ::testing::StartsWith("# Octomap OcTree binary file"));
+  EXPECT_FALSE(std::filesystem::exists(out / "merged.fmap"));  // no hybrid map in this fleet
+  for (ChildProcess& a : agents) {
+    EXPECT_TRUE(WaitFor([&] { return a.Poll().has_value(); }, std::chrono::seconds(60)));
+  }
+  EXPECT_EQ(merger.Stop(), 0);
 }
 
 TEST(FleetIntegrationTest, CtrlCStopsEveryProcessTheFleetStarted) {

@@ -41,6 +41,35 @@ TEST_F(OctomapExportTest, BinaryTreeHoldsTheOccupiedAndFreeCells) {
   EXPECT_EQ(At(tree, grid_.Center(grid_.Index(2, 0, 0))), nullptr);  // not observed
 }
 
+// A sparse map (as agents and the merger publish them): every voxel at its
+// lattice centre, (i + 0.5) * resolution, with its probability.
+TEST_F(OctomapExportTest, SparseMapsAreWrittenVoxelByVoxel) {
+  occupancy::SparseOccupancyMap map;
+  map.agent_id = "merger";
+  map.frame_id = "enu:48.1,11.5,500.000";
+  map.resolution_m = 5.0;
+  map.keys = {{-3, 0, 0}, {-3, 1, 2}, {4, -2, 0}};
+  map.log_odds = {2.0f, -1.5f, 0.0f};
+  const auto path = dir_ / "merged.ot";
+  ASSERT_TRUE(WriteOctomap(map, path));
+  std::unique_ptr<octomap::AbstractOcTree> read(octomap::AbstractOcTree::read(path.string()));
+  auto* tree = dynamic_cast<octomap::OcTree*>(read.get());
+  ASSERT_NE(tree, nullptr);
+  EXPECT_EQ(tree->getNumLeafNodes(), 3u);
+  for (std::size_t i = 0; i < map.keys.size(); ++i) {
+    const auto& k = map.keys[i];
+    const Eigen::Vector3d centre((k.ix + 0.5) * 5.0, (k.iy + 0.5) * 5.0, (k.iz + 0.5) * 5.0);
+    octomap::OcTreeNode* node = At(*tree, centre);
+    ASSERT_NE(node, nullptr) << i;
+    EXPECT_NEAR(node->getOccupancy(), 1.0 / (1.0 + std::exp(-map.log_odds[i])), 1e-5) << i;
+  }
+  map.keys.clear();
+  map.log_odds.clear();
+  const auto empty = WriteOctomap(map, dir_ / "empty.bt");
+  ASSERT_FALSE(empty);
+  EXPECT_NE(empty.error().find("no voxel"), std::string::npos);
+}
+
 TEST_F(OctomapExportTest, FullTreeKeepsTheProbabilities) {
   const auto path = dir_ / "map.ot";
   ASSERT_TRUE(WriteOctomap(grid_, cells_, p_, path));

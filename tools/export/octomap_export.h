@@ -6,6 +6,7 @@
 #include <span>
 
 #include "core/common/result.h"
+#include "core/occupancy/sparse_occupancy.h"
 #include "core/occupancy/voxel_grid.h"
 
 namespace fleetmap::exporting {
@@ -19,6 +20,10 @@ namespace fleetmap::exporting {
 // atomically (temporary file + rename).
 Status WriteOctomap(const occupancy::VoxelGrid& grid, std::span<const std::int64_t> cells,
                     std::span<const double> p_occupied, const std::filesystem::path& path);
+
+// The same for a sparse map (an agent's or the merger's fused occupancy, in
+// its ENU frame): every voxel a leaf of the map's resolution at its centre.
+Status WriteOctomap(const occupancy::SparseOccupancyMap& map, const std::filesystem::path& path);
 
 }  // namespace fleetmap::exporting
 
