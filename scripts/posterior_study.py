@@ -37,6 +37,7 @@ Only the Python standard library is used; Markdown to stdout
 import math
 import sys
 
+import eval_tables
 import selection_study as ss
 
 
@@ -110,7 +111,7 @@ def posterior(pair, e_r, e_w, beta=1.0, none=1.0, tau=0.99, min_common=ss.MIN_CO
 
 
 def pct(ok, n):
-    return f"{100.0 * ok / n:.1f} %" if n else "-"
+    return f"{eval_tables.percent(ok, n):.1f} %" if n else "-"
 
 
 def cells(counts, scenes):

@@ -236,8 +236,8 @@ int RunFleet(const FleetArgs& args) {
       last_line = Clock::now();
       double progress = 0.0;
       for (const AgentRun& a : agents) {
-        const auto it = (*observer)->progress.find(a.id);
-        progress += it == (*observer)->progress.end() ? 0.0 : it->second;
+        const auto it = (*observer)->agents.find(a.id);
+        progress += it == (*observer)->agents.end() ? 0.0 : it->second.progress;
       }
       const auto& merged = (*observer)->merged;
       const std::string line = fmt::format(

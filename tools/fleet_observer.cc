@@ -45,10 +45,8 @@ Status FleetObserver::Poll() {
   auto st =
       status_reader.Take([this](const fleetmap_dds_AgentStatus& s, const dds::SampleMeta& meta) {
         if (!meta.valid_data) return;
-        const std::string id = dds::IdlString(s.agent_id);
-        progress[id] = s.progress;
-        finished[id] = s.state == fleetmap_dds_kAgentFinished;
-        published[id] = s.revision;
+        agents[dds::IdlString(s.agent_id)] = {s.progress, s.state == fleetmap_dds_kAgentFinished,
+                                              s.revision};
       });
   if (!st) return std::unexpected(st.error());
   auto oc = occupancy_reader.Take(
@@ -88,17 +86,18 @@ bool FleetObserver::MergedMatchesReports() const {
 
 bool FleetObserver::OccupancyMatchesAgents() const {
   if (!occupancy) return false;
-  for (const auto& [id, revision] : published) {
-    const bool found = std::any_of(occupancy->agents.begin(), occupancy->agents.end(),
-                                   [&](const auto& a) { return a == std::pair(id, revision); });
+  for (const auto& [id, heard] : agents) {
+    const bool found =
+        std::any_of(occupancy->agents.begin(), occupancy->agents.end(),
+                    [&](const auto& a) { return a == std::pair(id, heard.revision); });
     if (!found) return false;
   }
   return true;
 }
 
 bool FleetObserver::AgentsFinished() const {
-  return !finished.empty() &&
-         std::all_of(finished.begin(), finished.end(), [](const auto& f) { return f.second; });
+  return !agents.empty() &&
+         std::all_of(agents.begin(), agents.end(), [](const auto& a) { return a.second.finished; });
 }
 
 }  // namespace fleetmap::tools

@@ -22,6 +22,13 @@ struct MergedOccupancyMessage {
   occupancy::SparseOccupancyMap map;
 };
 
+// An agent's last status (fleetmap/agent_status).
+struct AgentHeard {
+  double progress = 0.0;       // fraction of its track or log processed
+  bool finished = false;       // its state is kAgentFinished
+  std::uint64_t revision = 0;  // the last map revision it published
+};
+
 // What a tool hears of a fleet on one DDS domain and partition (fleetmap
 // fleet, fleetmap watch): the latest merged map and merged occupancy, every
 // agent's latest alignment report, progress and last published revision.
@@ -35,9 +42,7 @@ struct FleetObserver {
   std::string program;  // names the tool in the message of a refused sample
   std::optional<MergedMapMessage> merged;
   std::map<std::string, AlignmentReport> reports;
-  std::map<std::string, double> progress;
-  std::map<std::string, bool> finished;  // per agent heard of: its last status said finished
-  std::map<std::string, std::uint64_t> published;  // per agent: its status's last revision
+  std::map<std::string, AgentHeard> agents;  // every agent heard of, by id
   std::optional<MergedOccupancyMessage> occupancy;
 
   static Result<std::unique_ptr<FleetObserver>> Open(std::uint32_t domain,

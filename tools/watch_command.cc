@@ -51,7 +51,7 @@ auto MergedKey(const MergedMapMessage& m) {
 }
 
 auto OccupancyKey(const MergedOccupancyMessage& m) {
-  return std::tuple(m.map.revision, m.agents, m.map.keys.size());
+  return std::tuple(m.map.revision, m.agents);
 }
 
 std::string OccupancyLine(const MergedOccupancyMessage& m) {
@@ -165,11 +165,12 @@ int RunWatch(const WatchArgs& args) {
       std::cerr << "fleetmap watch: " << s.error() << "\n";
       return 1;
     }
-    for (const auto& [id, done] : o.finished) {
+    for (const auto& [id, heard] : o.agents) {
       const auto it = shown_finished.find(id);
-      if (it != shown_finished.end() && it->second == done) continue;
-      shown_finished[id] = done;
-      std::cout << Seconds(start) << " " << id << (done ? " finished" : " running") << "\n";
+      if (it != shown_finished.end() && it->second == heard.finished) continue;
+      shown_finished[id] = heard.finished;
+      std::cout << Seconds(start) << " " << id << (heard.finished ? " finished" : " running")
+                << "\n";
     }
     bool reports_changed = false;
     for (const auto& [id, r] : o.reports) {

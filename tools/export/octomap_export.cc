@@ -7,30 +7,33 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <system_error>
+#include <utility>
 
 namespace fleetmap::exporting {
 
-Status WriteOctomap(const occupancy::VoxelGrid& grid, std::span<const std::int64_t> cells,
-                    std::span<const double> p_occupied, const std::filesystem::path& path) {
-  if (cells.size() != p_occupied.size()) {
-    return Error(path.string() + ": " + std::to_string(cells.size()) + " cells but " +
-                 std::to_string(p_occupied.size()) + " probabilities");
-  }
+namespace {
+
+// The leaves leaf(0 .. n - 1), each (centre, P(m = 1)), as an OcTree of
+// `resolution` written atomically to path (.bt or .ot).
+Status WriteTree(double resolution, std::size_t n,
+                 const std::function<std::pair<Eigen::Vector3d, double>(std::size_t)>& leaf,
+                 const std::filesystem::path& path) {
   const std::string extension = path.extension().string();
   if (extension != ".bt" && extension != ".ot") {
     return Error(path.string() + ": an OctoMap file ends in .bt or .ot");
   }
-  octomap::OcTree tree(grid.cell_m());
+  octomap::OcTree tree(resolution);
   // OctoMap clamps values to its thresholds (0.12 and 0.97 by default):
   // widened so that the probabilities survive.
   constexpr double kClamp = 1e-3;
   tree.setClampingThresMin(kClamp);
   tree.setClampingThresMax(1.0 - kClamp);
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    const Eigen::Vector3d c = grid.Center(cells[i]);
-    const double p = std::clamp(p_occupied[i], kClamp, 1.0 - kClamp);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [c, p_occupied] = leaf(i);
+    const double p = std::clamp(p_occupied, kClamp, 1.0 - kClamp);
     tree.setNodeValue(octomap::point3d(static_cast<float>(c.x()), static_cast<float>(c.y()),
                                        static_cast<float>(c.z())),
                       static_cast<float>(std::log(p / (1.0 - p))), /*lazy_eval=*/true);
@@ -70,27 +73,31 @@ Status WriteOctomap(const occupancy::VoxelGrid& grid, std::span<const std::int64
   return {};
 }
 
+}  // namespace
+
+Status WriteOctomap(const occupancy::VoxelGrid& grid, std::span<const std::int64_t> cells,
+                    std::span<const double> p_occupied, const std::filesystem::path& path) {
+  if (cells.size() != p_occupied.size()) {
+    return Error(path.string() + ": " + std::to_string(cells.size()) + " cells but " +
+                 std::to_string(p_occupied.size()) + " probabilities");
+  }
+  return WriteTree(
+      grid.cell_m(), cells.size(),
+      [&](std::size_t i) { return std::pair(grid.Center(cells[i]), p_occupied[i]); }, path);
+}
+
 Status WriteOctomap(const occupancy::SparseOccupancyMap& map, const std::filesystem::path& path) {
   if (Status s = map.Validate(); !s) return Error(path.string() + ": " + s.error());
   if (map.keys.empty()) return Error(path.string() + ": the occupancy map has no voxel");
-  occupancy::VoxelKey lo = map.keys.front(), hi = map.keys.front();
-  for (const occupancy::VoxelKey& k : map.keys) {
-    lo = {std::min(lo.ix, k.ix), std::min(lo.iy, k.iy), std::min(lo.iz, k.iz)};
-    hi = {std::max(hi.ix, k.ix), std::max(hi.iy, k.iy), std::max(hi.iz, k.iz)};
-  }
   const double r = map.resolution_m;
-  const occupancy::VoxelGrid grid(Eigen::Vector3d(lo.ix * r, lo.iy * r, lo.iz * r), r,
-                                  hi.ix - lo.ix + 1, hi.iy - lo.iy + 1, hi.iz - lo.iz + 1);
-  std::vector<std::int64_t> cells;
-  std::vector<double> p;
-  cells.reserve(map.keys.size());
-  p.reserve(map.keys.size());
-  for (std::size_t i = 0; i < map.keys.size(); ++i) {
-    const occupancy::VoxelKey& k = map.keys[i];
-    cells.push_back(grid.Index(k.ix - lo.ix, k.iy - lo.iy, k.iz - lo.iz));
-    p.push_back(1.0 / (1.0 + std::exp(-static_cast<double>(map.log_odds[i]))));
-  }
-  return WriteOctomap(grid, cells, p, path);
+  return WriteTree(
+      r, map.keys.size(),
+      [&](std::size_t i) {
+        const occupancy::VoxelKey& k = map.keys[i];  // centre (i + 0.5) * resolution
+        return std::pair(Eigen::Vector3d((k.ix + 0.5) * r, (k.iy + 0.5) * r, (k.iz + 0.5) * r),
+                         1.0 / (1.0 + std::exp(-static_cast<double>(map.log_odds[i]))));
+      },
+      path);
 }
 
 }  // namespace fleetmap::exporting
