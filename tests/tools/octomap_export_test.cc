@@ -3,6 +3,7 @@
 #include <octomap/OcTree.h>
 
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 
@@ -39,6 +40,25 @@ TEST_F(OctomapExportTest, BinaryTreeHoldsTheOccupiedAndFreeCells) {
     EXPECT_EQ(tree.isNodeOccupied(node), p_[i] >= 0.5) << i;
   }
   EXPECT_EQ(At(tree, grid_.Center(grid_.Index(2, 0, 0))), nullptr);  // not observed
+}
+
+// The .bt file is written without OcTree::writeBinary (whose Debian build
+// prints " done." on stderr): it must be the bytes OctoMap itself writes
+// for the same tree, and nothing may reach stderr.
+TEST_F(OctomapExportTest, BinaryTreeIsWhatOctomapWritesAndPrintsNothing) {
+  const auto path = dir_ / "map.bt";
+  ::testing::internal::CaptureStderr();
+  const Status written = WriteOctomap(grid_, cells_, p_, path);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  ASSERT_TRUE(written) << written.error();
+  std::ifstream in(path, std::ios::binary);
+  const std::string ours((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  octomap::OcTree tree(path.string());
+  std::ostringstream theirs;
+  ::testing::internal::CaptureStderr();  // OctoMap's own writer may print
+  ASSERT_TRUE(tree.writeBinary(theirs));
+  (void)::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(ours, theirs.str());
 }
 
 // A sparse map (as agents and the merger publish them): every voxel at its

@@ -1,12 +1,11 @@
 #include "tools/export/octomap_export.h"
 
-#include <fcntl.h>
 #include <octomap/OcTree.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <fstream>
 #include <functional>
 #include <string>
 #include <system_error>
@@ -43,22 +42,25 @@ Status WriteTree(double resolution, std::size_t n,
       path.parent_path() / (path.filename().string() + ".tmp." + std::to_string(::getpid()));
   bool written = false;
   {
-    // Debian's liboctomap is built with its debug messages on: every write
-    // ends with " done." on stderr (fprintf). Kept off the user's terminal
-    // while it writes: stderr points at /dev/null meanwhile (a message
-    // another thread writes in that moment is lost with it).
-    std::fflush(stderr);
-    const int saved = ::dup(STDERR_FILENO);
-    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
-    if (saved >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
-    if (null >= 0) ::close(null);
-    written =
-        extension == ".bt" ? tree.writeBinary(temporary.string()) : tree.write(temporary.string());
-    std::fflush(stderr);
-    if (saved >= 0) {
-      ::dup2(saved, STDERR_FILENO);
-      ::close(saved);
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (extension == ".bt") {
+      // What OcTree::writeBinary(ostream&) writes, step by step: its last
+      // step (writeBinaryConst) prints " done." on stderr in Debian's build
+      // of liboctomap (debug messages on), on the user's terminal. The
+      // header is the .bt format's ("# Octomap OcTree binary file", the
+      // library's binaryFileHeader; octovis and octomap_server read it).
+      tree.toMaxLikelihood();  // as writeBinary does: binary leaves prune well
+      tree.prune();
+      out << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the "
+             "first line as it is!)\n#\n"
+          << "id " << tree.getTreeType() << "\nsize " << tree.size() << "\nres "
+          << tree.getResolution() << "\ndata\n";
+      tree.writeBinaryData(out);
+    } else {
+      tree.write(out);  // prints nothing
     }
+    out.close();
+    written = out.good();
   }
   std::error_code ec;
   if (!written) {
