@@ -106,7 +106,8 @@ if(FLEETMAP_BUILD_BENCHMARKS)
 endif()
 
 fleetmap_test(export_test tools/octomap_export_test.cc tools/chart_test.cc
-  tools/command_line_test.cc tools/sensor_flags_test.cc tools/cli_checks_test.cc)
+  tools/command_line_test.cc tools/sensor_flags_test.cc tools/cli_checks_test.cc
+  tools/fleet_observer_test.cc)
 target_link_libraries(export_test PRIVATE fleetmap_tools ${OCTOMAP_LIBRARIES})
 target_include_directories(export_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 

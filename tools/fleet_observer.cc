@@ -84,15 +84,19 @@ bool FleetObserver::MergedMatchesReports() const {
   return true;
 }
 
-bool FleetObserver::OccupancyMatchesAgents() const {
-  if (!occupancy) return false;
+bool FleetObserver::OccupancyHolds(const std::string& id, const AgentHeard& heard) const {
+  return occupancy &&
+         std::any_of(occupancy->agents.begin(), occupancy->agents.end(),
+                     [&](const auto& a) { return a == std::pair(id, heard.revision); });
+}
+
+bool FleetObserver::Settled() const {
+  const bool hybrid = merged.has_value() || !reports.empty();
+  if (hybrid && !MergedMatchesReports()) return false;
   for (const auto& [id, heard] : agents) {
-    const bool found =
-        std::any_of(occupancy->agents.begin(), occupancy->agents.end(),
-                    [&](const auto& a) { return a == std::pair(id, heard.revision); });
-    if (!found) return false;
+    if (!reports.contains(id) && !OccupancyHolds(id, heard)) return false;
   }
-  return true;
+  return hybrid || occupancy.has_value();
 }
 
 bool FleetObserver::AgentsFinished() const {

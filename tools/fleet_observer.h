@@ -57,9 +57,16 @@ struct FleetObserver {
   // reported revision, with no report provisional.
   bool MergedMatchesReports() const;
 
-  // Whether the merged occupancy holds, for every agent heard of, the
-  // revision its status last named.
-  bool OccupancyMatchesAgents() const;
+  // Whether the merged occupancy holds agent `id` at `heard.revision`.
+  bool OccupancyHolds(const std::string& id, const AgentHeard& heard) const;
+
+  // Whether what the fleet published is merged: the merged map matches the
+  // reports (MergedMatchesReports) where the merger reported on an agent or
+  // published a merged map, and the merged occupancy holds every agent heard
+  // of that has no report (a GNSS agent) at the revision its status last
+  // named. A fleet may mix both kinds; one of neither kind is not settled
+  // until its report or its occupancy arrives.
+  bool Settled() const;
 
   // Whether some agent was heard of and every one heard of has finished.
   bool AgentsFinished() const;

@@ -211,12 +211,10 @@ int RunWatch(const WatchArgs& args) {
       }
     }
     std::cout << std::flush;
-    // Settled: the merged map with every report, or, in a fleet of GNSS
-    // agents only (no merged map or report heard of), the merged occupancy
-    // with every agent's last revision.
-    const bool settled =
-        o.merged || !o.reports.empty() ? o.MergedMatchesReports() : o.OccupancyMatchesAgents();
-    if ((args.once || args.until_finished) && settled &&
+    // Settled: the merged map with every report, and the merged occupancy
+    // with the last revision of every agent the merger does not report on
+    // (GNSS agents); a fleet may mix both.
+    if ((args.once || args.until_finished) && o.Settled() &&
         (!args.until_finished || o.AgentsFinished())) {
       return 0;
     }

@@ -1,0 +1,59 @@
+#include "tools/fleet_observer.h"
+
+#include <gtest/gtest.h>
+
+namespace fleetmap::tools {
+namespace {
+
+AlignmentReport Report(const std::string& id, std::uint64_t revision, AgentVerdict verdict) {
+  AlignmentReport r;
+  r.agent_id = id;
+  r.revision = revision;
+  r.verdict = verdict;
+  r.merged_revision =
+      verdict == AgentVerdict::kMerged || verdict == AgentVerdict::kAnchor ? revision : 0;
+  return r;
+}
+
+// Settled() in a fleet of Channel-SLAM agents: the merged map and the reports.
+TEST(FleetObserverTest, AHybridFleetSettlesWhenTheMergedMapHoldsWhatTheReportsMerge) {
+  FleetObserver o;
+  EXPECT_FALSE(o.Settled());  // nothing heard
+  o.agents["a1"] = {1.0, true, 4};
+  o.agents["a2"] = {1.0, true, 3};
+  o.reports["a1"] = Report("a1", 4, AgentVerdict::kAnchor);
+  o.merged = MergedMapMessage{"m", "a1", {{"a1", 4}}, false, {}};
+  EXPECT_FALSE(o.Settled());  // a2 heard of, neither reported on nor in an occupancy
+  o.reports["a2"] = Report("a2", 3, AgentVerdict::kRejected);
+  EXPECT_TRUE(o.Settled());  // a2 left out, as its report says
+  o.reports["a2"] = Report("a2", 3, AgentVerdict::kMerged);
+  EXPECT_FALSE(o.Settled());  // merged by its report, not yet in the merged map
+  o.merged->agents.push_back({"a2", 3});
+  EXPECT_TRUE(o.Settled());
+  o.merged->provisional = true;
+  EXPECT_FALSE(o.Settled());
+}
+
+// A fleet of GNSS agents (no merged map, no report), and one mixing both kinds.
+TEST(FleetObserverTest, GnssAgentsSettleWhenTheMergedOccupancyHoldsTheirLastRevision) {
+  FleetObserver o;
+  o.agents["walker1"] = {1.0, true, 2};
+  EXPECT_FALSE(o.Settled());
+  o.occupancy = MergedOccupancyMessage{{{"walker1", 1}}, {}};
+  EXPECT_FALSE(o.Settled());  // an older revision
+  o.occupancy->agents = {{"walker1", 2}};
+  EXPECT_TRUE(o.Settled());
+
+  // A Channel-SLAM agent joins: its report and the merged map count too.
+  o.agents["a1"] = {1.0, true, 5};
+  EXPECT_FALSE(o.Settled());
+  o.reports["a1"] = Report("a1", 5, AgentVerdict::kAnchor);
+  EXPECT_FALSE(o.Settled());  // no merged map yet
+  o.merged = MergedMapMessage{"m", "a1", {{"a1", 5}}, false, {}};
+  EXPECT_TRUE(o.Settled());
+  o.agents["walker1"].revision = 3;  // the walker published again
+  EXPECT_FALSE(o.Settled());
+}
+
+}  // namespace
+}  // namespace fleetmap::tools
