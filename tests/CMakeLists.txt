@@ -98,6 +98,13 @@ add_test(NAME InstallScript.TheInstalledTreeRunsFromAnywhere
 if(NOT FLEETMAP_SANITIZE)
   add_test(NAME InstallScript.TheDebianPackageRunsFromAnywhere
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/install_test.sh ${CMAKE_BINARY_DIR} deb 63)
+  # Several hosts of one LAN (the documented LAN DDS configuration), each a
+  # network namespace bridged to the others; DDS domain 65. Needs root for
+  # ip netns: skipped (77) where namespaces cannot be made.
+  add_test(NAME LanScript.AgentsAndTheMergerOnFiveHostsOfOneLan
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/lan_test.sh ${CMAKE_BINARY_DIR} 65)
+  set_tests_properties(LanScript.AgentsAndTheMergerOnFiveHostsOfOneLan PROPERTIES
+                       SKIP_RETURN_CODE 77 TIMEOUT 240)
 endif()
 
 if(FLEETMAP_BUILD_BENCHMARKS)
