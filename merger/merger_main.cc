@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
-#include <set>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -23,6 +22,7 @@
 #include "merger/merger_messages.h"
 #include "merger/occupancy_fusion.h"
 #include "transport/dds_options.h"
+#include "transport/heartbeat_monitor.h"
 #include "transport/shutdown.h"
 #include "transport/topics.h"
 
@@ -272,19 +272,28 @@ class MergerService {
     return {};
   }
 
+  // Agents alive and lost, by their status heartbeats (HeartbeatMonitor:
+  // a lease without one) or the NOT_ALIVE state of their status instance
+  // (its writer unregistered, or DDS saw its liveliness lapse), whichever
+  // comes first; each loss is logged once.
   Status TakeStatus() {
-    auto taken =
-        status_.Take([this](const fleetmap_dds_AgentStatus& s, const dds::SampleMeta& meta) {
-          const std::string agent = dds::IdlString(s.agent_id);
-          if (!meta.valid_data) {
-            if (meta.instance_state != DDS_IST_ALIVE && alive_.erase(agent) > 0) {
-              spdlog::info("agent {} is gone (liveliness lost or unregistered)", agent);
-            }
-            return;
-          }
-          if (alive_.insert(agent).second) spdlog::info("agent {} is alive", agent);
-        });
+    const auto now = dds::HeartbeatMonitor::Clock::now();
+    auto taken = status_.Take([&](const fleetmap_dds_AgentStatus& s, const dds::SampleMeta& meta) {
+      const std::string agent = dds::IdlString(s.agent_id);
+      if (!meta.valid_data) {
+        if (meta.instance_state != DDS_IST_ALIVE && heartbeats_.Unregistered(agent)) {
+          spdlog::info("agent {} is gone (its status writer unregistered or lost liveliness)",
+                       agent);
+        }
+        return;
+      }
+      if (heartbeats_.Heard(agent, now)) spdlog::info("agent {} is alive", agent);
+    });
     if (!taken) return std::unexpected(taken.error());
+    for (const std::string& agent : heartbeats_.Expire(now)) {
+      spdlog::info("agent {} is gone (no status for {:g} s)", agent,
+                   std::chrono::duration<double>(heartbeats_.lease()).count());
+    }
     return {};
   }
 
@@ -304,7 +313,7 @@ class MergerService {
   MergerOptions options_;
   std::optional<std::filesystem::path> state_path_;
   bool dirty_ = false;
-  std::set<std::string> alive_;
+  dds::HeartbeatMonitor heartbeats_{dds::kStatusLease};
   std::unique_ptr<dds::Node> node_;
   OccupancyFusion occupancy_fusion_;
   dds::Reader<fleetmap_dds_AgentMap> maps_;

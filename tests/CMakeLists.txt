@@ -103,8 +103,13 @@ if(NOT FLEETMAP_SANITIZE)
   # ip netns: skipped (77) where namespaces cannot be made.
   add_test(NAME LanScript.AgentsAndTheMergerOnFiveHostsOfOneLan
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/lan_test.sh ${CMAKE_BINARY_DIR} 65)
-  set_tests_properties(LanScript.AgentsAndTheMergerOnFiveHostsOfOneLan PROPERTIES
-                       SKIP_RETURN_CODE 77 TIMEOUT 240)
+  # The same with agent02's link cut for 8 s (under Cyclone's 10 s
+  # participant lease) while it publishes; DDS domain 66.
+  add_test(NAME LanScript.AnAgentsLinkCutFor8sIsNoticedAndTheFleetRecovers
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/lan_test.sh ${CMAKE_BINARY_DIR} 66 8)
+  set_tests_properties(LanScript.AgentsAndTheMergerOnFiveHostsOfOneLan
+                       LanScript.AnAgentsLinkCutFor8sIsNoticedAndTheFleetRecovers
+                       PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 240)
 endif()
 
 if(FLEETMAP_BUILD_BENCHMARKS)
@@ -123,7 +128,7 @@ fleetmap_test(merger_test merger/fleet_merger_test.cc merger/joint_occupancy_wor
   core/occupancy/sparse_occupancy_test.cc)
 target_link_libraries(merger_test PRIVATE fleetmap_merger)
 
-fleetmap_test(transport_test transport/convert_test.cc)
+fleetmap_test(transport_test transport/convert_test.cc transport/heartbeat_monitor_test.cc)
 target_link_libraries(transport_test PRIVATE fleetmap_transport)
 
 # Real fleetmap-merger and fleetmap-agent processes over DDS on loopback.

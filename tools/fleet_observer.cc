@@ -42,13 +42,15 @@ Status FleetObserver::Poll() {
         reports[report.agent_id] = std::move(report);
       });
   if (!r) return std::unexpected(r.error());
-  auto st =
-      status_reader.Take([this](const fleetmap_dds_AgentStatus& s, const dds::SampleMeta& meta) {
-        if (!meta.valid_data) return;
-        agents[dds::IdlString(s.agent_id)] = {s.progress, s.state == fleetmap_dds_kAgentFinished,
-                                              s.revision};
-      });
+  const auto now = dds::HeartbeatMonitor::Clock::now();
+  auto st = status_reader.Take([&](const fleetmap_dds_AgentStatus& s, const dds::SampleMeta& meta) {
+    if (!meta.valid_data) return;
+    const std::string id = dds::IdlString(s.agent_id);
+    heartbeats.Heard(id, now);
+    agents[id] = {s.progress, s.state == fleetmap_dds_kAgentFinished, s.revision, false};
+  });
   if (!st) return std::unexpected(st.error());
+  for (const std::string& id : heartbeats.Expire(now)) agents[id].silent = true;
   auto oc = occupancy_reader.Take(
       [this](const fleetmap_dds_MergedOccupancy& s, const dds::SampleMeta& meta) {
         if (!meta.valid_data) return;

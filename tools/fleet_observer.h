@@ -11,6 +11,7 @@
 #include "core/occupancy/sparse_occupancy.h"
 #include "merger/fleet_merger.h"
 #include "merger/merger_messages.h"
+#include "transport/heartbeat_monitor.h"
 #include "transport/topics.h"
 
 namespace fleetmap::tools {
@@ -27,6 +28,7 @@ struct AgentHeard {
   double progress = 0.0;       // fraction of its track or log processed
   bool finished = false;       // its state is kAgentFinished
   std::uint64_t revision = 0;  // the last map revision it published
+  bool silent = false;         // no status for dds::kStatusLease (HeartbeatMonitor)
 };
 
 // What a tool hears of a fleet on one DDS domain and partition (fleetmap
@@ -44,13 +46,15 @@ struct FleetObserver {
   std::map<std::string, AlignmentReport> reports;
   std::map<std::string, AgentHeard> agents;  // every agent heard of, by id
   std::optional<MergedOccupancyMessage> occupancy;
+  dds::HeartbeatMonitor heartbeats{dds::kStatusLease};
 
   static Result<std::unique_ptr<FleetObserver>> Open(std::uint32_t domain,
                                                      const std::string& partition,
                                                      std::string program);
 
   // Takes every sample that has arrived. A merged map that fails validation
-  // is refused with a message on stderr, and the one before it stays.
+  // is refused with a message on stderr, and the one before it stays. An
+  // agent whose last status is older than the lease becomes silent.
   Status Poll();
 
   // Whether the merged map is settled and holds every merged agent at its

@@ -158,7 +158,7 @@ int RunWatch(const WatchArgs& args) {
   std::map<std::string, decltype(ReportKey(AlignmentReport{}))> shown_reports;
   std::optional<decltype(MergedKey(MergedMapMessage{}))> shown_merged;
   std::optional<decltype(OccupancyKey(MergedOccupancyMessage{}))> shown_occupancy;
-  std::map<std::string, bool> shown_finished;
+  std::map<std::string, std::string> shown_states;
   bool received = false;
   for (;;) {
     if (Status s = o.Poll(); !s) {
@@ -166,11 +166,16 @@ int RunWatch(const WatchArgs& args) {
       return 1;
     }
     for (const auto& [id, heard] : o.agents) {
-      const auto it = shown_finished.find(id);
-      if (it != shown_finished.end() && it->second == heard.finished) continue;
-      shown_finished[id] = heard.finished;
-      std::cout << Seconds(start) << " " << id << (heard.finished ? " finished" : " running")
-                << "\n";
+      // A finished agent that exits falls silent too: it stays "finished".
+      const std::string state =
+          heard.finished ? "finished"
+          : heard.silent ? fmt::format("silent (no status for {:g} s)",
+                                       std::chrono::duration<double>(dds::kStatusLease).count())
+                         : "running";
+      std::string& shown = shown_states[id];
+      if (shown == state) continue;
+      shown = state;
+      std::cout << Seconds(start) << " " << id << " " << state << "\n";
     }
     bool reports_changed = false;
     for (const auto& [id, r] : o.reports) {

@@ -16,10 +16,20 @@
 # removed on exit, also on failure.
 #
 # Needs root (ip netns); exits 77 (skipped) where namespaces cannot be made.
-#   tests/scripts/lan_test.sh BUILD_DIR DOMAIN
+#
+# With OUTAGE_S > 0 (at least 4), agent02's host loses its link for that long
+# while agent02 publishes; the merger must log it gone within OUTAGE_S (no
+# status for 3 s, or DDS liveliness lost) and alive again after, watch must show it silent and then
+# back, and the fleet must end the same.
+#   tests/scripts/lan_test.sh BUILD_DIR DOMAIN [OUTAGE_S]
 set -euo pipefail
 build=$(cd "$1" && pwd)
 domain=$2
+outage=${3:-0}
+case $outage in
+  0 | [4-9] | [1-9][0-9]) ;;
+  *) echo "lan_test: OUTAGE_S is $outage: 0 (none) or 4 to 99 seconds" >&2; exit 2 ;;
+esac
 src=$(cd "$(dirname "$0")/../.." && pwd)
 tag=fm$$
 lan=${tag}lan
@@ -86,20 +96,57 @@ run_on() {  # run_on HOST LOG COMMAND...: starts COMMAND on HOST in the backgrou
 }
 run_on merger merger.log "$build/merger/fleetmap-merger" --domain "$domain" --partition "$partition" \
   --anchor agent01 --state-dir "$tmp/merger-state"
+# With an outage, agent02 runs 4 times faster than real time (its tour takes
+# about 10 s) instead of as fast as it can, so that its link can be cut while
+# it publishes.
 for track in 1 2; do
+  rate=0
+  [ "$track" = 2 ] && [ "$outage" != 0 ] && rate=4
   run_on "agent$(printf %02d $track)" "agent$track.log" "$build/agent/fleetmap-agent" \
     --scenario "$src/config/scenarios/room_tours.txtpb" --track "$track" \
-    --agent-id "agent$(printf %02d $track)" --rate 0 --publish-period 3 \
-    --wait-for-merge 60 --domain "$domain" --partition "$partition"
+    --agent-id "agent$(printf %02d $track)" --rate "$rate" --publish-period 3 \
+    --wait-for-merge 120 --domain "$domain" --partition "$partition"
 done
 run_on walker1 walker1.log "$build/agent/fleetmap-agent" --gnss-scene \
   "$src/config/gnss/city_block.txtpb" --gnss-receiver walker1 --rate 60 --wait-for-merge 60 \
   --domain "$domain" --partition "$partition"
+run_on watch watch.log "$build/tools/fleetmap" watch --domain "$domain" --partition "$partition" \
+  -o "$tmp/watched" --until-finished --timeout 150
 
-if ! ip netns exec "${tag}watch" env CYCLONEDDS_URI="$uri" "$build/tools/fleetmap" watch \
-     --domain "$domain" --partition "$partition" -o "$tmp/watched" --until-finished \
-     --timeout 150 > "$tmp/watch.log" 2>&1; then
-  fail "fleetmap watch on the fifth host did not see the fleet finish"
+wait_for_log() {  # wait_for_log LOG TEXT SECONDS: until LOG holds TEXT
+  local deadline=$((SECONDS + $3))
+  until grep -q "$2" "$tmp/$1"; do
+    [ "$SECONDS" -lt "$deadline" ] || fail "no '$2' in $1 within $3 s"
+    sleep 0.2
+  done
+}
+if [ "$outage" != 0 ]; then
+  # agent02's host loses its link (its bridge port goes down) for longer than
+  # the status topic's liveliness lease (3 s): the merger must notice, and
+  # the fleet must end as without the outage once the link is back.
+  wait_for_log merger.log "agent agent02 is alive" 30
+  wait_for_log watch.log "agent02 running" 30  # else watch could end without it
+  in_ns "$lan" ip link set port3 down
+  down=$SECONDS
+  echo "lan_test: agent02's link down at $(date +%T.%N | cut -c1-12) for $outage s"
+  wait_for_log merger.log "agent agent02 is gone" "$outage"
+  echo "lan_test: the merger noticed after $((SECONDS - down)) s"
+  sleep $((outage - (SECONDS - down)))
+  in_ns "$lan" ip link set port3 up
+  up=$SECONDS
+  echo "lan_test: agent02's link up at $(date +%T.%N | cut -c1-12)"
+fi
+
+status=0
+wait "${pids[4]}" || status=$?
+pids[4]=
+[ "$status" = 0 ] || fail "fleetmap watch on the fifth host did not see the fleet finish ($status)"
+if [ "$outage" != 0 ]; then
+  [ "$(grep -c "agent agent02 is alive" "$tmp/merger.log")" -ge 2 ] ||
+    fail "the merger did not hear of agent02 again after the outage"
+  grep -A1000 "agent02 silent" "$tmp/watch.log" | grep -q "agent02 running\|agent02 finished" ||
+    fail "watch did not show agent02 silent, then back"
+  echo "lan_test: the fleet settled $((SECONDS - up)) s after agent02's link came back"
 fi
 for n in 1 2 3; do
   status=0
