@@ -20,6 +20,8 @@ packages=(
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   # Tests and benchmarks (OctoMap: the ray tracing baseline).
   libgtest-dev libgmock-dev libbenchmark-dev liboctomap-dev
+  # The LAN test's emulated hosts (ip netns, veth, bridge; tests/scripts/lan_test.sh).
+  iproute2
 )
 
 SUDO=""
