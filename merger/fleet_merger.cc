@@ -98,7 +98,8 @@ bool operator==(const AlignmentReport& a, const AlignmentReport& b) {
          SameTransform(a.global_from_agent, b.global_from_agent) &&
          a.reference_agent_id == b.reference_agent_id && a.associations == b.associations &&
          a.v_ratio == b.v_ratio && a.n_common == b.n_common &&
-         a.candidates_tried == b.candidates_tried && a.provisional == b.provisional;
+         a.candidates_tried == b.candidates_tried && a.provisional == b.provisional &&
+         a.agent_finished == b.agent_finished;
 }
 
 Status MergerOptions::Validate() const {

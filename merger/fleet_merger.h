@@ -102,6 +102,10 @@ struct AlignmentReport {
   int candidates_tried = 0;
   // Made on the fast path (SubmitMode::kFast): Settle() may change it.
   bool provisional = false;
+  // The agent's status named `revision` as its last (it finished). Set by
+  // the merger's service, which reads the status topic; FleetMerger itself
+  // never sets it.
+  bool agent_finished = false;
 
   friend bool operator==(const AlignmentReport&, const AlignmentReport&);
 };

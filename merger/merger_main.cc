@@ -4,6 +4,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -157,7 +158,9 @@ class MergerService {
 
  private:
   Status Publish(const std::vector<AlignmentReport>& reports, bool merged_changed) {
-    for (const AlignmentReport& r : reports) {
+    for (AlignmentReport r : reports) {
+      const auto finished = finished_.find(r.agent_id);
+      r.agent_finished = finished != finished_.end() && finished->second == r.revision;
       const IdlAlignmentReport sample(r);
       if (Status s = report_writer_.Write(sample.sample()); !s) return s;
     }
@@ -275,9 +278,12 @@ class MergerService {
   // Agents alive and lost, by their status heartbeats (HeartbeatMonitor:
   // a lease without one) or the NOT_ALIVE state of their status instance
   // (its writer unregistered, or DDS saw its liveliness lapse), whichever
-  // comes first; each loss is logged once.
+  // comes first; each loss is logged once. An agent's status that names its
+  // last revision (finished) is relayed in that revision's report, which is
+  // published again with agent_finished set when it was out already.
   Status TakeStatus() {
     const auto now = dds::HeartbeatMonitor::Clock::now();
+    std::vector<AlignmentReport> relayed;
     auto taken = status_.Take([&](const fleetmap_dds_AgentStatus& s, const dds::SampleMeta& meta) {
       const std::string agent = dds::IdlString(s.agent_id);
       if (!meta.valid_data) {
@@ -288,8 +294,19 @@ class MergerService {
         return;
       }
       if (heartbeats_.Heard(agent, now)) spdlog::info("agent {} is alive", agent);
+      if (s.state != fleetmap_dds_kAgentFinished) return;
+      const auto known = finished_.find(agent);
+      if (known != finished_.end() && known->second == s.revision) return;
+      finished_[agent] = s.revision;
+      const auto report = merger_.reports().find(agent);
+      if (report != merger_.reports().end() && report->second.revision == s.revision) {
+        relayed.push_back(report->second);
+      }
     });
     if (!taken) return std::unexpected(taken.error());
+    if (!relayed.empty()) {
+      if (Status s = Publish(relayed, /*merged_changed=*/false); !s) return s;
+    }
     for (const std::string& agent : heartbeats_.Expire(now)) {
       spdlog::info("agent {} is gone (no status for {:g} s)", agent,
                    std::chrono::duration<double>(heartbeats_.lease()).count());
@@ -314,6 +331,7 @@ class MergerService {
   std::optional<std::filesystem::path> state_path_;
   bool dirty_ = false;
   dds::HeartbeatMonitor heartbeats_{dds::kStatusLease};
+  std::map<std::string, std::uint64_t> finished_;  // agent -> the revision its status named last
   std::unique_ptr<dds::Node> node_;
   OccupancyFusion occupancy_fusion_;
   dds::Reader<fleetmap_dds_AgentMap> maps_;

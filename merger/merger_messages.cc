@@ -50,6 +50,7 @@ IdlAlignmentReport::IdlAlignmentReport(const AlignmentReport& report) : report_(
   sample_.n_common = static_cast<std::uint32_t>(report_.n_common);
   sample_.candidates_tried = static_cast<std::uint32_t>(report_.candidates_tried);
   sample_.provisional = report_.provisional;
+  sample_.agent_finished = report_.agent_finished;
 }
 
 AlignmentReport ReportFromIdl(const fleetmap_dds_AlignmentReport& s) {
@@ -71,6 +72,7 @@ AlignmentReport ReportFromIdl(const fleetmap_dds_AlignmentReport& s) {
   r.n_common = static_cast<int>(s.n_common);
   r.candidates_tried = static_cast<int>(s.candidates_tried);
   r.provisional = s.provisional;
+  r.agent_finished = s.agent_finished;
   return r;
 }
 

@@ -128,8 +128,9 @@ fleetmap_test(merger_test merger/fleet_merger_test.cc merger/joint_occupancy_wor
   core/occupancy/sparse_occupancy_test.cc)
 target_link_libraries(merger_test PRIVATE fleetmap_merger)
 
-fleetmap_test(transport_test transport/convert_test.cc transport/heartbeat_monitor_test.cc)
-target_link_libraries(transport_test PRIVATE fleetmap_transport)
+fleetmap_test(transport_test transport/convert_test.cc transport/heartbeat_monitor_test.cc
+  merger/merger_messages_test.cc)
+target_link_libraries(transport_test PRIVATE fleetmap_transport fleetmap_merger_dds)
 
 # Real fleetmap-merger and fleetmap-agent processes over DDS on loopback.
 fleetmap_test(fleet_integration_test fleet/fleet_integration_test.cc)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <iostream>
+#include <set>
 #include <utility>
 
 #include "transport/convert.h"
@@ -101,9 +102,24 @@ bool FleetObserver::Settled() const {
   return hybrid || occupancy.has_value();
 }
 
+bool FleetObserver::Finished(const std::string& id) const {
+  const auto heard = agents.find(id);
+  if (heard != agents.end() && heard->second.finished) return true;
+  const auto report = reports.find(id);
+  return report != reports.end() && report->second.agent_finished;
+}
+
+std::vector<std::string> FleetObserver::AgentIds() const {
+  std::set<std::string> ids;
+  for (const auto& [id, heard] : agents) ids.insert(id);
+  for (const auto& [id, report] : reports) ids.insert(id);
+  return {ids.begin(), ids.end()};
+}
+
 bool FleetObserver::AgentsFinished() const {
-  return !agents.empty() &&
-         std::all_of(agents.begin(), agents.end(), [](const auto& a) { return a.second.finished; });
+  const std::vector<std::string> ids = AgentIds();
+  return !ids.empty() && std::all_of(ids.begin(), ids.end(),
+                                     [this](const std::string& id) { return Finished(id); });
 }
 
 }  // namespace fleetmap::tools

@@ -72,6 +72,14 @@ struct FleetObserver {
   // until its report or its occupancy arrives.
   bool Settled() const;
 
+  // Whether agent `id` finished: its status says so, or the merger's report
+  // relays it (agent_finished; the report outlives the agent, whose status
+  // a tool that joined late or was cut off may never get).
+  bool Finished(const std::string& id) const;
+
+  // Every agent heard of by its status or a report, in id order.
+  std::vector<std::string> AgentIds() const;
+
   // Whether some agent was heard of and every one heard of has finished.
   bool AgentsFinished() const;
 };

@@ -43,7 +43,8 @@ struct WatchArgs {
 
 // What a report says that a reader wants to see change.
 auto ReportKey(const AlignmentReport& r) {
-  return std::tuple(r.revision, r.verdict, r.merged_revision, r.provisional, r.reference_agent_id);
+  return std::tuple(r.revision, r.verdict, r.merged_revision, r.provisional, r.reference_agent_id,
+                    r.agent_finished);
 }
 
 auto MergedKey(const MergedMapMessage& m) {
@@ -73,6 +74,7 @@ std::string ReportLine(const AlignmentReport& r) {
                         r.global_from_agent.angle() * 180.0 / std::numbers::pi);
   }
   if (r.provisional) line += ", provisional";
+  if (r.agent_finished) line += ", its last revision";
   if (!r.reason.empty()) line += ": " + r.reason;
   return line;
 }
@@ -96,6 +98,7 @@ nlohmann::json ReportJson(const AlignmentReport& r) {
   j["verdict"] = std::string(AgentVerdictName(r.verdict));
   j["reason"] = r.reason;
   j["provisional"] = r.provisional;
+  j["agent_finished"] = r.agent_finished;
   j["merged_revision"] = r.merged_revision;
   if (r.verdict == AgentVerdict::kMerged || r.verdict == AgentVerdict::kAnchor) {
     j["global_from_agent"] = {{"x_m", r.global_from_agent.translation().x()},
@@ -165,13 +168,19 @@ int RunWatch(const WatchArgs& args) {
       std::cerr << "fleetmap watch: " << s.error() << "\n";
       return 1;
     }
-    for (const auto& [id, heard] : o.agents) {
+    for (const std::string& id : o.AgentIds()) {
       // A finished agent that exits falls silent too: it stays "finished".
+      // One known from a report only (its status never came) gets a line
+      // when the report relays that it finished: "running" and "silent"
+      // speak of its status.
+      const auto heard = o.agents.find(id);
+      if (heard == o.agents.end() && !o.Finished(id)) continue;
       const std::string state =
-          heard.finished ? "finished"
-          : heard.silent ? fmt::format("silent (no status for {:g} s)",
-                                       std::chrono::duration<double>(dds::kStatusLease).count())
-                         : "running";
+          o.Finished(id) ? "finished"
+          : heard->second.silent
+              ? fmt::format("silent (no status for {:g} s)",
+                            std::chrono::duration<double>(dds::kStatusLease).count())
+              : "running";
       std::string& shown = shown_states[id];
       if (shown == state) continue;
       shown = state;

@@ -534,6 +534,16 @@ TEST(FleetIntegrationTest, WatchFollowsAFleetAndKeepsItsMergedMap) {
   EXPECT_EQ(merged["agents"].size(), in);
   Bus bus(62, partition);
   ExpectAgentsSucceed(agents, dir.path(), bus);
+
+  // Started after both agents exited, watch hears no status, only the
+  // merger's reports, which relay that each agent finished.
+  const auto late = testing::RunCommand({kCli, "watch", "--domain", "62", "--partition", partition,
+                                         "--until-finished", "--timeout", "30"},
+                                        60);
+  EXPECT_EQ(late.exit_code, 0) << late.out << late.err;
+  EXPECT_THAT(late.out, HasSubstr("agent01 finished"));
+  EXPECT_THAT(late.out, HasSubstr("agent10 finished"));
+  EXPECT_THAT(late.out, HasSubstr(", its last revision"));
   EXPECT_EQ(merger.Stop(), 0);
 
   const auto empty = testing::RunCommand({kCli, "watch", "--domain", "62", "--partition",

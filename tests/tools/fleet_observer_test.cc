@@ -55,5 +55,25 @@ TEST(FleetObserverTest, GnssAgentsSettleWhenTheMergedOccupancyHoldsTheirLastRevi
   EXPECT_FALSE(o.Settled());
 }
 
+// An agent finished by its status, or by the merger's report relaying it
+// (a watcher that joined after the agent exited hears only the report).
+TEST(FleetObserverTest, AnAgentFinishedByItsStatusOrByTheReportThatRelaysIt) {
+  FleetObserver o;
+  EXPECT_FALSE(o.AgentsFinished());  // nobody heard of
+  o.reports["a1"] = Report("a1", 4, AgentVerdict::kAnchor);
+  EXPECT_EQ(o.AgentIds(), std::vector<std::string>{"a1"});
+  EXPECT_FALSE(o.Finished("a1"));
+  EXPECT_FALSE(o.AgentsFinished());
+  o.reports["a1"].agent_finished = true;
+  EXPECT_TRUE(o.Finished("a1"));
+  EXPECT_TRUE(o.AgentsFinished());
+  o.agents["a2"] = {0.5, false, 2};  // heard by its status only, running
+  EXPECT_EQ(o.AgentIds(), (std::vector<std::string>{"a1", "a2"}));
+  EXPECT_FALSE(o.AgentsFinished());
+  o.agents["a2"].finished = true;
+  EXPECT_TRUE(o.AgentsFinished());
+  EXPECT_FALSE(o.Finished("nobody"));
+}
+
 }  // namespace
 }  // namespace fleetmap::tools
