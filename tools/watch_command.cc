@@ -39,6 +39,7 @@ struct WatchArgs {
   bool once = false;
   bool until_finished = false;
   double timeout_s = 0.0;  // 0: until Ctrl-C
+  bool quiet = false;      // no line per report or merged occupancy revision
 };
 
 // What a report says that a reader wants to see change.
@@ -192,7 +193,7 @@ int RunWatch(const WatchArgs& args) {
       if (it != shown_reports.end() && it->second == ReportKey(r)) continue;
       shown_reports[id] = ReportKey(r);
       reports_changed = true;
-      std::cout << Seconds(start) << " " << ReportLine(r) << "\n";
+      if (!args.quiet) std::cout << Seconds(start) << " " << ReportLine(r) << "\n";
     }
     if (o.merged && (!shown_merged || *shown_merged != MergedKey(*o.merged))) {
       shown_merged = MergedKey(*o.merged);
@@ -208,7 +209,7 @@ int RunWatch(const WatchArgs& args) {
     if (o.occupancy && (!shown_occupancy || *shown_occupancy != OccupancyKey(*o.occupancy))) {
       shown_occupancy = OccupancyKey(*o.occupancy);
       received = true;
-      std::cout << Seconds(start) << " " << OccupancyLine(*o.occupancy) << "\n";
+      if (!args.quiet) std::cout << Seconds(start) << " " << OccupancyLine(*o.occupancy) << "\n";
       if (!out.empty() && !o.occupancy->map.keys.empty()) {
         if (Status s = exporting::WriteOctomap(o.occupancy->map, out / "merged_occupancy.bt"); !s) {
           std::cerr << "fleetmap watch: " << s.error() << "\n";
@@ -275,6 +276,10 @@ void RegisterWatchCommand(CLI::App& app, int& exit_code) {
   cmd->add_flag("--until-finished", args->until_finished,
                 "end (status 0) once every agent heard of has finished and the merged map is "
                 "settled and agrees with every report");
+  cmd->add_flag("--quiet", args->quiet,
+                "print only agents appearing, finishing, falling silent or coming back and each "
+                "merged map revision, not every report and merged occupancy revision (for big "
+                "fleets; the files of -o are kept as without it)");
   cmd->add_option("--timeout", args->timeout_s,
                   "end after this many seconds: status 0 if a merged map came (with --once or "
                   "--until-finished: what they wait for), else 1; 0: until Ctrl-C")
