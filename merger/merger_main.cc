@@ -45,10 +45,12 @@ struct Args {
 class MergerService {
  public:
   MergerService(FleetMerger merger, OccupancyFusion occupancy, MergerOptions options,
-                std::optional<std::filesystem::path> state)
+                std::optional<std::filesystem::path> state,
+                std::map<std::string, std::uint64_t> finished)
       : merger_(std::move(merger)),
         options_(std::move(options)),
         state_path_(std::move(state)),
+        finished_(std::move(finished)),
         occupancy_fusion_(std::move(occupancy)) {}
 
   Status Open(const dds::DdsOptions& dds_options) {
@@ -298,6 +300,7 @@ class MergerService {
       const auto known = finished_.find(agent);
       if (known != finished_.end() && known->second == s.revision) return;
       finished_[agent] = s.revision;
+      dirty_ = true;
       const auto report = merger_.reports().find(agent);
       if (report != merger_.reports().end() && report->second.revision == s.revision) {
         relayed.push_back(report->second);
@@ -320,6 +323,7 @@ class MergerService {
     if (!force && now - last < std::chrono::duration<double>(options_.snapshot_period_s)) return {};
     proto::MergerState state = merger_.ToState();
     occupancy_fusion_.AddToState(state);
+    state.mutable_finished_revisions()->insert(finished_.begin(), finished_.end());
     if (Status s = WriteFileAtomically(*state_path_, state.SerializeAsString()); !s) return s;
     last = now;
     dirty_ = false;
@@ -330,8 +334,8 @@ class MergerService {
   MergerOptions options_;
   std::optional<std::filesystem::path> state_path_;
   bool dirty_ = false;
-  dds::HeartbeatMonitor heartbeats_{dds::kStatusLease};
   std::map<std::string, std::uint64_t> finished_;  // agent -> the revision its status named last
+  dds::HeartbeatMonitor heartbeats_{dds::kStatusLease};
   std::unique_ptr<dds::Node> node_;
   OccupancyFusion occupancy_fusion_;
   dds::Reader<fleetmap_dds_AgentMap> maps_;
@@ -394,6 +398,7 @@ int Main(int argc, char** argv) {
   std::optional<std::filesystem::path> state_path;
   std::optional<FleetMerger> merger;
   OccupancyFusion occupancy(options->merger_id);
+  std::map<std::string, std::uint64_t> finished;  // restored with the state
   if (args.state_dir) {
     std::error_code ec;
     std::filesystem::create_directories(*args.state_dir, ec);
@@ -426,6 +431,7 @@ int Main(int argc, char** argv) {
       }
       merger.emplace(std::move(*restored));
       occupancy = std::move(*restored_occupancy);
+      finished.insert(state.finished_revisions().begin(), state.finished_revisions().end());
       spdlog::info(
           "restored {} agents and merged map revision {}, {} occupancy maps and merged occupancy "
           "revision {} from {}",
@@ -436,7 +442,8 @@ int Main(int argc, char** argv) {
   if (!merger) merger.emplace(*options);
 
   InstallStopHandlers();
-  MergerService service(std::move(*merger), std::move(occupancy), *options, state_path);
+  MergerService service(std::move(*merger), std::move(occupancy), *options, state_path,
+                        std::move(finished));
   if (Status s = service.Open(*dds_options); !s) {
     std::cerr << "fleetmap-merger: " << s.error() << "\n";
     return 1;

@@ -537,13 +537,15 @@ TEST(FleetIntegrationTest, WatchFollowsAFleetAndKeepsItsMergedMap) {
 
   // Started after both agents exited, watch hears no status, only the
   // merger's reports, which relay that each agent finished.
+  // --quiet: agents' states and merged map revisions, no report lines.
   const auto late = testing::RunCommand({kCli, "watch", "--domain", "62", "--partition", partition,
-                                         "--until-finished", "--timeout", "30"},
+                                         "--until-finished", "--timeout", "30", "--quiet"},
                                         60);
   EXPECT_EQ(late.exit_code, 0) << late.out << late.err;
   EXPECT_THAT(late.out, HasSubstr("agent01 finished"));
   EXPECT_THAT(late.out, HasSubstr("agent10 finished"));
-  EXPECT_THAT(late.out, HasSubstr(", its last revision"));
+  EXPECT_THAT(late.out, HasSubstr("merged map revision"));
+  EXPECT_THAT(late.out, Not(HasSubstr("agent01 revision")));
   EXPECT_EQ(merger.Stop(), 0);
 
   const auto empty = testing::RunCommand({kCli, "watch", "--domain", "62", "--partition",
@@ -551,6 +553,40 @@ TEST(FleetIntegrationTest, WatchFollowsAFleetAndKeepsItsMergedMap) {
                                          30);
   EXPECT_EQ(empty.exit_code, 1);
   EXPECT_THAT(empty.err, HasSubstr("no merged map on domain 62"));
+}
+
+// That an agent finished survives a merger restart: a merger restored from
+// its state relays it in the agent's report although the agent exited
+// before the restart, so a watch started then still ends.
+TEST(FleetIntegrationTest, AFinishedAgentStaysFinishedAcrossAMergerRestart) {
+  testing::ScopedTempDir dir;
+  const std::string partition = UniquePartition("finished-restart");
+  const auto state = dir.path() / "state";
+  std::optional<ChildProcess> merger;
+  merger.emplace(StartMerger(68, partition, dir.path(), "merger.log", state));
+  std::vector<ChildProcess> agents;
+  agents.push_back(StartAgent(68, partition, 1, 0.0, dir.path()));
+  agents.push_back(StartAgent(68, partition, 10, 0.0, dir.path()));
+  {
+    Bus bus(68, partition);
+    ExpectAgentsSucceed(agents, dir.path(), bus);
+  }
+  // The last finished status may come a moment after the report the agent
+  // waited for: a watch that ends shows the merger has relayed both.
+  const auto before = testing::RunCommand({kCli, "watch", "--domain", "68", "--partition",
+                                           partition, "--until-finished", "--timeout", "30"},
+                                          60);
+  ASSERT_EQ(before.exit_code, 0) << before.out << before.err;
+  EXPECT_EQ(merger->Stop(), 0);
+  merger.emplace(StartMerger(68, partition, dir.path(), "merger2.log", state));
+  const auto after = testing::RunCommand({kCli, "watch", "--domain", "68", "--partition", partition,
+                                          "--until-finished", "--timeout", "30"},
+                                         60);
+  EXPECT_EQ(after.exit_code, 0) << after.out << after.err << Slurp(dir.path() / "merger2.log");
+  EXPECT_THAT(after.out, HasSubstr("agent01 finished"));
+  EXPECT_THAT(after.out, HasSubstr("agent10 finished"));
+  EXPECT_THAT(Slurp(dir.path() / "merger2.log"), HasSubstr("restored 2 agents"));
+  EXPECT_EQ(merger->Stop(), 0);
 }
 
 // fleetmap watch on a fleet of GNSS agents: the merged occupancy as it
