@@ -11,16 +11,15 @@
 # on a fourth; `fleetmap watch --until-finished` on a fifth must get every
 # report, the settled merged map holding both Channel-SLAM agents and the
 # merged occupancy holding the walker's last revision; the merger must then
-# stop cleanly on SIGTERM. Nothing
-# leaves the namespaces; they, their links and the processes started here are
-# removed on exit, also on failure.
+# stop cleanly on SIGTERM. Nothing leaves the namespaces; they, their links
+# and the processes started here are removed on exit, also on failure.
+#
+# With OUTAGE_S > 0 (4 to 99), agent02's host loses its link for that long
+# while agent02 publishes: the merger must log it gone within OUTAGE_S (no
+# status for 3 s, or DDS liveliness lost) and alive again after, watch must
+# show it silent and then back, and the fleet must end the same.
 #
 # Needs root (ip netns); exits 77 (skipped) where namespaces cannot be made.
-#
-# With OUTAGE_S > 0 (at least 4), agent02's host loses its link for that long
-# while agent02 publishes; the merger must log it gone within OUTAGE_S (no
-# status for 3 s, or DDS liveliness lost) and alive again after, watch must show it silent and then
-# back, and the fleet must end the same.
 #   tests/scripts/lan_test.sh BUILD_DIR DOMAIN [OUTAGE_S]
 set -euo pipefail
 build=$(cd "$1" && pwd)
@@ -131,7 +130,8 @@ if [ "$outage" != 0 ]; then
   echo "lan_test: agent02's link down at $(date +%T.%N | cut -c1-12) for $outage s"
   wait_for_log merger.log "agent agent02 is gone" "$outage"
   echo "lan_test: the merger noticed after $((SECONDS - down)) s"
-  sleep $((outage - (SECONDS - down)))
+  left=$((outage - (SECONDS - down)))
+  [ "$left" -gt 0 ] && sleep "$left"
   in_ns "$lan" ip link set port3 up
   up=$SECONDS
   echo "lan_test: agent02's link up at $(date +%T.%N | cut -c1-12)"
