@@ -617,6 +617,42 @@ TEST(FleetIntegrationTest, WatchKeepsTheMergedOccupancyOfGnssAgents) {
   EXPECT_EQ(merger.Stop(), 0);
 }
 
+// An agent that stops sending (SIGSTOP: hung, or cut off) is logged gone
+// by the merger within its status lease and alive again when it resumes,
+// whether or not Cyclone hands the NOT_ALIVE instance state over
+// (dds::HeartbeatMonitor; docs/dds.md). Loopback, so it runs without root,
+// unlike the LAN outage test.
+TEST(FleetIntegrationTest, TheMergerNoticesAStoppedAgentAndItsReturn) {
+  testing::ScopedTempDir dir;
+  const std::string partition = UniquePartition("stopped");
+  ChildProcess merger = StartMerger(70, partition, dir.path(), "merger.log");
+  std::vector<ChildProcess> agents;
+  agents.push_back(StartAgent(70, partition, 1, 1.0, dir.path()));  // real time: ~30 s
+  const auto log = dir.path() / "merger.log";
+  ASSERT_TRUE(
+      WaitFor([&] { return Slurp(log).find("agent agent01 is alive") != std::string::npos; },
+              std::chrono::seconds(30)))
+      << Slurp(log);
+  agents[0].Signal(SIGSTOP);
+  const auto stopped = std::chrono::steady_clock::now();
+  EXPECT_TRUE(WaitFor([&] { return Slurp(log).find("agent agent01 is gone") != std::string::npos; },
+                      std::chrono::seconds(15)))
+      << Slurp(log);
+  // Not before the lease is over: 3 s after the last heartbeat, which came
+  // at most 0.5 s before the stop (2 s: a bound, not a timing).
+  EXPECT_GE(std::chrono::steady_clock::now() - stopped, std::chrono::milliseconds(2000));
+  agents[0].Signal(SIGCONT);
+  const auto alive_again = [&] {
+    const std::string text = Slurp(log);
+    const auto gone = text.find("agent agent01 is gone");
+    return gone != std::string::npos &&
+           text.find("agent agent01 is alive", gone) != std::string::npos;
+  };
+  EXPECT_TRUE(WaitFor(alive_again, std::chrono::seconds(15))) << Slurp(log);
+  agents[0].Stop();
+  EXPECT_EQ(merger.Stop(), 0);
+}
+
 TEST(FleetIntegrationTest, CtrlCStopsEveryProcessTheFleetStarted) {
   testing::ScopedTempDir dir;
   const auto log = dir.path() / "fleet.log";
