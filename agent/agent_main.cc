@@ -91,13 +91,14 @@ class Agent {
     const ChannelSlamOptions& so = track_run.slam;
     spdlog::info(
         "{}: Channel-SLAM: {} user particles, {} particles per new transmitter{}, regularization "
-        "{}, counting before the first sighting {}",
+        "{}, counting before the first sighting {}{}",
         options_.agent_id, so.user_particles, so.transmitter_particles,
         so.transmitter_particles_per_m > 0.0
             ? fmt::format(" ({} per metre of TOA, at most {})", so.transmitter_particles_per_m,
                           so.max_transmitter_particles)
             : "",
-        so.regularization, so.count_before_first_sighting ? "on" : "off");
+        so.regularization, so.count_before_first_sighting ? "on" : "off",
+        so.nonnegative_clock_offset ? ", clock offsets kept nonnegative" : "");
 
     // Revisions continue across restarts of an agent: they start above the
     // wall-clock time in milliseconds (times 1000), so that a merger that

@@ -120,6 +120,9 @@ Result<AgentOptions> AgentOptionsFromProto(const proto::AgentConfig& config,
     if (s.has_count_before_first_sighting()) {
       o.slam.count_before_first_sighting = s.count_before_first_sighting();
     }
+    if (s.has_nonnegative_clock_offset()) {
+      o.slam.nonnegative_clock_offset = s.nonnegative_clock_offset();
+    }
   }
   Result<dds::DdsOptions> dds_options = dds::DdsOptionsFromProto(config.dds(), source);
   if (!dds_options) return std::unexpected(dds_options.error());

@@ -176,10 +176,11 @@ TEST(AgentOptionsTest, SlamOptionsReachTheFilterAndNameTheirField) {
   EXPECT_EQ(plain->slam.transmitter_particles, ChannelSlamOptions{}.transmitter_particles);
   EXPECT_EQ(plain->slam.count_before_first_sighting,
             ChannelSlamOptions{}.count_before_first_sighting);
+  EXPECT_EQ(plain->slam.nonnegative_clock_offset, ChannelSlamOptions{}.nonnegative_clock_offset);
   const auto set = parse(
       "scenario: \"s.txtpb\" track: 2 slam { user_particles: 50 transmitter_particles: 200 "
       "transmitter_particles_per_m: 30 max_transmitter_particles: 900 regularization: 0 "
-      "count_before_first_sighting: false }");
+      "count_before_first_sighting: false nonnegative_clock_offset: true }");
   ASSERT_TRUE(set) << set.error();
   EXPECT_EQ(set->slam.user_particles, 50);
   EXPECT_EQ(set->slam.transmitter_particles, 200);
@@ -187,6 +188,7 @@ TEST(AgentOptionsTest, SlamOptionsReachTheFilterAndNameTheirField) {
   EXPECT_EQ(set->slam.max_transmitter_particles, 900);
   EXPECT_EQ(set->slam.regularization, 0.0);
   EXPECT_FALSE(set->slam.count_before_first_sighting);
+  EXPECT_TRUE(set->slam.nonnegative_clock_offset);
   const auto bad = parse("scenario: \"s.txtpb\" track: 2 slam { regularization: -1 }");
   ASSERT_FALSE(bad);
   EXPECT_THAT(bad.error(), ::testing::HasSubstr("agent.txtpb: slam.regularization"));
