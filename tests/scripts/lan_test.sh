@@ -73,6 +73,11 @@ for host in "${hosts[@]}"; do
   in_ns "$ns" ip addr add "10.201.0.$i/24" dev eth0
   in_ns "$ns" ip link set eth0 up
   in_ns "$ns" ip link set lo up
+  # The DDS configuration below names eth0 and allows multicast: only ever
+  # inside a namespace that holds nothing but lo and this veth.
+  links=$(in_ns "$ns" ip -o link show | awk -F': ' '{print $2}' | cut -d@ -f1 | sort | tr '\n' ' ')
+  [ "$links" = "eth0 lo " ] || fail "namespace $ns holds links '$links', not only eth0 and lo"
+  in_ns "$ns" ip -d link show eth0 | grep -q veth || fail "eth0 of $ns is not a veth"
 done
 
 # The documented LAN configuration, as a user saves it (interface eth0).
