@@ -48,10 +48,10 @@ Status FleetObserver::Poll() {
     if (!meta.valid_data) return;
     const std::string id = dds::IdlString(s.agent_id);
     heartbeats.Heard(id, now);
-    agents[id] = {s.progress, s.state == fleetmap_dds_kAgentFinished, s.revision, false};
+    agents[id] = {s.progress, s.state == fleetmap_dds_kAgentFinished, s.revision};
   });
   if (!st) return std::unexpected(st.error());
-  for (const std::string& id : heartbeats.Expire(now)) agents[id].silent = true;
+  heartbeats.Expire(now);
   auto oc = occupancy_reader.Take(
       [this](const fleetmap_dds_MergedOccupancy& s, const dds::SampleMeta& meta) {
         if (!meta.valid_data) return;

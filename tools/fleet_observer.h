@@ -28,7 +28,6 @@ struct AgentHeard {
   double progress = 0.0;       // fraction of its track or log processed
   bool finished = false;       // its state is kAgentFinished
   std::uint64_t revision = 0;  // the last map revision it published
-  bool silent = false;         // no status for dds::kStatusLease (HeartbeatMonitor)
 };
 
 // What a tool hears of a fleet on one DDS domain and partition (fleetmap
@@ -46,6 +45,8 @@ struct FleetObserver {
   std::map<std::string, AlignmentReport> reports;
   std::map<std::string, AgentHeard> agents;  // every agent heard of, by id
   std::optional<MergedOccupancyMessage> occupancy;
+  // Which agents heard of are still sending status; one that is not is
+  // silent (no status for dds::kStatusLease).
   dds::HeartbeatMonitor heartbeats{dds::kStatusLease};
 
   static Result<std::unique_ptr<FleetObserver>> Open(std::uint32_t domain,
@@ -54,7 +55,8 @@ struct FleetObserver {
 
   // Takes every sample that has arrived. A merged map that fails validation
   // is refused with a message on stderr, and the one before it stays. An
-  // agent whose last status is older than the lease becomes silent.
+  // agent whose last status is older than the lease stops being alive in
+  // `heartbeats`.
   Status Poll();
 
   // Whether the merged map is settled and holds every merged agent at its

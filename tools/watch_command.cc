@@ -174,11 +174,10 @@ int RunWatch(const WatchArgs& args) {
       // One known from a report only (its status never came) gets a line
       // when the report relays that it finished: "running" and "silent"
       // speak of its status.
-      const auto heard = o.agents.find(id);
-      if (heard == o.agents.end() && !o.Finished(id)) continue;
+      if (!o.agents.contains(id) && !o.Finished(id)) continue;
       const std::string state =
           o.Finished(id) ? "finished"
-          : heard->second.silent
+          : !o.heartbeats.alive(id)
               ? fmt::format("silent (no status for {:g} s)",
                             std::chrono::duration<double>(dds::kStatusLease).count())
               : "running";

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "core/occupancy/gnss_mapper.h"
+#include "core/occupancy/log_odds_map.h"
 #include "core/occupancy/particles.h"
 #include "core/occupancy/voxel_grid.h"
 
@@ -128,7 +129,7 @@ Result<JointOccupancyRun> JointOccupancyMapper::Run() {
                               last_->keys[i].iz - offset.iz);
       if (!grid.Contains(c)) continue;
       bp.initial_beliefs[grid.Index(c.x(), c.y(), c.z())] =
-          1.0 / (1.0 + std::exp(-static_cast<double>(last_->log_odds[i])));
+          ProbabilityOfLogOdds(last_->log_odds[i]);
     }
     run.warm_started = !bp.initial_beliefs.empty();
   }

@@ -40,7 +40,7 @@ void LogOddsMap::AddReading(const Eigen::Vector3d& receiver, double elevation_de
 double LogOddsMap::Probability(std::int64_t cell) const {
   const auto it = log_odds_.find(cell);
   const double l = prior_log_odds_ + (it == log_odds_.end() ? 0.0 : it->second);
-  return 1.0 / (1.0 + std::exp(-l));
+  return ProbabilityOfLogOdds(l);
 }
 
 std::vector<std::int64_t> LogOddsMap::ObservedCells() const {

@@ -20,6 +20,7 @@
 // independent), clamped to +-clamp_log_odds so that the map stays
 // revisable.
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -29,6 +30,9 @@
 #include "core/occupancy/voxel_grid.h"
 
 namespace fleetmap::occupancy {
+
+// P(m = 1) of log-odds l: the logistic function 1 / (1 + e^-l).
+inline double ProbabilityOfLogOdds(double l) { return 1.0 / (1.0 + std::exp(-l)); }
 
 struct LogOddsOptions {
   double prior_occupied = 0.2;  // p0

@@ -1,15 +1,16 @@
 #include "tools/export/octomap_export.h"
 
 #include <octomap/OcTree.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
-#include <system_error>
 #include <utility>
+
+#include "core/io/atomic_file.h"
+#include "core/occupancy/log_odds_map.h"
 
 namespace fleetmap::exporting {
 
@@ -38,41 +39,26 @@ Status WriteTree(double resolution, std::size_t n,
                       static_cast<float>(std::log(p / (1.0 - p))), /*lazy_eval=*/true);
   }
   tree.updateInnerOccupancy();
-  const std::filesystem::path temporary =
-      path.parent_path() / (path.filename().string() + ".tmp." + std::to_string(::getpid()));
-  bool written = false;
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (extension == ".bt") {
-      // What OcTree::writeBinary(ostream&) writes, step by step: its last
-      // step (writeBinaryConst) prints " done." on stderr in Debian's build
-      // of liboctomap (debug messages on), on the user's terminal. The
-      // header is the .bt format's ("# Octomap OcTree binary file", the
-      // library's binaryFileHeader; octovis and octomap_server read it).
-      tree.toMaxLikelihood();  // as writeBinary does: binary leaves prune well
-      tree.prune();
-      out << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the "
-             "first line as it is!)\n#\n"
-          << "id " << tree.getTreeType() << "\nsize " << tree.size() << "\nres "
-          << tree.getResolution() << "\ndata\n";
-      tree.writeBinaryData(out);
-    } else {
-      tree.write(out);  // prints nothing
-    }
-    out.close();
-    written = out.good();
+  // Written to memory, then atomically to the file.
+  std::ostringstream out(std::ios::binary);
+  if (extension == ".bt") {
+    // What OcTree::writeBinary(ostream&) writes, step by step: its last
+    // step (writeBinaryConst) prints " done." on stderr in Debian's build
+    // of liboctomap (debug messages on), on the user's terminal. The
+    // header is the .bt format's ("# Octomap OcTree binary file", the
+    // library's binaryFileHeader; octovis and octomap_server read it).
+    tree.toMaxLikelihood();  // as writeBinary does: binary leaves prune well
+    tree.prune();
+    out << "# Octomap OcTree binary file\n# (feel free to add / change comments, but leave the "
+           "first line as it is!)\n#\n"
+        << "id " << tree.getTreeType() << "\nsize " << tree.size() << "\nres "
+        << tree.getResolution() << "\ndata\n";
+    tree.writeBinaryData(out);
+  } else {
+    tree.write(out);  // prints nothing
   }
-  std::error_code ec;
-  if (!written) {
-    std::filesystem::remove(temporary, ec);
-    return Error(path.string() + ": OctoMap could not write the file");
-  }
-  std::filesystem::rename(temporary, path, ec);
-  if (ec) {
-    std::filesystem::remove(temporary, ec);
-    return Error(path.string() + ": cannot replace the file: " + ec.message());
-  }
-  return {};
+  if (!out.good()) return Error(path.string() + ": OctoMap could not write the tree");
+  return WriteFileAtomically(path, out.view());
 }
 
 }  // namespace
@@ -97,7 +83,7 @@ Status WriteOctomap(const occupancy::SparseOccupancyMap& map, const std::filesys
       [&](std::size_t i) {
         const occupancy::VoxelKey& k = map.keys[i];  // centre (i + 0.5) * resolution
         return std::pair(Eigen::Vector3d((k.ix + 0.5) * r, (k.iy + 0.5) * r, (k.iz + 0.5) * r),
-                         1.0 / (1.0 + std::exp(-static_cast<double>(map.log_odds[i]))));
+                         occupancy::ProbabilityOfLogOdds(map.log_odds[i]));
       },
       path);
 }
