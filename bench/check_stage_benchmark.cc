@@ -2,12 +2,16 @@
 // 8 transmitters): fleetmap's fused evaluator, the plain hash-map transform
 // followed by the comparison, and the thesis' nested loops (4.3.2) as the
 // baseline. Results and the command: docs/BENCHMARKS.md.
+#include <cmath>
 #include <random>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include "bench/thesis_check_stage.h"
+#include "core/map/hybrid_map.h"
+#include "core/matching/check_stage.h"
+#include "core/matching/matching_options.h"
 #include "core/visibility/mismatch_evaluator.h"
 #include "core/visibility/visibility_metric.h"
 
@@ -108,6 +112,57 @@ void BM_CheckStageAreaWeighted(benchmark::State& state) {
   SetCounters(state, s);
 }
 
+// The Scenario's maps as hybrid maps with their 8 transmitters on a circle
+// of 10 m about the user map's origin (the prior's moved with it), for the
+// rays of MatchingOptions::ray_reach_m.
+struct RayScenario {
+  explicit RayScenario(int n) : s(n) {
+    user.visibility = s.user;
+    prior.visibility = s.prior;
+    for (TransmitterId id = 0; id < kTransmitters; ++id) {
+      const double a = 2.0 * 3.14159265358979 * id / kTransmitters;
+      Transmitter t;
+      t.id = id;
+      t.position = {10.0 * std::cos(a), 10.0 * std::sin(a)};
+      t.covariance = Eigen::Matrix2d::Identity() * 0.01;
+      user.transmitters.push_back(t);
+      t.id = id + 100;
+      t.position = s.prior_from_user * t.position;
+      prior.transmitters.push_back(t);
+    }
+    options.ray_reach_m = 2.0;
+  }
+  Scenario s;
+  HybridMap user, prior;
+  MatchingOptions options;
+};
+
+// One candidate with visibility inferred along rays (ray_reach_m 2: the
+// prior and its inferred counters moved, each side completed where the other
+// observed, then the direct comparison): what the option costs per
+// candidate against BM_CheckStageTransformThenCompare.
+void BM_CheckStageRays(benchmark::State& state) {
+  const RayScenario r(static_cast<int>(state.range(0)));
+  MismatchMeter meter(r.user, r.prior, r.options);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        meter.Evaluate(r.s.candidates[k++ % r.s.candidates.size()], r.s.associations));
+  }
+  SetCounters(state, r.s);
+}
+
+// The rays' one-off cost per pair of maps: RayInference of both maps (in
+// MismatchMeter's constructor).
+void BM_RayInferenceSetup(benchmark::State& state) {
+  const RayScenario r(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    MismatchMeter meter(r.user, r.prior, r.options);
+    benchmark::DoNotOptimize(&meter);
+  }
+  SetCounters(state, r.s);
+}
+
 // One candidate with the thesis' nested loops (4.3.2): the baseline.
 void BM_CheckStageThesisBaseline(benchmark::State& state) {
   const Scenario s(static_cast<int>(state.range(0)));
@@ -167,6 +222,8 @@ BENCHMARK(BM_CheckStageAreaWeighted)
     ->Arg(10000)
     ->Arg(100000)
     ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CheckStageRays)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RayInferenceSetup)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 // 10^5 cells would take minutes per iteration with the nested loops.
 BENCHMARK(BM_CheckStageThesisBaseline)
     ->Arg(100)

@@ -43,6 +43,7 @@ add_library(fleetmap_core STATIC
   slam/channel_slam.cc
   transform/rigid2d.cc
   visibility/mismatch_evaluator.cc
+  visibility/ray_inference.cc
   visibility/visibility_map.cc
   visibility/visibility_metric.cc
   visibility/visibility_recorder.cc

@@ -49,6 +49,7 @@ fleetmap_test(core_test
   core/slam/channel_slam_test.cc
   core/transform/rigid2d_test.cc
   core/visibility/mismatch_evaluator_test.cc
+  core/visibility/ray_inference_test.cc
   core/visibility/visibility_map_test.cc
   core/visibility/visibility_metric_test.cc
   core/visibility/visibility_recorder_test.cc

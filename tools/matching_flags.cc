@@ -63,6 +63,11 @@ void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags) {
   AddValueFlag(cmd, flags, "--duplicate-distance", &O::duplicate_distance_m,
                "> 0: refuse a candidate that leaves a transmitter of each map unassociated "
                "closer than this (m)");
+  AddValueFlag(cmd, flags, "--ray-reach", &O::ray_reach_m,
+               "> 0: also compare what each map's clear hexagons imply along the rays from its "
+               "transmitters, up to this far (m): seen towards the transmitter, not seen behind");
+  cmd.add_flag("--ray-seen-only", flags.values.ray_seen_only,
+               "--ray-reach: infer only seen, towards the transmitter, not not-seen behind");
   cmd.add_flag("--area-weighted-move", flags.values.area_weighted_move,
                "compare the prior map moved by area (each hexagon the area-weighted mean of the "
                "prior hexagons over it) instead of by hexagon centre (3.3.2)");
@@ -91,6 +96,7 @@ Result<MatchingOptions> ResolveMatchingOptions(const MatchingFlags& flags, const
                                 : MatchingOptions::MismatchTest::kHThreshold;
   }
   if (cmd.count("--area-weighted-move") > 0) options.area_weighted_move = true;
+  if (cmd.count("--ray-seen-only") > 0) options.ray_seen_only = true;
   if (cmd.count("--informative-by-base-rate") > 0) {
     options.informative_by_base_rate = flags.values.informative_by_base_rate;
   }

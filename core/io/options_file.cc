@@ -30,6 +30,8 @@ MatchingOptions ApplyProto(const proto::MatchingOptions& m, MatchingOptions o) {
   if (m.has_area_weighted_move()) o.area_weighted_move = m.area_weighted_move();
   if (m.has_association_margin()) o.association_margin = m.association_margin();
   if (m.has_duplicate_distance_m()) o.duplicate_distance_m = m.duplicate_distance_m();
+  if (m.has_ray_reach_m()) o.ray_reach_m = m.ray_reach_m();
+  if (m.has_ray_seen_only()) o.ray_seen_only = m.ray_seen_only();
   if (m.has_informative_by_base_rate()) o.informative_by_base_rate = m.informative_by_base_rate();
   if (m.has_separation_among_passing()) o.separation_among_passing = m.separation_among_passing();
   if (m.has_accept_first_without_overlap()) {
@@ -83,6 +85,8 @@ proto::MatchingOptions ToProto(const MatchingOptions& o) {
   m.set_area_weighted_move(o.area_weighted_move);
   m.set_association_margin(o.association_margin);
   m.set_duplicate_distance_m(o.duplicate_distance_m);
+  m.set_ray_reach_m(o.ray_reach_m);
+  m.set_ray_seen_only(o.ray_seen_only);
   m.set_informative_by_base_rate(o.informative_by_base_rate);
   m.set_separation_among_passing(o.separation_among_passing);
   m.set_accept_first_without_overlap(o.accept_first_without_overlap);

@@ -9,6 +9,7 @@
 
 #include "core/common/point_grid.h"
 #include "core/visibility/mismatch_evaluator.h"
+#include "core/visibility/ray_inference.h"
 
 namespace fleetmap {
 
@@ -48,7 +49,16 @@ MismatchMeter::MismatchMeter(const HybridMap& user, const HybridMap& prior,
   }
   area_weighted_ = options.area_weighted_move;
   base_rate_ = options.informative_by_base_rate;
-  if (rule_.bayes_factor || rule_.tolerance_rings > 0 || area_weighted_) {
+  if (options.ray_reach_m > 0.0) {
+    RayInferenceOptions rays;
+    rays.reach_m = options.ray_reach_m;
+    rays.seen_only = options.ray_seen_only;
+    rays.h_threshold = options.h_threshold;
+    rays.reliable_max_std_m = options.reliable_max_std_m;
+    user_inferred_ = RayInference(user_, user.transmitters, rays);
+    prior_inferred_ = RayInference(prior_, prior.transmitters, rays);
+  }
+  if (rule_.bayes_factor || rule_.tolerance_rings > 0 || area_weighted_ || user_inferred_) {
     if (base_rate_) {  // the direct metric's base rates, once for every candidate
       user_shares_ = SeenShares(user_);
       prior_shares_ = SeenShares(prior_);
@@ -64,13 +74,22 @@ MismatchMeter::MismatchMeter(const HybridMap& user, const HybridMap& prior,
 VisibilityMismatch MismatchMeter::Evaluate(const Rigid2d& user_from_prior,
                                            std::span<const Association> associations) {
   if (evaluator_) return evaluator_->Evaluate(user_from_prior, associations);
-  return ComputeVisibilityMismatch(
-      user_,
-      area_weighted_ ? AreaWeightedMove(prior_, user_from_prior)
-                     : TransformVisibilityMap(prior_, user_from_prior),
-      associations, rule_,
+  const std::vector<std::uint8_t> usually_unseen =
       base_rate_ ? UsuallyUnseenPairs(user_shares_, prior_shares_, associations)
-                 : std::vector<std::uint8_t>{});
+                 : std::vector<std::uint8_t>{};
+  VisibilityMap moved = area_weighted_ ? AreaWeightedMove(prior_, user_from_prior)
+                                       : TransformVisibilityMap(prior_, user_from_prior);
+  if (!user_inferred_) {
+    return ComputeVisibilityMismatch(user_, moved, associations, rule_, usually_unseen);
+  }
+  // Each side completed where the other observed (WithInferredWhereOtherObserved).
+  const VisibilityMap prior_side = WithInferredWhereOtherObserved(
+      moved, TransformVisibilityMap(*prior_inferred_, user_from_prior), user_, associations,
+      /*user_side=*/false);
+  const VisibilityMap user_side =
+      WithInferredWhereOtherObserved(user_, *user_inferred_, moved, associations,
+                                     /*user_side=*/true);
+  return ComputeVisibilityMismatch(user_side, prior_side, associations, rule_, usually_unseen);
 }
 
 std::vector<bool> Outsupported(std::span<const MatchCandidate> candidates,

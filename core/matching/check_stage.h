@@ -48,8 +48,9 @@ struct CheckStageTables {
 // The visibility mismatch (3.2) of candidate transforms of one pair of maps,
 // by the rule the options name: eq. 3.14 on the fused evaluator
 // (VisibilityMismatchEvaluator), or, with the statistical test
-// (mismatch_test), a shift tolerance (mismatch_tolerance_rings) or the
-// area-weighted move (area_weighted_move), the direct
+// (mismatch_test), a shift tolerance (mismatch_tolerance_rings), the
+// area-weighted move (area_weighted_move) or visibility inferred along rays
+// (ray_reach_m: RayInference of both maps, made once), the direct
 // metric (ComputeVisibilityMismatch by a MismatchRule, on the prior map moved
 // per candidate).
 // Every caller that judges candidates (the check stage, the first candidate
@@ -68,6 +69,7 @@ class MismatchMeter {
   MismatchRule rule_;
   bool area_weighted_ = false;                            // options.area_weighted_move
   bool base_rate_ = false;                                // options.informative_by_base_rate
+  std::optional<VisibilityMap> user_inferred_, prior_inferred_;  // options.ray_reach_m > 0
   absl::flat_hash_map<TransmitterId, double> user_shares_, prior_shares_;  // direct metric only
   std::optional<VisibilityMismatchEvaluator> evaluator_;  // eq. 3.14 without tolerance only
 };

@@ -93,6 +93,9 @@ Status MatchingOptions::Validate() const {
     return Error(
         Violation("duplicate_distance_m", duplicate_distance_m, "must be finite and >= 0"));
   }
+  if (!std::isfinite(ray_reach_m) || ray_reach_m < 0.0 || ray_reach_m > 100.0) {
+    return Error(Violation("ray_reach_m", ray_reach_m, "is outside [0, 100]"));
+  }
   if (mismatch_tolerance_rings < 0 || mismatch_tolerance_rings > 3) {
     return Error(
         Violation("mismatch_tolerance_rings", mismatch_tolerance_rings, "is outside [0, 3]"));

@@ -164,6 +164,19 @@ struct MatchingOptions {
   // compatible kinds, lie closer than this to each other: the combination
   // would likely hold one transmitter twice. Metres; 0: off (the thesis).
   double duplicate_distance_m = 0.0;
+  // Visibility inferred along rays (ours, not the thesis': docs/method.md,
+  // "Visibility inferred along rays"; RayInference,
+  // core/visibility/ray_inference.h): with a value > 0 the check stage also
+  // compares, for each associated pair, a hexagon that one map observed with
+  // what the other map's clear hexagons imply there along the rays from its
+  // transmitter (seen: every hexagon between it and the transmitter; not
+  // seen: every hexagon behind it), up to this far, metres. An inferred
+  // counter is compared only with an observed one. Like kBayesFactor it runs
+  // on the direct metric. 0: off (the thesis).
+  double ray_reach_m = 0.0;
+  // ... and with ray_seen_only only "seen" is inferred (towards the
+  // transmitter), not "not seen" behind a hexagon (RayInferenceOptions).
+  bool ray_seen_only = false;
   // Standard method: raw associations kept by the search (best cost first)
   // before extension and de-duplication; must be >= max_list_size.
   int candidate_pool_size = 2000;

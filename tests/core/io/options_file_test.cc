@@ -127,14 +127,14 @@ TEST_P(OptionsFileBoolTest, IsReadWrittenAndChecked) {
   EXPECT_THAT(bad.error(), HasSubstr(f.name));
 }
 
-INSTANTIATE_TEST_SUITE_P(Switches, OptionsFileBoolTest,
-                         ::testing::Values(BoolField{"area_weighted_move",
-                                                     &MatchingOptions::area_weighted_move},
-                                           BoolField{"informative_by_base_rate",
-                                                     &MatchingOptions::informative_by_base_rate},
-                                           BoolField{"separation_among_passing",
-                                                     &MatchingOptions::separation_among_passing}),
-                         [](const auto& param_info) { return std::string(param_info.param.name); });
+INSTANTIATE_TEST_SUITE_P(
+    Switches, OptionsFileBoolTest,
+    ::testing::Values(
+        BoolField{"area_weighted_move", &MatchingOptions::area_weighted_move},
+        BoolField{"informative_by_base_rate", &MatchingOptions::informative_by_base_rate},
+        BoolField{"separation_among_passing", &MatchingOptions::separation_among_passing},
+        BoolField{"ray_seen_only", &MatchingOptions::ray_seen_only}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST_F(OptionsFileErrorTest, UnclearAssociationFieldsAreReadAndChecked) {
   const auto r =
@@ -149,6 +149,17 @@ TEST_F(OptionsFileErrorTest, UnclearAssociationFieldsAreReadAndChecked) {
   ASSERT_FALSE(bad);
   EXPECT_THAT(bad.error(), HasSubstr("MatchingOptions.association_margin: value 0.5 must be 0 "
                                      "(off) or >= 1"));
+}
+
+TEST_F(OptionsFileErrorTest, RayReachIsReadWrittenAndChecked) {
+  const auto r = ReadMatchingOptionsFile(Write("ray_reach_m: 2.5\n"));
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_EQ(r->ray_reach_m, 2.5);
+  EXPECT_EQ(ApplyProto(ToProto(*r), MatchingOptions{}).ray_reach_m, 2.5);
+  EXPECT_EQ(MatchingOptions{}.ray_reach_m, 0.0);  // off: the thesis' check stage
+  const auto bad = ReadMatchingOptionsFile(Write("ray_reach_m: -1\n"));
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(), HasSubstr("MatchingOptions.ray_reach_m: value -1 is outside [0, 100]"));
 }
 
 TEST_F(OptionsFileErrorTest, SeparatedSelectionAndItsFieldsAreRead) {

@@ -1,0 +1,169 @@
+#include "core/visibility/ray_inference.h"
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/map/hybrid_map.h"
+#include "core/matching/check_stage.h"
+#include "core/matching/matching_options.h"
+
+namespace fleetmap {
+namespace {
+
+// The defaults of MatchingOptions: H_threshold 0.4, reliable up to 1 m.
+RayInferenceOptions Reach(double reach_m, bool seen_only = false) {
+  RayInferenceOptions options;
+  options.reach_m = reach_m;
+  options.seen_only = seen_only;
+  return options;
+}
+
+Transmitter At(TransmitterId id, double x, double y, double std_m = 0.1) {
+  Transmitter t;
+  t.id = id;
+  t.kind = TransmitterKind::kPhysical;
+  t.position = {x, y};
+  t.covariance = Eigen::Matrix2d::Identity() * std_m * std_m;
+  return t;
+}
+
+class RayInferenceTest : public ::testing::Test {
+ protected:
+  HexCell Cell(double x, double y) const { return map_.grid().PointToCell(x, y); }
+  // The one counter inferred for transmitter 1 in the hexagon of (x, y), if any.
+  std::optional<TxCounters> Inferred(const VisibilityMap& inferred, double x, double y) const {
+    return inferred.Counter(Cell(x, y), 1);
+  }
+
+  VisibilityMap map_{1.0};
+  std::vector<Transmitter> transmitters_{At(1, 0.0, 0.0)};
+};
+
+TEST_F(RayInferenceTest, ASeenHexagonTellsOfTheHexagonsBetweenItAndTheTransmitter) {
+  map_.Add(Cell(6.0, 0.0), 1, 1.0, 0.0);
+  const VisibilityMap inferred = RayInference(map_, transmitters_, Reach(10.0));
+  for (const double x : {0.0, 1.7, 3.4}) {  // hexagons 0, 1 and 2 of the x axis
+    const std::optional<TxCounters> c = Inferred(inferred, x, 0.0);
+    ASSERT_TRUE(c.has_value()) << "x = " << x;
+    EXPECT_EQ(c->seen, 1.0);
+    EXPECT_EQ(c->not_seen, 0.0);
+  }
+  // Not behind it, not beside the ray, and never its own hexagon.
+  EXPECT_FALSE(Inferred(inferred, 8.0, 0.0).has_value());
+  EXPECT_FALSE(Inferred(inferred, 3.0, 3.0).has_value());
+  EXPECT_FALSE(Inferred(inferred, 6.0, 0.0).has_value());
+}
+
+TEST_F(RayInferenceTest, ANotSeenHexagonTellsOfTheHexagonsBehindItUpToTheReach) {
+  // Hexagon centres on the x axis lie sqrt(3) apart (side 1 m, pointy top).
+  const double w = std::sqrt(3.0);
+  map_.Add(Cell(-w, 0.0), 1, 0.0, 1.0);
+  const VisibilityMap inferred = RayInference(map_, transmitters_, Reach(3.0));
+  for (const double x : {-2.0 * w, -3.0 * w}) {  // up to -w - 3 = -4.73, in the third hexagon
+    const std::optional<TxCounters> c = Inferred(inferred, x, 0.0);
+    ASSERT_TRUE(c.has_value()) << "x = " << x;
+    EXPECT_EQ(c->seen, 0.0);
+    EXPECT_EQ(c->not_seen, 1.0);
+  }
+  EXPECT_FALSE(Inferred(inferred, 0.0, 0.0).has_value());       // towards the transmitter: nothing
+  EXPECT_FALSE(Inferred(inferred, -4.0 * w, 0.0).has_value());  // beyond the reach
+  EXPECT_EQ(inferred.num_cells(), 2u);
+}
+
+TEST_F(RayInferenceTest, RaysThatDisagreeInferNothingAndOwnCountersStand) {
+  map_.Add(Cell(6.0, 0.0), 1, 1.0, 0.0);  // seen: votes seen for x in [0, 6)
+  map_.Add(Cell(1.7, 0.0), 1, 0.0, 1.0);  // not seen: votes not seen for x > 1.7
+  const VisibilityMap inferred = RayInference(map_, transmitters_, Reach(10.0));
+  EXPECT_FALSE(Inferred(inferred, 3.4, 0.0).has_value());  // both votes
+  EXPECT_FALSE(Inferred(inferred, 1.7, 0.0).has_value());  // observed: not inferred over
+  EXPECT_FALSE(Inferred(inferred, 6.0, 0.0).has_value());
+  ASSERT_TRUE(Inferred(inferred, 0.0, 0.0).has_value());  // only the seen ray reaches it
+  EXPECT_EQ(Inferred(inferred, 0.0, 0.0)->seen, 1.0);
+  ASSERT_TRUE(Inferred(inferred, 8.0, 0.0).has_value());  // only the not-seen ray
+  EXPECT_EQ(Inferred(inferred, 8.0, 0.0)->not_seen, 1.0);
+}
+
+TEST_F(RayInferenceTest, SeenOnlyInfersNothingBehindANotSeenHexagon) {
+  map_.Add(Cell(6.0, 0.0), 1, 1.0, 0.0);
+  map_.Add(Cell(0.0, 3.0), 1, 0.0, 1.0);
+  const VisibilityMap both = RayInference(map_, transmitters_, Reach(3.0));
+  const VisibilityMap seen = RayInference(map_, transmitters_, Reach(3.0, /*seen_only=*/true));
+  ASSERT_TRUE(Inferred(both, 0.0, 4.5).has_value());
+  EXPECT_FALSE(Inferred(seen, 0.0, 4.5).has_value());
+  ASSERT_TRUE(Inferred(seen, 3.4, 0.0).has_value());
+  EXPECT_EQ(*Inferred(seen, 3.4, 0.0), *Inferred(both, 3.4, 0.0));
+  for (const VisibilityMap::Cell& cell : seen.cells()) {
+    for (const TxCounters& c : cell.counters) EXPECT_EQ(c.not_seen, 0.0);
+  }
+}
+
+TEST_F(RayInferenceTest, UnclearHexagonsUnreliableTransmittersAndNoReachInferNothing) {
+  map_.Add(Cell(6.0, 0.0), 1, 1.0, 1.0);  // H = 1/2: neither seen nor not seen
+  EXPECT_TRUE(RayInference(map_, transmitters_, Reach(10.0)).empty());
+  VisibilityMap clear(1.0);
+  clear.Add(Cell(6.0, 0.0), 1, 1.0, 0.0);
+  const std::vector<Transmitter> unreliable{At(1, 0.0, 0.0, 2.0)};
+  EXPECT_TRUE(RayInference(clear, unreliable, Reach(10.0)).empty());
+  EXPECT_TRUE(RayInference(clear, transmitters_, Reach(0.0)).empty());
+  EXPECT_FALSE(RayInference(clear, transmitters_, Reach(10.0)).empty());
+}
+
+TEST_F(RayInferenceTest, InferredCountersAreComparedOnlyWhereTheOtherMapObserved) {
+  VisibilityMap inferred(1.0);
+  inferred.Add(Cell(0.0, 0.0), 1, 1.0, 0.0);
+  inferred.Add(Cell(2.0, 0.0), 1, 1.0, 0.0);
+  inferred.Add(Cell(4.0, 0.0), 1, 0.0, 1.0);
+  map_.Add(Cell(4.0, 0.0), 1, 3.0, 0.0);  // its own
+  VisibilityMap other(1.0);
+  other.Add(Cell(0.0, 0.0), 11, 0.0, 1.0);  // observed the associated transmitter
+  other.Add(Cell(2.0, 0.0), 12, 1.0, 0.0);  // only another one
+  other.Add(Cell(4.0, 0.0), 11, 1.0, 0.0);
+  const std::vector<Association> pairs{{1, 11}};
+  const VisibilityMap user_side =
+      WithInferredWhereOtherObserved(map_, inferred, other, pairs, /*user_side=*/true);
+  ASSERT_TRUE(user_side.Counter(Cell(0.0, 0.0), 1).has_value());
+  EXPECT_EQ(user_side.Counter(Cell(0.0, 0.0), 1)->seen, 1.0);
+  EXPECT_FALSE(user_side.Counter(Cell(2.0, 0.0), 1).has_value());
+  EXPECT_EQ(user_side.Counter(Cell(4.0, 0.0), 1)->seen, 3.0);  // its own, unchanged
+  EXPECT_EQ(user_side.Counter(Cell(4.0, 0.0), 1)->not_seen, 0.0);
+  // The prior side reads the associations the other way round.
+  const VisibilityMap prior_side =
+      WithInferredWhereOtherObserved(other, map_, map_, pairs, /*user_side=*/false);
+  EXPECT_EQ(prior_side, other);  // map_ holds no id 11: nothing inferred to add
+}
+
+// Two maps of one transmitter that never visited the same hexagon: eq. 3.14
+// cannot compare them under any candidate; along the rays, the right
+// candidate agrees and a half turn disagrees.
+TEST(RayInferenceCheckStageTest, MapsWithoutCommonHexagonsAreComparedAlongTheRays) {
+  HybridMap user, prior;
+  user.transmitters = {At(1, 0.0, 0.0)};
+  prior.transmitters = {At(11, 0.0, 0.0)};
+  const HexGrid& grid = user.visibility.grid();
+  user.visibility.Add(grid.PointToCell(3.0, 0.0), 1, 1.0, 0.0);    // seen east
+  user.visibility.Add(grid.PointToCell(-3.0, 0.0), 1, 0.0, 1.0);   // not seen west
+  prior.visibility.Add(grid.PointToCell(6.0, 0.0), 11, 1.0, 0.0);  // seen farther east
+  const std::vector<Association> pairs{{1, 11}};
+  const Rigid2d right = Rigid2d::Identity();
+  const Rigid2d turned(std::numbers::pi, Eigen::Vector2d::Zero());
+
+  MatchingOptions options;
+  MismatchMeter plain(user, prior, options);
+  EXPECT_EQ(plain.Evaluate(right, pairs).n_common, 0);
+  EXPECT_EQ(plain.Evaluate(turned, pairs).n_common, 0);
+
+  options.ray_reach_m = 5.0;
+  MismatchMeter rays(user, prior, options);
+  const VisibilityMismatch at_right = rays.Evaluate(right, pairs);
+  EXPECT_GE(at_right.n_common, 1);
+  EXPECT_EQ(at_right.n_marked, 0);
+  const VisibilityMismatch at_turned = rays.Evaluate(turned, pairs);
+  EXPECT_GE(at_turned.n_common, 1);
+  EXPECT_EQ(at_turned.n_marked, at_turned.n_common);  // seen where the user saw it not
+}
+
+}  // namespace
+}  // namespace fleetmap
