@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Visibility inferred along rays (docs/evaluation.md, "Idea tried:
+# visibility inferred along rays"; MatchingOptions::ray_reach_m): the
+# merger's matching, config/matching-regularized.txtpb, without rays and
+# with --ray-reach 2 and 5 (seen towards the transmitter and not seen
+# behind, or with --ray-seen-only the seen half alone), on the four scenes
+# of the selection study, seeds 1-3 (which the merger's rule was chosen on)
+# and 4-7. Then scripts/slam_options_study.py writes
+# docs/evaluation/ray_study.md: per scene and seed set, the check-stage rows
+# at 1 m (wrong merges, evidence bound, merged right) and the merges placed
+# wrong, one column per variant. Two runs at a time, 15-90 s each: about 25
+# minutes on 2 cores.
+#   scripts/run-ray-study.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/eval-jobs.sh
+scripts/build.sh build >/dev/null
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+names=(no-rays ray-2 ray-5 ray-2-seen ray-5-seen)
+declare -A flags=([no-rays]="" [ray-2]="--ray-reach 2" [ray-5]="--ray-reach 5"
+  [ray-2-seen]="--ray-reach 2 --ray-seen-only" [ray-5-seen]="--ray-reach 5 --ray-seen-only")
+labels=()
+for name in "${names[@]}"; do
+  label="\`${flags[$name]}\`"
+  [[ -z ${flags[$name]} ]] && label="no rays (the merger's)"
+  labels+=("--variant=$name=$label")
+done
+scenes=(symmetric_room room_tours office_floor office_tours)
+eval_jobs_total=$((${#scenes[@]} * 7 * ${#names[@]}))
+args=()
+for scene in "${scenes[@]}"; do
+  for seed in 1 2 3 4 5 6 7; do
+    group="$scene, seeds 4-7"
+    ((seed <= 3)) && group="$scene, seeds 1-3"
+    for name in "${names[@]}"; do
+      dir="$tmp/$scene-$seed-$name"
+      # shellcheck disable=SC2086  # the variant's flags are words
+      start_eval "$scene, seed $seed, $name" "$dir" --scenario "config/scenarios/$scene.txtpb" \
+        --seed "$seed" --config config/matching-regularized.txtpb ${flags[$name]}
+      args+=("$group:$name:regularized:$seed=$dir")
+    done
+  done
+done
+wait_evals
+out=docs/evaluation/ray_study.md
+python3 scripts/slam_options_study.py --made-by=scripts/run-ray-study.sh \
+  --title="visibility inferred along rays" --columns="the ray options of each column" \
+  "${labels[@]}" "${args[@]}" >"$out.tmp"
+mv "$out.tmp" "$out"
+echo "wrote $out" >&2
