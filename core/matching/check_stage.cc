@@ -77,8 +77,8 @@ VisibilityMismatch MismatchMeter::Evaluate(const Rigid2d& user_from_prior,
   const std::vector<std::uint8_t> usually_unseen =
       base_rate_ ? UsuallyUnseenPairs(user_shares_, prior_shares_, associations)
                  : std::vector<std::uint8_t>{};
-  VisibilityMap moved = area_weighted_ ? AreaWeightedMove(prior_, user_from_prior)
-                                       : TransformVisibilityMap(prior_, user_from_prior);
+  const VisibilityMap moved = area_weighted_ ? AreaWeightedMove(prior_, user_from_prior)
+                                             : TransformVisibilityMap(prior_, user_from_prior);
   if (!user_inferred_) {
     return ComputeVisibilityMismatch(user_, moved, associations, rule_, usually_unseen);
   }
