@@ -3,6 +3,7 @@
 // followed by the comparison, and the thesis' nested loops (4.3.2) as the
 // baseline. Results and the command: docs/BENCHMARKS.md.
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -120,7 +121,7 @@ struct RayScenario {
     user.visibility = s.user;
     prior.visibility = s.prior;
     for (TransmitterId id = 0; id < kTransmitters; ++id) {
-      const double a = 2.0 * 3.14159265358979 * id / kTransmitters;
+      const double a = 2.0 * std::numbers::pi * id / kTransmitters;
       Transmitter t;
       t.id = id;
       t.position = {10.0 * std::cos(a), 10.0 * std::sin(a)};
