@@ -117,7 +117,9 @@ void BM_CheckStageAreaWeighted(benchmark::State& state) {
 // of 10 m about the user map's origin (the prior's moved with it), for the
 // rays of MatchingOptions::ray_reach_m.
 struct RayScenario {
-  explicit RayScenario(int n) : s(n) {
+  // variant 0: both halves of the rays; 1: ray_once_per_visit; 2:
+  // ray_not_seen_only (config/matching-rays.txtpb's).
+  explicit RayScenario(int n, int variant = 0) : s(n) {
     user.visibility = s.user;
     prior.visibility = s.prior;
     for (TransmitterId id = 0; id < kTransmitters; ++id) {
@@ -132,6 +134,8 @@ struct RayScenario {
       prior.transmitters.push_back(t);
     }
     options.ray_reach_m = 2.0;
+    options.ray_once_per_visit = variant == 1;
+    options.ray_not_seen_only = variant == 2;
   }
   Scenario s;
   HybridMap user, prior;
@@ -141,9 +145,11 @@ struct RayScenario {
 // One candidate with visibility inferred along rays (ray_reach_m 2: the
 // prior and its inferred counters moved, each side completed where the other
 // observed, then the direct comparison): what the option costs per
-// candidate against BM_CheckStageTransformThenCompare.
+// candidate against BM_CheckStageTransformThenCompare. Second argument: the
+// RayScenario variant (1: the prior's visits moved too, each compared once;
+// 2: the not-seen half alone).
 void BM_CheckStageRays(benchmark::State& state) {
-  const RayScenario r(static_cast<int>(state.range(0)));
+  const RayScenario r(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   MismatchMeter meter(r.user, r.prior, r.options);
   std::size_t k = 0;
   for (auto _ : state) {
@@ -223,7 +229,9 @@ BENCHMARK(BM_CheckStageAreaWeighted)
     ->Arg(10000)
     ->Arg(100000)
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_CheckStageRays)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CheckStageRays)
+    ->ArgsProduct({{100, 1000, 10000}, {0, 1, 2}})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RayInferenceSetup)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 // 10^5 cells would take minutes per iteration with the nested loops.
 BENCHMARK(BM_CheckStageThesisBaseline)

@@ -306,8 +306,9 @@ def rule_of_config(path):
             refuse("outsupported_distance_m", f"is not the recorded {APART_M}")
         del fields["outsupported_distance_m"]
         delta = 1
+    gamma = take("separation_association_slack", int) if "separation_association_slack" in fields else 0
     params = {"w": float(take("separation_marked_weight")), "smin": take("separation_min_score"),
-              "margin": take("separation_margin"), "delta": delta, "gamma": 0,
+              "margin": take("separation_margin"), "delta": delta, "gamma": gamma,
               "v": float(take("v_threshold")), "clear": clear,
               "of_all": take("separation_among_passing", str) != "true"}
     if fields:

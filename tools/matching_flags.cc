@@ -63,11 +63,20 @@ void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags) {
   AddValueFlag(cmd, flags, "--duplicate-distance", &O::duplicate_distance_m,
                "> 0: refuse a candidate that leaves a transmitter of each map unassociated "
                "closer than this (m)");
+  AddValueFlag(cmd, flags, "--separation-association-slack", &O::separation_association_slack,
+               "separated selection: a candidate elsewhere that associates this many fewer "
+               "transmitters than the chosen one still counts against it (0: as many)");
   AddValueFlag(cmd, flags, "--ray-reach", &O::ray_reach_m,
                "> 0: also compare what each map's clear hexagons imply along the rays from its "
                "transmitters, up to this far (m): seen towards the transmitter, not seen behind");
   cmd.add_flag("--ray-seen-only", flags.values.ray_seen_only,
                "--ray-reach: infer only seen, towards the transmitter, not not-seen behind");
+  cmd.add_flag("--ray-not-seen-only", flags.values.ray_not_seen_only,
+               "--ray-reach: infer only not seen, behind a hexagon, not seen towards the "
+               "transmitter");
+  cmd.add_flag("--ray-once-per-visit", flags.values.ray_once_per_visit,
+               "--ray-reach: compare every visit at most once (at its own hexagon, else at the "
+               "nearest along its ray), not in every hexagon its ray reached");
   cmd.add_flag("--area-weighted-move", flags.values.area_weighted_move,
                "compare the prior map moved by area (each hexagon the area-weighted mean of the "
                "prior hexagons over it) instead of by hexagon centre (3.3.2)");
@@ -97,6 +106,8 @@ Result<MatchingOptions> ResolveMatchingOptions(const MatchingFlags& flags, const
   }
   if (cmd.count("--area-weighted-move") > 0) options.area_weighted_move = true;
   if (cmd.count("--ray-seen-only") > 0) options.ray_seen_only = true;
+  if (cmd.count("--ray-once-per-visit") > 0) options.ray_once_per_visit = true;
+  if (cmd.count("--ray-not-seen-only") > 0) options.ray_not_seen_only = true;
   if (cmd.count("--informative-by-base-rate") > 0) {
     options.informative_by_base_rate = flags.values.informative_by_base_rate;
   }

@@ -32,8 +32,13 @@ MatchingOptions ApplyProto(const proto::MatchingOptions& m, MatchingOptions o) {
   if (m.has_duplicate_distance_m()) o.duplicate_distance_m = m.duplicate_distance_m();
   if (m.has_ray_reach_m()) o.ray_reach_m = m.ray_reach_m();
   if (m.has_ray_seen_only()) o.ray_seen_only = m.ray_seen_only();
+  if (m.has_ray_once_per_visit()) o.ray_once_per_visit = m.ray_once_per_visit();
+  if (m.has_ray_not_seen_only()) o.ray_not_seen_only = m.ray_not_seen_only();
   if (m.has_informative_by_base_rate()) o.informative_by_base_rate = m.informative_by_base_rate();
   if (m.has_separation_among_passing()) o.separation_among_passing = m.separation_among_passing();
+  if (m.has_separation_association_slack()) {
+    o.separation_association_slack = m.separation_association_slack();
+  }
   if (m.has_accept_first_without_overlap()) {
     o.accept_first_without_overlap = m.accept_first_without_overlap();
   }
@@ -87,8 +92,11 @@ proto::MatchingOptions ToProto(const MatchingOptions& o) {
   m.set_duplicate_distance_m(o.duplicate_distance_m);
   m.set_ray_reach_m(o.ray_reach_m);
   m.set_ray_seen_only(o.ray_seen_only);
+  m.set_ray_once_per_visit(o.ray_once_per_visit);
+  m.set_ray_not_seen_only(o.ray_not_seen_only);
   m.set_informative_by_base_rate(o.informative_by_base_rate);
   m.set_separation_among_passing(o.separation_among_passing);
+  m.set_separation_association_slack(o.separation_association_slack);
   m.set_accept_first_without_overlap(o.accept_first_without_overlap);
   m.set_candidate_pool_size(o.candidate_pool_size);
   m.set_particle_grid_m(o.particle_grid_m);

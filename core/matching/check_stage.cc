@@ -53,10 +53,18 @@ MismatchMeter::MismatchMeter(const HybridMap& user, const HybridMap& prior,
     RayInferenceOptions rays;
     rays.reach_m = options.ray_reach_m;
     rays.seen_only = options.ray_seen_only;
+    rays.not_seen_only = options.ray_not_seen_only;
     rays.h_threshold = options.h_threshold;
     rays.reliable_max_std_m = options.reliable_max_std_m;
-    user_inferred_ = RayInference(user_, user.transmitters, rays);
-    prior_inferred_ = RayInference(prior_, prior.transmitters, rays);
+    RayInferenceResult user_rays = InferAlongRays(user_, user.transmitters, rays);
+    RayInferenceResult prior_rays = InferAlongRays(prior_, prior.transmitters, rays);
+    user_inferred_ = std::move(user_rays.inferred);
+    prior_inferred_ = std::move(prior_rays.inferred);
+    if (options.ray_once_per_visit) {
+      user_visits_ = std::move(user_rays.visits);
+      prior_visits_ = std::move(prior_rays.visits);
+      once_per_visit_ = true;
+    }
   }
   if (rule_.bayes_factor || rule_.tolerance_rings > 0 || area_weighted_ || user_inferred_) {
     if (base_rate_) {  // the direct metric's base rates, once for every candidate
@@ -82,13 +90,23 @@ VisibilityMismatch MismatchMeter::Evaluate(const Rigid2d& user_from_prior,
   if (!user_inferred_) {
     return ComputeVisibilityMismatch(user_, moved, associations, rule_, usually_unseen);
   }
-  // Each side completed where the other observed (WithInferredWhereOtherObserved).
+  // Each side completed where the other observed (WithInferredWhereOtherObserved),
+  // or with every visit compared once (WithInferredOncePerVisit).
+  const VisibilityMap prior_inferred = TransformVisibilityMap(*prior_inferred_, user_from_prior);
+  if (once_per_visit_) {
+    const std::vector<RayVisit> prior_visits =
+        TransformRayVisits(prior_visits_, prior_.grid(), user_from_prior);
+    return ComputeVisibilityMismatch(
+        WithInferredOncePerVisit(user_, *user_inferred_, user_visits_, moved, associations,
+                                 /*user_side=*/true),
+        WithInferredOncePerVisit(moved, prior_inferred, prior_visits, user_, associations,
+                                 /*user_side=*/false),
+        associations, rule_, usually_unseen);
+  }
   const VisibilityMap prior_side = WithInferredWhereOtherObserved(
-      moved, TransformVisibilityMap(*prior_inferred_, user_from_prior), user_, associations,
-      /*user_side=*/false);
-  const VisibilityMap user_side =
-      WithInferredWhereOtherObserved(user_, *user_inferred_, moved, associations,
-                                     /*user_side=*/true);
+      moved, prior_inferred, user_, associations, /*user_side=*/false);
+  const VisibilityMap user_side = WithInferredWhereOtherObserved(user_, *user_inferred_, moved,
+                                                                 associations, /*user_side=*/true);
   return ComputeVisibilityMismatch(user_side, prior_side, associations, rule_, usually_unseen);
 }
 
@@ -175,8 +193,8 @@ namespace {
 // highest score N_informative - w * N_marked (of the whole list, or with
 // separation_among_passing of the candidates that passed the rules) is
 // accepted if it passed the rules, reaches separation_min_score and leads
-// every candidate elsewhere that associates as many transmitters by
-// separation_margin.
+// every candidate elsewhere that associates as many transmitters (less
+// separation_association_slack) by separation_margin.
 void ChooseSeparated(std::span<const MatchCandidate> candidates,
                      std::span<const Transmitter> prior_transmitters,
                      const MatchingOptions& options, CheckStageResult& result) {
@@ -208,10 +226,11 @@ void ChooseSeparated(std::span<const MatchCandidate> candidates,
   CandidateCheck& top = result.checks[*chosen];
   if (top.outcome != CheckOutcome::kNotChosen) return;  // it failed a rule: nothing accepted
   const MatchCandidate& mine = candidates[top.candidate_index];
+  const auto slack = static_cast<std::size_t>(options.separation_association_slack);
   bool clear = score(top) >= options.separation_min_score;
   for (std::size_t k = 0; k < result.checks.size() && clear; ++k) {
     const MatchCandidate& other = candidates[result.checks[k].candidate_index];
-    clear = k == *chosen || other.associations.size() < mine.associations.size() ||
+    clear = k == *chosen || other.associations.size() + slack < mine.associations.size() ||
             FarthestDisplacement(mine.user_from_prior, other.user_from_prior, prior_transmitters) <=
                 options.separation_distance_m ||
             score(result.checks[k]) <= score(top) - options.separation_margin;

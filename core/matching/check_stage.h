@@ -11,6 +11,7 @@
 #include "core/matching/match_candidate.h"
 #include "core/matching/matching_options.h"
 #include "core/visibility/mismatch_evaluator.h"
+#include "core/visibility/ray_inference.h"
 #include "core/visibility/visibility_metric.h"
 
 namespace fleetmap {
@@ -70,6 +71,8 @@ class MismatchMeter {
   bool area_weighted_ = false;                            // options.area_weighted_move
   bool base_rate_ = false;                                // options.informative_by_base_rate
   std::optional<VisibilityMap> user_inferred_, prior_inferred_;  // options.ray_reach_m > 0
+  std::vector<RayVisit> user_visits_, prior_visits_;             // options.ray_once_per_visit
+  bool once_per_visit_ = false;
   absl::flat_hash_map<TransmitterId, double> user_shares_, prior_shares_;  // direct metric only
   std::optional<VisibilityMismatchEvaluator> evaluator_;  // eq. 3.14 without tolerance only
 };

@@ -78,6 +78,10 @@ Status MatchingOptions::Validate() const {
   if (!std::isfinite(separation_min_score)) {
     return Error(Violation("separation_min_score", separation_min_score, "must be finite"));
   }
+  if (separation_association_slack < 0 || separation_association_slack > 1000) {
+    return Error(Violation("separation_association_slack", separation_association_slack,
+                           "is outside [0, 1000]"));
+  }
   if (!std::isfinite(separation_margin) || separation_margin < 0.0) {
     return Error(Violation("separation_margin", separation_margin, "must be finite and >= 0"));
   }
@@ -95,6 +99,10 @@ Status MatchingOptions::Validate() const {
   }
   if (!std::isfinite(ray_reach_m) || ray_reach_m < 0.0 || ray_reach_m > 100.0) {
     return Error(Violation("ray_reach_m", ray_reach_m, "is outside [0, 100]"));
+  }
+  if (ray_seen_only && ray_not_seen_only) {
+    return Error(Violation("ray_not_seen_only", "true",
+                           "cannot be set with ray_seen_only (each keeps one half of the rays)"));
   }
   if (mismatch_tolerance_rings < 0 || mismatch_tolerance_rings > 3) {
     return Error(

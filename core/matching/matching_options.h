@@ -112,6 +112,13 @@ struct MatchingOptions {
   // candidate elsewhere is still asked of the chosen one against all of the
   // list. Ours (docs/evaluation.md, "Selection rules replayed").
   bool separation_among_passing = false;
+  // kSeparated: a candidate elsewhere counts against the chosen one (must
+  // score separation_margin less) if it associates at least (the chosen
+  // one's associations - separation_association_slack) transmitters; 0: at
+  // least as many (until 2026-12-25 the only rule); a large value: every
+  // candidate elsewhere. Ours (docs/evaluation.md, "Idea tried: visibility
+  // inferred along rays"; the selection study's gamma).
+  int separation_association_slack = 0;
   // A candidate is *outsupported* when another candidate among the first
   // max_list_size of the method's list associates more transmitters and puts
   // the prior map's transmitters more than this far from where the candidate
@@ -177,6 +184,16 @@ struct MatchingOptions {
   // ... and with ray_seen_only only "seen" is inferred (towards the
   // transmitter), not "not seen" behind a hexagon (RayInferenceOptions).
   bool ray_seen_only = false;
+  // ... and with ray_not_seen_only only "not seen" behind a hexagon, the
+  // half that holds in any building of single reflections (not with
+  // ray_seen_only).
+  bool ray_not_seen_only = false;
+  // ... and with ray_once_per_visit every visit of a map is compared at most
+  // once: at its own hexagon where the other map observed the pair's
+  // transmitter, else at the nearest hexagon along its ray where it did
+  // (WithInferredOncePerVisit); without it, every hexagon the ray reached
+  // that the other map observed.
+  bool ray_once_per_visit = false;
   // Standard method: raw associations kept by the search (best cost first)
   // before extension and de-duplication; must be >= max_list_size.
   int candidate_pool_size = 2000;

@@ -9,6 +9,7 @@
 
 #include <absl/container/flat_hash_map.h>
 
+#include "core/hexgrid/cell_mover.h"
 #include "core/visibility/visibility_metric.h"
 
 namespace fleetmap {
@@ -19,11 +20,12 @@ constexpr std::uint8_t kNotSeenVote = 2;
 
 }  // namespace
 
-VisibilityMap RayInference(const VisibilityMap& map, std::span<const Transmitter> transmitters,
-                           const RayInferenceOptions& options) {
-  VisibilityMap inferred(map.hex_side_m());
+RayInferenceResult InferAlongRays(const VisibilityMap& map,
+                                  std::span<const Transmitter> transmitters,
+                                  const RayInferenceOptions& options) {
+  RayInferenceResult result{VisibilityMap(map.hex_side_m()), {}};
   const double reach_m = options.reach_m;
-  if (!(reach_m > 0.0)) return inferred;
+  if (!(reach_m > 0.0)) return result;
   const HexGrid& grid = map.grid();
   const double step = map.hex_side_m() / 4.0;
   const FixedRatio seen_from = ToFixedRatio(1.0 - options.h_threshold);
@@ -31,6 +33,8 @@ VisibilityMap RayInference(const VisibilityMap& map, std::span<const Transmitter
   // Votes per (cell key, transmitter), ordered by first vote (deterministic).
   absl::flat_hash_map<std::pair<std::uint64_t, TransmitterId>, std::size_t> vote_index;
   std::vector<std::pair<std::pair<std::uint64_t, TransmitterId>, std::uint8_t>> votes;
+  // Per visit, the indices into votes of the hexagons its ray reached.
+  std::vector<std::vector<std::size_t>> reached;
   for (const Transmitter& t : transmitters) {
     if (!IsReliable(t, options.reliable_max_std_m)) continue;
     for (const VisibilityMap::Cell& cell : map.cells()) {
@@ -44,6 +48,7 @@ VisibilityMap RayInference(const VisibilityMap& map, std::span<const Transmitter
       const bool seen = h >= seen_from;
       if (!seen && h > not_seen_to) continue;  // neither clearly seen nor clearly not
       if (!seen && options.seen_only) continue;
+      if (seen && options.not_seen_only) continue;
       const Eigen::Vector2d centre = grid.CellCenter(cell.cell);
       const Eigen::Vector2d offset = centre - t.position;
       const double range = offset.norm();
@@ -52,6 +57,7 @@ VisibilityMap RayInference(const VisibilityMap& map, std::span<const Transmitter
       // Seen: back towards the transmitter (not past it); not seen: away.
       const double sign = seen ? -1.0 : 1.0;
       const double limit = seen ? std::min(reach_m, range) : reach_m;
+      std::vector<std::size_t> ray;
       for (double s = step; s <= limit; s += step) {
         const HexCell crossed = grid.PointToCell(centre + sign * s * direction);
         if (crossed == cell.cell) continue;
@@ -60,16 +66,67 @@ VisibilityMap RayInference(const VisibilityMap& map, std::span<const Transmitter
         const auto [it, added] = vote_index.emplace(key, votes.size());
         if (added) votes.emplace_back(key, 0);
         votes[it->second].second |= seen ? kSeenVote : kNotSeenVote;
+        if (ray.empty() || ray.back() != it->second) ray.push_back(it->second);
       }
+      if (ray.empty()) continue;
+      result.visits.push_back({cell.cell, t.id, {}});
+      reached.push_back(std::move(ray));
     }
   }
-  for (const auto& [key, vote] : votes) {
-    if (vote == (kSeenVote | kNotSeenVote)) continue;  // the rays disagree: nothing inferred
+  const auto agreed = [&votes](std::size_t v) {
+    return votes[v].second != (kSeenVote | kNotSeenVote);  // disagreeing rays: nothing inferred
+  };
+  for (std::size_t v = 0; v < votes.size(); ++v) {
+    if (!agreed(v)) continue;
+    const auto& [key, vote] = votes[v];
     const bool seen = vote == kSeenVote;
-    inferred.Add(CellFromKey(key.first), key.second, seen ? 1.0 : 0.0, seen ? 0.0 : 1.0);
+    result.inferred.Add(CellFromKey(key.first), key.second, seen ? 1.0 : 0.0, seen ? 0.0 : 1.0);
   }
-  return inferred;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < result.visits.size(); ++i) {
+    RayVisit& visit = result.visits[i];
+    for (const std::size_t v : reached[i]) {
+      if (agreed(v)) visit.reached.push_back(CellFromKey(votes[v].first.first));
+    }
+    if (visit.reached.empty()) continue;
+    if (kept != i) result.visits[kept] = std::move(visit);  // never onto itself
+    ++kept;
+  }
+  result.visits.resize(kept);
+  return result;
 }
+
+VisibilityMap RayInference(const VisibilityMap& map, std::span<const Transmitter> transmitters,
+                           const RayInferenceOptions& options) {
+  return InferAlongRays(map, transmitters, options).inferred;
+}
+
+std::vector<RayVisit> TransformRayVisits(std::span<const RayVisit> visits, const HexGrid& grid,
+                                         const Rigid2d& target_from_source) {
+  const CellMover mover(grid, target_from_source);
+  std::vector<RayVisit> out;
+  out.reserve(visits.size());
+  for (const RayVisit& visit : visits) {
+    RayVisit& moved = out.emplace_back();
+    moved.source = mover.Land(grid.CellCenter(visit.source));
+    moved.id = visit.id;
+    for (const HexCell cell : visit.reached) {
+      const HexCell landed = mover.Land(grid.CellCenter(cell));
+      if (moved.reached.empty() || moved.reached.back() != landed) moved.reached.push_back(landed);
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// Whether map holds evidence (W_Y + W_N > 0) for id in cell.
+bool Observed(const VisibilityMap& map, HexCell cell, TransmitterId id) {
+  const std::optional<TxCounters> c = map.Counter(cell, id);
+  return c && c->seen + c->not_seen > 0.0;
+}
+
+}  // namespace
 
 VisibilityMap WithInferredWhereOtherObserved(const VisibilityMap& map,
                                              const VisibilityMap& inferred,
@@ -82,13 +139,36 @@ VisibilityMap WithInferredWhereOtherObserved(const VisibilityMap& map,
     const TransmitterId mine = user_side ? a.user_id : a.prior_id;
     const TransmitterId theirs = user_side ? a.prior_id : a.user_id;
     for (const VisibilityMap::Cell& cell : other.cells()) {
-      bool observed = false;
-      for (const TxCounters& c : cell.counters) {
-        observed |= c.id == theirs && c.seen + c.not_seen > 0.0;
-      }
-      if (!observed || map.Counter(cell.cell, mine).has_value()) continue;
+      if (!Observed(other, cell.cell, theirs) || map.Counter(cell.cell, mine).has_value()) continue;
       const std::optional<TxCounters> guess = inferred.Counter(cell.cell, mine);
       if (guess) out.Add(cell.cell, mine, guess->seen, guess->not_seen);
+    }
+  }
+  return out;
+}
+
+VisibilityMap WithInferredOncePerVisit(const VisibilityMap& map, const VisibilityMap& inferred,
+                                       std::span<const RayVisit> visits, const VisibilityMap& other,
+                                       std::span<const Association> associations, bool user_side) {
+  VisibilityMap out = map;
+  if (visits.empty()) return out;
+  absl::flat_hash_map<TransmitterId, TransmitterId> theirs_of;  // mine -> the other side's
+  for (const Association& a : associations) {
+    theirs_of.emplace(user_side ? a.user_id : a.prior_id, user_side ? a.prior_id : a.user_id);
+  }
+  absl::flat_hash_map<std::pair<std::uint64_t, TransmitterId>, bool> added;
+  for (const RayVisit& visit : visits) {
+    const auto pair = theirs_of.find(visit.id);
+    if (pair == theirs_of.end()) continue;
+    const TransmitterId theirs = pair->second;
+    if (Observed(other, visit.source, theirs)) continue;  // compared at its own hexagon
+    for (const HexCell cell : visit.reached) {
+      if (!Observed(other, cell, theirs) || map.Counter(cell, visit.id).has_value()) continue;
+      if (added.emplace(std::pair(CellKey(cell), visit.id), true).second) {
+        const std::optional<TxCounters> guess = inferred.Counter(cell, visit.id);
+        if (guess) out.Add(cell, visit.id, guess->seen, guess->not_seen);
+      }
+      break;  // this visit is compared here
     }
   }
   return out;

@@ -2,9 +2,12 @@
 #define FLEETMAP_CORE_VISIBILITY_RAY_INFERENCE_H_
 
 #include <span>
+#include <vector>
 
 #include "core/common/association.h"
+#include "core/hexgrid/hex_grid.h"
 #include "core/map/transmitter.h"
+#include "core/transform/rigid2d.h"
 #include "core/visibility/visibility_map.h"
 
 namespace fleetmap {
@@ -47,15 +50,39 @@ namespace fleetmap {
 // to a virtual transmitter's wall, which the map does not know (walked past
 // it, the ray infers "seen" in the room behind the wall). Which half is
 // worth more on our maps is measured (docs/evaluation.md, "Idea tried:
-// visibility inferred along rays"); seen_only uses the seen half alone.
+// visibility inferred along rays"); seen_only uses the seen half alone,
+// not_seen_only the other half alone.
 struct RayInferenceOptions {
   double reach_m = 0.0;  // 0: nothing inferred
   bool seen_only = false;
+  bool not_seen_only = false;  // the other half alone: "not seen" behind
   double h_threshold = 0.4;  // eq. 3.14's, which also says what is clear
   double reliable_max_std_m = 1.0;
 };
 VisibilityMap RayInference(const VisibilityMap& map, std::span<const Transmitter> transmitters,
                            const RayInferenceOptions& options);
+
+// One visit's ray: a clear hexagon (source) of transmitter id and the
+// hexagons its ray gave an inferred counter (those RayInference keeps, where
+// the rays agree), nearest to the source first.
+struct RayVisit {
+  HexCell source;
+  TransmitterId id = 0;
+  std::vector<HexCell> reached;
+};
+struct RayInferenceResult {
+  VisibilityMap inferred;        // RayInference's
+  std::vector<RayVisit> visits;  // every source whose ray reached a hexagon
+};
+// RayInference with the visits that made it (for WithInferredOncePerVisit).
+RayInferenceResult InferAlongRays(const VisibilityMap& map,
+                                  std::span<const Transmitter> transmitters,
+                                  const RayInferenceOptions& options);
+// The visits moved by target_from_source on the fixed grid, as
+// TransformVisibilityMap moves the cells (a ray's hexagons that land on one
+// are listed once).
+std::vector<RayVisit> TransformRayVisits(std::span<const RayVisit> visits, const HexGrid& grid,
+                                         const Rigid2d& target_from_source);
 
 // What one side of a comparison shows under a candidate: map (the user map,
 // or the prior map moved into the user frame) with, for every association,
@@ -71,6 +98,20 @@ VisibilityMap WithInferredWhereOtherObserved(const VisibilityMap& map,
                                              const VisibilityMap& other,
                                              std::span<const Association> associations,
                                              bool user_side);
+
+// WithInferredWhereOtherObserved with each visit weighed once (ours:
+// docs/method.md, "Visibility inferred along rays"; MatchingOptions::
+// ray_once_per_visit). A ray repeats its source's visit in every hexagon it
+// reaches, so a wrong candidate's few chance agreements would count two or
+// three times each. Here a visit (visits: of map, in map's frame) that the
+// other side can already compare at its own hexagon (other observed the
+// associated transmitter there) adds nothing; any other adds its inferred
+// counter in one hexagon only: the nearest along its ray where other
+// observed the associated transmitter and map holds no counter of its own.
+// So every visit of map is compared at most once, directly or along its ray.
+VisibilityMap WithInferredOncePerVisit(const VisibilityMap& map, const VisibilityMap& inferred,
+                                       std::span<const RayVisit> visits, const VisibilityMap& other,
+                                       std::span<const Association> associations, bool user_side);
 
 }  // namespace fleetmap
 

@@ -66,6 +66,8 @@ class RuleOfConfigTest(unittest.TestCase):
         self.assertFalse(rule["clear"])
         self.assertIsNone(rule["delta"])
         self.assertTrue(rule["of_all"])
+        # separation_association_slack is the rivals' gamma.
+        self.assertEqual(self.rule(MERGER_LIKE + "separation_association_slack: 99\n")["gamma"], 99)
 
     def test_a_rule_the_candidates_cannot_replay_is_refused_by_field_and_value(self):
         self.assertIn("matching-x.txtpb: min_common_cells: 4 differs from the recorded "

@@ -133,8 +133,17 @@ INSTANTIATE_TEST_SUITE_P(
         BoolField{"area_weighted_move", &MatchingOptions::area_weighted_move},
         BoolField{"informative_by_base_rate", &MatchingOptions::informative_by_base_rate},
         BoolField{"separation_among_passing", &MatchingOptions::separation_among_passing},
-        BoolField{"ray_seen_only", &MatchingOptions::ray_seen_only}),
+        BoolField{"ray_seen_only", &MatchingOptions::ray_seen_only},
+        BoolField{"ray_once_per_visit", &MatchingOptions::ray_once_per_visit},
+        BoolField{"ray_not_seen_only", &MatchingOptions::ray_not_seen_only}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
+
+TEST_F(OptionsFileErrorTest, RayHalvesCannotBothBeKeptAlone) {
+  const auto r = ReadMatchingOptionsFile(Write("ray_seen_only: true\nray_not_seen_only: true\n"));
+  ASSERT_FALSE(r);
+  EXPECT_THAT(r.error(), HasSubstr("MatchingOptions.ray_not_seen_only"));
+  EXPECT_THAT(r.error(), HasSubstr("ray_seen_only"));
+}
 
 TEST_F(OptionsFileErrorTest, UnclearAssociationFieldsAreReadAndChecked) {
   const auto r =
@@ -165,7 +174,8 @@ TEST_F(OptionsFileErrorTest, RayReachIsReadWrittenAndChecked) {
 TEST_F(OptionsFileErrorTest, SeparatedSelectionAndItsFieldsAreRead) {
   const auto r = ReadMatchingOptionsFile(
       Write("selection: CANDIDATE_SELECTION_SEPARATED\nseparation_marked_weight: 2\n"
-            "separation_min_score: 4\nseparation_margin: 6\nseparation_distance_m: 1.5\n"));
+            "separation_min_score: 4\nseparation_margin: 6\nseparation_distance_m: 1.5\n"
+            "separation_association_slack: 99\n"));
   ASSERT_TRUE(r) << r.error();
   EXPECT_EQ(r->selection, MatchingOptions::Selection::kSeparated);
   EXPECT_EQ(r->separation_marked_weight, 2.0);
@@ -175,6 +185,13 @@ TEST_F(OptionsFileErrorTest, SeparatedSelectionAndItsFieldsAreRead) {
   const MatchingOptions back = ApplyProto(ToProto(*r), MatchingOptions{});
   EXPECT_EQ(back.selection, MatchingOptions::Selection::kSeparated);
   EXPECT_EQ(back.separation_margin, 6.0);
+  EXPECT_EQ(r->separation_association_slack, 99);
+  EXPECT_EQ(back.separation_association_slack, 99);
+  EXPECT_EQ(MatchingOptions{}.separation_association_slack, 0);  // as many: the rule before
+  const auto bad_slack = ReadMatchingOptionsFile(Write("separation_association_slack: -2\n"));
+  ASSERT_FALSE(bad_slack);
+  EXPECT_THAT(bad_slack.error(), HasSubstr("MatchingOptions.separation_association_slack: value -2 "
+                                           "is outside [0, 1000]"));
   const auto bad = ReadMatchingOptionsFile(Write("separation_distance_m: -1\n"));
   ASSERT_FALSE(bad);
   EXPECT_THAT(bad.error(),

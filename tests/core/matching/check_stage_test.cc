@@ -439,6 +439,11 @@ TEST_F(SeparatedSelectionTest, ACandidateElsewhereWithinTheMarginRejectsTheBest)
   r = RunCheckStage(user_, prior_, std::vector<MatchCandidate>{list[0], fewer}, options_);
   ASSERT_TRUE(r.accepted);
   EXPECT_EQ(*r.accepted, 0u);
+  // ...unless the slack lets one associating fewer count.
+  options_.separation_association_slack = 1;
+  EXPECT_FALSE(
+      RunCheckStage(user_, prior_, std::vector<MatchCandidate>{list[0], fewer}, options_).accepted);
+  options_.separation_association_slack = 0;
   // ...nor one that places the prior within separation_distance_m (one
   // hexagon along q, 1.73 m: the user's seen row, 9 of 10 informative
   // hexagons compared, nothing marked: score 9).

@@ -67,6 +67,10 @@ INSTANTIATE_TEST_SUITE_P(
         Rule{"separation_min_score", [](MatchingOptions& o) { o.separation_min_score = NAN; }},
         Rule{"separation_margin", [](MatchingOptions& o) { o.separation_margin = -0.5; }},
         Rule{"separation_distance_m", [](MatchingOptions& o) { o.separation_distance_m = 0.0; }},
+        Rule{"separation_association_slack",
+             [](MatchingOptions& o) { o.separation_association_slack = -1; }},
+        Rule{"ray_not_seen_only",
+             [](MatchingOptions& o) { o.ray_seen_only = o.ray_not_seen_only = true; }},
         Rule{"candidate_pool_size", [](MatchingOptions& o) { o.candidate_pool_size = 10; }},
         Rule{"particle_grid_m", [](MatchingOptions& o) { o.particle_grid_m = 0; }}),
     [](const auto& param_info) {

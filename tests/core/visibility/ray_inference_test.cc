@@ -100,6 +100,22 @@ TEST_F(RayInferenceTest, SeenOnlyInfersNothingBehindANotSeenHexagon) {
   }
 }
 
+TEST_F(RayInferenceTest, NotSeenOnlyInfersNothingTowardsTheTransmitter) {
+  map_.Add(Cell(6.0, 0.0), 1, 1.0, 0.0);
+  map_.Add(Cell(0.0, 3.0), 1, 0.0, 1.0);
+  RayInferenceOptions not_seen = Reach(3.0);
+  not_seen.not_seen_only = true;
+  const VisibilityMap both = RayInference(map_, transmitters_, Reach(3.0));
+  const VisibilityMap inferred = RayInference(map_, transmitters_, not_seen);
+  ASSERT_TRUE(Inferred(both, 3.4, 0.0).has_value());
+  EXPECT_FALSE(Inferred(inferred, 3.4, 0.0).has_value());
+  ASSERT_TRUE(Inferred(inferred, 0.0, 4.5).has_value());
+  EXPECT_EQ(*Inferred(inferred, 0.0, 4.5), *Inferred(both, 0.0, 4.5));
+  for (const VisibilityMap::Cell& cell : inferred.cells()) {
+    for (const TxCounters& c : cell.counters) EXPECT_EQ(c.seen, 0.0);
+  }
+}
+
 TEST_F(RayInferenceTest, UnclearHexagonsUnreliableTransmittersAndNoReachInferNothing) {
   map_.Add(Cell(6.0, 0.0), 1, 1.0, 1.0);  // H = 1/2: neither seen nor not seen
   EXPECT_TRUE(RayInference(map_, transmitters_, Reach(10.0)).empty());
@@ -163,6 +179,36 @@ TEST(RayInferenceCheckStageTest, MapsWithoutCommonHexagonsAreComparedAlongTheRay
   const VisibilityMismatch at_turned = rays.Evaluate(turned, pairs);
   EXPECT_GE(at_turned.n_common, 1);
   EXPECT_EQ(at_turned.n_marked, at_turned.n_common);  // seen where the user saw it not
+}
+
+// With ray_once_per_visit a visit is compared once, at the nearest hexagon
+// along its ray that the other map observed, however many of them it reaches.
+TEST(RayInferenceCheckStageTest, OncePerVisitComparesAVisitAtItsNearestObservedHexagon) {
+  HybridMap user, prior;
+  user.transmitters = {At(1, 0.0, 0.0)};
+  prior.transmitters = {At(11, 0.0, 0.0)};
+  const HexGrid& grid = user.visibility.grid();
+  user.visibility.Add(grid.PointToCell(2.0, 0.0), 1, 1.0, 0.0);  // two seen hexagons east
+  user.visibility.Add(grid.PointToCell(4.0, 0.0), 1, 1.0, 0.0);
+  prior.visibility.Add(grid.PointToCell(6.0, 0.0), 11, 1.0, 0.0);  // one visit, farther east
+  const std::vector<Association> pairs{{1, 11}};
+  MatchingOptions options;
+  options.ray_reach_m = 5.0;
+  options.ray_seen_only = true;  // the user's rays (towards x = 0) reach nothing of the prior
+  MismatchMeter every(user, prior, options);
+  EXPECT_EQ(every.Evaluate(Rigid2d::Identity(), pairs).n_common, 2);  // both user hexagons
+
+  options.ray_once_per_visit = true;
+  MismatchMeter once(user, prior, options);
+  EXPECT_EQ(once.Evaluate(Rigid2d::Identity(), pairs).n_common, 1);
+  // The one compared is the nearest along the ray: the prior's own visit
+  // moved onto x = 4 would be compared there directly and add nothing more.
+  const VisibilityMap inferred_user_side = WithInferredOncePerVisit(
+      prior.visibility, RayInference(prior.visibility, prior.transmitters, {5.0, true}),
+      InferAlongRays(prior.visibility, prior.transmitters, {5.0, true}).visits, user.visibility,
+      pairs, /*user_side=*/false);
+  EXPECT_TRUE(inferred_user_side.Counter(grid.PointToCell(4.0, 0.0), 11).has_value());
+  EXPECT_FALSE(inferred_user_side.Counter(grid.PointToCell(2.0, 0.0), 11).has_value());
 }
 
 }  // namespace
