@@ -1,25 +1,50 @@
 #!/usr/bin/env bash
 # Visibility inferred along rays (docs/evaluation.md, "Idea tried:
 # visibility inferred along rays"; MatchingOptions::ray_reach_m): the
-# merger's matching, config/matching-regularized.txtpb, without rays and
-# with --ray-reach 2 and 5 (seen towards the transmitter and not seen
-# behind, or with --ray-seen-only the seen half alone), on the four scenes
-# of the selection study, seeds 1-3 (which the merger's rule was chosen on)
-# and 4-7. Then scripts/slam_options_study.py writes
-# docs/evaluation/ray_study.md: per scene and seed set, the check-stage rows
-# at 1 m (wrong merges, evidence bound, merged right) and the merges placed
-# wrong, one column per variant. Two runs at a time, 15-90 s each: about 25
-# minutes on 2 cores.
-#   scripts/run-ray-study.sh
+# merger's matching, config/matching-regularized.txtpb, with the ray options
+# of one set of variants, on the four scenes of the selection study, seeds
+# 1-3 (which the merger's rule was chosen on) and 4-7. Then
+# scripts/slam_options_study.py writes the set's page: per scene and seed
+# set, the check-stage rows at 1 m (wrong merges, evidence bound, merged
+# right) and the merges placed wrong, one column per variant. Two runs at a
+# time, 15-90 s each: about 30 minutes on 2 cores per set.
+#   scripts/run-ray-study.sh          # docs/evaluation/ray_study.md: without
+#       rays, --ray-reach 2 and 5 (seen towards the transmitter and not seen
+#       behind), and each with --ray-seen-only (the seen half alone)
+#   scripts/run-ray-study.sh halves   # docs/evaluation/ray_study_halves.md:
+#       without rays, --ray-reach 2 with --ray-once-per-visit (every visit
+#       compared once), with --ray-not-seen-only (the not-seen half alone)
+#       at 2 and 5 m, and the separated selection's rivals counted whatever
+#       they associate (--separation-association-slack 99) without rays and
+#       with the not-seen half at 2 m
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/eval-jobs.sh
 scripts/build.sh build >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-names=(no-rays ray-2 ray-5 ray-2-seen ray-5-seen)
+set=${1:-reach}
 declare -A flags=([no-rays]="" [ray-2]="--ray-reach 2" [ray-5]="--ray-reach 5"
-  [ray-2-seen]="--ray-reach 2 --ray-seen-only" [ray-5-seen]="--ray-reach 5 --ray-seen-only")
+  [ray-2-seen]="--ray-reach 2 --ray-seen-only" [ray-5-seen]="--ray-reach 5 --ray-seen-only"
+  [ray-2-once]="--ray-reach 2 --ray-once-per-visit"
+  [ray-2-not-seen]="--ray-reach 2 --ray-not-seen-only"
+  [ray-5-not-seen]="--ray-reach 5 --ray-not-seen-only"
+  [slack-99]="--separation-association-slack 99"
+  [ray-2-not-seen-slack-99]="--ray-reach 2 --ray-not-seen-only --separation-association-slack 99")
+case $set in
+  reach)
+    names=(no-rays ray-2 ray-5 ray-2-seen ray-5-seen)
+    out=docs/evaluation/ray_study.md
+    ;;
+  halves)
+    names=(no-rays ray-2-once ray-2-not-seen ray-5-not-seen slack-99 ray-2-not-seen-slack-99)
+    out=docs/evaluation/ray_study_halves.md
+    ;;
+  *)
+    echo "run-ray-study.sh: unknown set '$set' (reach or halves)" >&2
+    exit 2
+    ;;
+esac
 labels=()
 for name in "${names[@]}"; do
   label="\`${flags[$name]}\`"
@@ -43,8 +68,9 @@ for scene in "${scenes[@]}"; do
   done
 done
 wait_evals
-out=docs/evaluation/ray_study.md
-python3 scripts/slam_options_study.py --made-by=scripts/run-ray-study.sh \
+made_by=scripts/run-ray-study.sh
+[[ $set == reach ]] || made_by+=" $set"
+python3 scripts/slam_options_study.py --made-by="$made_by" \
   --title="visibility inferred along rays" --columns="the ray options of each column" \
   "${labels[@]}" "${args[@]}" >"$out.tmp"
 mv "$out.tmp" "$out"

@@ -9,14 +9,27 @@
 # wrongly on the seeds it was chosen and checked on (1-7) do so on 8-12?
 # Two runs at a time, 20-40 s each: about 15 minutes on 2 cores. Writes
 # docs/evaluation/seed_spread.md and its picture docs/images/seed_spread.svg.
-#   scripts/run-seed-spread.sh
+# With "rays": the four scenes with config/matching-rays.txtpb instead
+# (docs/evaluation.md, "Idea tried: visibility inferred along rays"), about
+# 15 minutes: docs/evaluation/seed_spread_rays.md and
+# docs/images/seed_spread_rays.svg.
+#   scripts/run-seed-spread.sh [rays]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/eval-jobs.sh
-out=docs/evaluation/seed_spread.md
+set=${1:-merger}
+name=seed_spread
 # scene:matching, in the page's order.
 runs=(symmetric_room:regularized symmetric_room:defaults room_tours:regularized
   office_floor:regularized office_tours:regularized)
+if [[ $set == rays ]]; then
+  name=seed_spread_rays
+  runs=(symmetric_room:rays room_tours:rays office_floor:rays office_tours:rays)
+elif [[ $set != merger ]]; then
+  echo "run-seed-spread.sh: unknown set '$set' (rays, or none)" >&2
+  exit 2
+fi
+out=docs/evaluation/$name.md
 scripts/build.sh build >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -35,12 +48,19 @@ for run in "${runs[@]}"; do
 done
 wait_evals
 merger="the merger's matching, config/matching-regularized.txtpb"
-python3 scripts/seed_spread.py --svg=docs/images/seed_spread.svg \
+rays="rays behind not-seen hexagons, config/matching-rays.txtpb"
+made_by=scripts/run-seed-spread.sh
+[[ $set == merger ]] || made_by+=" $set"
+python3 scripts/seed_spread.py --svg="docs/images/$name.svg" --made-by="$made_by" \
   "--label=symmetric_room-regularized=symmetric_room, $merger" \
   "--label=symmetric_room-defaults=symmetric_room, the thesis' options, no --config" \
   "--label=room_tours-regularized=room_tours, $merger" \
   "--label=office_floor-regularized=office_floor, $merger" \
   "--label=office_tours-regularized=office_tours, $merger" \
+  "--label=symmetric_room-rays=symmetric_room, $rays" \
+  "--label=room_tours-rays=room_tours, $rays" \
+  "--label=office_floor-rays=office_floor, $rays" \
+  "--label=office_tours-rays=office_tours, $rays" \
   "${args[@]}" >"$out.tmp"
 mv "$out.tmp" "$out"
 echo "wrote $out" >&2
