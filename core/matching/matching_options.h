@@ -116,8 +116,9 @@ struct MatchingOptions {
   // score separation_margin less) if it associates at least (the chosen
   // one's associations - separation_association_slack) transmitters; 0: at
   // least as many (until 2026-12-25 the only rule); a large value: every
-  // candidate elsewhere. Ours (docs/evaluation.md, "Idea tried: visibility
-  // inferred along rays"; the selection study's gamma).
+  // candidate elsewhere. Ours (docs/evaluation.md, "Idea tried: the rays'
+  // halves, every visit once, and rivals whatever they associate"; the
+  // selection study's gamma).
   int separation_association_slack = 0;
   // A candidate is *outsupported* when another candidate among the first
   // max_list_size of the method's list associates more transmitters and puts

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <absl/container/flat_hash_map.h>
+#include <absl/container/flat_hash_set.h>
 
 #include "core/hexgrid/cell_mover.h"
 #include "core/visibility/visibility_metric.h"
@@ -156,7 +157,7 @@ VisibilityMap WithInferredOncePerVisit(const VisibilityMap& map, const Visibilit
   for (const Association& a : associations) {
     theirs_of.emplace(user_side ? a.user_id : a.prior_id, user_side ? a.prior_id : a.user_id);
   }
-  absl::flat_hash_map<std::pair<std::uint64_t, TransmitterId>, bool> added;
+  absl::flat_hash_set<std::pair<std::uint64_t, TransmitterId>> added;
   for (const RayVisit& visit : visits) {
     const auto pair = theirs_of.find(visit.id);
     if (pair == theirs_of.end()) continue;
@@ -164,7 +165,7 @@ VisibilityMap WithInferredOncePerVisit(const VisibilityMap& map, const Visibilit
     if (Observed(other, visit.source, theirs)) continue;  // compared at its own hexagon
     for (const HexCell cell : visit.reached) {
       if (!Observed(other, cell, theirs) || map.Counter(cell, visit.id).has_value()) continue;
-      if (added.emplace(std::pair(CellKey(cell), visit.id), true).second) {
+      if (added.emplace(CellKey(cell), visit.id).second) {
         const std::optional<TxCounters> guess = inferred.Counter(cell, visit.id);
         if (guess) out.Add(cell, visit.id, guess->seen, guess->not_seen);
       }
