@@ -10,7 +10,8 @@
 # Two runs at a time, 20-40 s each: about 15 minutes on 2 cores. Writes
 # docs/evaluation/seed_spread.md and its picture docs/images/seed_spread.svg.
 # With "rays": the four scenes with config/matching-rays.txtpb instead
-# (docs/evaluation.md, "Idea tried: visibility inferred along rays"), about
+# (docs/evaluation.md, "Idea tried: the rays' halves, every visit once, and
+# rivals whatever they associate"), about
 # 15 minutes: docs/evaluation/seed_spread_rays.md and
 # docs/images/seed_spread_rays.svg.
 #   scripts/run-seed-spread.sh [rays]

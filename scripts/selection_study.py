@@ -306,7 +306,9 @@ def rule_of_config(path):
             refuse("outsupported_distance_m", f"is not the recorded {APART_M}")
         del fields["outsupported_distance_m"]
         delta = 1
-    gamma = take("separation_association_slack", int) if "separation_association_slack" in fields else 0
+    gamma = 0  # rivals elsewhere: those that associate at least as many
+    if "separation_association_slack" in fields:
+        gamma = take("separation_association_slack", int)
     params = {"w": float(take("separation_marked_weight")), "smin": take("separation_min_score"),
               "margin": take("separation_margin"), "delta": delta, "gamma": gamma,
               "v": float(take("v_threshold")), "clear": clear,
