@@ -14,6 +14,7 @@
 #include "core/matching/check_stage.h"
 #include "core/matching/matching_options.h"
 #include "core/visibility/mismatch_evaluator.h"
+#include "core/visibility/ray_inference.h"
 #include "core/visibility/visibility_metric.h"
 
 namespace fleetmap::bench {
@@ -142,12 +143,12 @@ struct RayScenario {
   MatchingOptions options;
 };
 
-// One candidate with visibility inferred along rays (ray_reach_m 2: the
-// prior and its inferred counters moved, each side completed where the other
-// observed, then the direct comparison): what the option costs per
-// candidate against BM_CheckStageTransformThenCompare. Second argument: the
-// RayScenario variant (1: the prior's visits moved too, each compared once;
-// 2: the not-seen half alone).
+// One candidate with visibility inferred along rays (ray_reach_m 2) as
+// MismatchMeter measures it: variants 0 (both halves) and 2 (the not-seen
+// half alone) on the fused evaluator's ray tables, against
+// BM_CheckStageFleetmap without rays and BM_CheckStageRaysDirect; variant 1
+// (the prior's visits moved too, each compared once) by the direct metric,
+// against BM_CheckStageTransformThenCompare.
 void BM_CheckStageRays(benchmark::State& state) {
   const RayScenario r(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   MismatchMeter meter(r.user, r.prior, r.options);
@@ -159,10 +160,37 @@ void BM_CheckStageRays(benchmark::State& state) {
   SetCounters(state, r.s);
 }
 
-// The rays' one-off cost per pair of maps: RayInference of both maps (in
-// MismatchMeter's constructor).
+// The same rays by the direct metric, as MismatchMeter measured them until
+// its fused evaluator learnt them (2026-12-25): the prior and its inferred
+// counters moved, each side completed where the other observed, then the
+// direct comparison; the baseline of BM_CheckStageRays' variants 0 and 2.
+void BM_CheckStageRaysDirect(benchmark::State& state) {
+  const RayScenario r(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  RayInferenceOptions rays;
+  rays.reach_m = r.options.ray_reach_m;
+  rays.not_seen_only = r.options.ray_not_seen_only;
+  const VisibilityMap user_inferred = RayInference(r.user.visibility, r.user.transmitters, rays);
+  const VisibilityMap prior_inferred = RayInference(r.prior.visibility, r.prior.transmitters, rays);
+  const std::vector<Association>& pairs = r.s.associations;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const Rigid2d& user_from_prior = r.s.candidates[k++ % r.s.candidates.size()];
+    const VisibilityMap moved = TransformVisibilityMap(r.prior.visibility, user_from_prior);
+    benchmark::DoNotOptimize(ComputeVisibilityMismatch(
+        WithInferredWhereOtherObserved(r.user.visibility, user_inferred, moved, pairs, true),
+        WithInferredWhereOtherObserved(moved,
+                                       TransformVisibilityMap(prior_inferred, user_from_prior),
+                                       r.user.visibility, pairs, false),
+        pairs, kHThreshold));
+  }
+  SetCounters(state, r.s);
+}
+
+// The rays' one-off cost per pair of maps: RayInference of both maps and,
+// but for variant 1, the fused evaluator's ray tables (in MismatchMeter's
+// constructor). Second argument: the RayScenario variant.
 void BM_RayInferenceSetup(benchmark::State& state) {
-  const RayScenario r(static_cast<int>(state.range(0)));
+  const RayScenario r(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   for (auto _ : state) {
     MismatchMeter meter(r.user, r.prior, r.options);
     benchmark::DoNotOptimize(&meter);
@@ -232,7 +260,12 @@ BENCHMARK(BM_CheckStageAreaWeighted)
 BENCHMARK(BM_CheckStageRays)
     ->ArgsProduct({{100, 1000, 10000}, {0, 1, 2}})
     ->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_RayInferenceSetup)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CheckStageRaysDirect)
+    ->ArgsProduct({{100, 1000, 10000}, {0, 2}})
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RayInferenceSetup)
+    ->ArgsProduct({{100, 1000, 10000}, {0, 1, 2}})
+    ->Unit(benchmark::kMicrosecond);
 // 10^5 cells would take minutes per iteration with the nested loops.
 BENCHMARK(BM_CheckStageThesisBaseline)
     ->Arg(100)

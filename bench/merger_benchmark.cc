@@ -19,6 +19,13 @@
 //     highest-scoring candidate, as if an earlier revision had merged on it,
 //     verified alone (0) or beside its rivals (1), as the merger does since
 //     2026-12-18.
+//   BM_SubmitOtherRays, BM_FastOtherRays: BM_SubmitOther and BM_FastOther
+//     with the matching of config/matching-rays.txtpb (visibility inferred
+//     along rays, on the fused evaluator's ray tables since 2026-12-25),
+//     against the shipped matching in the same run;
+//   BM_FastOtherPrepared, BM_FastOtherRaysPrepared: the fast updates with
+//     the map's prior side made outside the timing (PrepareAgentMap), as
+//     the service's decoding thread makes it.
 // The merger runs with the shipped config/merger.txtpb (since 2026-12-18;
 // before, with the built-in defaults), agent00 as the anchor.
 #include <algorithm>
@@ -46,18 +53,25 @@ std::vector<HybridMap> Agents(int cells, int agents) {
   return maps;
 }
 
-// The shipped config/merger.txtpb with agent00 as the anchor.
-MergerOptions Options() {
+// The shipped config/merger.txtpb with agent00 as the anchor; with rays,
+// its matching replaced by config/matching-rays.txtpb's.
+MergerOptions Options(bool rays = false) {
   proto::MergerConfig config = bench::ShippedMergerConfig();
   config.set_anchor_agent_id("agent00");
-  return *MergerOptionsFromProto(config, "config/merger.txtpb");
+  MergerOptions options = *MergerOptionsFromProto(config, "config/merger.txtpb");
+  if (rays) options.matching = bench::ShippedMatchingOptions("matching-rays");
+  return options;
 }
 
-void Submit(benchmark::State& state, bool anchor, SubmitMode mode) {
+// prepared: the map handed over with its prior side made outside the
+// timing (PrepareAgentMap), as the service's decoding thread hands it over.
+void Submit(benchmark::State& state, bool anchor, SubmitMode mode, bool rays = false,
+            bool prepared = false) {
   const int cells = static_cast<int>(state.range(0));
   const int agents = static_cast<int>(state.range(1));
   std::vector<HybridMap> maps = Agents(cells, agents);
-  FleetMerger merger(Options());
+  const MergerOptions options = Options(rays);
+  FleetMerger merger(options);
   merger.Submit(maps);
   if (merger.placement().size() != maps.size()) {
     state.SkipWithError("not every agent merged");
@@ -71,8 +85,9 @@ void Submit(benchmark::State& state, bool anchor, SubmitMode mode) {
     // times decoding).
     state.PauseTiming();
     m.revision = ++revision;
-    std::vector<HybridMap> batch;
-    batch.push_back(m);
+    std::vector<PreparedAgentMap> batch;
+    batch.push_back(prepared ? PrepareAgentMap(m, options.matching)
+                             : PreparedAgentMap{m, nullptr, nullptr});
     state.ResumeTiming();
     benchmark::DoNotOptimize(merger.Submit(std::move(batch), mode, SubmitInput::kDecoded));
   }
@@ -90,6 +105,16 @@ void BM_SubmitOther(benchmark::State& state) { Submit(state, false, SubmitMode::
 void BM_SubmitAnchor(benchmark::State& state) { Submit(state, true, SubmitMode::kCanonical); }
 void BM_FastOther(benchmark::State& state) { Submit(state, false, SubmitMode::kFast); }
 void BM_FastAnchor(benchmark::State& state) { Submit(state, true, SubmitMode::kFast); }
+void BM_SubmitOtherRays(benchmark::State& state) {
+  Submit(state, false, SubmitMode::kCanonical, true);
+}
+void BM_FastOtherRays(benchmark::State& state) { Submit(state, false, SubmitMode::kFast, true); }
+void BM_FastOtherPrepared(benchmark::State& state) {
+  Submit(state, false, SubmitMode::kFast, false, true);
+}
+void BM_FastOtherRaysPrepared(benchmark::State& state) {
+  Submit(state, false, SubmitMode::kFast, true, true);
+}
 
 void BM_Settle(benchmark::State& state) {
   std::vector<HybridMap> maps =
@@ -183,6 +208,13 @@ BENCHMARK(BM_SubmitAnchor)->Args({10000, 20})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FastOther)->Apply(OtherAgentSizes);
 BENCHMARK(BM_FastAnchor)->Args({10000, 20})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Settle)->Args({10000, 20})->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SubmitOtherRays)->Args({1000, 20})->Args({10000, 20})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastOtherRays)->Args({1000, 20})->Args({10000, 20})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastOtherPrepared)->Args({1000, 20})->Args({10000, 20})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastOtherRaysPrepared)
+    ->Args({1000, 20})
+    ->Args({10000, 20})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace fleetmap

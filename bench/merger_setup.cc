@@ -6,6 +6,7 @@
 #include <random>
 #include <utility>
 
+#include "core/io/options_file.h"
 #include "core/io/text_proto.h"
 #include "core/simulation/synthetic_maps.h"
 
@@ -20,14 +21,26 @@ proto::MergerConfig ShippedMergerConfig() {
   return config;
 }
 
-Scenario ShippedScenario(const std::string& name) {
-  Result<Scenario> scenario =
-      ReadScenarioFile(FLEETMAP_SOURCE_DIR "/config/scenarios/" + name + ".txtpb");
-  if (!scenario) {
-    std::fprintf(stderr, "benchmark: %s\n", scenario.error().c_str());
+namespace {
+
+// The loaded value, or the loader's message and exit status 2.
+template <typename T>
+T LoadedOrExit(Result<T> loaded) {
+  if (!loaded) {
+    std::fprintf(stderr, "benchmark: %s\n", loaded.error().c_str());
     std::exit(2);
   }
-  return std::move(*scenario);
+  return std::move(*loaded);
+}
+
+}  // namespace
+
+MatchingOptions ShippedMatchingOptions(const std::string& name) {
+  return LoadedOrExit(ReadMatchingOptionsFile(FLEETMAP_SOURCE_DIR "/config/" + name + ".txtpb"));
+}
+
+Scenario ShippedScenario(const std::string& name) {
+  return LoadedOrExit(ReadScenarioFile(FLEETMAP_SOURCE_DIR "/config/scenarios/" + name + ".txtpb"));
 }
 
 std::vector<HybridMap> WorldViews(int cells, int agents) {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/map/hybrid_map.h"
+#include "core/matching/matching_options.h"
 #include "core/scenario/scenario.h"
 #include "idl/fleet.pb.h"
 
@@ -29,6 +30,10 @@ proto::MergerConfig ShippedMergerConfig();
 // cells), above the shipped V_threshold of 0.1, and no agent would merge
 // (docs/merger.md); with 8, 7 %.
 std::vector<HybridMap> WorldViews(int cells, int agents);
+
+// config/NAME.txtpb of this source tree read as matching options; exits
+// with the loader's message when it is missing or invalid.
+MatchingOptions ShippedMatchingOptions(const std::string& name);
 
 // config/scenarios/NAME.txtpb of this source tree; exits with the loader's
 // message when it is missing or invalid.

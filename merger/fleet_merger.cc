@@ -266,16 +266,22 @@ AlignmentReport FleetMerger::Invalid(const std::string& agent_id, std::uint64_t 
   return report;
 }
 
-PreparedAgentMap PrepareAgentMap(HybridMap map) {
-  auto table = VisibilityMismatchEvaluator::CompilePrior(map.visibility);
-  return {std::move(map), std::move(table)};
+PreparedAgentMap PrepareAgentMap(HybridMap map, const MatchingOptions& matching) {
+  PreparedAgentMap prepared;
+  if (UsesRayTables(matching)) {
+    prepared.ray_prior = CompileRayPriorSide(map, matching);
+  } else {
+    prepared.prior_table = VisibilityMismatchEvaluator::CompilePrior(map.visibility);
+  }
+  prepared.map = std::move(map);
+  return prepared;
 }
 
 std::vector<AlignmentReport> FleetMerger::Submit(std::vector<HybridMap> maps, SubmitMode mode,
                                                  SubmitInput input) {
   std::vector<PreparedAgentMap> prepared;
   prepared.reserve(maps.size());
-  for (HybridMap& map : maps) prepared.push_back({std::move(map), nullptr});
+  for (HybridMap& map : maps) prepared.push_back({std::move(map), nullptr, nullptr});
   return Submit(std::move(prepared), mode, input);
 }
 
@@ -284,7 +290,7 @@ std::vector<AlignmentReport> FleetMerger::Submit(std::vector<PreparedAgentMap> m
   std::vector<AlignmentReport> out;
   std::set<std::string> stored;
   prior_tables_.clear();
-  for (auto& [map, prior_table] : maps) {
+  for (auto& [map, prior_table, ray_prior] : maps) {
     const bool identified = !map.agent_id.empty() && map.revision != 0;
     if (identified && map.revision <= latest_revision(map.agent_id)) continue;  // duplicate, late
     std::optional<std::string> error = Check(map);
@@ -294,6 +300,7 @@ std::vector<AlignmentReport> FleetMerger::Submit(std::vector<PreparedAgentMap> m
       // equal content then accumulates and rounds alike, restored or not.
       Result<HybridMap> canonical = FromProto(ToProto(map));
       prior_table = nullptr;  // of the map before
+      ray_prior = nullptr;
       if (canonical) {
         map = std::move(*canonical);
       } else {
@@ -314,8 +321,10 @@ std::vector<AlignmentReport> FleetMerger::Submit(std::vector<PreparedAgentMap> m
       }
     }
     agents_[id] = std::move(map);
-    if (prior_table != nullptr) {
-      prior_tables_[id] = std::move(prior_table);
+    if (prior_table != nullptr || ray_prior != nullptr) {
+      CheckStageTables& tables = prior_tables_[id];
+      tables.prior = std::move(prior_table);
+      tables.ray_prior = std::move(ray_prior);
     } else {
       prior_tables_.erase(id);  // an earlier map's in this batch
     }
@@ -478,21 +487,25 @@ void FleetMerger::Rebuild() {
   Fuse(std::move(placed), std::move(reports), /*incremental=*/false);
 }
 
-std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> FleetMerger::ReferenceTable(
-    const HybridMap& reference) {
-  auto& [revision, table] = reference_tables_[reference.agent_id];
-  if (table == nullptr || revision != reference.revision) {
-    table = VisibilityMismatchEvaluator::CompileUser(reference.visibility);
+CheckStageTables FleetMerger::ReferenceTables(const HybridMap& reference) {
+  auto& [revision, tables] = reference_tables_[reference.agent_id];
+  if ((tables.user == nullptr && tables.ray_user == nullptr) || revision != reference.revision) {
+    tables = {};
+    if (UsesRayTables(options_.matching)) {
+      tables.ray_user = CompileRayUserSide(reference, options_.matching);
+    } else {
+      tables.user = VisibilityMismatchEvaluator::CompileUser(reference.visibility);
+    }
     revision = reference.revision;
   }
-  return table;
+  return tables;
 }
 
 CheckStageTables FleetMerger::TablesFor(const HybridMap& agent, const HybridMap& reference) {
-  CheckStageTables tables;
-  tables.user = ReferenceTable(reference);
+  CheckStageTables tables = ReferenceTables(reference);
   if (const auto it = prior_tables_.find(agent.agent_id); it != prior_tables_.end()) {
-    tables.prior = it->second;
+    tables.prior = it->second.prior;
+    tables.ray_prior = it->second.ray_prior;
   }
   return tables;
 }

@@ -143,15 +143,18 @@ struct AlignmentReport {
 std::optional<std::string> CheckAgentMap(const HybridMap& map, const MergerOptions& options);
 
 // An agent map with the check stage's table of it as the prior map
-// (VisibilityMismatchEvaluator::CompilePrior), made where the map was
-// decoded: the service's decoding thread makes it for every map it decodes,
-// so that the merging thread re-verifies the map (SubmitMode::kFast) or
-// matches it without making it (docs/merger.md, "Two threads").
+// (VisibilityMismatchEvaluator::CompilePrior, or with rays on the fused
+// evaluator, UsesRayTables(matching), its ray side: CompileRayPriorSide),
+// made where the map was decoded: the service's decoding thread makes it for
+// every map it decodes, so that the merging thread re-verifies the map
+// (SubmitMode::kFast) or matches it without making it (docs/merger.md, "Two
+// threads").
 struct PreparedAgentMap {
   HybridMap map;
   std::shared_ptr<const VisibilityMismatchEvaluator::PriorTable> prior_table;  // null: none
+  std::shared_ptr<const VisibilityMismatchEvaluator::RayPriorSide> ray_prior;  // null: none
 };
-PreparedAgentMap PrepareAgentMap(HybridMap map);
+PreparedAgentMap PrepareAgentMap(HybridMap map, const MatchingOptions& matching);
 
 class FleetMerger {
  public:
@@ -219,11 +222,11 @@ class FleetMerger {
   // The kFast update of the stored agents; false (nothing changed) when it
   // does not apply.
   bool FastUpdate(const std::set<std::string>& stored);
-  // The check stage's table of a reference map (its side of the evaluator),
-  // made once per reference revision: every fast update of the agents
-  // matched against it re-verifies against the same map.
-  std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> ReferenceTable(
-      const HybridMap& reference);
+  // The check stage's table of a reference map (its side of the evaluator:
+  // the user table, or with rays its ray side), made once per reference
+  // revision: every fast update of the agents matched against it
+  // re-verifies against the same map.
+  CheckStageTables ReferenceTables(const HybridMap& reference);
   // Steps 3 and 4 and the reports, from the placements and the reports of
   // the unplaced agents. incremental: subtract and add the changed shares
   // instead of summing all of them.
@@ -233,8 +236,8 @@ class FleetMerger {
                                               const std::set<std::string>& stored) const;
   const MatchResult& PairMatch(const HybridMap& agent, const HybridMap& reference);
   // The check stage's tables for matching agent against reference: the
-  // reference's user table, and the agent's prior table if this Submit
-  // brought one.
+  // reference's user table (or ray side), and the agent's prior table (or
+  // ray side) if this Submit brought one.
   CheckStageTables TablesFor(const HybridMap& agent, const HybridMap& reference);
 
   // What a placed agent's share of the merged counters is made of: its map
@@ -256,14 +259,12 @@ class FleetMerger {
   // During a Submit: the maps it replaced that a share of the sum was made
   // of (Fuse takes the share out as it was made).
   std::map<std::string, HybridMap> retired_;
-  // ReferenceTable's: per reference agent, the revision its table is of.
-  std::map<std::string,
-           std::pair<std::uint64_t, std::shared_ptr<const VisibilityMismatchEvaluator::UserTable>>>
-      reference_tables_;
-  // The prior tables of the maps stored by the Submit in progress (empty
-  // between calls: a table is as large as its map).
-  std::map<std::string, std::shared_ptr<const VisibilityMismatchEvaluator::PriorTable>>
-      prior_tables_;
+  // ReferenceTables': per reference agent, the revision its tables are of
+  // (user and ray_user only).
+  std::map<std::string, std::pair<std::uint64_t, CheckStageTables>> reference_tables_;
+  // The prior tables of the maps stored by the Submit in progress (prior and
+  // ray_prior only; empty between calls: a table is as large as its map).
+  std::map<std::string, CheckStageTables> prior_tables_;
   std::string anchor_;
   std::map<PairKey, MatchResult> cache_;
   HybridMap merged_;

@@ -74,7 +74,7 @@ void AgentMapDecoder::Loop() {
           } else {
             // The check stage's side of the map made here, not on the
             // merging thread.
-            pending_.Put(PrepareAgentMap(std::move(*map)));
+            pending_.Put(PrepareAgentMap(std::move(*map), options_.matching));
             ++decoded;
           }
         },

@@ -24,6 +24,9 @@ until_17='matching { association_distance_m: 2.0 accept_first_without_overlap: f
 strict='matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 v_threshold: 0.1 }'
 # Until 2026-12-24: config/matching-separated-clear.txtpb, read from the file.
 separated_clear="matching { $(grep -v '^#' config/matching-separated-clear.txtpb | tr '\n' ' ' | sed 's/ *$//') }"
+# Ours, for evaluation until now: config/matching-rays.txtpb (docs/evaluation.md,
+# "Idea tried: the rays' halves"), read from the file.
+rays="matching { $(grep -v '^#' config/matching-rays.txtpb | tr '\n' ' ' | sed 's/ *$//') }"
 area='ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }'
 area_clear='ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }'
 # label|body ("shipped": config/merger.txtpb; "with-matching BLOCK": it
@@ -33,6 +36,7 @@ settings=(
   "shipped config/merger.txtpb|shipped|||fleet_merged.png"
   "shipped config/merger.txtpb, anchor agent12|shipped||agent12"
   "config/matching-separated-clear.txtpb (shipped until 2026-12-24)|with-matching $separated_clear"
+  "config/matching-rays.txtpb|with-matching $rays"
   "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative"
   "thesis check stage (matching.txtpb defaults)|matching { }"
   "strict matching, no informative minimum|$strict|||fleet_merged_loose.png"
@@ -44,6 +48,7 @@ settings=(
   "informative (until 2026-12-18) + area_weighted_move, association_margin 1.5, duplicate_distance_m 3|$area_clear"
   "shipped config/merger.txtpb|shipped|office_floor"
   "config/matching-separated-clear.txtpb (shipped until 2026-12-24)|with-matching $separated_clear|office_floor"
+  "config/matching-rays.txtpb|with-matching $rays|office_floor"
   "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative|office_floor"
   "without outsupported_distance_m (shipped until 2026-12-17)|with-matching $until_17|office_floor"
   "shipped config/merger.txtpb, anchor agent02|shipped|office_floor|agent02"
@@ -55,6 +60,7 @@ settings=(
   # The office floor walked in six long tours (docs/evaluation.md, "Long walks").
   "shipped config/merger.txtpb|shipped|office_tours"
   "config/matching-separated-clear.txtpb (shipped until 2026-12-24)|with-matching $separated_clear|office_tours"
+  "config/matching-rays.txtpb|with-matching $rays|office_tours"
   "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative|office_tours"
   "informative (until 2026-12-18) + area_weighted_move|$area|office_tours"
   "strict matching, no informative minimum|$strict|office_tours"
@@ -62,6 +68,7 @@ settings=(
   # walked in long tours").
   "shipped config/merger.txtpb|shipped|room_tours"
   "config/matching-separated-clear.txtpb (shipped until 2026-12-24)|with-matching $separated_clear|room_tours"
+  "config/matching-rays.txtpb|with-matching $rays|room_tours"
   "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative|room_tours"
   "config/matching-informative.txtpb without informative_by_base_rate (shipped until 2026-12-18)|with-matching $no_base_rate|room_tours"
   "strict matching, no informative minimum|$strict|room_tours"

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <utility>
 
 #include <absl/container/flat_hash_map.h>
 
 #include "core/common/point_grid.h"
+#include "core/common/result.h"
 #include "core/visibility/mismatch_evaluator.h"
 #include "core/visibility/ray_inference.h"
 
@@ -39,6 +41,35 @@ std::string_view CheckOutcomeName(CheckOutcome outcome) {
   return "unknown";
 }
 
+RayInferenceOptions RayOptions(const MatchingOptions& options) {
+  RayInferenceOptions rays;
+  rays.reach_m = options.ray_reach_m;
+  rays.seen_only = options.ray_seen_only;
+  rays.not_seen_only = options.ray_not_seen_only;
+  rays.h_threshold = options.h_threshold;
+  rays.reliable_max_std_m = options.reliable_max_std_m;
+  return rays;
+}
+
+bool UsesRayTables(const MatchingOptions& options) {
+  return options.ray_reach_m > 0.0 &&
+         options.mismatch_test != MatchingOptions::MismatchTest::kBayesFactor &&
+         options.mismatch_tolerance_rings == 0 && !options.area_weighted_move &&
+         !options.ray_once_per_visit;
+}
+
+std::shared_ptr<const VisibilityMismatchEvaluator::RayUserSide> CompileRayUserSide(
+    const HybridMap& user, const MatchingOptions& options) {
+  return VisibilityMismatchEvaluator::CompileRayUser(
+      user.visibility, RayInference(user.visibility, user.transmitters, RayOptions(options)));
+}
+
+std::shared_ptr<const VisibilityMismatchEvaluator::RayPriorSide> CompileRayPriorSide(
+    const HybridMap& prior, const MatchingOptions& options) {
+  return VisibilityMismatchEvaluator::CompileRayPrior(
+      prior.visibility, RayInference(prior.visibility, prior.transmitters, RayOptions(options)));
+}
+
 MismatchMeter::MismatchMeter(const HybridMap& user, const HybridMap& prior,
                              const MatchingOptions& options, CheckStageTables tables)
     : user_(user.visibility), prior_(prior.visibility) {
@@ -49,13 +80,22 @@ MismatchMeter::MismatchMeter(const HybridMap& user, const HybridMap& prior,
   }
   area_weighted_ = options.area_weighted_move;
   base_rate_ = options.informative_by_base_rate;
+  if (UsesRayTables(options)) {  // the sides made before, checked against their maps, or here
+    const auto check = [](const VisibilityMismatchEvaluator::RaySide& side,
+                          const VisibilityMap& map, const char* which) {
+      FLEETMAP_CHECK(side.of_cells == map.num_cells() && side.of_hex_side_m == map.hex_side_m(),
+                     std::string("the ") + which + " ray side is not the " + which + " map's");
+    };
+    if (tables.ray_user == nullptr) tables.ray_user = CompileRayUserSide(user, options);
+    if (tables.ray_prior == nullptr) tables.ray_prior = CompileRayPriorSide(prior, options);
+    check(*tables.ray_user, user_, "user");
+    check(*tables.ray_prior, prior_, "prior");
+    evaluator_.emplace(std::move(tables.ray_user), std::move(tables.ray_prior), rule_.h_threshold);
+    evaluator_->JudgeInformativeByBaseRate(base_rate_);
+    return;
+  }
   if (options.ray_reach_m > 0.0) {
-    RayInferenceOptions rays;
-    rays.reach_m = options.ray_reach_m;
-    rays.seen_only = options.ray_seen_only;
-    rays.not_seen_only = options.ray_not_seen_only;
-    rays.h_threshold = options.h_threshold;
-    rays.reliable_max_std_m = options.reliable_max_std_m;
+    const RayInferenceOptions rays = RayOptions(options);
     RayInferenceResult user_rays = InferAlongRays(user_, user.transmitters, rays);
     RayInferenceResult prior_rays = InferAlongRays(prior_, prior.transmitters, rays);
     user_inferred_ = std::move(user_rays.inferred);

@@ -39,21 +39,41 @@ struct CandidateCheck {
 
 // The two sides of the check stage's evaluator, made before: the user map's
 // (VisibilityMismatchEvaluator::CompileUser(user.visibility)) and the prior
-// map's (CompilePrior(prior.visibility)); either may be null, and is then
-// made where it is needed.
+// map's (CompilePrior(prior.visibility)), or, where the options measure on
+// the evaluator's ray tables (UsesRayTables), ray_user
+// (CompileRayUserSide(user, options)) and ray_prior (CompileRayPriorSide);
+// any may be null, and is then made where it is needed.
 struct CheckStageTables {
   std::shared_ptr<const VisibilityMismatchEvaluator::UserTable> user;
   std::shared_ptr<const VisibilityMismatchEvaluator::PriorTable> prior;
+  std::shared_ptr<const VisibilityMismatchEvaluator::RayUserSide> ray_user;
+  std::shared_ptr<const VisibilityMismatchEvaluator::RayPriorSide> ray_prior;
 };
+
+// What RayInference of a map is asked for under options (ray_reach_m and
+// the halves; eq. 3.14's h_threshold; reliable_max_std_m).
+RayInferenceOptions RayOptions(const MatchingOptions& options);
+// Whether MismatchMeter measures under options on the fused evaluator with
+// visibility inferred along rays: ray_reach_m > 0 without anything only the
+// direct metric knows (mismatch_test kBayesFactor,
+// mismatch_tolerance_rings, area_weighted_move, ray_once_per_visit).
+bool UsesRayTables(const MatchingOptions& options);
+// A map's side of the ray tables, as user or as prior: RayInference of the
+// map under options, compiled with the map (CompileRayUser, CompileRayPrior).
+std::shared_ptr<const VisibilityMismatchEvaluator::RayUserSide> CompileRayUserSide(
+    const HybridMap& user, const MatchingOptions& options);
+std::shared_ptr<const VisibilityMismatchEvaluator::RayPriorSide> CompileRayPriorSide(
+    const HybridMap& prior, const MatchingOptions& options);
 
 // The visibility mismatch (3.2) of candidate transforms of one pair of maps,
 // by the rule the options name: eq. 3.14 on the fused evaluator
-// (VisibilityMismatchEvaluator), or, with the statistical test
-// (mismatch_test), a shift tolerance (mismatch_tolerance_rings), the
-// area-weighted move (area_weighted_move) or visibility inferred along rays
-// (ray_reach_m: RayInference of both maps, made once), the direct
-// metric (ComputeVisibilityMismatch by a MismatchRule, on the prior map moved
-// per candidate).
+// (VisibilityMismatchEvaluator), also with visibility inferred along rays
+// (ray_reach_m: RayInference of both maps, made once, in the evaluator's
+// ray tables: UsesRayTables), or, with the statistical
+// test (mismatch_test), a shift tolerance (mismatch_tolerance_rings), the
+// area-weighted move (area_weighted_move) or every ray's visit compared once
+// (ray_once_per_visit), the direct metric (ComputeVisibilityMismatch by a
+// MismatchRule, on the prior map moved per candidate).
 // Every caller that judges candidates (the check stage, the first candidate
 // with the check stage off, the evaluation's evidence) measures with it, so
 // that all use the same rule. Holds references to both maps.

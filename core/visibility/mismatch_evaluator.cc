@@ -265,7 +265,44 @@ struct Landings {
   const GatherPlan* prior_plan;
   const FixedThreshold* threshold;
   const std::int16_t* flipped;  // per pair lane: -1 where judged on Flipped ratios
+  // With rays: the plans of the pairs' inferred columns; else nullptr.
+  const GatherPlan* user_inferred_plan = nullptr;
+  const GatherPlan* prior_inferred_plan = nullptr;
+
+  bool one_step() const {
+    return user_inferred_plan == nullptr && user_plan->steps.size() == 1 &&
+           prior_plan->steps.size() == 1;
+  }
 };
+
+// Lanes of a where mask is set, of b elsewhere.
+FLEETMAP_INLINE RatioLanes Select(LaneMask mask, RatioLanes a, RatioLanes b) {
+  return As<RatioLanes>((As<LaneMask>(a) & mask) | (As<LaneMask>(b) & ~mask));
+}
+
+// Eq. 3.14 for one user row against one prior row, every group of pairs.
+// With rays, a side without an observed ratio for a pair shows its inferred
+// one where the other side observed (WithInferredWhereOtherObserved); where
+// neither observed, the user's lane stays kNoEvidence, so an inferred ratio
+// is never compared with an inferred one.
+FLEETMAP_INLINE LaneComparison CompareRows(const Landings& d, const LaneRule& rule, int num_groups,
+                                           const FixedRatio* user_row,
+                                           const FixedRatio* prior_row) {
+  LaneComparison comparison;
+  for (int g = 0; g < num_groups; ++g) {
+    RatioLanes u = Gather(user_row, *d.user_plan, g);
+    RatioLanes p = Gather(prior_row, *d.prior_plan, g);
+    if (d.user_inferred_plan != nullptr) {
+      const LaneMask user_observed = u != rule.none;
+      const LaneMask prior_observed = p != rule.none;
+      u = Select(user_observed, u,
+                 Select(prior_observed, Gather(user_row, *d.user_inferred_plan, g), rule.none));
+      p = Select(prior_observed, p, Gather(prior_row, *d.prior_inferred_plan, g));
+    }
+    comparison.Add(u, p, rule, FlippedLanes(d.flipped, g));
+  }
+  return comparison;
+}
 
 // kOneStep: both plans are one step (a single group of <= 8 pairs reading
 // one 8-column chunk per side, the usual case), held in registers.
@@ -292,10 +329,7 @@ FLEETMAP_INLINE Tally CompareLoop(const Landings& d, std::size_t begin, Tally ta
       comparison.Add(Shuffled(user_row, user_step), Shuffled(prior_row, prior_step), rule, flipped0,
                      user_step.select);
     } else {
-      for (int g = 0; g < num_groups; ++g) {
-        comparison.Add(Gather(user_row, *d.user_plan, g), Gather(prior_row, *d.prior_plan, g), rule,
-                       FlippedLanes(d.flipped, g));
-      }
+      comparison = CompareRows(d, rule, num_groups, user_row, prior_row);
     }
     tally.Count(comparison, !shares);
   }
@@ -305,9 +339,8 @@ FLEETMAP_INLINE Tally CompareLoop(const Landings& d, std::size_t begin, Tally ta
 
 FLEETMAP_MULTIVERSION Tally CompareLandingsFrom(const Landings& d, std::size_t begin, Tally tally,
                                                 std::uint32_t* shared, std::size_t& num_shared) {
-  const bool one_step = d.user_plan->steps.size() == 1 && d.prior_plan->steps.size() == 1;
-  return one_step ? CompareLoop<true>(d, begin, tally, shared, num_shared)
-                  : CompareLoop<false>(d, begin, tally, shared, num_shared);
+  return d.one_step() ? CompareLoop<true>(d, begin, tally, shared, num_shared)
+                      : CompareLoop<false>(d, begin, tally, shared, num_shared);
 }
 
 #if defined(FLEETMAP_HAVE_AVX2_PATH)
@@ -398,8 +431,7 @@ Tally CompareLandings(const Landings& d, std::uint32_t* shared, std::size_t& num
   num_shared = 0;
 #if defined(FLEETMAP_HAVE_AVX2_PATH)
   static const bool has_avx2 = __builtin_cpu_supports("avx2");
-  const bool one_step = d.user_plan->steps.size() == 1 && d.prior_plan->steps.size() == 1;
-  if (has_avx2 && one_step && allow_avx2.load(std::memory_order_relaxed)) {
+  if (has_avx2 && d.one_step() && allow_avx2.load(std::memory_order_relaxed)) {
     const Tally pairs = CompareOneStepPairsAvx2(d, shared, num_shared);
     return CompareLandingsFrom(d, d.n & ~std::size_t{1}, pairs, shared, num_shared);
   }
@@ -458,12 +490,7 @@ FLEETMAP_MULTIVERSION Tally CompareAccumulated(const Landings& d,
   for (std::size_t b = 0; b < user_rows.size(); ++b) {
     const FixedRatio* user_row = d.user_h + user_rows[b] * d.user_stride;
     const FixedRatio* prior_row = prior_h + b * d.prior_stride;
-    LaneComparison comparison;
-    for (int g = 0; g < num_groups; ++g) {
-      comparison.Add(Gather(user_row, *d.user_plan, g), Gather(prior_row, *d.prior_plan, g), rule,
-                     FlippedLanes(d.flipped, g));
-    }
-    tally.Count(comparison, true);
+    tally.Count(CompareRows(d, rule, num_groups, user_row, prior_row), true);
   }
   return tally;
 }
@@ -478,14 +505,15 @@ void VisibilityMismatchEvaluator::AllowAvx2([[maybe_unused]] bool allowed) {
 
 namespace {
 
-// A table of either side with its Table part filled for map.
+// A table of either side with its Table part filled for map, with room
+// for spare columns after the map's (without evidence in every row).
 template <typename T>
-std::shared_ptr<T> NewTable(const VisibilityMap& map) {
+std::shared_ptr<T> NewTable(const VisibilityMap& map, std::size_t spare) {
   auto table = std::make_shared<T>();
   table->num_cells = map.num_cells();
   table->hex_side_m = map.hex_side_m();
   table->column = ColumnsOf(map);
-  table->stride = RoundUpToLanes(table->column.size());
+  table->stride = RoundUpToLanes(table->column.size() + spare);
   return table;
 }
 
@@ -509,11 +537,11 @@ void FillSeenShares(const FixedRatio* rows, std::size_t num_cells,
     table.seen_share[k] = BaseRate(seen[k], with_evidence[k]);
 }
 
-}  // namespace
+using UserTable = VisibilityMismatchEvaluator::UserTable;
+using PriorTable = VisibilityMismatchEvaluator::PriorTable;
 
-std::shared_ptr<const VisibilityMismatchEvaluator::UserTable>
-VisibilityMismatchEvaluator::CompileUser(const VisibilityMap& user) {
-  auto table = NewTable<UserTable>(user);
+std::shared_ptr<const UserTable> CompileUserTable(const VisibilityMap& user, std::size_t spare) {
+  auto table = NewTable<UserTable>(user, spare);
   UserTable& t = *table;
   t.h.assign((user.num_cells() + 1) * t.stride, kNoEvidence);  // + row -1
   std::int64_t q_min = 0, q_max = -1, r_min = 0, r_max = -1;
@@ -556,14 +584,8 @@ VisibilityMismatchEvaluator::CompileUser(const VisibilityMap& user) {
   return table;
 }
 
-VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& user,
-                                                         const VisibilityMap& prior,
-                                                         double h_threshold)
-    : VisibilityMismatchEvaluator(CompileUser(user), user, prior, h_threshold) {}
-
-std::shared_ptr<const VisibilityMismatchEvaluator::PriorTable>
-VisibilityMismatchEvaluator::CompilePrior(const VisibilityMap& prior) {
-  auto table = NewTable<PriorTable>(prior);
+std::shared_ptr<const PriorTable> CompilePriorTable(const VisibilityMap& prior, std::size_t spare) {
+  auto table = NewTable<PriorTable>(prior, spare);
   PriorTable& t = *table;
   t.x.reserve(prior.num_cells());
   t.y.reserve(prior.num_cells());
@@ -585,10 +607,60 @@ VisibilityMismatchEvaluator::CompilePrior(const VisibilityMap& prior) {
   return table;
 }
 
+// map's counters under id 2k and inferred's under 2k + 1, k = ids[id]
+// (assigned in order of first appearance, map's ids first), in map's cells
+// in its order, then inferred's other cells (RayMaps).
+VisibilityMap WithInferredColumns(const VisibilityMap& map, const VisibilityMap& inferred,
+                                  absl::flat_hash_map<TransmitterId, TransmitterId>& ids) {
+  VisibilityMap out(map.hex_side_m());
+  const auto index = [&ids](TransmitterId id) {
+    const auto k = static_cast<TransmitterId>(ids.size());
+    FLEETMAP_CHECK(k < (TransmitterId{1} << 31), "too many transmitters for inferred columns");
+    return ids.try_emplace(id, k).first->second;
+  };
+  for (const VisibilityMap* part : {&map, &inferred}) {
+    const TransmitterId inferred_bit = part == &inferred ? 1 : 0;
+    for (const VisibilityMap::Cell& cell : part->cells()) {
+      for (const TxCounters& c : cell.counters) {
+        out.Add(cell.cell, 2 * index(c.id) + inferred_bit, c.seen, c.not_seen);
+      }
+    }
+  }
+  return out;
+}
+
+// The column of transmitter id's observed (or inferred) counters in a table
+// of a map made by WithInferredColumns, -1 if it has none.
+int InferredMapColumn(const VisibilityMismatchEvaluator::Table& table,
+                      const absl::flat_hash_map<TransmitterId, TransmitterId>& ids,
+                      TransmitterId id, bool inferred) {
+  const auto k = ids.find(id);
+  if (k == ids.end()) return -1;
+  const auto column = table.column.find(2 * k->second + (inferred ? 1 : 0));
+  return column == table.column.end() ? -1 : column->second;
+}
+
+}  // namespace
+
+std::shared_ptr<const UserTable> VisibilityMismatchEvaluator::CompileUser(
+    const VisibilityMap& user) {
+  return CompileUserTable(user, 0);
+}
+
+std::shared_ptr<const PriorTable> VisibilityMismatchEvaluator::CompilePrior(
+    const VisibilityMap& prior) {
+  return CompilePriorTable(prior, 0);
+}
+
+VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& user,
+                                                         const VisibilityMap& prior,
+                                                         double h_threshold)
+    : VisibilityMismatchEvaluator(CompileUser(user), user, prior, h_threshold) {}
+
 VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(
     std::shared_ptr<const UserTable> user_table, const VisibilityMap& user,
     const VisibilityMap& prior, double h_threshold, std::shared_ptr<const PriorTable> prior_table)
-    : user_(user),
+    : user_(&user),
       threshold_(h_threshold),
       table_(std::move(user_table)),
       prior_(prior_table != nullptr ? std::move(prior_table) : CompilePrior(prior)) {
@@ -598,41 +670,130 @@ VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(
                  "the user table is not the user map's");
   FLEETMAP_CHECK(prior_->num_cells == prior.num_cells() && prior_->hex_side_m == prior.hex_side_m(),
                  "the prior table is not the prior map's");
-  rows_.resize(prior.num_cells());
-  landed_.resize(user.num_cells() + 1);
-  shared_.resize(prior.num_cells() + 1);
-  scratch_.slots.assign(user.num_cells(), Slot{});
+  AllocateScratch(prior.num_cells());
 }
 
-VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
-    const Rigid2d& user_from_prior, std::span<const Association> associations) {
+namespace {
+
+// A side's size and hex size of its map (RaySide).
+void DescribeSide(const VisibilityMap& map, const VisibilityMap& inferred,
+                  VisibilityMismatchEvaluator::RaySide& side) {
+  FLEETMAP_CHECK(inferred.hex_side_m() == map.hex_side_m(),
+                 "inferred counters of another hex size than their map's");
+  side.of_cells = map.num_cells();
+  side.of_hex_side_m = map.hex_side_m();
+}
+
+}  // namespace
+
+std::shared_ptr<const VisibilityMismatchEvaluator::RayUserSide>
+VisibilityMismatchEvaluator::CompileRayUser(const VisibilityMap& user,
+                                            const VisibilityMap& user_inferred) {
+  auto side = std::make_shared<RayUserSide>();
+  DescribeSide(user, user_inferred, *side);
+  side->map = WithInferredColumns(user, user_inferred, side->ids);
+  side->table = CompileUserTable(side->map, 1);  // 1 spare: the column without evidence
+  return side;
+}
+
+std::shared_ptr<const VisibilityMismatchEvaluator::RayPriorSide>
+VisibilityMismatchEvaluator::CompileRayPrior(const VisibilityMap& prior,
+                                             const VisibilityMap& prior_inferred) {
+  auto side = std::make_shared<RayPriorSide>();
+  DescribeSide(prior, prior_inferred, *side);
+  side->table = CompilePriorTable(WithInferredColumns(prior, prior_inferred, side->ids), 1);
+  return side;
+}
+
+VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(const VisibilityMap& user,
+                                                         const VisibilityMap& user_inferred,
+                                                         const VisibilityMap& prior,
+                                                         const VisibilityMap& prior_inferred,
+                                                         double h_threshold)
+    : VisibilityMismatchEvaluator(CompileRayUser(user, user_inferred),
+                                  CompileRayPrior(prior, prior_inferred), h_threshold) {}
+
+VisibilityMismatchEvaluator::VisibilityMismatchEvaluator(std::shared_ptr<const RayUserSide> user,
+                                                         std::shared_ptr<const RayPriorSide> prior,
+                                                         double h_threshold)
+    : ray_user_(std::move(user)), ray_prior_(std::move(prior)), threshold_(h_threshold) {
+  FLEETMAP_CHECK(ray_user_ != nullptr && ray_prior_ != nullptr, "a ray side is missing");
+  FLEETMAP_CHECK(ray_user_->of_hex_side_m == ray_prior_->of_hex_side_m,
+                 "maps of different hex sizes");
+  user_ = &ray_user_->map;
+  table_ = ray_user_->table;
+  prior_ = ray_prior_->table;
+  AllocateScratch(prior_->x.size());
+}
+
+void VisibilityMismatchEvaluator::AllocateScratch(std::size_t num_prior_cells) {
+  rows_.resize(num_prior_cells);
+  landed_.resize(user_->num_cells() + 1);
+  shared_.resize(num_prior_cells + 1);
+  scratch_.slots.assign(user_->num_cells(), Slot{});
+}
+
+std::size_t VisibilityMismatchEvaluator::PairColumns(std::span<const Association> associations) {
   // Columns of the associations present in both maps; the others have no
   // evidence on at least one side and never take part.
   std::vector<int>& user_cols = scratch_.user_cols;  // reused: no allocation per candidate
   std::vector<int>& prior_cols = scratch_.prior_cols;
   user_cols.clear();
   prior_cols.clear();
-  for (const Association& a : associations) {
-    const auto u = table_->column.find(a.user_id);
-    const auto p = prior_->column.find(a.prior_id);
-    if (u == table_->column.end() || p == prior_->column.end()) continue;
-    user_cols.push_back(u->second);
-    prior_cols.push_back(p->second);
-  }
-  const std::size_t num_pairs = user_cols.size();
-  VisibilityMismatch result;
-  if (num_pairs == 0 || user_.empty()) return result;
+  scratch_.user_inferred_cols.clear();
+  scratch_.prior_inferred_cols.clear();
   std::vector<std::int16_t>& flipped = scratch_.flipped;
-  flipped.assign(RoundUpToLanes(num_pairs), 0);
-  for (std::size_t k = 0; k < num_pairs && base_rate_; ++k) {
-    flipped[k] =
-        UsuallyUnseen(table_->seen_share[user_cols[k]], prior_->seen_share[prior_cols[k]]) ? -1 : 0;
+  flipped.clear();
+  // Usually unseen by the base rates of the observed counters (an id a map
+  // holds no column for has a rate of 1, as UsuallyUnseenPairs has it).
+  const auto flip = [&](int user_col, int prior_col) {
+    const double user_share = user_col < 0 ? 1.0 : table_->seen_share[user_col];
+    const double prior_share = prior_col < 0 ? 1.0 : prior_->seen_share[prior_col];
+    flipped.push_back(base_rate_ && UsuallyUnseen(user_share, prior_share) ? -1 : 0);
+  };
+  for (const Association& a : associations) {
+    if (ray_user_ == nullptr) {
+      const auto u = table_->column.find(a.user_id);
+      const auto p = prior_->column.find(a.prior_id);
+      if (u == table_->column.end() || p == prior_->column.end()) continue;
+      user_cols.push_back(u->second);
+      prior_cols.push_back(p->second);
+      flip(u->second, p->second);
+      continue;
+    }
+    const int uo = InferredMapColumn(*table_, ray_user_->ids, a.user_id, false);
+    const int ui = InferredMapColumn(*table_, ray_user_->ids, a.user_id, true);
+    const int po = InferredMapColumn(*prior_, ray_prior_->ids, a.prior_id, false);
+    const int pi = InferredMapColumn(*prior_, ray_prior_->ids, a.prior_id, true);
+    // A pair takes part only where one side observed and the other has a ratio.
+    if ((uo < 0 && po < 0) || (uo < 0 && ui < 0) || (po < 0 && pi < 0)) continue;
+    const auto or_none = [](int column, const Table& table) {
+      return column >= 0 ? column : static_cast<int>(table.column.size());  // the spare column
+    };
+    user_cols.push_back(or_none(uo, *table_));
+    scratch_.user_inferred_cols.push_back(or_none(ui, *table_));
+    prior_cols.push_back(or_none(po, *prior_));
+    scratch_.prior_inferred_cols.push_back(or_none(pi, *prior_));
+    flip(uo, po);
   }
-  PlanGather(user_cols, user_plan_);
-  PlanGather(prior_cols, prior_plan_);
+  flipped.resize(RoundUpToLanes(user_cols.size()), 0);
+  return user_cols.size();
+}
+
+VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
+    const Rigid2d& user_from_prior, std::span<const Association> associations) {
+  const std::size_t num_pairs = PairColumns(associations);
+  VisibilityMismatch result;
+  if (num_pairs == 0 || user_->empty()) return result;
+  PlanGather(scratch_.user_cols, user_plan_);
+  PlanGather(scratch_.prior_cols, prior_plan_);
+  if (ray_user_ != nullptr) {
+    PlanGather(scratch_.user_inferred_cols, user_inferred_plan_);
+    PlanGather(scratch_.prior_inferred_cols, prior_inferred_plan_);
+  }
 
   // Pass 1 (step 2): move every prior hexagon centre onto the fixed grid.
-  const CellMover mover(user_.grid(), user_from_prior);
+  const CellMover mover(user_->grid(), user_from_prior);
   const std::size_t num_prior = prior_->x.size();
   if (table_->dense) {
     const DenseLanding landing{.x = prior_->x.data(),
@@ -661,8 +822,8 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
     }
   } else {
     for (std::size_t i = 0; i < num_prior; ++i) {
-      const auto row =
-          static_cast<std::int32_t>(user_.IndexOf(CellKey(mover.Land(prior_->x[i], prior_->y[i]))));
+      const auto row = static_cast<std::int32_t>(
+          user_->IndexOf(CellKey(mover.Land(prior_->x[i], prior_->y[i]))));
       rows[i] = row;
       ++landed[row + 1];
     }
@@ -670,17 +831,20 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
   landed[0] = 0;  // the ones landing nowhere (a byte that may have wrapped) share nothing
 
   // Pass 2 (step 3): compare where one prior hexagon landed.
-  const Landings landings{.rows = rows_.data(),
-                          .n = num_prior,
-                          .landed = landed_.data(),
-                          .user_h = table_->h.data() + table_->stride,
-                          .user_stride = table_->stride,
-                          .prior_h = prior_->h.data(),
-                          .prior_stride = prior_->stride,
-                          .user_plan = &user_plan_,
-                          .prior_plan = &prior_plan_,
-                          .threshold = &threshold_,
-                          .flipped = flipped.data()};
+  const Landings landings{
+      .rows = rows_.data(),
+      .n = num_prior,
+      .landed = landed_.data(),
+      .user_h = table_->h.data() + table_->stride,
+      .user_stride = table_->stride,
+      .prior_h = prior_->h.data(),
+      .prior_stride = prior_->stride,
+      .user_plan = &user_plan_,
+      .prior_plan = &prior_plan_,
+      .threshold = &threshold_,
+      .flipped = scratch_.flipped.data(),
+      .user_inferred_plan = ray_user_ != nullptr ? &user_inferred_plan_ : nullptr,
+      .prior_inferred_plan = ray_user_ != nullptr ? &prior_inferred_plan_ : nullptr};
   std::size_t num_shared = 0;
   Tally tally = CompareLandings(landings, shared_.data(), num_shared);
 

@@ -42,7 +42,8 @@ namespace fleetmap {
 // single landings are compared two hexagons per 256-bit vector. All give
 // the same result.
 //
-// Holds references to both maps, which must outlive it. Not thread safe
+// Holds references to both maps, which must outlive it (not with rays,
+// below). Not thread safe
 // (Evaluate reuses scratch buffers).
 class VisibilityMismatchEvaluator {
  public:
@@ -99,6 +100,54 @@ class VisibilityMismatchEvaluator {
                               double h_threshold,
                               std::shared_ptr<const PriorTable> prior_table = nullptr);
 
+  // With visibility inferred along rays (RayInference of each map, in its
+  // own frame; MatchingOptions::ray_reach_m without ray_once_per_visit):
+  // Evaluate returns exactly
+  //   ComputeVisibilityMismatch(
+  //       WithInferredWhereOtherObserved(user, user_inferred, moved, associations, true),
+  //       WithInferredWhereOtherObserved(moved, TransformVisibilityMap(prior_inferred,
+  //           user_from_prior), user, associations, false),
+  //       associations, h)
+  // with moved = TransformVisibilityMap(prior, user_from_prior), for
+  // inferred counters of whole visits, as RayInference makes them (whole
+  // numbers sum alike in any order). Each side's table holds its map's
+  // cells and its inferred ones, with an observed and an inferred column per
+  // transmitter and a column without evidence; per pair and hexagon a side
+  // shows its observed ratio, else its inferred one where the other side
+  // observed the pair's transmitter (never an inferred one against an
+  // inferred one). The portable loops only (no one-step or AVX2 loop).
+  // Keeps no reference to the four maps.
+  VisibilityMismatchEvaluator(const VisibilityMap& user, const VisibilityMap& user_inferred,
+                              const VisibilityMap& prior, const VisibilityMap& prior_inferred,
+                              double h_threshold);
+
+  // The two sides of the ray constructor's tables, each a function of one
+  // map and its inferred counters alone, so that they can be made once per
+  // map and serve every pair it is in (the merger's reference map against
+  // every agent's revision; an agent's map on the decoding thread). ids: the
+  // index k of every transmitter id, whose observed counters the side's
+  // table holds under id 2k and inferred ones under 2k + 1; of_cells and
+  // of_hex_side_m: the map's own size, to check a side against its map.
+  struct RaySide {
+    std::size_t of_cells = 0;
+    double of_hex_side_m = 0.0;
+    absl::flat_hash_map<TransmitterId, TransmitterId> ids;
+  };
+  struct RayUserSide : RaySide {
+    VisibilityMap map{1.0};  // the user map with its inferred counters
+    std::shared_ptr<const UserTable> table;
+  };
+  struct RayPriorSide : RaySide {
+    std::shared_ptr<const PriorTable> table;
+  };
+  static std::shared_ptr<const RayUserSide> CompileRayUser(const VisibilityMap& user,
+                                                           const VisibilityMap& user_inferred);
+  static std::shared_ptr<const RayPriorSide> CompileRayPrior(const VisibilityMap& prior,
+                                                             const VisibilityMap& prior_inferred);
+  // The ray constructor on sides made before, neither null.
+  VisibilityMismatchEvaluator(std::shared_ptr<const RayUserSide> user,
+                              std::shared_ptr<const RayPriorSide> prior, double h_threshold);
+
   VisibilityMismatch Evaluate(const Rigid2d& user_from_prior,
                               std::span<const Association> associations);
 
@@ -136,6 +185,7 @@ class VisibilityMismatchEvaluator {
     std::vector<double> seen, not_seen;      // accumulated W_Y, W_N rows per collided row
     std::vector<FixedRatio> ratios;          // their fixed-point H ratios
     std::vector<int> user_cols, prior_cols;  // columns of the candidate's pairs
+    std::vector<int> user_inferred_cols, prior_inferred_cols;  // with rays: their inferred ones
     std::vector<std::int16_t> flipped;       // per pair, padded to kLanes: -1 if flipped
   };
   struct GatherPlan {
@@ -144,7 +194,13 @@ class VisibilityMismatchEvaluator {
   };
 
  private:
-  const VisibilityMap& user_;
+  void AllocateScratch(std::size_t num_prior_cells);
+  // Fills the columns of the candidate's pairs (Scratch) and returns how many.
+  std::size_t PairColumns(std::span<const Association> associations);
+
+  std::shared_ptr<const RayUserSide> ray_user_;  // with rays only
+  std::shared_ptr<const RayPriorSide> ray_prior_;
+  const VisibilityMap* user_;  // the user map, or ray_user_->map
   FixedThreshold threshold_;
   bool base_rate_ = false;
 
@@ -158,6 +214,7 @@ class VisibilityMismatchEvaluator {
   std::vector<std::uint32_t> shared_;  // prior hexagons sharing their landing cell
   Scratch scratch_;
   GatherPlan user_plan_, prior_plan_;
+  GatherPlan user_inferred_plan_, prior_inferred_plan_;  // with rays
 };
 
 }  // namespace fleetmap

@@ -140,7 +140,8 @@ VisibilityMap WithInferredWhereOtherObserved(const VisibilityMap& map,
     const TransmitterId mine = user_side ? a.user_id : a.prior_id;
     const TransmitterId theirs = user_side ? a.prior_id : a.user_id;
     for (const VisibilityMap::Cell& cell : other.cells()) {
-      if (!Observed(other, cell.cell, theirs) || map.Counter(cell.cell, mine).has_value()) continue;
+      // out: map's own evidence, or this id's counter added for another association
+      if (!Observed(other, cell.cell, theirs) || Observed(out, cell.cell, mine)) continue;
       const std::optional<TxCounters> guess = inferred.Counter(cell.cell, mine);
       if (guess) out.Add(cell.cell, mine, guess->seen, guess->not_seen);
     }

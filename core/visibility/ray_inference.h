@@ -88,7 +88,8 @@ std::vector<RayVisit> TransformRayVisits(std::span<const RayVisit> visits, const
 // or the prior map moved into the user frame) with, for every association,
 // the counters inferred for its transmitter (inferred: RayInference of the
 // same map, moved likewise) added in the hexagons where the other side
-// observed the associated transmitter and map holds none of its own. So an
+// observed the associated transmitter and map holds no evidence of its own
+// (W_Y + W_N > 0; added once where several associations name it). So an
 // inferred counter is only ever compared with an observed one, never with
 // another inferred one, and every compared hexagon rests on at least one
 // visit. user_side: map holds the user's ids (Association::user_id), other

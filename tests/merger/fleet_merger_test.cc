@@ -410,17 +410,14 @@ TEST_F(FleetMergerTest, AFastUpdateKeepsNoCounterUnderAGlobalIdThatIsGone) {
 // (PrepareAgentMap); a merger given them decides, reports and sums exactly
 // as one that makes them itself, on the fast path, the full match and
 // settling. With SubmitInput::kAny, which may reorder a map's cells, the
-// tables are dropped, and the result is the same too.
+// tables are dropped, and the result is the same too. Also with visibility
+// inferred along rays, whose tables are the maps' ray sides (with the
+// merger's reference side made once per revision).
 TEST_F(FleetMergerTest, PreparedMapsGiveTheResultOfPlainOnes) {
   const auto decoded = [](HybridMap map) {
     Result<HybridMap> canonical = FromProto(ToProto(map));  // as dds::FromIdl makes it
     EXPECT_TRUE(canonical.has_value());
     return std::move(*canonical);
-  };
-  const auto prepared = [&](std::vector<HybridMap> maps, bool decode) {
-    std::vector<PreparedAgentMap> out;
-    for (HybridMap& m : maps) out.push_back(PrepareAgentMap(decode ? decoded(std::move(m)) : m));
-    return out;
   };
   const auto plain = [&](std::vector<HybridMap> maps) {
     for (HybridMap& m : maps) m = decoded(std::move(m));
@@ -432,22 +429,39 @@ TEST_F(FleetMergerTest, PreparedMapsGiveTheResultOfPlainOnes) {
       {{View(1, 2, 0.8)}, SubmitMode::kFast},
       {{View(0, 2, 0.9), View(2, 2, 1.0)}, SubmitMode::kFast},
   };
-  FleetMerger with_tables(options_), without(options_), any_input(options_);
-  for (std::size_t k = 0; k < steps.size(); ++k) {
-    const auto& [maps, mode] = steps[k];
-    const auto a = with_tables.Submit(prepared(maps, true), mode, SubmitInput::kDecoded);
-    const auto b = without.Submit(plain(maps), mode, SubmitInput::kDecoded);
-    // Tables of the maps in the order they were made, not canonical.
-    const auto c = any_input.Submit(prepared(maps, false), mode, SubmitInput::kAny);
-    EXPECT_EQ(a, b) << "step " << k;
-    EXPECT_EQ(a, c) << "step " << k;
-    EXPECT_EQ(with_tables.provisional(), mode == SubmitMode::kFast && k >= 2) << "step " << k;
-    EXPECT_TRUE(Content(with_tables.merged()) == Content(without.merged())) << "step " << k;
-    EXPECT_TRUE(Content(with_tables.merged()) == Content(any_input.merged())) << "step " << k;
+  for (const bool rays : {false, true}) {
+    MergerOptions options = options_;
+    if (rays) {
+      options.matching.ray_reach_m = 2.0;
+      options.matching.ray_not_seen_only = true;
+    }
+    const auto prepared = [&](std::vector<HybridMap> maps, bool decode) {
+      std::vector<PreparedAgentMap> out;
+      for (HybridMap& m : maps) {
+        out.push_back(PrepareAgentMap(decode ? decoded(std::move(m)) : m, options.matching));
+        EXPECT_EQ(out.back().prior_table == nullptr, rays);
+        EXPECT_EQ(out.back().ray_prior != nullptr, rays);
+      }
+      return out;
+    };
+    FleetMerger with_tables(options), without(options), any_input(options);
+    for (std::size_t k = 0; k < steps.size(); ++k) {
+      const auto& [maps, mode] = steps[k];
+      const std::string label = "step " + std::to_string(k) + (rays ? " with rays" : "");
+      const auto a = with_tables.Submit(prepared(maps, true), mode, SubmitInput::kDecoded);
+      const auto b = without.Submit(plain(maps), mode, SubmitInput::kDecoded);
+      // Tables of the maps in the order they were made, not canonical.
+      const auto c = any_input.Submit(prepared(maps, false), mode, SubmitInput::kAny);
+      EXPECT_EQ(a, b) << label;
+      EXPECT_EQ(a, c) << label;
+      EXPECT_EQ(with_tables.provisional(), mode == SubmitMode::kFast && k >= 2) << label;
+      EXPECT_TRUE(Content(with_tables.merged()) == Content(without.merged())) << label;
+      EXPECT_TRUE(Content(with_tables.merged()) == Content(any_input.merged())) << label;
+    }
+    EXPECT_EQ(with_tables.placement().size(), 3u) << rays;
+    EXPECT_EQ(with_tables.Settle(), without.Settle()) << rays;
+    EXPECT_TRUE(Content(with_tables.merged()) == Content(without.merged())) << rays;
   }
-  EXPECT_EQ(with_tables.placement().size(), 3u);
-  EXPECT_EQ(with_tables.Settle(), without.Settle());
-  EXPECT_TRUE(Content(with_tables.merged()) == Content(without.merged()));
 }
 
 TEST_F(FleetMergerTest, FastUpdatesFallBackToTheFullMatchWhenTheyDoNotApply) {

@@ -14,7 +14,7 @@ PreparedAgentMap Map(const std::string& agent, std::uint64_t revision) {
   map.revision = revision;
   map.visibility = VisibilityMap(1.0);
   map.visibility.Add({0, 0}, 1, static_cast<double>(revision), 0.0);
-  return PrepareAgentMap(std::move(map));
+  return PrepareAgentMap(std::move(map), MatchingOptions{});
 }
 
 TEST(PendingMapsTest, KeepsEachAgentsHighestRevisionAndEveryRefusal) {
@@ -76,7 +76,8 @@ TEST(PendingMapsTest, APutFromAnotherThreadIsTakenWhole) {
   });
   std::uint64_t last_odd = 0, last_even = 0;
   while (last_odd < kRevisions - 1 || last_even < kRevisions) {
-    for (const auto& [map, table] : pending.Take().maps) {
+    for (const PreparedAgentMap& prepared : pending.Take().maps) {
+      const HybridMap& map = prepared.map;
       std::uint64_t& last = map.agent_id == "odd" ? last_odd : last_even;
       EXPECT_GT(map.revision, last);  // each agent's revisions only grow
       EXPECT_EQ(map.visibility.Counter({0, 0}, 1)->seen, static_cast<double>(map.revision));

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/visibility/ray_inference.h"
 #include "tests/testing/test_maps.h"
 
 namespace fleetmap {
@@ -216,6 +217,89 @@ TEST(VisibilityMismatchEvaluatorTest, EqualsReferenceForFractionalCounters) {
                             "trial " + std::to_string(trial) + " k " + std::to_string(k));
     }
   }
+}
+
+// The map's counters as whole visits, as RayInference infers them: W_Y = 1
+// where the counters lean to seen, else W_N = 1.
+VisibilityMap WholeVisits(const VisibilityMap& map) {
+  VisibilityMap out(map.hex_side_m());
+  for (const VisibilityMap::Cell& cell : map.cells()) {
+    for (const TxCounters& t : cell.counters) {
+      const bool seen = t.seen >= t.not_seen;
+      out.Add(cell.cell, t.id, seen ? 1.0 : 0.0, seen ? 0.0 : 1.0);
+    }
+  }
+  return out;
+}
+
+// With visibility inferred along rays the evaluator equals the direct
+// metric on both sides completed where the other observed
+// (WithInferredWhereOtherObserved), with and without the base rate and
+// AVX2, for inferred counters anywhere: in hexagons the map holds no
+// counters in, ones where it holds the transmitter's own (which win), and
+// where it holds a counter without evidence; pairs whose user transmitter
+// is only inferred, whose prior one is only observed, and in a second group
+// of lanes. Each transmitter in one pair at most, as the matching associates
+// them (with one in two pairs, the direct sides can hold an inferred counter
+// for each pair's sake and compare the two, which the evaluator never does).
+// Without the inferred counters it also equals the
+// plain evaluator, and with them the result differs (else this test could
+// not tell whether they were used).
+TEST(VisibilityMismatchEvaluatorTest, WithRaysEqualsTheDirectMetricOnBothSidesCompleted) {
+  std::mt19937 rng(53);
+  const std::vector<TransmitterId> user_ids = Ids(0, 9), prior_ids = Ids(100, 15);
+  std::vector<TransmitterId> user_inferred_ids = Ids(0, 9), prior_inferred_ids = Ids(100, 14);
+  user_inferred_ids.push_back(20);  // only inferred
+  int differs = 0;
+  for (int trial = 0; trial < 16; ++trial) {
+    const double side = trial % 3 == 0 ? 0.5 : 1.0;
+    VisibilityMap user = testing::RandomVisibilityMap(rng, side, 300, user_ids, true);
+    user.Add(user.cells()[5].cell, 30, 0.0, 0.0);  // a counter without evidence
+    const VisibilityMap prior = testing::RandomVisibilityMap(rng, side, 300, prior_ids, true);
+    // Inferred over a wider disc than the maps: inside and outside them.
+    VisibilityMap user_inferred =
+        WholeVisits(testing::RandomVisibilityMap(rng, side, 500, user_inferred_ids, true));
+    user_inferred.Add(user.cells()[5].cell, 30, 1.0, 0.0);
+    const VisibilityMap prior_inferred =
+        WholeVisits(testing::RandomVisibilityMap(rng, side, 500, prior_inferred_ids, true));
+    std::vector<Association> pairs{{0, 100}, {1, 101}, {2, 102}, {20, 103}, {30, 104}, {5, 108}};
+    if (trial % 2 == 1) {  // a second group of lanes, unknown ids
+      pairs.insert(pairs.end(), {{3, 106}, {4, 107}, {6, 109}, {7, 110}, {8, 111}});
+      pairs.push_back({40, 113});
+      pairs.push_back({41, 999});
+    }
+    VisibilityMismatchEvaluator plain(user, prior, 0.3);
+    VisibilityMismatchEvaluator empty_rays(user, VisibilityMap(side), prior, VisibilityMap(side),
+                                           0.3);
+    VisibilityMismatchEvaluator rays(user, user_inferred, prior, prior_inferred, 0.3);
+    for (const bool base_rate : {false, true}) {
+      plain.JudgeInformativeByBaseRate(base_rate);
+      empty_rays.JudgeInformativeByBaseRate(base_rate);
+      rays.JudgeInformativeByBaseRate(base_rate);
+      const std::vector<std::uint8_t> flips =
+          base_rate ? UsuallyUnseenPairs(user, prior, pairs) : std::vector<std::uint8_t>{};
+      for (int k = 0; k < 3; ++k) {
+        const Rigid2d user_from_prior = testing::RandomRigid(rng, 2.0);
+        const VisibilityMap moved = TransformVisibilityMap(prior, user_from_prior);
+        const VisibilityMismatch reference = ComputeVisibilityMismatch(
+            WithInferredWhereOtherObserved(user, user_inferred, moved, pairs, true),
+            WithInferredWhereOtherObserved(
+                moved, TransformVisibilityMap(prior_inferred, user_from_prior), user, pairs, false),
+            pairs, 0.3, flips);
+        const std::string label = "trial " + std::to_string(trial) + " base rate " +
+                                  std::to_string(base_rate) + " k " + std::to_string(k);
+        EXPECT_EQ(rays.Evaluate(user_from_prior, pairs), reference) << label;
+        VisibilityMismatchEvaluator::AllowAvx2(false);
+        EXPECT_EQ(rays.Evaluate(user_from_prior, pairs), reference) << label << " (portable)";
+        VisibilityMismatchEvaluator::AllowAvx2(true);
+        const VisibilityMismatch without = plain.Evaluate(user_from_prior, pairs);
+        EXPECT_EQ(empty_rays.Evaluate(user_from_prior, pairs), without) << label;
+        EXPECT_GT(without.n_common, 0) << label;
+        differs += !(reference == without);
+      }
+    }
+  }
+  EXPECT_GE(differs, 80);  // of 96
 }
 
 // A user map spread so thin that its bounding box is far larger than the map

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 #include "core/map/hybrid_map.h"
 #include "core/matching/check_stage.h"
 #include "core/matching/matching_options.h"
+#include "tests/testing/test_maps.h"
 
 namespace fleetmap {
 namespace {
@@ -179,6 +181,59 @@ TEST(RayInferenceCheckStageTest, MapsWithoutCommonHexagonsAreComparedAlongTheRay
   const VisibilityMismatch at_turned = rays.Evaluate(turned, pairs);
   EXPECT_GE(at_turned.n_common, 1);
   EXPECT_EQ(at_turned.n_marked, at_turned.n_common);  // seen where the user saw it not
+}
+
+// The check stage's meter with rays (the fused evaluator's ray tables)
+// measures what the direct metric measures on both sides completed along
+// the rays (RayInference, WithInferredWhereOtherObserved), for both halves
+// of the rays and for the not-seen half alone, judged against the base rate
+// or not, on random maps with transmitters among their hexagons.
+TEST(RayInferenceCheckStageTest, TheMeterWithRaysEqualsTheDirectMetricOnBothSidesCompleted) {
+  std::mt19937 rng(57);
+  std::uniform_real_distribution<double> coordinate(-6.0, 6.0);
+  const auto random_map = [&](TransmitterId first) {
+    HybridMap map;
+    std::vector<TransmitterId> ids;
+    for (TransmitterId id = first; id < first + 5; ++id) {
+      ids.push_back(id);
+      map.transmitters.push_back(At(id, coordinate(rng), coordinate(rng), id % 5 == 4 ? 2.0 : 0.2));
+    }
+    map.visibility = testing::RandomVisibilityMap(rng, 1.0, 250, ids, true);
+    return map;
+  };
+  const std::vector<Association> pairs{{0, 10}, {1, 11}, {2, 12}, {3, 13}, {4, 14}};
+  int inferred = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const HybridMap user = random_map(0), prior = random_map(10);
+    MatchingOptions options;
+    options.ray_reach_m = 2.0 + trial % 3;
+    options.ray_not_seen_only = trial % 2 == 1;
+    options.informative_by_base_rate = trial % 4 >= 2;
+    RayInferenceOptions rays;
+    rays.reach_m = options.ray_reach_m;
+    rays.not_seen_only = options.ray_not_seen_only;
+    const VisibilityMap user_inferred = RayInference(user.visibility, user.transmitters, rays);
+    const VisibilityMap prior_inferred = RayInference(prior.visibility, prior.transmitters, rays);
+    inferred += user_inferred.num_cells() > 0 && prior_inferred.num_cells() > 0;
+    const std::vector<std::uint8_t> flips =
+        options.informative_by_base_rate
+            ? UsuallyUnseenPairs(user.visibility, prior.visibility, pairs)
+            : std::vector<std::uint8_t>{};
+    MismatchMeter meter(user, prior, options);
+    for (int k = 0; k < 4; ++k) {
+      const Rigid2d user_from_prior = testing::RandomRigid(rng, 2.0);
+      const VisibilityMap moved = TransformVisibilityMap(prior.visibility, user_from_prior);
+      const VisibilityMismatch expected = ComputeVisibilityMismatch(
+          WithInferredWhereOtherObserved(user.visibility, user_inferred, moved, pairs, true),
+          WithInferredWhereOtherObserved(moved,
+                                         TransformVisibilityMap(prior_inferred, user_from_prior),
+                                         user.visibility, pairs, false),
+          pairs, options.h_threshold, flips);
+      EXPECT_EQ(meter.Evaluate(user_from_prior, pairs), expected)
+          << "trial " << trial << " k " << k;
+    }
+  }
+  EXPECT_EQ(inferred, 8);  // every trial inferred counters on both sides
 }
 
 // With ray_once_per_visit a visit is compared once, at the nearest hexagon
