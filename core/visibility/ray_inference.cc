@@ -19,11 +19,10 @@ namespace {
 constexpr std::uint8_t kSeenVote = 1;
 constexpr std::uint8_t kNotSeenVote = 2;
 
-}  // namespace
-
-RayInferenceResult InferAlongRays(const VisibilityMap& map,
-                                  std::span<const Transmitter> transmitters,
-                                  const RayInferenceOptions& options) {
+// InferAlongRays, with the visits only if keep_visits (RayInference drops
+// them: they are WithInferredOncePerVisit's alone).
+RayInferenceResult Infer(const VisibilityMap& map, std::span<const Transmitter> transmitters,
+                         const RayInferenceOptions& options, bool keep_visits) {
   RayInferenceResult result{VisibilityMap(map.hex_side_m()), {}};
   const double reach_m = options.reach_m;
   if (!(reach_m > 0.0)) return result;
@@ -59,15 +58,19 @@ RayInferenceResult InferAlongRays(const VisibilityMap& map,
       const double sign = seen ? -1.0 : 1.0;
       const double limit = seen ? std::min(reach_m, range) : reach_m;
       std::vector<std::size_t> ray;
+      // Steps of a quarter side cross each hexagon several times in a row;
+      // a straight ray never comes back into a hexagon it left.
+      HexCell previous = cell.cell;
       for (double s = step; s <= limit; s += step) {
         const HexCell crossed = grid.PointToCell(centre + sign * s * direction);
-        if (crossed == cell.cell) continue;
+        if (crossed == previous) continue;
+        previous = crossed;
         if (map.Counter(crossed, t.id).has_value()) continue;  // its own counters stand
         const auto key = std::pair(CellKey(crossed), t.id);
         const auto [it, added] = vote_index.emplace(key, votes.size());
         if (added) votes.emplace_back(key, 0);
         votes[it->second].second |= seen ? kSeenVote : kNotSeenVote;
-        if (ray.empty() || ray.back() != it->second) ray.push_back(it->second);
+        if (keep_visits) ray.push_back(it->second);
       }
       if (ray.empty()) continue;
       result.visits.push_back({cell.cell, t.id, {}});
@@ -97,9 +100,17 @@ RayInferenceResult InferAlongRays(const VisibilityMap& map,
   return result;
 }
 
+}  // namespace
+
+RayInferenceResult InferAlongRays(const VisibilityMap& map,
+                                  std::span<const Transmitter> transmitters,
+                                  const RayInferenceOptions& options) {
+  return Infer(map, transmitters, options, /*keep_visits=*/true);
+}
+
 VisibilityMap RayInference(const VisibilityMap& map, std::span<const Transmitter> transmitters,
                            const RayInferenceOptions& options) {
-  return InferAlongRays(map, transmitters, options).inferred;
+  return Infer(map, transmitters, options, /*keep_visits=*/false).inferred;
 }
 
 std::vector<RayVisit> TransformRayVisits(std::span<const RayVisit> visits, const HexGrid& grid,
