@@ -7,7 +7,8 @@
 # scripts/slam_options_study.py writes the set's page: per scene and seed
 # set, the check-stage rows at 1 m (wrong merges, evidence bound, merged
 # right) and the merges placed wrong, one column per variant. Two runs at a
-# time, 15-90 s each: about 30 minutes on 2 cores per set.
+# time, 15-90 s each: about 30 minutes on 2 cores per set (slack: about
+# 20, since the rays are measured on the fused evaluator).
 #   scripts/run-ray-study.sh          # docs/evaluation/ray_study.md: without
 #       rays, --ray-reach 2 and 5 (seen towards the transmitter and not seen
 #       behind), and each with --ray-seen-only (the seen half alone)
@@ -17,6 +18,9 @@
 #       at 2 and 5 m, and the separated selection's rivals counted whatever
 #       they associate (--separation-association-slack 99) without rays and
 #       with the not-seen half at 2 m
+#   scripts/run-ray-study.sh slack    # docs/evaluation/ray_study_slack.md:
+#       the not-seen half with the rivals counted whatever they associate
+#       at 2 m (config/matching-rays.txtpb's), 3 m and 5 m
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/eval-jobs.sh
@@ -30,7 +34,9 @@ declare -A flags=([no-rays]="" [ray-2]="--ray-reach 2" [ray-5]="--ray-reach 5"
   [ray-2-not-seen]="--ray-reach 2 --ray-not-seen-only"
   [ray-5-not-seen]="--ray-reach 5 --ray-not-seen-only"
   [slack-99]="--separation-association-slack 99"
-  [ray-2-not-seen-slack-99]="--ray-reach 2 --ray-not-seen-only --separation-association-slack 99")
+  [ray-2-not-seen-slack-99]="--ray-reach 2 --ray-not-seen-only --separation-association-slack 99"
+  [ray-3-not-seen-slack-99]="--ray-reach 3 --ray-not-seen-only --separation-association-slack 99"
+  [ray-5-not-seen-slack-99]="--ray-reach 5 --ray-not-seen-only --separation-association-slack 99")
 case $set in
   reach)
     names=(no-rays ray-2 ray-5 ray-2-seen ray-5-seen)
@@ -40,8 +46,12 @@ case $set in
     names=(no-rays ray-2-once ray-2-not-seen ray-5-not-seen slack-99 ray-2-not-seen-slack-99)
     out=docs/evaluation/ray_study_halves.md
     ;;
+  slack)
+    names=(ray-2-not-seen-slack-99 ray-3-not-seen-slack-99 ray-5-not-seen-slack-99)
+    out=docs/evaluation/ray_study_slack.md
+    ;;
   *)
-    echo "run-ray-study.sh: unknown set '$set' (reach or halves)" >&2
+    echo "run-ray-study.sh: unknown set '$set' (reach, halves or slack)" >&2
     exit 2
     ;;
 esac

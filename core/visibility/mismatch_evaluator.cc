@@ -609,7 +609,7 @@ std::shared_ptr<const PriorTable> CompilePriorTable(const VisibilityMap& prior, 
 
 // map's counters under id 2k and inferred's under 2k + 1, k = ids[id]
 // (assigned in order of first appearance, map's ids first), in map's cells
-// in its order, then inferred's other cells (RayMaps).
+// in its order, then inferred's other cells (RaySide).
 VisibilityMap WithInferredColumns(const VisibilityMap& map, const VisibilityMap& inferred,
                                   absl::flat_hash_map<TransmitterId, TransmitterId>& ids) {
   VisibilityMap out(map.hex_side_m());
