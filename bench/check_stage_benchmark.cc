@@ -166,9 +166,7 @@ void BM_CheckStageRays(benchmark::State& state) {
 // direct comparison; the baseline of BM_CheckStageRays' variants 0 and 2.
 void BM_CheckStageRaysDirect(benchmark::State& state) {
   const RayScenario r(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  RayInferenceOptions rays;
-  rays.reach_m = r.options.ray_reach_m;
-  rays.not_seen_only = r.options.ray_not_seen_only;
+  const RayInferenceOptions rays = RayOptions(r.options);
   const VisibilityMap user_inferred = RayInference(r.user.visibility, r.user.transmitters, rays);
   const VisibilityMap prior_inferred = RayInference(r.prior.visibility, r.prior.transmitters, rays);
   const std::vector<Association>& pairs = r.s.associations;
