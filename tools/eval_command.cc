@@ -256,6 +256,7 @@ std::string CandidatesJsonLines(const std::vector<TableRow>& rows) {
         candidates.push_back({{"right", c.right},
                               {"associations", c.associations},
                               {"compared", c.compared},
+                              {"observed", c.observed},
                               {"informative", c.informative},
                               {"marked", c.marked},
                               {"unassociated_seen", c.unassociated_seen},
@@ -412,9 +413,9 @@ void RegisterEvalCommand(CLI::App& app, int& exit_code) {
       "directory");
   cmd->add_flag("--candidates", args->options.record_candidates,
                 "also write candidates.jsonl: per check-stage row and pair, every candidate of "
-                "the plain method's list with its evidence (associations, compared, informative "
-                "and marked hexagons, error from the truth, its transform) and how far apart the "
-                "candidates place the prior map, for studying selection rules offline")
+                "the plain method's list with its evidence (associations, compared, observed, "
+                "informative and marked hexagons, error from the truth, its transform) and how far "
+                "apart the candidates place the prior map, for studying selection rules offline")
       ->needs("--out");
   AddMatchingFlags(*cmd, args->matching);
   AddTrackRunFlags(*cmd, args->options);

@@ -74,6 +74,9 @@ void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags) {
   cmd.add_flag("--ray-not-seen-only", flags.values.ray_not_seen_only,
                "--ray-reach: infer only not seen, behind a hexagon, not seen towards the "
                "transmitter");
+  AddValueFlag(cmd, flags, "--min-observed-common", &O::min_observed_common_cells,
+               "--ray-reach: hexagons that both maps observed (compared without an inferred "
+               "ratio) needed to judge a candidate (0: off)");
   cmd.add_flag("--ray-once-per-visit", flags.values.ray_once_per_visit,
                "--ray-reach: compare every visit at most once (at its own hexagon, else at the "
                "nearest along its ray), not in every hexagon its ray reached");

@@ -28,6 +28,8 @@ struct MatchingFlags {
 // --list-size, --h-threshold, --v-threshold, --min-common, --min-informative,
 // --min-common-fraction, --mismatch-test, --bayes-factor, --outsupported-distance,
 // --mismatch-tolerance, --association-margin, --duplicate-distance,
+// --separation-association-slack, --ray-reach, --ray-seen-only,
+// --ray-not-seen-only, --min-observed-common, --ray-once-per-visit,
 // --area-weighted-move, --[no-]informative-by-base-rate and --no-check.
 void AddMatchingFlags(CLI::App& cmd, MatchingFlags& flags);
 

@@ -159,6 +159,7 @@ std::vector<CandidateEvidence> CandidatesEvidence(const EvaluationMap& user_map,
         user.visibility, TransformVisibilityMap(prior.visibility, c.user_from_prior),
         c.associations, options.matching.h_threshold);
     evidence.compared = mismatch.n_common;
+    evidence.observed = mismatch.n_observed;
     evidence.informative = mismatch.n_informative;
     evidence.rotation_error_deg =
         std::abs(NormalizeAngle(c.user_from_prior.angle() - true_user_from_prior.angle())) * 180.0 /

@@ -92,6 +92,7 @@ struct CandidateEvidence {
   // not use (the bound is computed with and without it).
   int unassociated_seen = 0;
   int compared = 0;  // N_hex,common of its visibility check (eq. 3.11)
+  int observed = 0;  // of them, observed in both maps (VisibilityMismatch::n_observed)
   int informative = 0;  // N_informative of its visibility check
   // How far it places the prior map from the truth: rotation error, and the
   // largest displacement of a prior transmitter (FarthestDisplacement).

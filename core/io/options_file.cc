@@ -34,6 +34,9 @@ MatchingOptions ApplyProto(const proto::MatchingOptions& m, MatchingOptions o) {
   if (m.has_ray_seen_only()) o.ray_seen_only = m.ray_seen_only();
   if (m.has_ray_once_per_visit()) o.ray_once_per_visit = m.ray_once_per_visit();
   if (m.has_ray_not_seen_only()) o.ray_not_seen_only = m.ray_not_seen_only();
+  if (m.has_min_observed_common_cells()) {
+    o.min_observed_common_cells = m.min_observed_common_cells();
+  }
   if (m.has_informative_by_base_rate()) o.informative_by_base_rate = m.informative_by_base_rate();
   if (m.has_separation_among_passing()) o.separation_among_passing = m.separation_among_passing();
   if (m.has_separation_association_slack()) {
@@ -94,6 +97,7 @@ proto::MatchingOptions ToProto(const MatchingOptions& o) {
   m.set_ray_seen_only(o.ray_seen_only);
   m.set_ray_once_per_visit(o.ray_once_per_visit);
   m.set_ray_not_seen_only(o.ray_not_seen_only);
+  m.set_min_observed_common_cells(o.min_observed_common_cells);
   m.set_informative_by_base_rate(o.informative_by_base_rate);
   m.set_separation_among_passing(o.separation_among_passing);
   m.set_separation_association_slack(o.separation_association_slack);

@@ -131,23 +131,30 @@ VisibilityMismatch MismatchMeter::Evaluate(const Rigid2d& user_from_prior,
     return ComputeVisibilityMismatch(user_, moved, associations, rule_, usually_unseen);
   }
   // Each side completed where the other observed (WithInferredWhereOtherObserved),
-  // or with every visit compared once (WithInferredOncePerVisit).
+  // or with every visit compared once (WithInferredOncePerVisit); the
+  // observed overlap (VisibilityMismatch::n_observed) is what the maps as
+  // given compare.
   const VisibilityMap prior_inferred = TransformVisibilityMap(*prior_inferred_, user_from_prior);
+  VisibilityMismatch result;
   if (once_per_visit_) {
     const std::vector<RayVisit> prior_visits =
         TransformRayVisits(prior_visits_, prior_.grid(), user_from_prior);
-    return ComputeVisibilityMismatch(
+    result = ComputeVisibilityMismatch(
         WithInferredOncePerVisit(user_, *user_inferred_, user_visits_, moved, associations,
                                  /*user_side=*/true),
         WithInferredOncePerVisit(moved, prior_inferred, prior_visits, user_, associations,
                                  /*user_side=*/false),
         associations, rule_, usually_unseen);
+  } else {
+    const VisibilityMap prior_side = WithInferredWhereOtherObserved(
+        moved, prior_inferred, user_, associations, /*user_side=*/false);
+    const VisibilityMap user_side = WithInferredWhereOtherObserved(
+        user_, *user_inferred_, moved, associations, /*user_side=*/true);
+    result = ComputeVisibilityMismatch(user_side, prior_side, associations, rule_, usually_unseen);
   }
-  const VisibilityMap prior_side = WithInferredWhereOtherObserved(
-      moved, prior_inferred, user_, associations, /*user_side=*/false);
-  const VisibilityMap user_side = WithInferredWhereOtherObserved(user_, *user_inferred_, moved,
-                                                                 associations, /*user_side=*/true);
-  return ComputeVisibilityMismatch(user_side, prior_side, associations, rule_, usually_unseen);
+  result.n_observed =
+      ComputeVisibilityMismatch(user_, moved, associations, rule_, usually_unseen).n_common;
+  return result;
 }
 
 std::vector<bool> Outsupported(std::span<const MatchCandidate> candidates,
@@ -304,6 +311,7 @@ CheckStageResult RunCheckStage(const HybridMap& user, const HybridMap& prior,
                                   options.association_margin, options.duplicate_distance_m)) {
       check.outcome = CheckOutcome::kRejectedUnclearAssociation;
     } else if (check.mismatch.n_common < min_common ||
+               check.mismatch.n_observed < options.min_observed_common_cells ||
                check.mismatch.n_informative < options.min_informative_cells) {
       check.outcome = (i == 0 && options.accept_first_without_overlap)
                           ? CheckOutcome::kAcceptedWithoutOverlap

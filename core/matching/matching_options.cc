@@ -57,6 +57,9 @@ Status MatchingOptions::Validate() const {
   if (min_informative_cells < 0) {
     return Error(Violation("min_informative_cells", min_informative_cells, "must be >= 0"));
   }
+  if (min_observed_common_cells < 0) {
+    return Error(Violation("min_observed_common_cells", min_observed_common_cells, "must be >= 0"));
+  }
   if (min_common_cells < 1) {
     return Error(Violation("min_common_cells", min_common_cells, "must be >= 1"));
   }

@@ -179,8 +179,9 @@ struct MatchingOptions {
   // what the other map's clear hexagons imply there along the rays from its
   // transmitter (seen: every hexagon between it and the transmitter; not
   // seen: every hexagon behind it), up to this far, metres. An inferred
-  // counter is compared only with an observed one. Like kBayesFactor it runs
-  // on the direct metric. 0: off (the thesis).
+  // counter is compared only with an observed one. Measured on the fused
+  // evaluator's ray tables where nothing else asks the direct metric
+  // (UsesRayTables, core/matching/check_stage.h). 0: off (the thesis).
   double ray_reach_m = 0.0;
   // ... and with ray_seen_only only "seen" is inferred (towards the
   // transmitter), not "not seen" behind a hexagon (RayInferenceOptions).
@@ -195,6 +196,13 @@ struct MatchingOptions {
   // (WithInferredOncePerVisit); without it, every hexagon the ray reached
   // that the other map observed.
   bool ray_once_per_visit = false;
+  // ... and a candidate whose maps share fewer hexagons than this that both
+  // observed (VisibilityMismatch::n_observed: compared without a ratio
+  // inferred along rays) cannot be judged either: the rays add evidence to
+  // an overlap, they do not make one. Ours (docs/method.md, "Observed
+  // overlap with rays"; docs/evaluation.md). 0: off. Without rays every
+  // compared hexagon is observed, so it is min_common_cells' rule again.
+  int min_observed_common_cells = 0;
   // Standard method: raw associations kept by the search (best cost first)
   // before extension and de-duplication; must be >= max_list_size.
   int candidate_pool_size = 2000;

@@ -182,6 +182,9 @@ FLEETMAP_INLINE LaneMask FlippedLanes(const std::int16_t* flipped, int g) {
 
 struct LaneComparison {
   LaneMask takes_part{}, marked{}, informative{};
+  // With rays (CompareRows): the lanes where both sides showed their
+  // observed ratio, for VisibilityMismatch::n_observed; else unset.
+  LaneMask observed{};
 
   // Pairs of the lanes in valid (all by default); lanes set in flipped are
   // judged informative on Flipped ratios (HexagonComparison::AddJudgedPair).
@@ -200,6 +203,7 @@ struct LaneComparison {
 
 struct Tally {
   int n_common = 0, n_marked = 0, n_informative = 0;
+  int n_observed = 0;  // with rays only (LaneComparison::observed); else left 0
 
   // Counts the hexagon if counted is set (marked and informative lanes
   // take part, so either implies compared).
@@ -215,6 +219,7 @@ struct Tally {
     n_marked += counted & AnyLane(c.marked);
 #endif
     n_informative += counted & AnyLane(c.informative);
+    n_observed += counted & AnyLane(c.observed);
   }
 };
 
@@ -295,6 +300,7 @@ FLEETMAP_INLINE LaneComparison CompareRows(const Landings& d, const LaneRule& ru
     if (d.user_inferred_plan != nullptr) {
       const LaneMask user_observed = u != rule.none;
       const LaneMask prior_observed = p != rule.none;
+      comparison.observed |= user_observed & prior_observed;  // both kNoEvidence elsewhere
       u = Select(user_observed, u,
                  Select(prior_observed, Gather(user_row, *d.user_inferred_plan, g), rule.none));
       p = Select(prior_observed, p, Gather(prior_row, *d.prior_inferred_plan, g));
@@ -885,6 +891,9 @@ VisibilityMismatch VisibilityMismatchEvaluator::Evaluate(
   result.n_common = tally.n_common + accumulated.n_common;
   result.n_marked = tally.n_marked + accumulated.n_marked;
   result.n_informative = tally.n_informative + accumulated.n_informative;
+  // Without rays every compared hexagon is observed (VisibilityMismatch::n_observed).
+  result.n_observed =
+      ray_user_ != nullptr ? tally.n_observed + accumulated.n_observed : result.n_common;
   return result;
 }
 

@@ -42,6 +42,12 @@ struct VisibilityMismatch {
   // other way round: H > h_threshold in either map, the transmitter (partly)
   // seen there.
   int n_informative = 0;
+  // Compared hexagons where some taking-part pair holds both maps' own
+  // counters (observed there), not a ratio inferred along rays
+  // (MatchingOptions::ray_reach_m, RayInference): the overlap the two maps
+  // actually share. Ours (docs/method.md, "Observed overlap with rays");
+  // without rays every compared hexagon is observed, so it equals n_common.
+  int n_observed = 0;
 
   // V_ratio of eq. 3.11; empty when no hexagon could be compared.
   std::optional<double> v_ratio() const {
@@ -177,6 +183,7 @@ struct HexagonComparison {
   void CountInto(VisibilityMismatch& mismatch) const {
     if (!compared) return;
     ++mismatch.n_common;
+    ++mismatch.n_observed;  // the direct metric compares counters as given (no rays)
     if (marked) ++mismatch.n_marked;
     if (informative) ++mismatch.n_informative;
   }

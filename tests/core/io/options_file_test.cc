@@ -171,6 +171,18 @@ TEST_F(OptionsFileErrorTest, RayReachIsReadWrittenAndChecked) {
   EXPECT_THAT(bad.error(), HasSubstr("MatchingOptions.ray_reach_m: value -1 is outside [0, 100]"));
 }
 
+TEST_F(OptionsFileErrorTest, TheObservedOverlapIsRead) {
+  const auto r = ReadMatchingOptionsFile(Write("min_observed_common_cells: 3\n"));
+  ASSERT_TRUE(r) << r.error();
+  EXPECT_EQ(r->min_observed_common_cells, 3);
+  EXPECT_EQ(ApplyProto(ToProto(*r), MatchingOptions{}).min_observed_common_cells, 3);
+  EXPECT_EQ(MatchingOptions{}.min_observed_common_cells, 0);  // off
+  const auto bad = ReadMatchingOptionsFile(Write("min_observed_common_cells: -1\n"));
+  ASSERT_FALSE(bad);
+  EXPECT_THAT(bad.error(),
+              HasSubstr("MatchingOptions.min_observed_common_cells: value -1 must be >= 0"));
+}
+
 TEST_F(OptionsFileErrorTest, SeparatedSelectionAndItsFieldsAreRead) {
   const auto r = ReadMatchingOptionsFile(
       Write("selection: CANDIDATE_SELECTION_SEPARATED\nseparation_marked_weight: 2\n"

@@ -69,6 +69,8 @@ INSTANTIATE_TEST_SUITE_P(
         Rule{"separation_distance_m", [](MatchingOptions& o) { o.separation_distance_m = 0.0; }},
         Rule{"separation_association_slack",
              [](MatchingOptions& o) { o.separation_association_slack = -1; }},
+        Rule{"min_observed_common_cells",
+             [](MatchingOptions& o) { o.min_observed_common_cells = -1; }},
         Rule{"ray_not_seen_only",
              [](MatchingOptions& o) { o.ray_seen_only = o.ray_not_seen_only = true; }},
         Rule{"candidate_pool_size", [](MatchingOptions& o) { o.candidate_pool_size = 10; }},

@@ -250,7 +250,7 @@ TEST(VisibilityMismatchEvaluatorTest, WithRaysEqualsTheDirectMetricOnBothSidesCo
   const std::vector<TransmitterId> user_ids = Ids(0, 9), prior_ids = Ids(100, 15);
   std::vector<TransmitterId> user_inferred_ids = Ids(0, 9), prior_inferred_ids = Ids(100, 14);
   user_inferred_ids.push_back(20);  // only inferred
-  int differs = 0;
+  int differs = 0, fewer_observed = 0;
   for (int trial = 0; trial < 16; ++trial) {
     const double side = trial % 3 == 0 ? 0.5 : 1.0;
     VisibilityMap user = testing::RandomVisibilityMap(rng, side, 300, user_ids, true);
@@ -281,11 +281,14 @@ TEST(VisibilityMismatchEvaluatorTest, WithRaysEqualsTheDirectMetricOnBothSidesCo
       for (int k = 0; k < 3; ++k) {
         const Rigid2d user_from_prior = testing::RandomRigid(rng, 2.0);
         const VisibilityMap moved = TransformVisibilityMap(prior, user_from_prior);
-        const VisibilityMismatch reference = ComputeVisibilityMismatch(
+        VisibilityMismatch reference = ComputeVisibilityMismatch(
             WithInferredWhereOtherObserved(user, user_inferred, moved, pairs, true),
             WithInferredWhereOtherObserved(
                 moved, TransformVisibilityMap(prior_inferred, user_from_prior), user, pairs, false),
             pairs, 0.3, flips);
+        // The observed overlap: what the maps as given compare.
+        reference.n_observed = ComputeVisibilityMismatch(user, moved, pairs, 0.3, flips).n_common;
+        fewer_observed += reference.n_observed < reference.n_common;
         const std::string label = "trial " + std::to_string(trial) + " base rate " +
                                   std::to_string(base_rate) + " k " + std::to_string(k);
         EXPECT_EQ(rays.Evaluate(user_from_prior, pairs), reference) << label;
@@ -295,11 +298,14 @@ TEST(VisibilityMismatchEvaluatorTest, WithRaysEqualsTheDirectMetricOnBothSidesCo
         const VisibilityMismatch without = plain.Evaluate(user_from_prior, pairs);
         EXPECT_EQ(empty_rays.Evaluate(user_from_prior, pairs), without) << label;
         EXPECT_GT(without.n_common, 0) << label;
+        EXPECT_EQ(without.n_observed, without.n_common) << label;  // no rays: all observed
+        EXPECT_EQ(reference.n_observed, without.n_common) << label;
         differs += !(reference == without);
       }
     }
   }
   EXPECT_GE(differs, 80);  // of 96
+  EXPECT_GE(fewer_observed, 80);
 }
 
 // A user map spread so thin that its bounding box is far larger than the map

@@ -181,6 +181,40 @@ TEST(RayInferenceCheckStageTest, MapsWithoutCommonHexagonsAreComparedAlongTheRay
   const VisibilityMismatch at_turned = rays.Evaluate(turned, pairs);
   EXPECT_GE(at_turned.n_common, 1);
   EXPECT_EQ(at_turned.n_marked, at_turned.n_common);  // seen where the user saw it not
+  EXPECT_EQ(at_right.n_observed, 0);                  // no hexagon both maps observed
+  EXPECT_EQ(at_turned.n_observed, 0);
+}
+
+// min_observed_common_cells: the rays add evidence to an overlap, they do not
+// make one. The right candidate of the maps above, judged along the rays
+// alone, is accepted without the rule and refused for want of overlap with
+// it; a hexagon both maps observed brings it back.
+TEST(RayInferenceCheckStageTest, TheObservedOverlapRuleRefusesAnOverlapMadeByRaysAlone) {
+  HybridMap user, prior;
+  user.transmitters = {At(1, 0.0, 0.0)};
+  prior.transmitters = {At(11, 0.0, 0.0)};
+  const HexGrid& grid = user.visibility.grid();
+  user.visibility.Add(grid.PointToCell(3.0, 0.0), 1, 1.0, 0.0);
+  user.visibility.Add(grid.PointToCell(-3.0, 0.0), 1, 0.0, 1.0);
+  prior.visibility.Add(grid.PointToCell(6.0, 0.0), 11, 1.0, 0.0);
+  const std::vector<MatchCandidate> right{
+      {.user_from_prior = Rigid2d::Identity(), .associations = {{1, 11}}}};
+  MatchingOptions options;
+  options.ray_reach_m = 5.0;
+  options.accept_first_without_overlap = false;
+  CheckStageResult result = RunCheckStage(user, prior, right, options);
+  ASSERT_EQ(result.checks.size(), 1u);
+  EXPECT_EQ(result.checks[0].outcome, CheckOutcome::kAccepted);
+
+  options.min_observed_common_cells = 1;
+  result = RunCheckStage(user, prior, right, options);
+  EXPECT_EQ(result.checks[0].outcome, CheckOutcome::kRejectedNoOverlap);
+  EXPECT_FALSE(result.accepted);
+
+  prior.visibility.Add(grid.PointToCell(3.0, 0.0), 11, 1.0, 0.0);  // observed by both now
+  result = RunCheckStage(user, prior, right, options);
+  EXPECT_EQ(result.checks[0].mismatch.n_observed, 1);
+  EXPECT_EQ(result.checks[0].outcome, CheckOutcome::kAccepted);
 }
 
 // The check stage's meter with rays (the fused evaluator's ray tables)
@@ -223,12 +257,15 @@ TEST(RayInferenceCheckStageTest, TheMeterWithRaysEqualsTheDirectMetricOnBothSide
     for (int k = 0; k < 4; ++k) {
       const Rigid2d user_from_prior = testing::RandomRigid(rng, 2.0);
       const VisibilityMap moved = TransformVisibilityMap(prior.visibility, user_from_prior);
-      const VisibilityMismatch expected = ComputeVisibilityMismatch(
+      VisibilityMismatch expected = ComputeVisibilityMismatch(
           WithInferredWhereOtherObserved(user.visibility, user_inferred, moved, pairs, true),
           WithInferredWhereOtherObserved(moved,
                                          TransformVisibilityMap(prior_inferred, user_from_prior),
                                          user.visibility, pairs, false),
           pairs, options.h_threshold, flips);
+      expected.n_observed =
+          ComputeVisibilityMismatch(user.visibility, moved, pairs, options.h_threshold, flips)
+              .n_common;
       EXPECT_EQ(meter.Evaluate(user_from_prior, pairs), expected)
           << "trial " << trial << " k " << k;
     }
@@ -252,10 +289,12 @@ TEST(RayInferenceCheckStageTest, OncePerVisitComparesAVisitAtItsNearestObservedH
   options.ray_seen_only = true;  // the user's rays (towards x = 0) reach nothing of the prior
   MismatchMeter every(user, prior, options);
   EXPECT_EQ(every.Evaluate(Rigid2d::Identity(), pairs).n_common, 2);  // both user hexagons
+  EXPECT_EQ(every.Evaluate(Rigid2d::Identity(), pairs).n_observed, 0);  // none both observed
 
   options.ray_once_per_visit = true;
   MismatchMeter once(user, prior, options);
   EXPECT_EQ(once.Evaluate(Rigid2d::Identity(), pairs).n_common, 1);
+  EXPECT_EQ(once.Evaluate(Rigid2d::Identity(), pairs).n_observed, 0);  // the direct path's count
   // The one compared is the nearest along the ray: the prior's own visit
   // moved onto x = 4 would be compared there directly and add nothing more.
   const VisibilityMap inferred_user_side = WithInferredOncePerVisit(
