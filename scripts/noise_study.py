@@ -133,7 +133,7 @@ def main():
     )
     for scene in sorted(rows):
         factors = sorted(maps[scene], reverse=True)
-        print(f"## {scene} (seeds {', '.join(sorted(seeds[scene]))})\n")
+        print(f"## {scene} (seeds {', '.join(sorted(seeds[scene], key=int))})\n")
         print_tables(maps[scene], rows[scene], thesis[scene], factors, factor_label)
 
 

@@ -20,7 +20,12 @@
 #       with the not-seen half at 2 m
 #   scripts/run-ray-study.sh slack    # docs/evaluation/ray_study_slack.md:
 #       the not-seen half with the rivals counted whatever they associate
-#       at 2 m (config/matching-rays.txtpb's), 3 m and 5 m
+#       at 2 m (config/matching-rays.txtpb's until 2026-12-25), 3 m and 5 m
+#   scripts/run-ray-study.sh observed # docs/evaluation/ray_study_observed.md:
+#       the merger's (no rays), the not-seen half at 3 m with the rivals'
+#       slack, and the same at 3 m and 5 m with --min-observed-common 3
+#       (config/matching-rays.txtpb's since 2026-12-25), also on seeds 8-10,
+#       which no rule was chosen on (about 30 minutes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/eval-jobs.sh
@@ -36,7 +41,10 @@ declare -A flags=([no-rays]="" [ray-2]="--ray-reach 2" [ray-5]="--ray-reach 5"
   [slack-99]="--separation-association-slack 99"
   [ray-2-not-seen-slack-99]="--ray-reach 2 --ray-not-seen-only --separation-association-slack 99"
   [ray-3-not-seen-slack-99]="--ray-reach 3 --ray-not-seen-only --separation-association-slack 99"
-  [ray-5-not-seen-slack-99]="--ray-reach 5 --ray-not-seen-only --separation-association-slack 99")
+  [ray-5-not-seen-slack-99]="--ray-reach 5 --ray-not-seen-only --separation-association-slack 99"
+  [ray-3-not-seen-slack-99-observed-3]="--ray-reach 3 --ray-not-seen-only --separation-association-slack 99 --min-observed-common 3"
+  [ray-5-not-seen-slack-99-observed-3]="--ray-reach 5 --ray-not-seen-only --separation-association-slack 99 --min-observed-common 3")
+seeds=(1 2 3 4 5 6 7)
 case $set in
   reach)
     names=(no-rays ray-2 ray-5 ray-2-seen ray-5-seen)
@@ -50,8 +58,14 @@ case $set in
     names=(ray-2-not-seen-slack-99 ray-3-not-seen-slack-99 ray-5-not-seen-slack-99)
     out=docs/evaluation/ray_study_slack.md
     ;;
+  observed)
+    names=(no-rays ray-3-not-seen-slack-99 ray-3-not-seen-slack-99-observed-3
+      ray-5-not-seen-slack-99-observed-3)
+    out=docs/evaluation/ray_study_observed.md
+    seeds+=(8 9 10)
+    ;;
   *)
-    echo "run-ray-study.sh: unknown set '$set' (reach, halves or slack)" >&2
+    echo "run-ray-study.sh: unknown set '$set' (reach, halves, slack or observed)" >&2
     exit 2
     ;;
 esac
@@ -62,12 +76,13 @@ for name in "${names[@]}"; do
   labels+=("--variant=$name=$label")
 done
 scenes=(symmetric_room room_tours office_floor office_tours)
-eval_jobs_total=$((${#scenes[@]} * 7 * ${#names[@]}))
+eval_jobs_total=$((${#scenes[@]} * ${#seeds[@]} * ${#names[@]}))
 args=()
 for scene in "${scenes[@]}"; do
-  for seed in 1 2 3 4 5 6 7; do
+  for seed in "${seeds[@]}"; do
     group="$scene, seeds 4-7"
     ((seed <= 3)) && group="$scene, seeds 1-3"
+    ((seed >= 8)) && group="$scene, seeds 8-10 (held out)"
     for name in "${names[@]}"; do
       dir="$tmp/$scene-$seed-$name"
       # shellcheck disable=SC2086  # the variant's flags are words

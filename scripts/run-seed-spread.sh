@@ -13,8 +13,11 @@
 # (docs/evaluation.md, "Idea tried: the rays' halves, every visit once, and
 # rivals whatever they associate"), about
 # 15 minutes: docs/evaluation/seed_spread_rays.md and
-# docs/images/seed_spread_rays.svg.
-#   scripts/run-seed-spread.sh [rays]
+# docs/images/seed_spread_rays.svg. With "rays-observed" the same with
+# config/matching-rays-observed.txtpb (docs/evaluation.md, "Idea tried: an
+# observed overlap for the rays"): docs/evaluation/seed_spread_rays_observed.md
+# and docs/images/seed_spread_rays_observed.svg.
+#   scripts/run-seed-spread.sh [rays | rays-observed]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/eval-jobs.sh
@@ -26,8 +29,12 @@ runs=(symmetric_room:regularized symmetric_room:defaults room_tours:regularized
 if [[ $set == rays ]]; then
   name=seed_spread_rays
   runs=(symmetric_room:rays room_tours:rays office_floor:rays office_tours:rays)
+elif [[ $set == rays-observed ]]; then
+  name=seed_spread_rays_observed
+  runs=(symmetric_room:rays-observed room_tours:rays-observed office_floor:rays-observed
+    office_tours:rays-observed)
 elif [[ $set != merger ]]; then
-  echo "run-seed-spread.sh: unknown set '$set' (rays, or none)" >&2
+  echo "run-seed-spread.sh: unknown set '$set' (rays, rays-observed, or none)" >&2
   exit 2
 fi
 out=docs/evaluation/$name.md
@@ -50,6 +57,7 @@ done
 wait_evals
 merger="the merger's matching, config/matching-regularized.txtpb"
 rays="rays behind not-seen hexagons, config/matching-rays.txtpb"
+observed="rays 3 m behind not-seen hexagons and an observed overlap, config/matching-rays-observed.txtpb"
 made_by=scripts/run-seed-spread.sh
 [[ $set == merger ]] || made_by+=" $set"
 python3 scripts/seed_spread.py --svg="docs/images/$name.svg" --made-by="$made_by" \
@@ -62,6 +70,10 @@ python3 scripts/seed_spread.py --svg="docs/images/$name.svg" --made-by="$made_by
   "--label=room_tours-rays=room_tours, $rays" \
   "--label=office_floor-rays=office_floor, $rays" \
   "--label=office_tours-rays=office_tours, $rays" \
+  "--label=symmetric_room-rays-observed=symmetric_room, $observed" \
+  "--label=room_tours-rays-observed=room_tours, $observed" \
+  "--label=office_floor-rays-observed=office_floor, $observed" \
+  "--label=office_tours-rays-observed=office_tours, $observed" \
   "${args[@]}" >"$out.tmp"
 mv "$out.tmp" "$out"
 echo "wrote $out" >&2

@@ -109,7 +109,7 @@ def main():
     )
     for group in rows:  # in the order given
         shown = [v for v in variants if v in maps[group]]
-        print(f"## {group} (seeds {', '.join(sorted(seeds[group]))})\n")
+        print(f"## {group} (seeds {', '.join(sorted(seeds[group], key=int))})\n")
         extra = {}
         for config, by_method in rows[group].items():
             extra[config] = []
