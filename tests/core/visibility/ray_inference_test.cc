@@ -236,7 +236,7 @@ TEST(RayInferenceCheckStageTest, TheMeterWithRaysEqualsTheDirectMetricOnBothSide
     return map;
   };
   const std::vector<Association> pairs{{0, 10}, {1, 11}, {2, 12}, {3, 13}, {4, 14}};
-  int inferred = 0;
+  int inferred = 0, fewer_observed = 0;
   for (int trial = 0; trial < 8; ++trial) {
     const HybridMap user = random_map(0), prior = random_map(10);
     MatchingOptions options;
@@ -254,6 +254,9 @@ TEST(RayInferenceCheckStageTest, TheMeterWithRaysEqualsTheDirectMetricOnBothSide
             ? UsuallyUnseenPairs(user.visibility, prior.visibility, pairs)
             : std::vector<std::uint8_t>{};
     MismatchMeter meter(user, prior, options);
+    MatchingOptions once = options;  // the direct path: its observed overlap too
+    once.ray_once_per_visit = true;
+    MismatchMeter direct(user, prior, once);
     for (int k = 0; k < 4; ++k) {
       const Rigid2d user_from_prior = testing::RandomRigid(rng, 2.0);
       const VisibilityMap moved = TransformVisibilityMap(prior.visibility, user_from_prior);
@@ -268,9 +271,13 @@ TEST(RayInferenceCheckStageTest, TheMeterWithRaysEqualsTheDirectMetricOnBothSide
               .n_common;
       EXPECT_EQ(meter.Evaluate(user_from_prior, pairs), expected)
           << "trial " << trial << " k " << k;
+      EXPECT_EQ(direct.Evaluate(user_from_prior, pairs).n_observed, expected.n_observed)
+          << "trial " << trial << " k " << k;
+      fewer_observed += expected.n_observed < expected.n_common;
     }
   }
   EXPECT_EQ(inferred, 8);  // every trial inferred counters on both sides
+  EXPECT_GE(fewer_observed, 16);  // of 32: the rays compared hexagons only one side observed
 }
 
 // With ray_once_per_visit a visit is compared once, at the nearest hexagon
