@@ -27,6 +27,9 @@ separated_clear="matching { $(grep -v '^#' config/matching-separated-clear.txtpb
 # Ours, for evaluation until now: config/matching-rays.txtpb (docs/evaluation.md,
 # "Idea tried: the rays' halves"), read from the file.
 rays="matching { $(grep -v '^#' config/matching-rays.txtpb | tr '\n' ' ' | sed 's/ *$//') }"
+# ... and config/matching-rays-observed.txtpb (docs/evaluation.md, "Idea
+# tried: an observed overlap for the rays").
+rays_observed="matching { $(grep -v '^#' config/matching-rays-observed.txtpb | tr '\n' ' ' | sed 's/ *$//') }"
 area='ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true }'
 area_clear='ambiguity_distance_m: 2.0 matching { association_distance_m: 2.0 accept_first_without_overlap: false min_common_cells: 3 min_informative_cells: 6 informative_by_base_rate: true v_threshold: 0.1 outsupported_distance_m: 2.0 area_weighted_move: true association_margin: 1.5 duplicate_distance_m: 3.0 }'
 # label|body ("shipped": config/merger.txtpb; "with-matching BLOCK": it
@@ -37,6 +40,7 @@ settings=(
   "shipped config/merger.txtpb, anchor agent12|shipped||agent12"
   "config/matching-separated-clear.txtpb (shipped until 2026-12-24)|with-matching $separated_clear"
   "config/matching-rays.txtpb|with-matching $rays"
+  "config/matching-rays-observed.txtpb|with-matching $rays_observed"
   "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative"
   "thesis check stage (matching.txtpb defaults)|matching { }"
   "strict matching, no informative minimum|$strict|||fleet_merged_loose.png"
@@ -49,6 +53,7 @@ settings=(
   "shipped config/merger.txtpb|shipped|office_floor"
   "config/matching-separated-clear.txtpb (shipped until 2026-12-24)|with-matching $separated_clear|office_floor"
   "config/matching-rays.txtpb|with-matching $rays|office_floor"
+  "config/matching-rays-observed.txtpb|with-matching $rays_observed|office_floor"
   "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative|office_floor"
   "without outsupported_distance_m (shipped until 2026-12-17)|with-matching $until_17|office_floor"
   "shipped config/merger.txtpb, anchor agent02|shipped|office_floor|agent02"
@@ -61,6 +66,7 @@ settings=(
   "shipped config/merger.txtpb|shipped|office_tours"
   "config/matching-separated-clear.txtpb (shipped until 2026-12-24)|with-matching $separated_clear|office_tours"
   "config/matching-rays.txtpb|with-matching $rays|office_tours"
+  "config/matching-rays-observed.txtpb|with-matching $rays_observed|office_tours"
   "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative|office_tours"
   "informative (until 2026-12-18) + area_weighted_move|$area|office_tours"
   "strict matching, no informative minimum|$strict|office_tours"
@@ -69,6 +75,7 @@ settings=(
   "shipped config/merger.txtpb|shipped|room_tours"
   "config/matching-separated-clear.txtpb (shipped until 2026-12-24)|with-matching $separated_clear|room_tours"
   "config/matching-rays.txtpb|with-matching $rays|room_tours"
+  "config/matching-rays-observed.txtpb|with-matching $rays_observed|room_tours"
   "config/matching-informative.txtpb (shipped until 2026-12-18)|with-matching $informative|room_tours"
   "config/matching-informative.txtpb without informative_by_base_rate (shipped until 2026-12-18)|with-matching $no_base_rate|room_tours"
   "strict matching, no informative minimum|$strict|room_tours"
