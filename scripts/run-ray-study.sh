@@ -26,6 +26,9 @@
 #       slack, and the same at 3 m and 5 m with --min-observed-common 3
 #       (config/matching-rays.txtpb's since 2026-12-25), also on seeds 8-10,
 #       which no rule was chosen on (about 30 minutes)
+#   scripts/run-ray-study.sh observed-slack # docs/evaluation/ray_study_observed_slack.md:
+#       the not-seen half at 3 m with --min-observed-common 3 and the
+#       merger's slack (0), seeds 1-10 (about 9 minutes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/eval-jobs.sh
@@ -43,7 +46,8 @@ declare -A flags=([no-rays]="" [ray-2]="--ray-reach 2" [ray-5]="--ray-reach 5"
   [ray-3-not-seen-slack-99]="--ray-reach 3 --ray-not-seen-only --separation-association-slack 99"
   [ray-5-not-seen-slack-99]="--ray-reach 5 --ray-not-seen-only --separation-association-slack 99"
   [ray-3-not-seen-slack-99-observed-3]="--ray-reach 3 --ray-not-seen-only --separation-association-slack 99 --min-observed-common 3"
-  [ray-5-not-seen-slack-99-observed-3]="--ray-reach 5 --ray-not-seen-only --separation-association-slack 99 --min-observed-common 3")
+  [ray-5-not-seen-slack-99-observed-3]="--ray-reach 5 --ray-not-seen-only --separation-association-slack 99 --min-observed-common 3"
+  [ray-3-not-seen-observed-3]="--ray-reach 3 --ray-not-seen-only --min-observed-common 3")
 seeds=(1 2 3 4 5 6 7)
 case $set in
   reach)
@@ -64,8 +68,13 @@ case $set in
     out=docs/evaluation/ray_study_observed.md
     seeds+=(8 9 10)
     ;;
+  observed-slack)
+    names=(ray-3-not-seen-observed-3)
+    out=docs/evaluation/ray_study_observed_slack.md
+    seeds+=(8 9 10)
+    ;;
   *)
-    echo "run-ray-study.sh: unknown set '$set' (reach, halves, slack or observed)" >&2
+    echo "run-ray-study.sh: unknown set '$set' (reach, halves, slack, observed or observed-slack)" >&2
     exit 2
     ;;
 esac
