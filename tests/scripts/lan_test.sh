@@ -117,6 +117,10 @@ run_on walker1 walker1.log "$build/agent/fleetmap-agent" --gnss-scene \
 run_on watch watch.log "$build/tools/fleetmap" watch --domain "$domain" --partition "$partition" \
   -o "$tmp/watched" --until-finished --timeout 150
 
+watch_started=$SECONDS
+watch_seconds() {  # watch_seconds T: $SECONDS value T on watch's clock (its lines' [s])
+  echo $(($1 - watch_started))
+}
 wait_for_log() {  # wait_for_log LOG TEXT SECONDS: until LOG holds TEXT
   local deadline=$((SECONDS + $3))
   until grep -q "$2" "$tmp/$1"; do
@@ -150,7 +154,10 @@ if [ "$outage" != 0 ]; then
   [ "$(grep -c "agent agent02 is alive" "$tmp/merger.log")" -ge 2 ] ||
     fail "the merger did not hear of agent02 again after the outage"
   grep -A1000 "agent02 silent" "$tmp/watch.log" | grep -q "agent02 running\|agent02 finished" ||
-    fail "watch did not show agent02 silent, then back"
+    fail "watch did not show agent02 silent, then back (link down at watch's $(
+      watch_seconds "$down") s, up at $(watch_seconds "$up") s; watch's lines on agent02's state,
+      of $(wc -l < "$tmp/watch.log"): $(grep -E "agent02 (running|silent|finished)" "$tmp/watch.log" |
+      tr '\n' ';'))"
   echo "lan_test: the fleet settled $((SECONDS - up)) s after agent02's link came back"
 fi
 for n in 1 2 3; do
