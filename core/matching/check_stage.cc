@@ -133,7 +133,9 @@ VisibilityMismatch MismatchMeter::Evaluate(const Rigid2d& user_from_prior,
   // Each side completed where the other observed (WithInferredWhereOtherObserved),
   // or with every visit compared once (WithInferredOncePerVisit); the
   // observed overlap (VisibilityMismatch::n_observed) is what the maps as
-  // given compare.
+  // given compare. Which hexagons are compared does not depend on the rule
+  // that marks them, so it is counted by eq. 3.14 alone (no Bayes factor,
+  // no tolerance rings).
   const VisibilityMap prior_inferred = TransformVisibilityMap(*prior_inferred_, user_from_prior);
   VisibilityMismatch result;
   if (once_per_visit_) {
@@ -153,7 +155,8 @@ VisibilityMismatch MismatchMeter::Evaluate(const Rigid2d& user_from_prior,
     result = ComputeVisibilityMismatch(user_side, prior_side, associations, rule_, usually_unseen);
   }
   result.n_observed =
-      ComputeVisibilityMismatch(user_, moved, associations, rule_, usually_unseen).n_common;
+      ComputeVisibilityMismatch(user_, moved, associations, rule_.h_threshold, usually_unseen)
+          .n_common;
   return result;
 }
 
