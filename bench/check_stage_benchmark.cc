@@ -119,7 +119,9 @@ void BM_CheckStageAreaWeighted(benchmark::State& state) {
 // rays of MatchingOptions::ray_reach_m.
 struct RayScenario {
   // variant 0: both halves of the rays; 1: ray_once_per_visit; 2:
-  // ray_not_seen_only (config/matching-rays.txtpb's).
+  // ray_not_seen_only (config/matching-rays.txtpb's); 3: ray_not_seen_only
+  // at 3 m with min_observed_common_cells 3
+  // (config/matching-rays-observed.txtpb's).
   explicit RayScenario(int n, int variant = 0) : s(n) {
     user.visibility = s.user;
     prior.visibility = s.prior;
@@ -134,9 +136,10 @@ struct RayScenario {
       t.position = s.prior_from_user * t.position;
       prior.transmitters.push_back(t);
     }
-    options.ray_reach_m = 2.0;
+    options.ray_reach_m = variant == 3 ? 3.0 : 2.0;
     options.ray_once_per_visit = variant == 1;
-    options.ray_not_seen_only = variant == 2;
+    options.ray_not_seen_only = variant >= 2;
+    if (variant == 3) options.min_observed_common_cells = 3;
   }
   Scenario s;
   HybridMap user, prior;
@@ -144,8 +147,9 @@ struct RayScenario {
 };
 
 // One candidate with visibility inferred along rays (ray_reach_m 2) as
-// MismatchMeter measures it: variants 0 (both halves) and 2 (the not-seen
-// half alone) on the fused evaluator's ray tables, against
+// MismatchMeter measures it: variants 0 (both halves), 2 (the not-seen
+// half alone) and 3 (that half at 3 m, an observed overlap of 3) on the
+// fused evaluator's ray tables, against
 // BM_CheckStageFleetmap without rays and BM_CheckStageRaysDirect; variant 1
 // (the prior's visits moved too, each compared once) by the direct metric,
 // against BM_CheckStageTransformThenCompare.
@@ -256,13 +260,13 @@ BENCHMARK(BM_CheckStageAreaWeighted)
     ->Arg(100000)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CheckStageRays)
-    ->ArgsProduct({{100, 1000, 10000}, {0, 1, 2}})
+    ->ArgsProduct({{100, 1000, 10000}, {0, 1, 2, 3}})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CheckStageRaysDirect)
     ->ArgsProduct({{100, 1000, 10000}, {0, 2}})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RayInferenceSetup)
-    ->ArgsProduct({{100, 1000, 10000}, {0, 1, 2}})
+    ->ArgsProduct({{100, 1000, 10000}, {0, 1, 2, 3}})
     ->Unit(benchmark::kMicrosecond);
 // 10^5 cells would take minutes per iteration with the nested loops.
 BENCHMARK(BM_CheckStageThesisBaseline)

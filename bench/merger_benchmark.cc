@@ -25,7 +25,10 @@
 //     against the shipped matching in the same run;
 //   BM_FastOtherPrepared, BM_FastOtherRaysPrepared: the fast updates with
 //     the map's prior side made outside the timing (PrepareAgentMap), as
-//     the service's decoding thread makes it.
+//     the service's decoding thread makes it;
+//   BM_FastOtherRaysObserved(Prepared): the same with
+//     config/matching-rays-observed.txtpb (the not-seen half at 3 m, an
+//     observed overlap of 3; since 2026-12-25, last).
 // The merger runs with the shipped config/merger.txtpb (since 2026-12-18;
 // before, with the built-in defaults), agent00 as the anchor.
 #include <algorithm>
@@ -53,24 +56,25 @@ std::vector<HybridMap> Agents(int cells, int agents) {
   return maps;
 }
 
-// The shipped config/merger.txtpb with agent00 as the anchor; with rays,
-// its matching replaced by config/matching-rays.txtpb's.
-MergerOptions Options(bool rays = false) {
+// The shipped config/merger.txtpb with agent00 as the anchor; with
+// `matching` (a shipped matching config's name, e.g. "matching-rays"), its
+// matching replaced by config/MATCHING.txtpb's.
+MergerOptions Options(const char* matching = nullptr) {
   proto::MergerConfig config = bench::ShippedMergerConfig();
   config.set_anchor_agent_id("agent00");
   MergerOptions options = *MergerOptionsFromProto(config, "config/merger.txtpb");
-  if (rays) options.matching = bench::ShippedMatchingOptions("matching-rays");
+  if (matching != nullptr) options.matching = bench::ShippedMatchingOptions(matching);
   return options;
 }
 
 // prepared: the map handed over with its prior side made outside the
 // timing (PrepareAgentMap), as the service's decoding thread hands it over.
-void Submit(benchmark::State& state, bool anchor, SubmitMode mode, bool rays = false,
+void Submit(benchmark::State& state, bool anchor, SubmitMode mode, const char* matching = nullptr,
             bool prepared = false) {
   const int cells = static_cast<int>(state.range(0));
   const int agents = static_cast<int>(state.range(1));
   std::vector<HybridMap> maps = Agents(cells, agents);
-  const MergerOptions options = Options(rays);
+  const MergerOptions options = Options(matching);
   FleetMerger merger(options);
   merger.Submit(maps);
   if (merger.placement().size() != maps.size()) {
@@ -106,14 +110,22 @@ void BM_SubmitAnchor(benchmark::State& state) { Submit(state, true, SubmitMode::
 void BM_FastOther(benchmark::State& state) { Submit(state, false, SubmitMode::kFast); }
 void BM_FastAnchor(benchmark::State& state) { Submit(state, true, SubmitMode::kFast); }
 void BM_SubmitOtherRays(benchmark::State& state) {
-  Submit(state, false, SubmitMode::kCanonical, true);
+  Submit(state, false, SubmitMode::kCanonical, "matching-rays");
 }
-void BM_FastOtherRays(benchmark::State& state) { Submit(state, false, SubmitMode::kFast, true); }
+void BM_FastOtherRays(benchmark::State& state) {
+  Submit(state, false, SubmitMode::kFast, "matching-rays");
+}
 void BM_FastOtherPrepared(benchmark::State& state) {
-  Submit(state, false, SubmitMode::kFast, false, true);
+  Submit(state, false, SubmitMode::kFast, nullptr, true);
 }
 void BM_FastOtherRaysPrepared(benchmark::State& state) {
-  Submit(state, false, SubmitMode::kFast, true, true);
+  Submit(state, false, SubmitMode::kFast, "matching-rays", true);
+}
+void BM_FastOtherRaysObserved(benchmark::State& state) {
+  Submit(state, false, SubmitMode::kFast, "matching-rays-observed");
+}
+void BM_FastOtherRaysObservedPrepared(benchmark::State& state) {
+  Submit(state, false, SubmitMode::kFast, "matching-rays-observed", true);
 }
 
 void BM_Settle(benchmark::State& state) {
@@ -212,6 +224,14 @@ BENCHMARK(BM_SubmitOtherRays)->Args({1000, 20})->Args({10000, 20})->Unit(benchma
 BENCHMARK(BM_FastOtherRays)->Args({1000, 20})->Args({10000, 20})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FastOtherPrepared)->Args({1000, 20})->Args({10000, 20})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FastOtherRaysPrepared)
+    ->Args({1000, 20})
+    ->Args({10000, 20})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastOtherRaysObserved)
+    ->Args({1000, 20})
+    ->Args({10000, 20})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FastOtherRaysObservedPrepared)
     ->Args({1000, 20})
     ->Args({10000, 20})
     ->Unit(benchmark::kMillisecond);
