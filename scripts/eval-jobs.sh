@@ -1,6 +1,8 @@
 # Sourced by the study scripts (run-noise-study.sh, run-selection-study.sh,
 # run-slam-options-study.sh), from the repository root: fleetmap eval jobs
 # two at a time on the 2 cores.
+#   eval_workspace           builds (scripts/build.sh build) and sets tmp to
+#                            a new directory, removed when the script exits
 #   eval_jobs_total=N        for the progress lines
 #   start_eval LABEL DIR ARG...  runs build/tools/fleetmap eval ARG... -o DIR in
 #                            the background, its output in DIR.log, and waits
@@ -15,6 +17,12 @@
 #                            leading dashes, joined by "-"
 #                            (--transmitter-particles 200:
 #                            transmitter-particles-200)
+eval_workspace() {
+  scripts/build.sh build >/dev/null
+  tmp=$(mktemp -d)
+  trap 'rm -rf "$tmp"' EXIT
+}
+
 eval_jobs_started=0
 eval_jobs_total=${eval_jobs_total:-?}
 eval_jobs_pids=()

@@ -10,9 +10,7 @@
 #   scripts/run-noise-study.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/build.sh build >/dev/null
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+eval_workspace
 runs=()
 for scene in symmetric_room room_tours symmetric_room_22m; do
   for factor in 1 0.5 0.25 0; do

@@ -32,9 +32,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/eval-jobs.sh
-scripts/build.sh build >/dev/null
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+eval_workspace
 set=${1:-reach}
 declare -A flags=([no-rays]="" [ray-2]="--ray-reach 2" [ray-5]="--ray-reach 5"
   [ray-2-seen]="--ray-reach 2 --ray-seen-only" [ray-5-seen]="--ray-reach 5 --ray-seen-only"

@@ -27,9 +27,7 @@ if ((${#extra[@]})); then
   variant=$name
   variant_label=("--variant=$name=\`${extra[*]}\`")
 fi
-scripts/build.sh build >/dev/null
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+eval_workspace
 scenes=(symmetric_room room_tours office_floor office_tours)
 eval_jobs_total=$((${#scenes[@]} * 7))
 args=()

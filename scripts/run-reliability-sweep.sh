@@ -14,9 +14,7 @@ cd "$(dirname "$0")/.."
 source scripts/eval-jobs.sh
 out=docs/evaluation/reliability_sweep.md
 thresholds=(0.5 1 1.5 2 3)
-scripts/build.sh build >/dev/null
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+eval_workspace
 eval_jobs_total=$((${#thresholds[@]} * 7))
 args=()
 labels=()

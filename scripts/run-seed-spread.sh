@@ -38,9 +38,7 @@ elif [[ $set != merger ]]; then
   exit 2
 fi
 out=docs/evaluation/$name.md
-scripts/build.sh build >/dev/null
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+eval_workspace
 eval_jobs_total=$((${#runs[@]} * 12))
 args=()
 for run in "${runs[@]}"; do

@@ -35,9 +35,7 @@ if ((${#extra[@]})); then
   outdir=docs/evaluation/selection-slam-options/$name
   mkdir -p "$outdir"
 fi
-scripts/build.sh build >/dev/null
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+eval_workspace
 scenes=(symmetric_room room_tours office_floor office_tours)
 runs=()
 for seed in 1 2 3 4 5 6 7; do

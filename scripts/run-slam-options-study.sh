@@ -20,9 +20,7 @@
 #   scripts/run-slam-options-study.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/build.sh build >/dev/null
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+eval_workspace
 declare -A variant_flags=([defaults]="" [no-count-before]="--no-count-before-first-sighting"
   [until-2026-12-24]="--regularization 0 --transmitter-particles 200 --no-count-before-first-sighting"
   [no-reg]="--regularization 0" [200-particles]="--transmitter-particles 200")
