@@ -82,11 +82,15 @@ class Pair:
             for delta in (1, 2)
         }
 
-    def passes(self, i, delta, clear, v, min_common=MIN_COMMON):
+    def passes(self, i, delta, clear, v, min_common=MIN_COMMON, min_obs=0):
+        """min_obs: min_observed_common_cells, the compared hexagons both
+        maps observed (`observed`, recorded since 2026-12-25)."""
         c = self.candidates[i]
         if delta is not None and self.outsupported[delta][i]:
             return False
         if clear and c["unclear"]:
+            return False
+        if min_obs and c["observed"] < min_obs:
             return False
         return c["compared"] >= min_common and c["marked"] <= v * c["compared"] + 1e-12
 
@@ -99,21 +103,23 @@ def first_passing(pair, min_inf=6, v=0.1, delta=1, clear=True):
 
 
 def scored(pair, w=3.0, smin=3, margin=5, delta=1, gamma=0, v=1.0, clear=True, of_all=True,
-           min_common=MIN_COMMON):
+           min_common=MIN_COMMON, min_obs=0):
     """of_all: the highest score of the whole list must pass the rules, as
     CANDIDATE_SELECTION_SEPARATED has it (ChooseSeparated); otherwise the
     highest of those that pass."""
     score = [c["informative"] - w * c["marked"] for c in pair.candidates]
     best = None
     for i in range(len(pair.candidates)):
-        if not of_all and (score[i] < smin or not pair.passes(i, delta, clear, v, min_common)):
+        if not of_all and (score[i] < smin or
+                           not pair.passes(i, delta, clear, v, min_common, min_obs)):
             continue
         # Ties: of the whole list the earlier (ChooseSeparated); of the
         # passing ones the one that associates more, then the earlier.
         rank = (score[i],) if of_all else (score[i], pair.a[i])
         if best is None or rank > ((score[best],) if of_all else (score[best], pair.a[best])):
             best = i
-    if best is None or score[best] < smin or not pair.passes(best, delta, clear, v, min_common):
+    if (best is None or score[best] < smin or
+            not pair.passes(best, delta, clear, v, min_common, min_obs)):
         return None
     for j in range(len(pair.candidates)):
         if (pair.far[best][j] and pair.a[j] >= pair.a[best] - gamma and
@@ -249,12 +255,15 @@ def number(text):
     return int(value) if value.is_integer() else value
 
 
-def rule_of_config(path):
+def rule_of_config(path, recorded=None):
     """The scored rule's parameters that a shipped matching config with the
     separated selection among the passing candidates stands for, read from
     the config itself (so that the page replays the file, not a copy of it).
-    Exits naming the file, the field and its value where the config is not a
+    recorded: the fields the recorded candidates fix (RECORDED unless
+    given; scripts/ray_selection_study.py gives those of its rays). Exits
+    naming the file, the field and its value where the config is not a
     rule the recorded candidates can replay."""
+    recorded = RECORDED if recorded is None else recorded
     fields = {}
     with open(path) as f:
         for n, line in enumerate(f, 1):
@@ -291,7 +300,7 @@ def rule_of_config(path):
         except ValueError:  # true, false
             return fields[key] == want
 
-    for key, want in RECORDED.items():
+    for key, want in recorded.items():
         if key not in fields or not same(key, want):
             refuse(key, f"differs from the recorded candidates' {want}")
         del fields[key]
@@ -309,10 +318,15 @@ def rule_of_config(path):
     gamma = 0  # rivals elsewhere: those that associate at least as many
     if "separation_association_slack" in fields:
         gamma = take("separation_association_slack", int)
+    min_obs = 0
+    if "min_observed_common_cells" in fields:
+        min_obs = take("min_observed_common_cells", int)
     params = {"w": float(take("separation_marked_weight")), "smin": take("separation_min_score"),
               "margin": take("separation_margin"), "delta": delta, "gamma": gamma,
               "v": float(take("v_threshold")), "clear": clear,
               "of_all": take("separation_among_passing", str) != "true"}
+    if min_obs:
+        params["min_obs"] = min_obs
     if fields:
         key = sorted(fields)[0]
         refuse(key, "is not a field the replay knows")

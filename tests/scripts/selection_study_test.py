@@ -2,7 +2,9 @@
 """scripts/selection_study.py reads the rules it replays for the shipped
 matching configs from the configs themselves (rule_of_config): hand-made
 config files, and the refusals that name the file, field and value; and it
-finds the best rule of each scene (best_per_scene) on hand-made counts."""
+finds the best rule of each scene (best_per_scene) on hand-made counts.
+scripts/ray_selection_study.py replays the rays' config with its observed
+overlap and sums the room's walks on hand-made counts."""
 
 import os
 import sys
@@ -12,6 +14,7 @@ import unittest
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
                                 "scripts"))
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import ray_selection_study as rs  # noqa: E402
 import selection_study as ss  # noqa: E402
 from fleet_study_test import candidate, pair  # noqa: E402
 
@@ -101,6 +104,59 @@ class RuleOfConfigTest(unittest.TestCase):
             self.assertIs(rule, ss.scored)
             self.assertEqual(params,
                              ss.rule_of_config(os.path.join(config, f"matching-{name}.txtpb")))
+
+
+class RaysTest(unittest.TestCase):
+    RIGHT = (0.0, 0.0, 0.0)
+    ELSEWHERE = (1.5707963, 0.0, 0.0)
+
+    def test_the_rays_config_is_read_with_the_rays_recorded_fields_only(self):
+        here = os.path.dirname(os.path.abspath(__file__))
+        path = os.path.join(here, "..", "..", "config", "matching-rays-observed.txtpb")
+        self.assertEqual(ss.rule_of_config(path, rs.RECORDED),
+                         {"w": 2.0, "smin": 4, "margin": 5, "delta": 1, "gamma": 99, "v": 1.0,
+                          "clear": True, "of_all": False, "min_obs": 3})
+        # The informative recordings know no rays.
+        with self.assertRaises(SystemExit) as e:
+            ss.rule_of_config(path)
+        self.assertIn("ray_not_seen_only: true is not a field the replay knows",
+                      str(e.exception.code))
+        # Rays recorded at another reach are not these candidates.
+        with self.assertRaises(SystemExit) as e:
+            ss.rule_of_config(path, dict(rs.RECORDED, ray_reach_m="2.0"))
+        self.assertIn("ray_reach_m: 3.0 differs from the recorded candidates' 2.0",
+                      str(e.exception.code))
+
+    def test_the_observed_overlap_refuses_a_candidate_the_rays_made_an_overlap_for(self):
+        right = candidate(self.RIGHT, True, 8, associations=4)
+        right["observed"] = 2
+        p = pair("a", "b", [right, candidate(self.ELSEWHERE, False, 0, associations=4)], True)
+        p.candidates[1]["observed"] = 2
+        params = dict(ss.MERGER[2], gamma=99)
+        self.assertEqual(ss.scored(p, **params), 0)
+        self.assertEqual(ss.scored(p, **params, min_obs=2), 0)
+        self.assertIsNone(ss.scored(p, **params, min_obs=3))
+
+    def test_the_walks_rows_and_the_admitted_rules(self):
+        nt3, nt4 = rs.ROWS
+        per = {("symmetric_room seed 1", nt3): (7, 10, 0, 0),
+               ("symmetric_room seed 2", nt3): (8, 10, 0, 0),
+               ("symmetric_room seed 1", nt4): (5, 9, 0, 0),
+               ("symmetric_room seed 1", "Rotation + Check stage"): (1, 10, 0, 0),
+               ("office_floor seed 1", nt3): (3, 6, 2, 0)}
+        self.assertEqual(rs.walks_rows(per), [(15, 20), (5, 9)])
+        self.assertTrue(rs.admissible(per, 2))
+        self.assertFalse(rs.admissible(per, 1))  # 2 wrong merges on the office floor
+        placed_wrong = dict(per)
+        placed_wrong[("office_floor seed 1", nt3)] = (3, 6, 1, 1)
+        self.assertFalse(rs.admissible(placed_wrong, 10))
+        walks_wrong = dict(per)
+        walks_wrong[("symmetric_room seed 2", nt3)] = (8, 10, 1, 0)
+        self.assertFalse(rs.admissible(walks_wrong, 10))
+        self.assertEqual(rs.describe_set(["room seed 1", "office seed 1", "room seed 2",
+                                          "room seed 3"]), "room, office; seeds 1–3")
+        self.assertEqual(rs.describe_set(["room seed 8", "room seed 10"]), "room; seeds 8, 10")
+        self.assertEqual(rs.describe_set([]), "none")
 
 
 class BestPerSceneTest(unittest.TestCase):
