@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/common/result.h"
 #include "core/occupancy/sparse_occupancy.h"
@@ -36,6 +37,10 @@ struct AgentHeard {
 // Reads only; writes nothing on DDS.
 struct FleetObserver {
   std::unique_ptr<dds::Node> node;
+  // The status reader's deadline misses (dds::kStatusLease without a
+  // status, by Cyclone's clock; declared before the readers, so destroyed
+  // after them).
+  std::unique_ptr<dds::DeadlineMisses> status_deadlines;
   dds::Reader<fleetmap_dds_MergedMap> merged_reader;
   dds::Reader<fleetmap_dds_AlignmentReport> report_reader;
   dds::Reader<fleetmap_dds_AgentStatus> status_reader;
@@ -48,6 +53,12 @@ struct FleetObserver {
   // Which agents heard of are still sending status; one that is not is
   // silent (no status for dds::kStatusLease).
   dds::HeartbeatMonitor heartbeats{dds::kStatusLease};
+  // The agents that went a lease without a status since the Poll before the
+  // last, by the status reader's deadline (DeadlineMisses), whether or not
+  // `heartbeats` saw it: a tool whose loop was busy through an agent's
+  // lapse, and took its next status before it ever expired the last, still
+  // learns that the agent fell silent. In id order, each once.
+  std::vector<std::string> fell_silent;
 
   static Result<std::unique_ptr<FleetObserver>> Open(std::uint32_t domain,
                                                      const std::string& partition,
@@ -56,7 +67,7 @@ struct FleetObserver {
   // Takes every sample that has arrived. A merged map that fails validation
   // is refused with a message on stderr, and the one before it stays. An
   // agent whose last status is older than the lease stops being alive in
-  // `heartbeats`.
+  // `heartbeats`; `fell_silent` is replaced.
   Status Poll();
 
   // Whether the merged map is settled and holds every merged agent at its

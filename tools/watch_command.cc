@@ -169,22 +169,26 @@ int RunWatch(const WatchArgs& args) {
       std::cerr << "fleetmap watch: " << s.error() << "\n";
       return 1;
     }
+    const std::string silent = fmt::format(
+        "silent (no status for {:g} s)", std::chrono::duration<double>(dds::kStatusLease).count());
+    const auto show_state = [&](const std::string& id, const std::string& state) {
+      std::string& shown = shown_states[id];
+      if (shown == state) return;
+      shown = state;
+      std::cout << Seconds(start) << " " << id << " " << state << "\n";
+    };
+    // An agent that fell silent while this loop was busy, and is heard
+    // again: its silence first, then its state below.
+    for (const std::string& id : o.fell_silent) {
+      if (o.agents.contains(id) && !o.Finished(id)) show_state(id, silent);
+    }
     for (const std::string& id : o.AgentIds()) {
       // A finished agent that exits falls silent too: it stays "finished".
       // One known from a report only (its status never came) gets a line
       // when the report relays that it finished: "running" and "silent"
       // speak of its status.
       if (!o.agents.contains(id) && !o.Finished(id)) continue;
-      const std::string state =
-          o.Finished(id) ? "finished"
-          : !o.heartbeats.alive(id)
-              ? fmt::format("silent (no status for {:g} s)",
-                            std::chrono::duration<double>(dds::kStatusLease).count())
-              : "running";
-      std::string& shown = shown_states[id];
-      if (shown == state) continue;
-      shown = state;
-      std::cout << Seconds(start) << " " << id << " " << state << "\n";
+      show_state(id, o.Finished(id) ? "finished" : !o.heartbeats.alive(id) ? silent : "running");
     }
     bool reports_changed = false;
     for (const auto& [id, r] : o.reports) {

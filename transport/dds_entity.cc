@@ -1,5 +1,6 @@
 #include "transport/dds_entity.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -82,6 +83,40 @@ Result<int> WaitSet::Wait(std::chrono::nanoseconds timeout) const {
   const dds_return_t rc = dds_waitset_wait(waitset_.get(), nullptr, 0, ToDdsDuration(timeout));
   if (rc < 0) return std::unexpected(DdsError("dds_waitset_wait", rc));
   return static_cast<int>(rc);
+}
+
+Result<std::unique_ptr<DeadlineMisses>> DeadlineMisses::Create(dds_entity_t reader) {
+  std::unique_ptr<DeadlineMisses> misses(new DeadlineMisses(reader));
+  std::unique_ptr<dds_listener_t, decltype(&dds_delete_listener)> listener(
+      dds_create_listener(misses.get()), &dds_delete_listener);
+  if (!listener) return std::unexpected("dds_create_listener: out of memory");
+  dds_lset_requested_deadline_missed(listener.get(), &DeadlineMisses::OnMissed);
+  // dds_set_listener copies the listener: ours is freed on return.
+  if (const dds_return_t rc = dds_set_listener(reader, listener.get()); rc < 0) {
+    return std::unexpected(DdsError("dds_set_listener(requested_deadline_missed)", rc));
+  }
+  return misses;
+}
+
+DeadlineMisses::~DeadlineMisses() {
+  // Fails only where the reader is gone already, and with it the listener;
+  // a destructor cannot report, so the code is dropped on purpose.
+  (void)dds_set_listener(reader_, nullptr);
+}
+
+void DeadlineMisses::OnMissed(dds_entity_t, dds_requested_deadline_missed_status_t status,
+                              void* self) {
+  auto* misses = static_cast<DeadlineMisses*>(self);
+  const std::lock_guard lock(misses->mu_);
+  std::vector<dds_instance_handle_t>& missed = misses->missed_;
+  if (std::find(missed.begin(), missed.end(), status.last_instance_handle) == missed.end()) {
+    missed.push_back(status.last_instance_handle);
+  }
+}
+
+std::vector<dds_instance_handle_t> DeadlineMisses::Take() {
+  const std::lock_guard lock(mu_);
+  return std::exchange(missed_, {});
 }
 
 }  // namespace fleetmap::dds

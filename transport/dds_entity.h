@@ -5,6 +5,8 @@
 #include <chrono>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -204,6 +206,34 @@ class WaitSet {
  private:
   Entity waitset_;
   Entity guard_;  // deleted first, which detaches it
+};
+
+// The instances of a reader that missed their requested deadline (QoS
+// DEADLINE), as Cyclone's own threads see them: a listener on the reader
+// records each miss, however seldom the application takes samples, so a
+// reader whose loop was busy through a lapse still learns of it after new
+// samples arrived. Create() installs the listener; the destructor removes it
+// (dds_set_listener waits for a callback in progress). Declare it after the
+// reader's owner so that it is destroyed first, or after the reader is gone.
+class DeadlineMisses {
+ public:
+  static Result<std::unique_ptr<DeadlineMisses>> Create(dds_entity_t reader);
+  DeadlineMisses(const DeadlineMisses&) = delete;
+  DeadlineMisses& operator=(const DeadlineMisses&) = delete;
+  ~DeadlineMisses();
+
+  // The instances that missed a deadline since the last call, each once, in
+  // the order of their first miss.
+  std::vector<dds_instance_handle_t> Take();
+
+ private:
+  explicit DeadlineMisses(dds_entity_t reader) : reader_(reader) {}
+  static void OnMissed(dds_entity_t reader, dds_requested_deadline_missed_status_t status,
+                       void* self);
+
+  dds_entity_t reader_;
+  std::mutex mu_;
+  std::vector<dds_instance_handle_t> missed_;  // guarded by mu_
 };
 
 }  // namespace fleetmap::dds

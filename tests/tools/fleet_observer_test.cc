@@ -1,5 +1,10 @@
 #include "tools/fleet_observer.h"
 
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
 #include <gtest/gtest.h>
 
 namespace fleetmap::tools {
@@ -73,6 +78,63 @@ TEST(FleetObserverTest, AnAgentFinishedByItsStatusOrByTheReportThatRelaysIt) {
   o.agents["a2"].finished = true;
   EXPECT_TRUE(o.AgentsFinished());
   EXPECT_FALSE(o.Finished("nobody"));
+}
+
+// A status writer of the fleet's partition: an agent's heartbeat.
+struct StatusSender {
+  std::unique_ptr<dds::Node> node;
+  dds::Writer<fleetmap_dds_AgentStatus> writer;
+
+  void Send(const char* id) const {
+    fleetmap_dds_AgentStatus s{};
+    s.agent_id = const_cast<char*>(id);
+    s.state = fleetmap_dds_kAgentRunning;
+    ASSERT_TRUE(writer.Write(s));
+  }
+};
+
+// Over DDS on loopback (domain 71, a partition of this process): an agent
+// that goes a lease (3 s) without a status while the observer does not poll,
+// and is heard again before the next poll, shows in `fell_silent` of that
+// poll, alive; one that kept sending does not. This is what let `fleetmap
+// watch` miss a cut link when its loop was busy through it (the heartbeats
+// alone take the new status before they ever expire the old one).
+TEST(FleetObserverTest, AnAgentSilentForALeaseBetweenTwoPollsFellSilentThoughHeardAgain) {
+  using namespace std::chrono_literals;
+  const std::string partition = "fleet-observer-test-" + std::to_string(::getpid());
+  auto observer = FleetObserver::Open(71, partition, "fleet_observer_test");
+  ASSERT_TRUE(observer) << observer.error();
+  FleetObserver& o = **observer;
+  auto node = dds::Node::Open(71, partition);
+  ASSERT_TRUE(node) << node.error();
+  StatusSender sender{std::move(*node), {}};
+  ASSERT_TRUE(sender.node->endpoints.Open(sender.writer));
+  // Until both agents are heard (discovery on loopback takes a moment).
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (!(o.heartbeats.alive("lapsed") && o.heartbeats.alive("steady"))) {
+    ASSERT_LT(std::chrono::steady_clock::now(), deadline) << "the statuses never arrived";
+    sender.Send("lapsed");
+    sender.Send("steady");
+    std::this_thread::sleep_for(100ms);
+    ASSERT_TRUE(o.Poll());
+  }
+  EXPECT_TRUE(o.fell_silent.empty());
+  // No poll for 4.5 s: "steady" sends every 0.5 s, "lapsed" only at the end.
+  for (int i = 0; i < 9; ++i) {
+    std::this_thread::sleep_for(500ms);
+    sender.Send("steady");
+  }
+  sender.Send("lapsed");
+  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(o.Poll());
+  EXPECT_EQ(o.fell_silent, std::vector<std::string>{"lapsed"});
+  EXPECT_TRUE(o.heartbeats.alive("lapsed"));  // heard in this poll: back
+  EXPECT_TRUE(o.heartbeats.alive("steady"));
+  sender.Send("lapsed");
+  sender.Send("steady");
+  std::this_thread::sleep_for(100ms);
+  ASSERT_TRUE(o.Poll());
+  EXPECT_TRUE(o.fell_silent.empty());  // each lapse is told once
 }
 
 }  // namespace
