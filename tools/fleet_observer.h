@@ -53,8 +53,8 @@ struct FleetObserver {
   // Which agents heard of are still sending status; one that is not is
   // silent (no status for dds::kStatusLease).
   dds::HeartbeatMonitor heartbeats{dds::kStatusLease};
-  // The agents that went a lease without a status since the Poll before the
-  // last, by the status reader's deadline (DeadlineMisses), whether or not
+  // The agents that went a lease without a status between the previous Poll
+  // and the last, by the status reader's deadline (DeadlineMisses), whether or not
   // `heartbeats` saw it: a tool whose loop was busy through an agent's
   // lapse, and took its next status before it ever expired the last, still
   // learns that the agent fell silent. In id order, each once.

@@ -213,8 +213,9 @@ class WaitSet {
 // records each miss, however seldom the application takes samples, so a
 // reader whose loop was busy through a lapse still learns of it after new
 // samples arrived. Create() installs the listener; the destructor removes it
-// (dds_set_listener waits for a callback in progress). Declare it after the
-// reader's owner so that it is destroyed first, or after the reader is gone.
+// where the reader is still there. Destroy it after the reader (declare it
+// before): deleting the reader ends its callbacks, so none can run on a
+// destroyed object.
 class DeadlineMisses {
  public:
   static Result<std::unique_ptr<DeadlineMisses>> Create(dds_entity_t reader);

@@ -30,7 +30,8 @@ class HeartbeatMonitor {
   bool Heard(const std::string& id, Clock::time_point now);
 
   // `id`'s status instance is no longer alive (its writer unregistered, or
-  // DDS saw its liveliness lapse). True when it was alive.
+  // DDS saw its liveliness lapse or its deadline missed). True when it was
+  // alive.
   bool Unregistered(const std::string& id);
 
   // The agents alive until now whose last heartbeat is more than a lease

@@ -96,9 +96,10 @@ struct StatusSender {
 // Over DDS on loopback (domain 71, a partition of this process): an agent
 // that goes a lease (3 s) without a status while the observer does not poll,
 // and is heard again before the next poll, shows in `fell_silent` of that
-// poll, alive; one that kept sending does not. This is what let `fleetmap
-// watch` miss a cut link when its loop was busy through it (the heartbeats
-// alone take the new status before they ever expire the old one).
+// poll, alive; one that kept sending does not. With the heartbeats alone a
+// tool whose loop was busy through the lapse takes the new status before it
+// ever expires the old one: the suspected cause of the LAN outage test's
+// failure of 2026-12-25 11:17 (watch printed no silent line).
 TEST(FleetObserverTest, AnAgentSilentForALeaseBetweenTwoPollsFellSilentThoughHeardAgain) {
   using namespace std::chrono_literals;
   const std::string partition = "fleet-observer-test-" + std::to_string(::getpid());
