@@ -6,6 +6,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -63,6 +64,9 @@ class MergerService {
                      node_->endpoints.Open(merged_occupancy_writer_)}) {
       if (!s) return s;
     }
+    auto deadlines = dds::DeadlineMisses::Create(status_.get());
+    if (!deadlines) return std::unexpected(deadlines.error());
+    status_deadlines_ = std::move(*deadlines);
     auto waitset = dds::WaitSet::Create(node_->participant);
     if (!waitset) return std::unexpected(waitset.error());
     waitset_ = std::move(*waitset);
@@ -278,14 +282,17 @@ class MergerService {
   }
 
   // Agents alive and lost, by their status heartbeats (HeartbeatMonitor:
-  // a lease without one) or the NOT_ALIVE state of their status instance
-  // (its writer unregistered, or DDS saw its liveliness lapse), whichever
-  // comes first; each loss is logged once. An agent's status that names its
+  // a lease without one), the status reader's deadline (DeadlineMisses,
+  // timed by Cyclone's threads: also a lapse while this loop was busy) or
+  // the NOT_ALIVE state of their status instance (its writer unregistered,
+  // or DDS saw its liveliness lapse), whichever comes first; each loss is
+  // logged once. An agent's status that names its
   // last revision (finished) is relayed in that revision's report, which is
   // published again with agent_finished set when it was out already.
   Status TakeStatus() {
     const auto now = dds::HeartbeatMonitor::Clock::now();
     std::vector<AlignmentReport> relayed;
+    std::set<std::string> heard;
     auto taken = status_.Take([&](const fleetmap_dds_AgentStatus& s, const dds::SampleMeta& meta) {
       const std::string agent = dds::IdlString(s.agent_id);
       if (!meta.valid_data) {
@@ -296,6 +303,7 @@ class MergerService {
         return;
       }
       if (heartbeats_.Heard(agent, now)) spdlog::info("agent {} is alive", agent);
+      heard.insert(agent);
       if (s.state != fleetmap_dds_kAgentFinished) return;
       const auto known = finished_.find(agent);
       if (known != finished_.end() && known->second == s.revision) return;
@@ -310,9 +318,17 @@ class MergerService {
     if (!relayed.empty()) {
       if (Status s = Publish(relayed, /*merged_changed=*/false); !s) return s;
     }
+    const double lease_s = std::chrono::duration<double>(heartbeats_.lease()).count();
+    for (const std::string& agent : dds::StatusDeadlineMisses(*status_deadlines_, status_.get())) {
+      if (heard.contains(agent)) {
+        spdlog::info("agent {} was silent for {:g} s while the merger was busy, and is back",
+                     agent, lease_s);
+      } else if (heartbeats_.Unregistered(agent)) {
+        spdlog::info("agent {} is gone (no status for {:g} s)", agent, lease_s);
+      }
+    }
     for (const std::string& agent : heartbeats_.Expire(now)) {
-      spdlog::info("agent {} is gone (no status for {:g} s)", agent,
-                   std::chrono::duration<double>(heartbeats_.lease()).count());
+      spdlog::info("agent {} is gone (no status for {:g} s)", agent, lease_s);
     }
     return {};
   }
@@ -337,6 +353,8 @@ class MergerService {
   std::map<std::string, std::uint64_t> finished_;  // agent -> the revision its status named last
   dds::HeartbeatMonitor heartbeats_{dds::kStatusLease};
   std::unique_ptr<dds::Node> node_;
+  // Declared before the status reader, so destroyed after it.
+  std::unique_ptr<dds::DeadlineMisses> status_deadlines_;
   OccupancyFusion occupancy_fusion_;
   dds::Reader<fleetmap_dds_AgentMap> maps_;
   dds::Reader<fleetmap_dds_OccupancyMap> occupancy_;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <iostream>
-#include <optional>
 #include <set>
 #include <utility>
 
@@ -28,20 +27,6 @@ Result<std::unique_ptr<FleetObserver>> FleetObserver::Open(std::uint32_t domain,
   o->status_deadlines = std::move(*deadlines);
   return o;
 }
-
-namespace {
-
-// The agent id of a status instance, or nothing where the instance is gone.
-std::optional<std::string> StatusAgentId(dds_entity_t reader, dds_instance_handle_t instance) {
-  struct Key {
-    fleetmap_dds_AgentStatus sample{};
-    ~Key() { dds_sample_free(&sample, &fleetmap_dds_AgentStatus_desc, DDS_FREE_CONTENTS); }
-  } key;
-  if (dds_instance_get_key(reader, instance, &key.sample) != DDS_RETCODE_OK) return std::nullopt;
-  return dds::IdlString(key.sample.agent_id);
-}
-
-}  // namespace
 
 Status FleetObserver::Poll() {
   auto m = merged_reader.Take([this](const fleetmap_dds_MergedMap& s, const dds::SampleMeta& meta) {
@@ -76,16 +61,13 @@ Status FleetObserver::Poll() {
   // may see the lapse before the lease of `heartbeats`, which counts from
   // when the status was taken). One heard in this poll is back already; its
   // next miss, a lease on, tells if it fell silent again.
-  std::set<std::string> silent;
+  fell_silent.clear();
   if (status_deadlines) {
-    for (const dds_instance_handle_t instance : status_deadlines->Take()) {
-      std::optional<std::string> id = StatusAgentId(status_reader.get(), instance);
-      if (!id) continue;
-      if (!heard.contains(*id)) heartbeats.Unregistered(*id);
-      silent.insert(std::move(*id));
+    fell_silent = dds::StatusDeadlineMisses(*status_deadlines, status_reader.get());
+    for (const std::string& id : fell_silent) {
+      if (!heard.contains(id)) heartbeats.Unregistered(id);
     }
   }
-  fell_silent.assign(silent.begin(), silent.end());
   auto oc = occupancy_reader.Take(
       [this](const fleetmap_dds_MergedOccupancy& s, const dds::SampleMeta& meta) {
         if (!meta.valid_data) return;

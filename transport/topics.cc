@@ -1,5 +1,7 @@
 #include "transport/topics.h"
 
+#include <set>
+
 namespace fleetmap::dds {
 
 Qos TopicQos(TopicKind kind) {
@@ -42,6 +44,19 @@ Result<dds_entity_t> Endpoints::FindTopic(TopicKind kind, const char* name,
   const dds_entity_t handle = t->get();
   topics_.emplace(kind, std::move(*t));
   return handle;
+}
+
+std::vector<std::string> StatusDeadlineMisses(DeadlineMisses& misses, dds_entity_t reader) {
+  std::set<std::string> ids;
+  for (const dds_instance_handle_t instance : misses.Take()) {
+    struct Key {
+      fleetmap_dds_AgentStatus sample{};
+      ~Key() { dds_sample_free(&sample, &fleetmap_dds_AgentStatus_desc, DDS_FREE_CONTENTS); }
+    } key;
+    if (dds_instance_get_key(reader, instance, &key.sample) != DDS_RETCODE_OK) continue;
+    ids.insert(key.sample.agent_id == nullptr ? std::string() : key.sample.agent_id);
+  }
+  return {ids.begin(), ids.end()};
 }
 
 Result<std::unique_ptr<Node>> Node::Open(std::uint32_t domain, const std::string& partition) {

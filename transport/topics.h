@@ -4,6 +4,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "idl/fleetmap.h"
 #include "transport/dds_entity.h"
@@ -140,6 +141,12 @@ class Endpoints {
 // What every fleet process opens first: a participant on the domain and the
 // endpoints of one partition. Declare it before the readers and writers made
 // from it, so that they are destroyed first.
+// The agents whose status instance on `reader` missed its deadline since
+// the last call (`misses` installed on that reader), in id order, each
+// once; an instance already gone is left out. For the merger and the tools
+// alike: a lapse that a busy loop would miss by the heartbeats alone.
+std::vector<std::string> StatusDeadlineMisses(DeadlineMisses& misses, dds_entity_t reader);
+
 struct Node {
   Participant participant;
   Endpoints endpoints;
