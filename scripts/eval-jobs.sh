@@ -3,6 +3,8 @@
 # two at a time on the 2 cores.
 #   eval_workspace           builds (scripts/build.sh build) and sets tmp to
 #                            a new directory, removed when the script exits
+#   write_page OUT CMD...    runs CMD, its stdout written to OUT atomically
+#                            (OUT.tmp, then renamed), and says so on stderr
 #   eval_jobs_total=N        for the progress lines
 #   start_eval LABEL DIR ARG...  runs build/tools/fleetmap eval ARG... -o DIR in
 #                            the background, its output in DIR.log, and waits
@@ -21,6 +23,14 @@ eval_workspace() {
   scripts/build.sh build >/dev/null
   tmp=$(mktemp -d)
   trap 'rm -rf "$tmp"' EXIT
+}
+
+write_page() {
+  local out=$1
+  shift
+  "$@" >"$out.tmp"
+  mv "$out.tmp" "$out"
+  echo "wrote $out" >&2
 }
 
 eval_jobs_started=0

@@ -33,6 +33,4 @@ for run in "${runs[@]}"; do
 done
 wait_evals
 out=docs/evaluation/noise_study.md
-python3 scripts/noise_study.py "${args[@]}" >"$out.tmp"
-mv "$out.tmp" "$out"
-echo "wrote $out" >&2
+write_page "$out" python3 scripts/noise_study.py "${args[@]}"

@@ -27,6 +27,4 @@ for seed in $(seq 1 12); do
 done
 wait_evals
 out=docs/evaluation/ray_selection_study.md
-python3 scripts/ray_selection_study.py "${args[@]}" >"$out.tmp"
-mv "$out.tmp" "$out"
-echo "wrote $out" >&2
+write_page "$out" python3 scripts/ray_selection_study.py "${args[@]}"

@@ -102,8 +102,6 @@ done
 wait_evals
 made_by=scripts/run-ray-study.sh
 [[ $set == reach ]] || made_by+=" $set"
-python3 scripts/slam_options_study.py --made-by="$made_by" \
+write_page "$out" python3 scripts/slam_options_study.py --made-by="$made_by" \
   --title="visibility inferred along rays" --columns="the ray options of each column" \
-  "${labels[@]}" "${args[@]}" >"$out.tmp"
-mv "$out.tmp" "$out"
-echo "wrote $out" >&2
+  "${labels[@]}" "${args[@]}"

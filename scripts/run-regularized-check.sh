@@ -42,7 +42,5 @@ for scene in "${scenes[@]}"; do
   done
 done
 wait_evals
-python3 scripts/slam_options_study.py --made-by="scripts/run-regularized-check.sh${extra[*]:+ ${extra[*]}}" \
-  "${variant_label[@]}" "${args[@]}" >"$out.tmp"
-mv "$out.tmp" "$out"
-echo "wrote $out" >&2
+write_page "$out" python3 scripts/slam_options_study.py --made-by="scripts/run-regularized-check.sh${extra[*]:+ ${extra[*]}}" \
+  "${variant_label[@]}" "${args[@]}"

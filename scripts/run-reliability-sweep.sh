@@ -37,9 +37,7 @@ for t in "${thresholds[@]}"; do
   done
 done
 wait_evals
-python3 scripts/slam_options_study.py --made-by=scripts/run-reliability-sweep.sh \
+write_page "$out" python3 scripts/slam_options_study.py --made-by=scripts/run-reliability-sweep.sh \
   "--title=the reliability threshold of the transmitters" \
   "--columns=the merger's matching and the reliable_max_std_m of each column" --totals \
-  "${labels[@]}" "${args[@]}" >"$out.tmp"
-mv "$out.tmp" "$out"
-echo "wrote $out" >&2
+  "${labels[@]}" "${args[@]}"

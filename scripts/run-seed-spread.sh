@@ -58,7 +58,7 @@ rays="rays behind not-seen hexagons, config/matching-rays.txtpb"
 observed="rays 3 m behind not-seen hexagons and an observed overlap, config/matching-rays-observed.txtpb"
 made_by=scripts/run-seed-spread.sh
 [[ $set == merger ]] || made_by+=" $set"
-python3 scripts/seed_spread.py --svg="docs/images/$name.svg" --made-by="$made_by" \
+write_page "$out" python3 scripts/seed_spread.py --svg="docs/images/$name.svg" --made-by="$made_by" \
   "--label=symmetric_room-regularized=symmetric_room, $merger" \
   "--label=symmetric_room-defaults=symmetric_room, the thesis' options, no --config" \
   "--label=room_tours-regularized=room_tours, $merger" \
@@ -72,6 +72,4 @@ python3 scripts/seed_spread.py --svg="docs/images/$name.svg" --made-by="$made_by
   "--label=room_tours-rays-observed=room_tours, $observed" \
   "--label=office_floor-rays-observed=office_floor, $observed" \
   "--label=office_tours-rays-observed=office_tours, $observed" \
-  "${args[@]}" >"$out.tmp"
-mv "$out.tmp" "$out"
-echo "wrote $out" >&2
+  "${args[@]}"

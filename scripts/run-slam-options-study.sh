@@ -58,6 +58,4 @@ for job in "${jobs_list[@]}"; do
 done
 wait_evals
 out=docs/evaluation/slam_options_study.md
-python3 scripts/slam_options_study.py "${args[@]}" >"$out.tmp"
-mv "$out.tmp" "$out"
-echo "wrote $out" >&2
+write_page "$out" python3 scripts/slam_options_study.py "${args[@]}"
