@@ -164,19 +164,19 @@ int RunWatch(const WatchArgs& args) {
   std::optional<decltype(OccupancyKey(MergedOccupancyMessage{}))> shown_occupancy;
   std::map<std::string, std::string> shown_states;
   bool received = false;
+  const std::string silent = fmt::format(
+      "silent (no status for {:g} s)", std::chrono::duration<double>(dds::kStatusLease).count());
+  const auto show_state = [&](const std::string& id, const std::string& state) {
+    std::string& shown = shown_states[id];
+    if (shown == state) return;
+    shown = state;
+    std::cout << Seconds(start) << " " << id << " " << state << "\n";
+  };
   for (;;) {
     if (Status s = o.Poll(); !s) {
       std::cerr << "fleetmap watch: " << s.error() << "\n";
       return 1;
     }
-    const std::string silent = fmt::format(
-        "silent (no status for {:g} s)", std::chrono::duration<double>(dds::kStatusLease).count());
-    const auto show_state = [&](const std::string& id, const std::string& state) {
-      std::string& shown = shown_states[id];
-      if (shown == state) return;
-      shown = state;
-      std::cout << Seconds(start) << " " << id << " " << state << "\n";
-    };
     // An agent that fell silent while this loop was busy, and is heard
     // again: its silence first, then its state below.
     for (const std::string& id : o.fell_silent) {

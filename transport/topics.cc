@@ -2,6 +2,8 @@
 
 #include <set>
 
+#include "transport/convert.h"
+
 namespace fleetmap::dds {
 
 Qos TopicQos(TopicKind kind) {
@@ -54,7 +56,7 @@ std::vector<std::string> StatusDeadlineMisses(DeadlineMisses& misses, dds_entity
       ~Key() { dds_sample_free(&sample, &fleetmap_dds_AgentStatus_desc, DDS_FREE_CONTENTS); }
     } key;
     if (dds_instance_get_key(reader, instance, &key.sample) != DDS_RETCODE_OK) continue;
-    ids.insert(key.sample.agent_id == nullptr ? std::string() : key.sample.agent_id);
+    ids.insert(IdlString(key.sample.agent_id));
   }
   return {ids.begin(), ids.end()};
 }
